@@ -1,0 +1,44 @@
+# The two commands of the README: `make demo` and `make test`. Both bootstrap .venv.
+SHELL := /bin/bash
+VENV := .venv
+PY := $(VENV)/bin/python
+PYTHON ?= python3
+
+.PHONY: demo test bench chromium clean
+
+$(VENV)/.runtime: pyproject.toml
+	@$(PYTHON) -c 'import sys; sys.exit(sys.version_info < (3, 11))' || { echo "inbetweener needs Python 3.11 or newer ($(PYTHON) is older)"; exit 1; }
+	@test -x $(PY) || $(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install -q --disable-pip-version-check -e .
+	@touch $@
+
+$(VENV)/.test: $(VENV)/.runtime requirements-test.txt
+	$(PY) -m pip install -q --disable-pip-version-check -r requirements-test.txt
+	@touch $@
+
+# Blender (bpy) pins numpy<2, so the Blender oracle lives in a venv of its own and runs as a subprocess.
+BLENDER_VENV := .venv-blender
+$(BLENDER_VENV)/.installed: requirements-blender.txt
+	@test -x $(BLENDER_VENV)/bin/python || $(PYTHON) -m venv $(BLENDER_VENV)
+	$(BLENDER_VENV)/bin/python -m pip install -q --disable-pip-version-check -r requirements-blender.txt
+	@touch $@
+
+demo: $(VENV)/.runtime
+	$(VENV)/bin/inbetweener demo -o out
+
+# Debian's Chromium for the CSS easing oracle (the studio's browser tests will use it too).
+chromium:
+	@command -v chromium >/dev/null 2>&1 || { \
+	  if [ "$$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then \
+	    (apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium >/dev/null) \
+	      || echo "warning: could not install chromium; its oracle tests will be skipped"; \
+	  else echo "warning: chromium is missing and cannot be installed here; its oracle tests will be skipped"; fi; }
+
+test: $(VENV)/.test $(BLENDER_VENV)/.installed chromium
+	$(PY) -m pytest -q
+
+bench: $(VENV)/.test
+	$(PY) bench/tracks.py
+
+clean:
+	rm -rf $(VENV) $(BLENDER_VENV) out .pytest_cache .hypothesis

@@ -1,0 +1,254 @@
+"""Bézier curves: de Casteljau, the chapter's quadratic construction, and Blender F-curve segments.
+
+Blender F-curve semantics (``BKE_nurb_handle_calc`` with auto-smoothing "None",
+``BKE_fcurve_correct_bezpart`` and the cubic solve of ``fcurve_eval_keyframes``):
+
+* every key has a left and a right handle, points in (time, value) space;
+* ``auto`` handles lie on the line through the key parallel to
+  (P[i+1]-P[i])/Δt[i] + (P[i]-P[i-1])/Δt[i-1], with time lengths Δt/2.5614 (neighbour
+  spacing ratio limited to 5); ``auto-clamped`` handles are additionally kept flat at
+  extrema and never pass the neighbours' values; the end keys of a curve with constant
+  extrapolation get flat auto handles;
+* ``vector`` handles point a third of the way to the neighbouring key;
+* ``aligned`` handles keep their length and point opposite the other handle (if both are
+  aligned the left one leads); ``free`` handles are used as given;
+* a handle that reaches past the other key of its segment in time is shortened along its
+  own direction to the segment's span, so x(u) is monotone and the curve a function of time.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+HANDLE_TYPES = ("free", "aligned", "vector", "auto", "auto-clamped")
+AUTO_HANDLE_LENGTH = 2.5614  # Blender's auto-handle length divisor (arc of a circle by 4 Béziers)
+
+
+def de_casteljau(ctrl: np.ndarray, u) -> np.ndarray:
+    """Point of the Bézier curve with control points ``ctrl`` (k+1, D) at parameters u (N,) -> (N, D)."""
+    ctrl = np.asarray(ctrl, dtype=float)
+    u = np.asarray(u, dtype=float)[:, None, None]
+    pts = np.broadcast_to(ctrl, (u.shape[0],) + ctrl.shape).copy()
+    for _ in range(ctrl.shape[0] - 1):  # k rounds of repeated linear interpolation
+        pts = (1 - u) * pts[:, :-1] + u * pts[:, 1:]
+    return pts[:, 0]
+
+
+def quadratic_control(p0, d0, p2, d2) -> np.ndarray:
+    """The chapter's p1: the intersection of the line through p0 along d0 and through p2 along d2."""
+    p0, d0, p2, d2 = (np.asarray(a, dtype=float) for a in (p0, d0, p2, d2))
+    a = np.array([[d0[0], -d2[0]], [d0[1], -d2[1]]])
+    if abs(np.linalg.det(a)) < 1e-12:
+        raise ValueError("the end tangents are parallel: they have no intersection")
+    s, _ = np.linalg.solve(a, p2 - p0)
+    return p0 + s * d0
+
+
+# --------------------------------------------------------------------------- Blender handles
+def fcurve_handles(
+    t: np.ndarray,
+    p: np.ndarray,
+    left_type: list[str],
+    right_type: list[str],
+    left: np.ndarray,
+    right: np.ndarray,
+    flat_ends: tuple[bool, bool],
+    cyclic: bool = False,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Absolute handle positions (left_x, left_y, right_x, right_y), each (n, D).
+
+    ``left``/``right`` are (n, 2, D) offsets (dt, dv) of user-given handles (``free`` and
+    ``aligned``; NaN elsewhere).  ``flat_ends`` (first, last): give an end key with two auto
+    handles flat handles (Blender does this under constant extrapolation).  Each value
+    component is its own F-curve, as in Blender.
+    """
+    n, dim = p.shape
+    tt = np.broadcast_to(t[:, None], (n, dim)).astype(float)
+    lx = tt + np.nan_to_num(left[:, 0])
+    ly = p + np.nan_to_num(left[:, 1])
+    rx = tt + np.nan_to_num(right[:, 0])
+    ry = p + np.nan_to_num(right[:, 1])
+    if n < 2:
+        return lx, ly, rx, ry
+    lt = np.array(left_type)[:, None]
+    rt = np.array(right_type)[:, None]
+    # neighbours; the ends are mirrored (or wrapped around with an offset for cyclic curves)
+    prev_x = np.concatenate([[2 * t[0] - t[1]], t[:-1]])[:, None] * np.ones(dim)
+    prev_y = np.concatenate([2 * p[:1] - p[1:2], p[:-1]])
+    next_x = np.concatenate([t[1:], [2 * t[-1] - t[-2]]])[:, None] * np.ones(dim)
+    next_y = np.concatenate([p[1:], 2 * p[-1:] - p[-2:-1]])
+    has_both = np.ones((n, 1), bool)
+    if cyclic and n > 2:
+        period, offset = t[-1] - t[0], p[-1] - p[0]
+        prev_x[0], prev_y[0] = t[-2] - period, p[-2] - offset
+        next_x[-1], next_y[-1] = t[1] + period, p[1] + offset
+    else:
+        has_both[0] = has_both[-1] = False
+
+    ax, ay = tt - prev_x, p - prev_y  # dvec_a
+    bx, by = next_x - tt, next_y - p  # dvec_b
+    len_a = np.where(ax == 0, 1.0, ax)
+    len_b = np.where(bx == 0, 1.0, bx)
+    tvx = bx / len_b + ax / len_a
+    tvy = by / len_b + ay / len_a
+    length = tvx * AUTO_HANDLE_LENGTH
+    la = np.minimum(len_a, 5 * len_b)
+    lb = np.minimum(len_b, 5 * la)
+    ok = length != 0
+    safe = np.where(ok, length, 1.0)
+
+    l_auto = np.isin(lt, ("auto", "auto-clamped")) & ok
+    r_auto = np.isin(rt, ("auto", "auto-clamped")) & ok
+    lx = np.where(l_auto, tt - tvx * la / safe, lx)
+    ly = np.where(l_auto, p - tvy * la / safe, ly)
+    rx = np.where(r_auto, tt + tvx * lb / safe, rx)
+    ry = np.where(r_auto, p + tvy * lb / safe, ry)
+
+    # auto-clamped: flat at extrema, never beyond the neighbouring values
+    d1, d2 = prev_y - p, next_y - p
+    extremum = ((d1 <= 0) & (d2 <= 0)) | ((d1 >= 0) & (d2 >= 0))
+    rising = d1 <= 0
+    l_clamp = (lt == "auto-clamped") & l_auto & has_both
+    r_clamp = (rt == "auto-clamped") & r_auto & has_both
+    l_over = np.where(rising, prev_y > ly, prev_y < ly)
+    r_over = np.where(rising, next_y < ry, next_y > ry)
+    l_violate = l_clamp & ~extremum & l_over
+    r_violate = r_clamp & ~extremum & r_over
+    ly = np.where(l_clamp & extremum, p, np.where(l_violate, prev_y, ly))
+    ry = np.where(r_clamp & extremum, p, np.where(r_violate, next_y, ry))
+    # a handle clamped to a neighbour's value re-aligns the other one (the left one wins)
+    h1x, h2x = lx - tt, tt - rx
+    with np.errstate(divide="ignore", invalid="ignore"):
+        new_ry = p + (p - ly) / h1x * h2x
+        new_ly = p + (p - ry) / h2x * h1x
+    ry = np.where(l_violate, new_ry, ry)
+    ly = np.where(~l_violate & r_violate, new_ly, ly)
+
+    l_vec, r_vec = lt == "vector", rt == "vector"
+    lx, ly = np.where(l_vec, tt - ax / 3, lx), np.where(l_vec, p - ay / 3, ly)
+    rx, ry = np.where(r_vec, tt + bx / 3, rx), np.where(r_vec, p + by / 3, ry)
+
+    if not cyclic:
+        for k, flat in zip((0, n - 1), flat_ends):
+            if flat and left_type[k] in ("auto", "auto-clamped") and right_type[k] in ("auto", "auto-clamped"):
+                ly[k] = ry[k] = p[k]
+
+    # aligned handles: keep their own length, point away from the other handle
+    both_set = ~(np.isin(lt, ("free",)) | np.isin(rt, ("free",)))
+    l_len = np.hypot(lx - tt, ly - p)
+    r_len = np.hypot(rx - tt, ry - p)
+    la_, lb_ = np.where(l_len == 0, 1.0, l_len), np.where(r_len == 0, 1.0, r_len)
+    r_align = both_set & (rt == "aligned") & (la_ > 1e-6)
+    rx = np.where(r_align, tt + lb_ / la_ * (tt - lx), rx)
+    ry = np.where(r_align, p + lb_ / la_ * (p - ly), ry)
+    l_align = both_set & (lt == "aligned") & (lb_ > 1e-6)
+    lx = np.where(l_align, tt + la_ / lb_ * (tt - rx), lx)
+    ly = np.where(l_align, p + la_ / lb_ * (p - ry), ly)
+    # a handle may not cross its key in time
+    return np.minimum(lx, tt), ly, np.maximum(rx, tt), ry
+
+
+def correct_segments(x: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Scale back, along its own direction, any handle reaching past the other key in time.
+
+    With both handles within the segment's time span, x(u) is monotone (its Bernstein
+    derivative stays non-negative), so the segment is a function of time.  x, y: (4, n, D).
+    """
+    x, y = x.copy(), y.copy()
+    span = x[3] - x[0]
+    for end, handle in ((0, 1), (3, 2)):
+        dx, dy = x[end] - x[handle], y[end] - y[handle]
+        over = np.abs(dx) > span
+        fac = np.where(over, span / np.where(over, np.abs(dx), 1.0), 1.0)
+        x[handle] = np.where(over, x[end] - fac * dx, x[handle])
+        y[handle] = np.where(over, y[end] - fac * dy, y[handle])
+    return x, y
+
+
+def _power(c: np.ndarray) -> np.ndarray:
+    """Bernstein control values (4, ...) -> power coefficients (4, ...) in u."""
+    return np.stack([c[0], 3 * (c[1] - c[0]), 3 * (c[0] - 2 * c[1] + c[2]), c[3] - c[0] + 3 * (c[1] - c[2])])
+
+
+class BezierSegments:
+    """Cubic Bézier segments y(x) of one value component, evaluated by solving x(u) = t.
+
+    A lookup table of x(u) at 16 sub-steps per segment gives, via one ``numpy.interp``,
+    the bracket and a first guess; safeguarded Newton steps then solve to machine precision.
+    """
+
+    SUBSTEPS = 16
+
+    def __init__(self, x: np.ndarray, y: np.ndarray):
+        """x, y: (4, nseg) Bernstein control coordinates, x monotone per segment."""
+        self.px = _power(x)
+        self.py = _power(y)
+        nseg = x.shape[1]
+        k = self.SUBSTEPS
+        u = np.arange(k) / k
+        xs = ((self.px[3][:, None] * u + self.px[2][:, None]) * u + self.px[1][:, None]) * u + self.px[0][:, None]
+        self.table_x = np.concatenate([xs.ravel(), x[3, -1:]])
+        self.table_s = np.concatenate([(np.arange(nseg)[:, None] + u).ravel(), [float(nseg)]])
+        # repeated x (zero-length segments or flat starts) are removed so interp stays defined
+        keep = np.concatenate([[True], np.diff(self.table_x) > 0])
+        self.table_x, self.table_s = self.table_x[keep], self.table_s[keep]
+        self.nseg = nseg
+
+    def solve(self, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Segment index and Bézier parameter u with x_i(u) = t (t inside the key range)."""
+        s = np.interp(t, self.table_x, self.table_s)
+        i = np.minimum(s.astype(np.intp), self.nseg - 1)
+        u = s - i
+        k = self.SUBSTEPS
+        lo = np.floor(u * k) / k
+        lo = np.minimum(lo, 1.0 - 1.0 / k)
+        hi = lo + 1.0 / k
+        a3, a2, a1, a0 = (self.px[j].take(i) for j in (3, 2, 1, 0))
+        for it in range(64):
+            f = ((a3 * u + a2) * u + a1) * u + a0 - t
+            df = (3 * a3 * u + 2 * a2) * u + a1
+            lo = np.where(f < 0, u, lo)
+            hi = np.where(f > 0, u, hi)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                nu = u - f / df
+            inside = (nu > lo) & (nu < hi)
+            nu = np.where(inside, nu, 0.5 * (lo + hi))
+            if it >= 3:
+                done = (np.abs(nu - u) <= 1e-14) | (hi - lo <= 1e-14)
+                if done.all():
+                    u = nu
+                    break
+                if it == 3 and done.mean() > 0.9:  # finish the stragglers on a subset only
+                    idx = np.flatnonzero(~done)
+                    u = nu
+                    sub_i, sub_u = self._refine(t[idx], i[idx], u[idx], lo[idx], hi[idx])
+                    u[idx] = sub_u
+                    break
+            u = nu
+        return i, u
+
+    def _refine(self, t, i, u, lo, hi):
+        a3, a2, a1, a0 = (self.px[j].take(i) for j in (3, 2, 1, 0))
+        for _ in range(80):
+            f = ((a3 * u + a2) * u + a1) * u + a0 - t
+            df = (3 * a3 * u + 2 * a2) * u + a1
+            lo = np.where(f < 0, u, lo)
+            hi = np.where(f > 0, u, hi)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                nu = u - f / df
+            nu = np.where((nu > lo) & (nu < hi), nu, 0.5 * (lo + hi))
+            if np.all((np.abs(nu - u) <= 1e-14) | (hi - lo <= 1e-14)):
+                return i, nu
+            u = nu
+        return i, u
+
+    def value(self, i: np.ndarray, u: np.ndarray) -> np.ndarray:
+        b3, b2, b1, b0 = (self.py[j].take(i) for j in (3, 2, 1, 0))
+        return ((b3 * u + b2) * u + b1) * u + b0
+
+    def slope(self, i: np.ndarray, u: np.ndarray) -> np.ndarray:
+        """dy/dx at the solved parameters."""
+        a3, a2, a1 = (self.px[j].take(i) for j in (3, 2, 1))
+        b3, b2, b1 = (self.py[j].take(i) for j in (3, 2, 1))
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return ((3 * b3 * u + 2 * b2) * u + b1) / ((3 * a3 * u + 2 * a2) * u + a1)

@@ -1,0 +1,1 @@
+"""Drawing: curve plots now; frame rendering later."""

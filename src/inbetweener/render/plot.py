@@ -1,0 +1,80 @@
+"""Curve plots: one panel per track, keys marked, Bézier handles drawn, colors shown as a strip."""
+
+from __future__ import annotations
+
+import io
+from pathlib import Path
+
+import numpy as np
+
+from ..color import ColorTrack
+from ..fileio import write_atomic
+from ..scene.load import Scene
+
+
+def plot_scene(scene: Scene, path: str | Path, samples: int = 600, dpi: int = 100) -> None:
+    """Draw every track of ``scene`` to a PNG at ``path`` (written atomically)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    panels = [(obj.id, name, tr) for obj in scene.objects for name, tr in obj.tracks.items()]
+    if not panels:
+        raise ValueError("the scene has no tracks to plot")
+    t = np.linspace(0.0, scene.duration, samples)
+    fig, axes = plt.subplots(len(panels), 1, figsize=(8, 2.3 * len(panels)), squeeze=False, layout="constrained")
+    for ax, (oid, name, tr) in zip(axes[:, 0], panels):
+        ax.set_title(f"{oid}.{name}", loc="left", fontsize=10)
+        ax.grid(alpha=0.3)
+        if isinstance(tr, ColorTrack):
+            _color_panel(ax, tr, t)
+        elif tr.discrete:
+            _discrete_panel(ax, tr, t)
+        else:
+            _value_panel(ax, tr, t)
+        ax.set_xlim(t[0], t[-1])
+    axes[-1, 0].set_xlabel("time")
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=dpi)
+    plt.close(fig)
+    write_atomic(path, buf.getvalue())
+
+
+def _value_panel(ax, tr, t):
+    v = np.asarray(tr(t), dtype=float).reshape(len(t), -1)
+    keys_v = tr.values
+    for d in range(v.shape[1]):
+        line, = ax.plot(t, v[:, d], lw=1.6, label=f"[{d}]" if v.shape[1] > 1 else None)
+        ax.plot(tr.times, keys_v[:, d], "o", ms=5, color=line.get_color(), mec="black", mew=0.6)
+        handles = getattr(tr, "handles", None)
+        if handles is not None:
+            lx, ly, rx, ry = (h[:, d] for h in handles)
+            for k, mode in enumerate(tr.modes):
+                if mode == "bezier" or (k > 0 and tr.modes[k - 1] == "bezier"):
+                    ax.plot([lx[k], tr.times[k], rx[k]], [ly[k], keys_v[k, d], ry[k]], "-", color="0.45", lw=0.8)
+                    ax.plot([lx[k], rx[k]], [ly[k], ry[k]], "s", ms=3, color="0.35")
+    if v.shape[1] > 1 and v.shape[1] <= 8:
+        ax.legend(fontsize=7, loc="best")
+    modes = sorted(set(tr.modes[:-1] or tr.modes))
+    ax.text(0.99, 0.04, ", ".join(modes), transform=ax.transAxes, ha="right", fontsize=8, color="0.3")
+
+
+def _color_panel(ax, tr: ColorTrack, t):
+    rgba = tr(t)
+    ax.imshow(rgba[None, :, :], aspect="auto", extent=(t[0], t[-1], 0, 1))
+    for j, c in enumerate("rgb"):
+        ax.plot(t, rgba[:, j], color=c, lw=1.0, alpha=0.9)
+    ax.plot(t, rgba[:, 3], color="black", lw=0.8, ls="--")
+    ax.plot(tr.times, np.full(len(tr.times), 0.5), "o", ms=6, mfc="white", mec="black")
+    ax.set_ylim(0, 1)
+    ax.text(0.99, 0.04, f"{tr.space}, hue {tr.hue}", transform=ax.transAxes, ha="right", fontsize=8, color="0.2")
+
+
+def _discrete_panel(ax, tr, t):
+    v = np.asarray(tr(t))
+    labels = list(dict.fromkeys(str(x) for x in tr.discrete_values))  # in order of first appearance
+    index = {s: i for i, s in enumerate(labels)}
+    ax.step(t, [index[str(x)] for x in v], where="post")
+    ax.set_yticks(range(len(labels)), labels)
+    ax.plot(tr.times, [index[str(k.v)] for k in tr.keys], "o", ms=5, mec="black")

@@ -1,0 +1,266 @@
+"""Reading scene files (version 1): JSON or YAML in, tracks out, with errors that name the path.
+
+Every field is checked here, before a track is built, so a mistake is reported as
+``scene.json: objects[0].tracks.y.keys[1].ease: <what was expected>``.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Mapping
+
+import numpy as np
+import yaml
+
+from ..color import ColorTrack, is_color
+from ..errors import InputError
+from ..track import MODES, Handle, Key, Track
+
+SCENE_VERSION = 1
+
+_TRACK_FIELDS = {
+    "keys", "interpolation", "extrapolation", "ease", "alpha", "tension", "continuity", "bias",
+    "slopes", "bspline", "angle", "wrap", "space", "hue", "back", "amplitude", "period",
+}
+_KEY_FIELDS = {
+    "t", "v", "interpolation", "ease", "handles", "tangent", "in_tangent", "out_tangent",
+    "tension", "continuity", "bias", "control", "back", "amplitude", "period",
+}
+_HANDLE_FIELDS = {"type", "dt", "dv"}
+_SCENE_FIELDS = {"inbetweener", "fps", "duration", "objects", "name", "$schema"}
+_OBJECT_FIELDS = {"id", "tracks"}
+
+
+@dataclass(frozen=True)
+class SceneObject:
+    """An animated object: an id and its named tracks."""
+
+    id: str
+    tracks: dict[str, Any]
+
+
+@dataclass(frozen=True)
+class Scene:
+    """A loaded scene: frame rate, duration and objects, each with its tracks."""
+
+    fps: float
+    duration: float
+    objects: tuple[SceneObject, ...]
+    source: str | None = None
+    raw: dict = field(default_factory=dict, repr=False, compare=False)
+
+    def frame_times(self, fps: float | None = None) -> np.ndarray:
+        """Times of frames 0, 1/fps, ..., duration (the last frame included when it falls on one)."""
+        fps = self.fps if fps is None else fps
+        n = int(math.floor(self.duration * fps + 1e-9)) + 1
+        return np.arange(n) / fps
+
+
+# --------------------------------------------------------------------------- reading
+def read_document(path: str | Path) -> Any:
+    """Parse a JSON or YAML file; syntax errors become one-line InputErrors with line and column."""
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise InputError("no such file", file=str(path)) from None
+    except (OSError, UnicodeDecodeError) as e:
+        raise InputError(f"cannot read the file: {e}", file=str(path)) from None
+    if p.suffix.lower() in (".yaml", ".yml"):
+        try:
+            return yaml.safe_load(text)
+        except yaml.YAMLError as e:
+            mark = getattr(e, "problem_mark", None)
+            where = f"line {mark.line + 1} column {mark.column + 1}: " if mark else ""
+            problem = getattr(e, "problem", None) or str(e).splitlines()[0]
+            raise InputError(f"{where}YAML syntax error: {problem}", file=str(path)) from None
+    try:
+        return json.loads(text, parse_constant=_reject_constant)
+    except json.JSONDecodeError as e:
+        raise InputError(f"line {e.lineno} column {e.colno}: JSON syntax error: {e.msg}", file=str(path)) from None
+    except InputError as e:
+        raise e.at(file=str(path)) from None
+
+
+def _reject_constant(name: str):
+    raise InputError(f"{name} is not a valid number (values must be finite)")
+
+
+def load_scene(source: str | Path | Mapping) -> Scene:
+    """Load a scene from a file path or an already-parsed mapping."""
+    if isinstance(source, Mapping):
+        doc, name = dict(source), None
+    else:
+        name = str(source)
+        doc = read_document(source)
+    try:
+        return _scene(doc, name)
+    except InputError as e:
+        raise e.at(file=name) from None
+
+
+# --------------------------------------------------------------------------- checking
+def _unknown(d: Mapping, allowed: set, path: str) -> None:
+    for k in d:
+        if k not in allowed:
+            raise InputError(f"unknown field {k!r}; expected one of {', '.join(sorted(allowed))}", _join(path, str(k)))
+
+
+def _join(path: str, name: str) -> str:
+    return f"{path}.{name}" if path else name
+
+
+def _mapping(x, path: str, what: str) -> Mapping:
+    if not isinstance(x, Mapping):
+        raise InputError(f"expected {what}, got {_kind(x)}", path)
+    return x
+
+
+def _kind(x) -> str:
+    return {dict: "an object", list: "a list", str: "a string", bool: "a boolean", type(None): "null"}.get(
+        type(x), type(x).__name__
+    )
+
+
+def _number(x, path: str, positive: bool = False) -> float:
+    if isinstance(x, bool) or not isinstance(x, (int, float)):
+        raise InputError(f"expected a number, got {_kind(x)}", path)
+    if not math.isfinite(x):
+        raise InputError("expected a finite number", path)
+    if positive and x <= 0:
+        raise InputError(f"expected a positive number, got {x:g}", path)
+    return float(x)
+
+
+def _string(x, path: str, choices=None) -> str:
+    if not isinstance(x, str):
+        raise InputError(f"expected a string, got {_kind(x)}", path)
+    if choices is not None and x not in choices:
+        raise InputError(f"unknown value {x!r}; expected one of {', '.join(choices)}", path)
+    return x
+
+
+def _scene(doc: Any, name: str | None) -> Scene:
+    doc = _mapping(doc, "", "a scene object at the top level")
+    _unknown(doc, _SCENE_FIELDS, "")
+    if "inbetweener" not in doc:
+        raise InputError(f"missing field 'inbetweener' (the scene format version, {SCENE_VERSION})", "inbetweener")
+    if doc["inbetweener"] != SCENE_VERSION or isinstance(doc["inbetweener"], bool):
+        raise InputError(f"unsupported scene version {doc['inbetweener']!r}; expected {SCENE_VERSION}", "inbetweener")
+    fps = _number(doc.get("fps", 30), "fps", positive=True)
+    objects_raw = doc.get("objects", [])
+    if not isinstance(objects_raw, list):
+        raise InputError(f"expected a list of objects, got {_kind(objects_raw)}", "objects")
+    objects = []
+    seen: set[str] = set()
+    last_key = 0.0
+    for i, o in enumerate(objects_raw):
+        path = f"objects[{i}]"
+        o = _mapping(o, path, "an object with 'id' and 'tracks'")
+        _unknown(o, _OBJECT_FIELDS, path)
+        if "id" not in o:
+            raise InputError("missing field 'id'", _join(path, "id"))
+        oid = _string(o["id"], _join(path, "id"))
+        if oid in seen:
+            raise InputError(f"duplicate object id {oid!r}", _join(path, "id"))
+        seen.add(oid)
+        tracks_raw = _mapping(o.get("tracks", {}), _join(path, "tracks"), "an object of named tracks")
+        tracks = {}
+        for tname, spec in tracks_raw.items():
+            tpath = f"{path}.tracks.{tname}"
+            try:
+                tracks[str(tname)] = build_track(spec, tpath)
+            except InputError as e:
+                raise (e if e.path.startswith(tpath) else e.at(tpath)) from None
+            last_key = max(last_key, float(tracks[str(tname)].times[-1]))
+        objects.append(SceneObject(oid, tracks))
+    duration = _number(doc["duration"], "duration", positive=True) if "duration" in doc else max(last_key, 1.0 / fps)
+    return Scene(fps, duration, tuple(objects), name, dict(doc))
+
+
+def _handle(h: Any, path: str) -> Handle:
+    h = _mapping(h, path, "a handle object with 'type' (and 'dt', 'dv' for free/aligned)")
+    _unknown(h, _HANDLE_FIELDS, path)
+    htype = _string(h.get("type", "auto-clamped"), _join(path, "type"), ("free", "aligned", "vector", "auto", "auto-clamped"))
+    dt = _number(h["dt"], _join(path, "dt")) if "dt" in h else None
+    try:
+        return Handle(htype, dt, h.get("dv"))
+    except InputError as e:
+        raise e.at(path) from None
+
+
+def _key(k: Any, path: str, track_mode: str) -> Key:
+    k = _mapping(k, path, "a key object with 't' and 'v'")
+    _unknown(k, _KEY_FIELDS, path)
+    for req in ("t", "v"):
+        if req not in k:
+            raise InputError(f"missing field {req!r}", _join(path, req))
+    t = _number(k["t"], _join(path, "t"))
+    mode = k.get("interpolation")
+    if mode is not None:
+        _string(mode, _join(path, "interpolation"), MODES)
+    ease = k.get("ease")
+    if ease is not None:
+        _string(ease, _join(path, "ease"))
+    left = right = None
+    if "handles" in k:
+        hp = _join(path, "handles")
+        hs = _mapping(k["handles"], hp, "an object with 'left' and/or 'right'")
+        _unknown(hs, {"left", "right"}, hp)
+        if (mode or track_mode) != "bezier" and "right" in hs:
+            raise InputError(
+                f"a right handle belongs to a bezier segment, but this key's interpolation is {mode or track_mode!r}",
+                _join(hp, "right"),
+            )
+        left = _handle(hs["left"], _join(hp, "left")) if "left" in hs else None
+        right = _handle(hs["right"], _join(hp, "right")) if "right" in hs else None
+    extra = {}
+    for name in ("tension", "continuity", "bias", "back", "amplitude", "period"):
+        if name in k:
+            extra[name] = _number(k[name], _join(path, name))
+    for name in ("tangent", "in_tangent", "out_tangent", "control"):
+        if name in k:
+            extra[name] = k[name]
+    return Key(t, k["v"], interpolation=mode, ease=ease, left=left, right=right, **extra)
+
+
+def build_track(spec: Any, path: str = ""):
+    """One track from its scene description (a mapping); returns a Track or ColorTrack."""
+    spec = _mapping(spec, path, "a track object with 'keys'")
+    _unknown(spec, _TRACK_FIELDS, path)
+    keys_raw = spec.get("keys")
+    if not isinstance(keys_raw, list) or not keys_raw:
+        raise InputError("expected a non-empty list of keys", _join(path, "keys"))
+    mode = _string(spec.get("interpolation", "linear"), _join(path, "interpolation"), MODES)
+    keys = [_key(k, f"{_join(path, 'keys')}[{i}]", mode) for i, k in enumerate(keys_raw)]
+    kwargs: dict[str, Any] = {"interpolation": mode}
+    if "extrapolation" in spec:
+        kwargs["extrapolation"] = spec["extrapolation"]
+    if "ease" in spec:
+        kwargs["ease"] = _string(spec["ease"], _join(path, "ease"))
+    for name in ("alpha", "tension", "continuity", "bias", "back", "amplitude", "period"):
+        if name in spec:
+            kwargs[name] = _number(spec[name], _join(path, name))
+    if "alpha" in kwargs and not 0 <= kwargs["alpha"] <= 1:
+        raise InputError(f"expected alpha in [0, 1], got {kwargs['alpha']:g}", _join(path, "alpha"))
+    if "slopes" in spec:
+        s = spec["slopes"]
+        if not isinstance(s, list) or len(s) != 2:
+            raise InputError("expected [start_slope, end_slope]", _join(path, "slopes"))
+        kwargs["slopes"] = tuple(s)
+    if "bspline" in spec:
+        kwargs["bspline_fit"] = _string(spec["bspline"], _join(path, "bspline"), ("approximating", "interpolating"))
+    if "angle" in spec:
+        kwargs["angle"] = _string(spec["angle"], _join(path, "angle"), ("deg", "rad"))
+    if "wrap" in spec:
+        kwargs["wrap"] = _string(spec["wrap"], _join(path, "wrap"), ("none", "shortest"))
+    colorful = "space" in spec or "hue" in spec or is_color(keys[0].v)
+    try:
+        if colorful:
+            return ColorTrack(keys, space=spec.get("space", "srgb"), hue=spec.get("hue", "shorter"), **kwargs)
+        return Track(keys, **kwargs)
+    except InputError as e:
+        raise e.at(path) from None

@@ -1,0 +1,567 @@
+"""Keyframe tracks: keys (time, value) and how to get from each key to the next.
+
+A :class:`Track` is built once (tangents, spline systems and Bézier handles are solved in
+the constructor) and then evaluates any array of times in one vectorized pass.
+
+Conventions
+-----------
+* The interpolation mode of a key governs the segment that *leaves* it; a key without
+  one uses the track's mode (default ``linear``).
+* ``ease`` warps the local parameter u of the segment leaving the key.  With
+  ``interpolation: linear`` a Penner ease reproduces Blender's easing interpolation of
+  that name exactly (``elastic`` depends on the change, as in Blender).
+* Values are scalars or fixed-shape arrays; strings and booleans are discrete (step only).
+* Time units are arbitrary; Blender equivalence takes one unit as one frame.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any, Mapping, Sequence
+
+import numpy as np
+
+from . import easing as _easing
+from .curves import bezier, bspline, piecewise, spline, tangents
+from .errors import InputError
+
+MODES = (
+    "step",
+    "linear",
+    "bezier",
+    "hermite",
+    "catmull-rom",
+    "cardinal",
+    "kochanek-bartels",
+    "natural",
+    "clamped",
+    "bspline",
+    "monotone",
+    "quadratic-bezier",
+)
+EXTRAPOLATIONS = ("constant", "linear", "cycle", "cycle-offset", "ping-pong")
+SMOOTH_MODES = tuple(m for m in MODES if m != "step")
+
+
+@dataclass(frozen=True)
+class Handle:
+    """A Bézier handle: its type, and for ``free``/``aligned`` its offset (dt, dv) from the key."""
+
+    type: str = "auto-clamped"
+    dt: float | None = None
+    dv: Any = None
+
+    def __post_init__(self):
+        if self.type not in bezier.HANDLE_TYPES:
+            raise InputError(f"unknown handle type {self.type!r}; expected one of {', '.join(bezier.HANDLE_TYPES)}", "type")
+        given = self.dt is not None or self.dv is not None
+        if self.type in ("free", "aligned") and (self.dt is None or self.dv is None):
+            raise InputError(f"a {self.type!r} handle needs both dt and dv")
+        if self.type not in ("free", "aligned") and given:
+            raise InputError(f"a {self.type!r} handle is computed; dt and dv are only for 'free' and 'aligned' handles")
+
+
+@dataclass(frozen=True)
+class Key:
+    """One keyframe: time ``t``, value ``v``, and optional per-key overrides."""
+
+    t: float
+    v: Any
+    interpolation: str | None = None
+    ease: str | None = None
+    left: Handle | None = None
+    right: Handle | None = None
+    tangent: Any = None
+    in_tangent: Any = None
+    out_tangent: Any = None
+    tension: float | None = None
+    continuity: float | None = None
+    bias: float | None = None
+    control: Any = None
+    back: float | None = None
+    amplitude: float | None = None
+    period: float | None = None
+
+
+def _extrapolation_pair(extrapolation) -> tuple[str, str]:
+    if isinstance(extrapolation, str):
+        pair = (extrapolation, extrapolation)
+    elif isinstance(extrapolation, Mapping):
+        unknown = set(extrapolation) - {"before", "after"}
+        if unknown:
+            raise InputError(f"unknown field {sorted(unknown)[0]!r}; expected 'before' and/or 'after'", "extrapolation")
+        pair = (extrapolation.get("before", "constant"), extrapolation.get("after", "constant"))
+    else:
+        raise InputError("expected a string or {'before': ..., 'after': ...}", "extrapolation")
+    for side, mode in zip(("before", "after"), pair):
+        if mode not in EXTRAPOLATIONS:
+            raise InputError(f"unknown extrapolation {mode!r}; expected one of {', '.join(EXTRAPOLATIONS)}", "extrapolation")
+    return pair
+
+
+def _as_value_array(values: Sequence[Any]) -> np.ndarray | None:
+    """(n, D) float array of the key values, or None if they are discrete."""
+    if any(isinstance(v, (str, bool, np.bool_)) for v in values):
+        return None
+    arrs = []
+    shape = None
+    for i, v in enumerate(values):
+        try:
+            a = np.asarray(v, dtype=float)
+        except (TypeError, ValueError):
+            raise InputError(f"expected a number or a list of numbers, got {v!r}", f"keys[{i}].v") from None
+        if shape is None:
+            shape = a.shape
+        elif a.shape != shape:
+            raise InputError(f"value has shape {list(a.shape)} but key 0 has shape {list(shape)}", f"keys[{i}].v")
+        if not np.all(np.isfinite(a)):
+            raise InputError("value must be finite (no NaN or inf)", f"keys[{i}].v")
+        arrs.append(a.reshape(-1))
+    return np.stack(arrs)
+
+
+class Track:
+    """An animation curve: keys plus interpolation, easing and extrapolation.
+
+    ``Track(keys, interpolation="natural")(times)`` returns an array of shape
+    ``times.shape + value_shape``.  See the module docstring for the conventions.
+    """
+
+    def __init__(
+        self,
+        keys: Sequence[Key],
+        interpolation: str = "linear",
+        extrapolation: str | Mapping[str, str] = "constant",
+        ease: str | None = None,
+        *,
+        alpha: float = 0.0,
+        tension: float = 0.0,
+        continuity: float = 0.0,
+        bias: float = 0.0,
+        slopes: tuple[Any, Any] = (0.0, 0.0),
+        bspline_fit: str = "approximating",
+        angle: str | None = None,
+        wrap: str = "none",
+        back: float = 1.70158,
+        amplitude: float = 0.8,
+        period: float = 4.1,
+    ):
+        keys = [k if isinstance(k, Key) else Key(*k) for k in keys]
+        if not keys:
+            raise InputError("a track needs at least one key", "keys")
+        self.keys = tuple(keys)
+        self.interpolation = interpolation
+        self.extrapolation = _extrapolation_pair(extrapolation)
+        self.ease = ease
+        self.alpha = alpha
+        self.angle = angle
+        if interpolation not in MODES:
+            raise InputError(f"unknown interpolation {interpolation!r}; expected one of {', '.join(MODES)}", "interpolation")
+        if bspline_fit not in ("approximating", "interpolating"):
+            raise InputError(f"unknown bspline fit {bspline_fit!r}; expected 'approximating' or 'interpolating'", "bspline")
+        if angle not in (None, "deg", "rad"):
+            raise InputError(f"unknown angle unit {angle!r}; expected 'deg' or 'rad'", "angle")
+        if wrap not in ("none", "shortest"):
+            raise InputError(f"unknown wrap {wrap!r}; expected 'none' or 'shortest'", "wrap")
+
+        t = np.array([self._number(k.t, f"keys[{i}].t") for i, k in enumerate(keys)])
+        bad = np.flatnonzero(np.diff(t) <= 0)
+        if bad.size:
+            i = bad[0] + 1
+            raise InputError(f"key times must increase strictly, but {t[i]:g} follows {t[i - 1]:g}", f"keys[{i}].t")
+        self.times = t
+        self.modes = [k.interpolation or interpolation for k in keys]
+        for i, m in enumerate(self.modes):
+            if m not in MODES:
+                raise InputError(f"unknown interpolation {m!r}; expected one of {', '.join(MODES)}", f"keys[{i}].interpolation")
+
+        values = _as_value_array([k.v for k in keys])
+        self.discrete = values is None
+        if self.discrete:
+            self.discrete_values = np.array([k.v for k in keys], dtype=object)
+            for i, m in enumerate(self.modes[:-1]):
+                if m != "step":
+                    raise InputError(f"discrete values (strings, booleans) can only use 'step', not {m!r}", f"keys[{i}].interpolation")
+            self.value_shape: tuple[int, ...] = ()
+            return
+        self.value_shape = np.asarray(keys[0].v, dtype=float).shape
+        if wrap == "shortest":
+            if angle is None:
+                raise InputError("'wrap': 'shortest' needs 'angle': 'deg' or 'rad'", "wrap")
+            full = 360.0 if angle == "deg" else 2 * math.pi
+            step = np.diff(values, axis=0)
+            step = full / 2 - np.mod(full / 2 - step, full)  # each turn in (-half, half]
+            values = values[:1] + np.concatenate([np.zeros_like(values[:1]), np.cumsum(step, axis=0)])
+        self.values = values
+        self._params = dict(alpha=alpha, tension=tension, continuity=continuity, bias=bias, slopes=slopes, fit=bspline_fit)
+        self._penner_defaults = _easing.PennerParams(back, amplitude, period)
+        self._build()
+
+    # ------------------------------------------------------------------ construction
+    @staticmethod
+    def _number(x, path: str) -> float:
+        if isinstance(x, bool) or not isinstance(x, (int, float, np.integer, np.floating)):
+            raise InputError(f"expected a number, got {x!r}", path)
+        if not math.isfinite(x):
+            raise InputError("must be finite (no NaN or inf)", path)
+        return float(x)
+
+    def _key_vector(self, i: int, name: str, value) -> np.ndarray:
+        try:
+            a = np.asarray(value, dtype=float)
+            a = np.broadcast_to(a, self.value_shape).reshape(-1)
+        except (TypeError, ValueError):
+            raise InputError(f"expected a value of shape {list(self.value_shape)}, got {value!r}", f"keys[{i}].{name}") from None
+        if not np.all(np.isfinite(a)):
+            raise InputError("must be finite (no NaN or inf)", f"keys[{i}].{name}")
+        return a
+
+    def _build(self) -> None:
+        t, p = self.times, self.values
+        n, dim = p.shape
+        self.n_segments = max(n - 1, 0)
+        if n == 1:
+            return
+        seg_modes = np.array(self.modes[:-1])
+        coeffs = np.zeros((4, n - 1, dim))
+        for mode in set(seg_modes.tolist()):
+            if mode == "bezier":
+                continue
+            sel = seg_modes == mode
+            coeffs[:, sel] = self._mode_coeffs(mode)[:, sel]
+        self.coeffs = coeffs
+        self._all_linear = bool(np.all(seg_modes == "linear"))
+        self._bezier_sel = seg_modes == "bezier"
+        self._has_bezier_key = "bezier" in self.modes
+        self._check_handles()
+        if self._has_bezier_key:
+            self._build_bezier()
+        self._build_easing()
+        self._end_slopes = (self._end_slope(0), self._end_slope(1))
+
+    def _mode_coeffs(self, mode: str) -> np.ndarray:
+        t, p, prm = self.times, self.values, self._params
+        n = len(t)
+        if mode == "step":
+            return tangents.step(t, p)
+        if mode == "linear":
+            return tangents.linear(t, p)
+        if mode == "catmull-rom":
+            return tangents.catmull_rom(t, p, prm["alpha"])
+        if mode == "cardinal":
+            tens = [k.tension for k in self.keys]
+            if any(x is not None for x in tens):
+                # per-key tension: evaluate the cardinal tangents key by key
+                tv = np.array([prm["tension"] if x is None else x for x in tens])
+                q = tangents.reflect_ends(p)
+                m = (1.0 - tv[:, None]) * (q[2:] - q[:-2]) / 2.0
+                return piecewise.hermite_coeffs(p[:-1], p[1:], m[:-1], m[1:])
+            return tangents.cardinal(t, p, prm["tension"])
+        if mode == "kochanek-bartels":
+            per = {
+                name: np.array([prm[name] if getattr(k, name) is None else getattr(k, name) for k in self.keys])
+                for name in ("tension", "continuity", "bias")
+            }
+            return tangents.kochanek_bartels(t, p, per["tension"], per["continuity"], per["bias"])
+        if mode == "natural":
+            return spline.natural(t, p)
+        if mode == "clamped":
+            s0 = self._slope_value(prm["slopes"][0], "slopes[0]")
+            s1 = self._slope_value(prm["slopes"][1], "slopes[1]")
+            return spline.clamped(t, p, s0, s1)
+        if mode == "bspline":
+            return (bspline.interpolating if prm["fit"] == "interpolating" else bspline.approximating)(t, p)
+        if mode == "monotone":
+            return tangents.monotone(t, p)
+        if mode == "hermite":
+            out_t = np.zeros_like(p)
+            in_t = np.zeros_like(p)
+            for i, k in enumerate(self.keys):
+                leaving = i < n - 1 and self.modes[i] == "hermite"
+                arriving = i > 0 and self.modes[i - 1] == "hermite"
+                o = k.out_tangent if k.out_tangent is not None else k.tangent
+                a = k.in_tangent if k.in_tangent is not None else k.tangent
+                if leaving:
+                    if o is None:
+                        raise InputError("a hermite key needs 'tangent' or 'out_tangent' (dv/dt leaving the key)", f"keys[{i}]")
+                    out_t[i] = self._key_vector(i, "out_tangent", o)
+                if arriving:
+                    if a is None:
+                        raise InputError("the key ending a hermite segment needs 'tangent' or 'in_tangent' (dv/dt)", f"keys[{i}]")
+                    in_t[i] = self._key_vector(i, "in_tangent", a)
+            return tangents.hermite(t, p, out_t, in_t)
+        if mode == "quadratic-bezier":
+            ctrl = np.zeros_like(p)
+            for i, k in enumerate(self.keys[:-1]):
+                if self.modes[i] == "quadratic-bezier":
+                    if k.control is None:
+                        raise InputError("a quadratic-bezier key needs 'control', the middle control point", f"keys[{i}]")
+                    ctrl[i] = self._key_vector(i, "control", k.control)
+            return tangents.quadratic_bezier(t, p, ctrl)
+        raise AssertionError(mode)
+
+    def _slope_value(self, s, path) -> np.ndarray:
+        try:
+            a = np.broadcast_to(np.asarray(s, dtype=float), self.value_shape).reshape(-1)
+        except (TypeError, ValueError):
+            raise InputError(f"expected an end slope of shape {list(self.value_shape)}, got {s!r}", path) from None
+        return a
+
+    def _check_handles(self) -> None:
+        n = len(self.keys)
+        for i, k in enumerate(self.keys):
+            if k.left is None and k.right is None:
+                continue
+            near_bezier = self.modes[i] == "bezier" or (i > 0 and self.modes[i - 1] == "bezier")
+            if not near_bezier:
+                raise InputError(
+                    f"handles only apply to bezier segments, but this key's interpolation is {self.modes[i]!r}",
+                    f"keys[{i}].handles",
+                )
+            for side, h in (("left", k.left), ("right", k.right)):
+                if h is None or h.dt is None:
+                    continue
+                sign_ok = h.dt <= 0 if side == "left" else h.dt >= 0
+                if not sign_ok:
+                    raise InputError(
+                        f"a {side} handle's dt must be {'<= 0' if side == 'left' else '>= 0'}, got {h.dt:g}",
+                        f"keys[{i}].handles.{side}.dt",
+                    )
+                self._key_vector(i, f"handles.{side}.dv", h.dv)
+        del n
+
+    def _build_bezier(self) -> None:
+        t, p = self.times, self.values
+        n, dim = p.shape
+        lt, rt = [], []
+        left = np.full((n, 2, dim), np.nan)
+        right = np.full((n, 2, dim), np.nan)
+        for i, k in enumerate(self.keys):
+            for side, h, types, arr in (("left", k.left, lt, left), ("right", k.right, rt, right)):
+                h = h or Handle()
+                types.append(h.type)
+                if h.dt is not None:
+                    arr[i, 0] = h.dt
+                    arr[i, 1] = self._key_vector(i, f"handles.{side}.dv", h.dv)
+        before, after = self.extrapolation
+        # Blender treats a curve as cyclic for its handles only when both sides repeat
+        cyclic = before in ("cycle", "cycle-offset") and after in ("cycle", "cycle-offset")
+        flat_ends = (before != "linear", after != "linear")
+        self.handles = bezier.fcurve_handles(t, p, lt, rt, left, right, flat_ends=flat_ends, cyclic=cyclic)
+        lx, ly, rx, ry = self.handles
+        tt = np.broadcast_to(t[:, None], (n, dim))
+        x = np.stack([tt[:-1], rx[:-1], lx[1:], tt[1:]])  # (4, nseg, dim)
+        y = np.stack([p[:-1], ry[:-1], ly[1:], p[1:]])
+        # non-bezier segments become straight placeholders; they are never read
+        lin_x = np.stack([tt[:-1], tt[:-1] * 2 / 3 + tt[1:] / 3, tt[:-1] / 3 + tt[1:] * 2 / 3, tt[1:]])
+        sel = self._bezier_sel[None, :, None]
+        x = np.where(sel, x, lin_x)
+        y = np.where(sel, y, np.stack([p[:-1]] * 2 + [p[1:]] * 2))
+        x, y = bezier.correct_segments(x, y)
+        self._bezier = [bezier.BezierSegments(x[:, :, d], y[:, :, d]) for d in range(dim)]
+
+    def _build_easing(self) -> None:
+        """Group the segments by their easing; each group is applied with one array call."""
+        groups: dict[tuple, list[int]] = {}
+        self._css_cache: dict[str, Any] = {}
+        for i, k in enumerate(self.keys[:-1]):
+            spec = k.ease if k.ease is not None else self.ease
+            if spec is None or spec == "linear":
+                continue
+            prm = _easing.PennerParams(
+                k.back if k.back is not None else self._penner_defaults.back,
+                k.amplitude if k.amplitude is not None else self._penner_defaults.amplitude,
+                k.period if k.period is not None else self._penner_defaults.period,
+            )
+            try:
+                fn = None if _easing.is_penner(spec) else _easing.easing(spec)
+            except InputError as e:
+                raise e.at(f"keys[{i}].ease" if k.ease is not None else "ease") from None
+            key = (spec, prm, self.modes[i] == "linear" and fn is None)
+            groups.setdefault(key, []).append(i)
+            self._css_cache[spec] = fn
+        self._ease_groups = [
+            (spec, prm, direct, np.array(segs)) for (spec, prm, direct), segs in groups.items()
+        ]
+
+    # ------------------------------------------------------------------ evaluation
+    def __call__(self, times) -> np.ndarray:
+        return self._evaluate(times, derivative=False)
+
+    def derivative(self, times) -> np.ndarray:
+        """First derivative dv/dt; step segments have derivative 0."""
+        if self.discrete:
+            raise TypeError("a discrete track has no derivative")
+        return self._evaluate(times, derivative=True)
+
+    def _evaluate(self, times, derivative: bool) -> np.ndarray:
+        t = np.asarray(times, dtype=float)
+        shape = t.shape
+        t = t.reshape(-1)
+        if np.isnan(t).any():
+            raise InputError("evaluation times must not be NaN")
+        if self.discrete:
+            tm, _, _ = self._map_time(t)
+            idx = np.clip(np.searchsorted(self.times, tm, side="right") - 1, 0, len(self.times) - 1)
+            return self.discrete_values[idx].reshape(shape)
+        if self.n_segments == 0:
+            out = np.zeros((t.size,) + self.values.shape[1:]) if derivative else np.broadcast_to(self.values[0], (t.size,) + self.values.shape[1:]).copy()
+            return out.reshape(shape + self.value_shape)
+        tm, cycles, sign = self._map_time(t)
+        v = self._inner(tm, derivative)
+        if derivative:
+            v *= sign[:, None]
+        else:
+            if cycles is not None:
+                v += cycles[:, None] * (self.values[-1] - self.values[0])
+        v = self._extend_linear(t, v, derivative)
+        return v.reshape(shape + self.value_shape)
+
+    def _map_time(self, t: np.ndarray):
+        """Map times outside the keys into them for cyclic extrapolation.
+
+        Returns the mapped times, the number of whole periods to offset the value by
+        (``cycle-offset``; else None) and the derivative sign (-1 on mirrored ping-pong laps).
+        """
+        t0, t1 = self.times[0], self.times[-1]
+        period = t1 - t0
+        tm = t.copy()
+        cycles = None
+        sign = np.ones_like(t)
+        if period <= 0:
+            return np.full_like(t, t0), None, sign
+        for side, mask in (("before", t < t0), ("after", t > t1)):
+            mode = self.extrapolation[0 if side == "before" else 1]
+            if mode not in ("cycle", "cycle-offset", "ping-pong") or not mask.any():
+                continue
+            k = np.floor((t[mask] - t0) / period)
+            local = t[mask] - k * period
+            if side == "after":  # the end of a lap belongs to that lap, as in Blender's Cycles modifier
+                at_end = local == t0
+                local = np.where(at_end, t1, local)
+                k = np.where(at_end, k - 1, k)
+            if mode == "ping-pong":
+                odd = np.mod(k, 2) == 1
+                local = np.where(odd, t0 + t1 - local, local)
+                sign[mask] = np.where(odd, -1.0, 1.0)
+            if mode == "cycle-offset":
+                if cycles is None:
+                    cycles = np.zeros_like(t)
+                cycles[mask] = k
+            tm[mask] = local
+        return tm, cycles, sign
+
+    def _extend_linear(self, t: np.ndarray, v: np.ndarray, derivative: bool) -> np.ndarray:
+        for side, mask in ((0, t < self.times[0]), (1, t > self.times[-1])):
+            if self.extrapolation[side] != "linear" or not mask.any():
+                continue
+            slope = self._end_slopes[side]
+            if derivative:
+                v[mask] = slope
+            else:
+                end = self.times[0] if side == 0 else self.times[-1]
+                val = self.values[0] if side == 0 else self.values[-1]
+                v[mask] = val + slope * (t[mask] - end)[:, None]
+        return v
+
+    def _end_slope(self, side: int) -> np.ndarray:
+        """Slope used by linear extrapolation, as Blender chooses it for the end key's mode."""
+        k = 0 if side == 0 else len(self.times) - 1
+        mode = self.modes[k]
+        t, p = self.times, self.values
+        if mode == "step":
+            return np.zeros(p.shape[1])
+        if mode == "linear":
+            a, b = (0, 1) if side == 0 else (-2, -1)
+            return (p[b] - p[a]) / (t[b] - t[a])
+        if mode == "bezier":
+            lx, ly, rx, ry = self.handles
+            hx, hy = (lx[k], ly[k]) if side == 0 else (rx[k], ry[k])
+            dx = t[k] - hx
+            with np.errstate(divide="ignore", invalid="ignore"):
+                return np.where(dx == 0, 0.0, (p[k] - hy) / np.where(dx == 0, 1, dx))
+        return self._inner(np.array([t[k]]), derivative=True)[0]
+
+    def _inner(self, tm: np.ndarray, derivative: bool) -> np.ndarray:
+        """Evaluate inside the key range; times outside are clamped to it."""
+        x = self.times
+        tm = np.clip(tm, x[0], x[-1])
+        if self._all_linear and not self._ease_groups and not derivative:
+            return np.stack([np.interp(tm, x, self.values[:, d]) for d in range(self.values.shape[1])], axis=1)
+        i, u = piecewise.segment_coordinates(x, tm)
+        h = np.diff(x)
+        du = None  # d(eased u)/du where eased
+        direct: list[tuple[np.ndarray, str, Any]] = []
+        if self._ease_groups:
+            u = u.copy()
+            du = np.ones_like(u)
+            for spec, prm, is_direct, segs in self._ease_groups:
+                m = np.isin(i, segs)
+                if not m.any():
+                    continue
+                if is_direct:
+                    direct.append((m, spec, prm))
+                    continue
+                hm = h[i[m]]
+                fn = self._ease_fn(spec, prm)
+                um = u[m]
+                u[m] = fn(um, hm)
+                if derivative:
+                    eps = 1e-6
+                    du[m] = (fn(np.minimum(um + eps, 1), hm) - fn(np.maximum(um - eps, 0), hm)) / (
+                        np.minimum(um + eps, 1) - np.maximum(um - eps, 0)
+                    )
+        end = tm >= x[-1]  # exactly on the last key: its value, also after a step or a jump
+        if derivative:
+            v = piecewise.horner_du(self.coeffs, i, u) / h[i][:, None]
+            if du is not None:
+                v *= du[:, None]
+        else:
+            v = piecewise.horner(self.coeffs, i, u)
+        if self._bezier_sel.any():
+            m = self._bezier_sel[i]
+            if m.any():
+                tb = x[i[m]] + u[m] * h[i[m]]
+                for d, seg in enumerate(self._bezier):
+                    bi, bu = seg.solve(tb)
+                    if derivative:
+                        v[m, d] = seg.slope(bi, bu) * (du[m] if du is not None else 1.0)
+                    else:
+                        v[m, d] = seg.value(bi, bu)
+        for m, spec, prm in direct:  # linear + Penner: Blender's easing formula on the values
+            seg = i[m]
+            t_local = tm[m] - x[seg]
+            begin, change = self.values[seg], self.values[seg + 1] - self.values[seg]
+            dur = h[seg][:, None]
+            f = lambda tl: _easing.penner(spec, tl[:, None], begin, change, dur, prm)  # noqa: E731
+            if derivative:
+                eps = 1e-6 * dur[:, 0]
+                lo, hi = np.maximum(t_local - eps, 0), np.minimum(t_local + eps, h[seg])
+                v[m] = (f(hi) - f(lo)) / (hi - lo)[:, None]
+            else:
+                v[m] = f(t_local)
+        if not derivative and end.any():
+            v[end] = self.values[-1]
+        return v
+
+    def _ease_fn(self, spec: str, prm):
+        css = self._css_cache.get(spec)
+        if css is not None:
+            return lambda u, h: css(u)
+        return lambda u, h: _easing.penner(spec, u * h, 0.0, 1.0, h, prm)
+
+    def __repr__(self) -> str:
+        return f"Track({len(self.keys)} keys, interpolation={self.interpolation!r}, extrapolation={self.extrapolation!r})"
+
+
+def inbetweens(p0, p1, n: int) -> np.ndarray:
+    """The chapter's n in-betweens P(t) = (1-t) P0 + t P1 at t = i/(n+1), i = 1..n -> (n, ...)."""
+    if not isinstance(n, (int, np.integer)) or n < 0:
+        raise InputError(f"the number of in-betweens must be a whole number >= 0, got {n!r}")
+    a, b = np.asarray(p0, dtype=float), np.asarray(p1, dtype=float)
+    if a.shape != b.shape:
+        raise InputError(f"P0 has shape {list(a.shape)} but P1 has shape {list(b.shape)}")
+    t = np.arange(1, n + 1) / (n + 1)
+    t = t.reshape((n,) + (1,) * a.ndim)
+    return (1 - t) * a + t * b

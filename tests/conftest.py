@@ -1,0 +1,67 @@
+"""Shared fixtures: the real peers used as oracles (Blender's bpy, Chromium)."""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def _blender_python() -> Path:
+    return Path(os.environ.get("INBETWEENER_BLENDER_PYTHON", ROOT / ".venv-blender" / "bin" / "python"))
+
+
+@pytest.fixture(scope="session")
+def blender():
+    """``blender(specs) -> results``: evaluate F-curve specs in Blender (see oracles/blender_fcurve.py)."""
+    py = _blender_python()
+    if not py.exists():
+        pytest.skip(f"Blender oracle not installed ({py}); `make test` installs it")
+
+    def run(specs):
+        proc = subprocess.run(
+            [str(py), str(ROOT / "tests" / "oracles" / "blender_fcurve.py")],
+            input=json.dumps(specs),
+            capture_output=True,
+            text=True,
+            timeout=300,
+        )
+        if proc.returncode != 0:
+            raise RuntimeError(f"Blender oracle failed:\n{proc.stderr[-3000:]}")
+        return json.loads(proc.stdout)
+
+    return run
+
+
+@pytest.fixture(scope="session")
+def chromium_page():
+    """A Playwright page in Debian's headless Chromium (never a downloaded browser)."""
+    exe = shutil.which("chromium") or "/usr/bin/chromium"
+    if not Path(exe).exists():
+        pytest.skip("Debian's chromium is not installed; `make test` installs it")
+    sync_api = pytest.importorskip("playwright.sync_api")
+    with sync_api.sync_playwright() as pw:
+        browser = pw.chromium.launch(
+            executable_path=exe,
+            args=[
+                "--headless",
+                "--no-sandbox",
+                "--disable-gpu",
+                "--disable-quic",
+                "--no-first-run",
+                "--disable-background-networking",
+                "--disable-component-update",
+                "--disable-sync",
+            ],
+        )
+        page = browser.new_page()
+        page.set_content("<!doctype html><div id='box'></div>")
+        yield page
+        browser.close()
