@@ -278,7 +278,7 @@ def cubic_bezier(x1: float, y1: float, x2: float, y2: float) -> Callable[[np.nda
     """CSS ``cubic-bezier(x1, y1, x2, y2)``: solve x(u) = x for u, then return y(u).
 
     Newton's method from a linear guess, safeguarded by a bisection bracket, iterated to
-    machine precision; outside [0, 1] the curve continues along its end tangents (CSS Easing 2 §3.1).
+    machine precision (also where x'(u) vanishes); outside [0, 1] the curve continues along its end tangents (CSS Easing 2 §3.1).
     """
     for name, v in (("x1", x1), ("x2", x2)):
         if not (0.0 <= v <= 1.0):
@@ -309,23 +309,18 @@ def cubic_bezier(x1: float, y1: float, x2: float, y2: float) -> Callable[[np.nda
         lo = np.zeros_like(xc)
         hi = np.ones_like(xc)
         u = xc.copy()
-        for _ in range(8):  # Newton, kept inside the bracket [lo, hi]
+        for _ in range(100):  # Newton kept inside a shrinking bisection bracket
             fx = ((ax * u + bx) * u + cx) * u - xc
             lo = np.where(fx < 0, u, lo)
             hi = np.where(fx > 0, u, hi)
             dx = (3 * ax * u + 2 * bx) * u + cx
             with np.errstate(divide="ignore", invalid="ignore"):
-                step = np.where(dx > 1e-12, fx / dx, 0.0)
-            nu = u - step
-            bad = (nu <= lo) | (nu >= hi) | (dx <= 1e-12)
-            u = np.where(bad, 0.5 * (lo + hi), nu)
-        for _ in range(60):  # bisection finishes whatever Newton could not (flat x'(u))
-            fx = ((ax * u + bx) * u + cx) * u - xc
-            if np.all(np.abs(fx) < 1e-15):
+                nu = u - fx / dx
+            nu = np.where((nu > lo) & (nu < hi), nu, 0.5 * (lo + hi))
+            done = (fx == 0) | (hi - lo <= 1e-15) | (np.abs(nu - u) <= 1e-16)
+            u = np.where(fx == 0, u, nu)
+            if done.all():
                 break
-            lo = np.where(fx < 0, u, lo)
-            hi = np.where(fx > 0, u, hi)
-            u = np.where(np.abs(fx) < 1e-15, u, 0.5 * (lo + hi))
         y = ((ay * u + by) * u + cy) * u
         y = np.where(x < 0, start_slope * x, y)
         return np.where(x > 1, 1.0 + end_slope * (x - 1.0), y)
