@@ -302,7 +302,7 @@ def test_cyclic_extrapolations():
     np.testing.assert_allclose(pp(4 + (ts - 1)), base(4 - (ts - 1)), atol=1e-12)  # mirrored lap
     np.testing.assert_allclose(pp(ts + 6), base(ts), atol=1e-12)  # two laps on: as the first
     mixed = Track(_keys(t, v), "linear", {"before": "constant", "after": "linear"})
-    assert mixed(-5.0) == pytest.approx(0.0) and mixed(6.0) == pytest.approx(1.0 + (-1.0) * 1.0)
+    assert mixed(-5.0) == pytest.approx(0.0) and mixed(6.0) == pytest.approx(1.0 - 1.0 * (6.0 - 4.0))  # slope -1
 
 
 def test_linear_extrapolation_uses_the_end_tangent_of_smooth_modes():
