@@ -91,8 +91,15 @@ def _cmd_inbetween(args) -> int:
     from .color import ColorTrack, to_hex
     from .track import Key, Track
 
+    from .easing import easing
+
     if args.n < 0:
         raise InputError(f"-n must be >= 0, got {args.n}")
+    if args.ease is not None:
+        try:
+            easing(args.ease)
+        except InputError as e:
+            raise e.at("--ease") from None
     a, a_color = _parse_value(args.a)
     b, b_color = _parse_value(args.b)
     if a_color != b_color:

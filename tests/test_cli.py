@@ -1,0 +1,152 @@
+"""The command line as a user meets it: outputs, one-line errors, exit code 2, no partial files."""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from inbetweener.cli import main
+
+ROOT = Path(__file__).resolve().parents[1]
+BALL = str(ROOT / "examples" / "ball.json")
+
+
+def run(args, capsys):
+    code = main(args)
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_bake_json_to_stdout(capsys):
+    code, out, _ = run(["bake", BALL, "--times", "0,0.5,1"], capsys)
+    assert code == 0
+    data = json.loads(out)
+    assert data["times"] == [0, 0.5, 1]
+    assert set(data["objects"]["ball"]) == {"x", "y", "tint"}
+    assert len(data["objects"]["ball"]["tint"][0]) == 4
+
+
+def test_bake_csv_file_with_fps(tmp_path, capsys):
+    out = tmp_path / "ball.csv"
+    code, _, _ = run(["bake", BALL, "--fps", "10", "-o", str(out)], capsys)
+    assert code == 0
+    rows = list(csv.reader(io.StringIO(out.read_text())))
+    assert rows[0][:3] == ["time", "ball.x", "ball.y"]
+    assert len(rows) == 1 + 21  # 0 .. 2 s at 10 fps
+    assert [p.name for p in tmp_path.iterdir()] == ["ball.csv"]  # no temp file left
+
+
+def test_inbetween_values_and_colors(capsys):
+    code, out, _ = run(["inbetween", "0", "315", "-n", "3"], capsys)
+    assert code == 0
+    assert [float(line.split("\t")[1]) for line in out.splitlines()] == pytest.approx([78.75, 157.5, 236.25])
+    code, out, _ = run(["inbetween", "#000000", "#ffffff", "-n", "1"], capsys)
+    assert out.split("\t")[1] == "#808080"
+    code, out, _ = run(["inbetween", "1,2", "3,6", "-n", "1"], capsys)
+    assert out.strip().endswith("2, 4")
+
+
+def test_schema_prints_json(capsys):
+    code, out, _ = run(["schema"], capsys)
+    assert code == 0 and json.loads(out)["title"].startswith("inbetweener scene")
+
+
+def test_plot_and_demo_write_pngs(tmp_path, capsys):
+    assert run(["plot", BALL, "-o", str(tmp_path / "c.png")], capsys)[0] == 0
+    assert (tmp_path / "c.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert run(["demo", "-o", str(tmp_path / "demo")], capsys)[0] == 0
+    assert {p.name for p in (tmp_path / "demo").iterdir()} == {"demo.csv", "demo.png"}
+
+
+def test_console_script_and_help():
+    exe = Path(sys.executable).with_name("inbetweener")
+    for sub in ([], ["bake"], ["plot"], ["inbetween"], ["schema"], ["demo"]):
+        proc = subprocess.run([str(exe), *sub, "--help"], capture_output=True, text=True)
+        assert proc.returncode == 0 and "usage: inbetweener" in proc.stdout
+
+
+SCENE_OK = {"inbetweener": 1, "objects": [{"id": "a", "tracks": {"x": {"keys": [{"t": 0, "v": 0}, {"t": 1, "v": 1}]}}}]}
+
+
+def _with_key(key, index=1, **track):
+    doc = json.loads(json.dumps(SCENE_OK))
+    doc["objects"][0]["tracks"]["x"]["keys"][index].update(key)
+    doc["objects"][0]["tracks"]["x"].update(track)
+    return json.dumps(doc)
+
+
+BAD = [
+    ("dup.json", _with_key({"t": 0}), "objects[0].tracks.x.keys[1].t: key times must increase strictly"),
+    ("back.json", _with_key({"t": -1}), "objects[0].tracks.x.keys[1].t: key times must increase strictly"),
+    ("nan.json", _with_key({"v": "NaN"}).replace('"NaN"', "NaN"), "NaN is not a valid number"),
+    ("inf.yaml", "inbetweener: 1\nobjects: [{id: a, tracks: {x: {keys: [{t: 0, v: 0}, {t: 1, v: .inf}]}}}]\n",
+     "objects[0].tracks.x.keys[1].v: value must be finite"),
+    ("shape.json", _with_key({"v": [1, 2]}), "objects[0].tracks.x.keys[1].v: value has shape [2] but key 0 has shape []"),
+    ("mode.json", _with_key({"interpolation": "cubic"}), "objects[0].tracks.x.keys[1].interpolation: unknown value 'cubic'"),
+    ("ease.json", _with_key({"ease": "cubic-bezier(0.1, 0.2)"}, index=0), "objects[0].tracks.x.keys[0].ease: malformed cubic-bezier()"),
+    ("xrange.json", _with_key({"ease": "cubic-bezier(1.5, 0, 0.5, 1)"}, index=0),
+     "objects[0].tracks.x.keys[0].ease: cubic-bezier x1 = 1.5 is outside [0, 1]"),
+    ("handle.json", _with_key({"handles": {"right": {"type": "free", "dt": 0.2, "dv": 1}}}, index=0),
+     "objects[0].tracks.x.keys[0].handles.right: a right handle belongs to a bezier segment"),
+    ("htype.json", _with_key({"handles": {"left": {"type": "auto", "dt": -0.2, "dv": 1}}}, index=1, interpolation="bezier"),
+     "objects[0].tracks.x.keys[1].handles.left: a 'auto' handle is computed"),
+    ("hname.json", _with_key({"handles": {"left": {"type": "smooth"}}}, index=1, interpolation="bezier"),
+     "objects[0].tracks.x.keys[1].handles.left.type: unknown value 'smooth'"),
+    ("syntax.json", '{"inbetweener": 1,\n "objects": [}', "line 2 column 14: JSON syntax error"),
+    ("syntax.yaml", "inbetweener: 1\nobjects: [\n  {id: a\n", "YAML syntax error"),
+    ("missing.json", None, "no such file"),
+]
+
+
+@pytest.mark.parametrize("name, text, message", BAD, ids=[b[0] for b in BAD])
+@pytest.mark.parametrize("command", ["bake", "plot"])
+def test_bad_input_one_line_exit_2_no_output(tmp_path, capsys, name, text, message, command):
+    scene = tmp_path / name
+    if text is not None:
+        scene.write_text(text)
+    out = tmp_path / "out" / ("result.json" if command == "bake" else "result.png")
+    code, stdout, err = run([command, str(scene), "-o", str(out)], capsys)
+    assert code == 2
+    lines = err.strip().splitlines()
+    assert len(lines) == 1, err
+    assert lines[0].startswith(f"inbetweener: error: {scene}: ")
+    assert message in lines[0]
+    assert not out.exists() and (not out.parent.exists() or not any(out.parent.iterdir()))
+    assert stdout == ""
+
+
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (["bake", BALL, "--fps", "-2"], "expected a positive number"),
+        (["bake", BALL, "--times", "0,a"], "expected comma-separated numbers"),
+        (["bake", BALL, "--fps", "2", "--times", "1"], "not allowed with argument"),
+        (["inbetween", "#ff0000", "3", "-n", "2"], "both be colors or both be numbers"),
+        (["inbetween", "1,2", "3", "-n", "2"], "A has 2 components but B has 1"),
+        (["inbetween", "1", "2", "-n", "2", "--ease", "wobble"], "--ease: unknown easing 'wobble'"),
+        (["frobnicate"], "invalid choice"),
+    ],
+)
+def test_bad_arguments_are_one_line(capsys, args, message):
+    try:
+        code = main(args)
+    except SystemExit as e:  # argparse's own errors
+        code = e.code
+    _, err = capsys.readouterr()
+    assert code == 2
+    assert len(err.strip().splitlines()) == 1 and message in err
+
+
+def test_bake_matches_the_library(capsys):
+    code, out, _ = run(["bake", BALL, "--times", "0.1,0.7,1.9"], capsys)
+    from inbetweener import load_scene
+
+    tr = load_scene(BALL).objects[0].tracks["x"]
+    np.testing.assert_allclose(json.loads(out)["objects"]["ball"]["x"], tr(np.array([0.1, 0.7, 1.9])))

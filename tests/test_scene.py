@@ -1,0 +1,86 @@
+"""Scene files: loading JSON and YAML, the shipped JSON Schema, baking."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import jsonschema
+import numpy as np
+import pytest
+
+from inbetweener import InputError, load_scene
+from inbetweener.cli import demo_scene_path
+from inbetweener.scene import bake, schema, to_csv
+
+ROOT = Path(__file__).resolve().parents[1]
+EXAMPLES = sorted((ROOT / "examples").glob("*.json")) + [demo_scene_path()]
+
+
+@pytest.mark.parametrize("path", EXAMPLES, ids=lambda p: p.name)
+def test_examples_load_bake_and_validate(path):
+    scene = load_scene(path)
+    baked = bake(scene, scene.frame_times())
+    assert len(baked["times"]) == round(scene.duration * scene.fps) + 1
+    doc = json.loads(path.read_text())
+    jsonschema.Draft202012Validator(schema()).validate(doc)
+    for obj in scene.objects:
+        for name, values in baked["objects"][obj.id].items():
+            assert len(values) == len(baked["times"]), name
+
+
+def test_yaml_and_json_give_the_same_bake():
+    a, b = load_scene(ROOT / "examples" / "ball.json"), load_scene(ROOT / "examples" / "ball.yaml")
+    t = np.linspace(-1, 3, 50)
+    assert bake(a, t) == bake(b, t)
+
+
+def test_issue_example_values():
+    scene = load_scene(ROOT / "examples" / "ball.json")
+    tr = scene.objects[0].tracks
+    assert tr["x"](np.array([0.0, 1.0, 2.0])).tolist() == pytest.approx([0, 10, 3])
+    # y: free right handle (0.3, 2) out of the first key, eased second key (no segment leaves it)
+    assert tr["y"](0.0) == pytest.approx(0.0) and tr["y"](1.0) == pytest.approx(5.0)
+    assert tr["y"].derivative(0.0) == pytest.approx(2 / 0.3)
+    np.testing.assert_allclose(tr["tint"](np.array([0.0, 2.0])), [[1, 0, 0, 1], [0, 0, 1, 1]], atol=1e-9)
+
+
+def test_chapter_scene_frames():
+    scene = load_scene(ROOT / "examples" / "chapter.json")
+    t = scene.frame_times()  # fps 4: t = 0, 0.25, 0.5, 0.75, 1
+    np.testing.assert_allclose(t, [0, 0.25, 0.5, 0.75, 1])
+    rot = scene.objects[1].tracks["rotation"](t)
+    np.testing.assert_allclose(rot, 315 * t)
+
+
+def test_csv_columns():
+    scene = load_scene(ROOT / "examples" / "chapter.json")
+    text = to_csv(bake(scene, [0.0, 0.5]), scene)
+    header = text.splitlines()[0].split(",")
+    assert header[:5] == ["time", "frog.color.r", "frog.color.g", "frog.color.b", "frog.color.a"]
+    assert "curve.control_points.7" in header and "peach.position.1" in header
+
+
+BAD_DOCS = [
+    ({"inbetweener": 1, "objects": [{"id": "a", "tracks": {"x": {"keys": [{"t": 0, "v": 0}], "interpolaton": "linear"}}}]},
+     "objects[0].tracks.x.interpolaton: unknown field"),
+    ({"inbetweener": 2, "objects": []}, "inbetweener: unsupported scene version"),
+    ({"inbetweener": 1, "objects": [{"id": "a", "tracks": {"x": {"keys": [{"t": 0, "v": 0, "ease": 5}]}}}]},
+     "objects[0].tracks.x.keys[0].ease: expected a string"),
+    ({"inbetweener": 1, "objects": [{"id": "a", "tracks": {"x": {"keys": [{"t": 0}]}}}]},
+     "objects[0].tracks.x.keys[0].v: missing field 'v'"),
+    ({"inbetweener": 1, "objects": [{"id": "a", "tracks": {"x": {"keys": [{"t": 0, "v": 1}], "interpolation": "smooth"}}}]},
+     "objects[0].tracks.x.interpolation: unknown value 'smooth'"),
+    ({"inbetweener": 1, "objects": [{"id": "a"}, {"id": "a"}]}, "objects[1].id: duplicate object id"),
+    ({"inbetweener": 1, "fps": -3, "objects": []}, "fps: expected a positive number"),
+]
+
+
+@pytest.mark.parametrize("doc, message", BAD_DOCS)
+def test_loader_and_schema_both_reject(doc, message):
+    with pytest.raises(InputError) as err:
+        load_scene(doc)
+    assert message in str(err.value)
+    if "duplicate" not in message:  # uniqueness of ids is beyond JSON Schema
+        with pytest.raises(jsonschema.ValidationError):
+            jsonschema.Draft202012Validator(schema()).validate(doc)
