@@ -322,8 +322,11 @@ def cubic_bezier(x1: float, y1: float, x2: float, y2: float) -> Callable[[np.nda
             if done.all():
                 break
         y = ((ay * u + by) * u + cy) * u
-        y = np.where(x < 0, start_slope * x, y)
-        return np.where(x > 1, 1.0 + end_slope * (x - 1.0), y)
+        if np.any(x < 0):
+            y = np.where(x < 0, start_slope * np.minimum(x, 0.0), y)
+        if np.any(x > 1):
+            y = np.where(x > 1, 1.0 + end_slope * (np.maximum(x, 1.0) - 1.0), y)
+        return y
 
     return solve
 

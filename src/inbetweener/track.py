@@ -233,12 +233,27 @@ class Track:
         self.coeffs = coeffs
         self._all_linear = bool(np.all(seg_modes == "linear"))
         self._bezier_sel = seg_modes == "bezier"
+        self._all_bezier = bool(self._bezier_sel.all())
         self._has_bezier_key = "bezier" in self.modes
         self._check_handles()
         if self._has_bezier_key:
             self._build_bezier()
         self._build_easing()
         self._end_slopes = (self._end_slope(0), self._end_slope(1))
+        self._cyclic_side = any(m in ("cycle", "cycle-offset", "ping-pong") for m in self.extrapolation)
+        plain = not self._bezier_sel.any() and not self._ease_groups
+        self._interp_only = plain and self._all_linear and all(m != "linear" for m in self.extrapolation)
+        self._ppoly = None
+        if plain:
+            lines = []
+            for side, val in enumerate((p[0], p[-1])):
+                slope = self._end_slopes[side] if self.extrapolation[side] == "linear" else np.zeros(dim)
+                lines.append((val, slope))
+            self._ppoly = piecewise.to_ppoly(t, coeffs, lines[0], lines[1])
+            last = coeffs[:, -1]
+            self._end_derivative = (last[1] + 2 * last[2] + 3 * last[3]) / (t[-1] - t[-2])
+            if dim == 1:
+                self._end_derivative = self._end_derivative[0]
 
     def _mode_coeffs(self, mode: str) -> np.ndarray:
         t, p, prm = self.times, self.values, self._params
@@ -396,11 +411,10 @@ class Track:
         return self._evaluate(times, derivative=True)
 
     def _evaluate(self, times, derivative: bool) -> np.ndarray:
+        """Evaluate at any array of times (NaN times give NaN values, as numpy.interp does)."""
         t = np.asarray(times, dtype=float)
         shape = t.shape
         t = t.reshape(-1)
-        if np.isnan(t).any():
-            raise InputError("evaluation times must not be NaN")
         if self.discrete:
             tm, _, _ = self._map_time(t)
             idx = np.clip(np.searchsorted(self.times, tm, side="right") - 1, 0, len(self.times) - 1)
@@ -408,18 +422,32 @@ class Track:
         if self.n_segments == 0:
             out = np.zeros((t.size,) + self.values.shape[1:]) if derivative else np.broadcast_to(self.values[0], (t.size,) + self.values.shape[1:]).copy()
             return out.reshape(shape + self.value_shape)
-        tm, cycles, sign = self._map_time(t)
-        v = self._inner(tm, derivative)
-        if derivative:
-            v *= sign[:, None]
-        else:
-            if cycles is not None:
+        cycles = sign = None
+        if self._cyclic_side:
+            t, cycles, sign = self._map_time(t)
+        if self._interp_only and not derivative:  # linear, held ends: numpy.interp is the kernel
+            if self.values.shape[1] == 1:
+                v = np.interp(t, self.times, self.values[:, 0])
+            else:
+                v = np.stack([np.interp(t, self.times, self.values[:, d]) for d in range(self.values.shape[1])], axis=1)
+        elif self._ppoly is not None:  # every other piecewise cubic, extrapolation included
+            v = self._ppoly(t, 1 if derivative else 0)
+            if derivative:  # on the last key: the derivative the motion ends with, from the left
+                at_end = t == self.times[-1]
+                if at_end.any():
+                    v[at_end] = self._end_derivative
+        else:  # Bézier or eased segments
+            v = self._extend_linear(t, self._inner(t, derivative), derivative)
+        if cycles is not None or sign is not None:
+            v = v.reshape(t.size, -1)
+            if derivative:
+                v *= sign[:, None]
+            elif cycles is not None:
                 v += cycles[:, None] * (self.values[-1] - self.values[0])
-        v = self._extend_linear(t, v, derivative)
         return v.reshape(shape + self.value_shape)
 
     def _map_time(self, t: np.ndarray):
-        """Map times outside the keys into them for cyclic extrapolation.
+        """Map times outside the keys into them for cyclic extrapolation (NaN stays NaN).
 
         Returns the mapped times, the number of whole periods to offset the value by
         (``cycle-offset``; else None) and the derivative sign (-1 on mirrored ping-pong laps).
@@ -487,8 +515,12 @@ class Track:
         """Evaluate inside the key range; times outside are clamped to it."""
         x = self.times
         tm = np.clip(tm, x[0], x[-1])
-        if self._all_linear and not self._ease_groups and not derivative:
-            return np.stack([np.interp(tm, x, self.values[:, d]) for d in range(self.values.shape[1])], axis=1)
+        if self._all_bezier and not self._ease_groups:  # a pure F-curve: solve each component directly
+            v = np.empty((tm.size, len(self._bezier)))
+            for d, seg in enumerate(self._bezier):
+                bi, bu = seg.solve(tm)
+                v[:, d] = seg.slope(bi, bu) if derivative else seg.value(bi, bu)
+            return v
         i, u = piecewise.segment_coordinates(x, tm)
         h = np.diff(x)
         du = None  # d(eased u)/du where eased

@@ -19,6 +19,7 @@ Blender F-curve semantics (``BKE_nurb_handle_calc`` with auto-smoothing "None",
 from __future__ import annotations
 
 import numpy as np
+from scipy.interpolate import PPoly
 
 HANDLE_TYPES = ("free", "aligned", "vector", "auto", "auto-clamped")
 AUTO_HANDLE_LENGTH = 2.5614  # Blender's auto-handle length divisor (arc of a circle by 4 Béziers)
@@ -173,11 +174,14 @@ def _power(c: np.ndarray) -> np.ndarray:
 class BezierSegments:
     """Cubic Bézier segments y(x) of one value component, evaluated by solving x(u) = t.
 
-    A lookup table of x(u) at 16 sub-steps per segment gives, via one ``numpy.interp``,
-    the bracket and a first guess; safeguarded Newton steps then solve to machine precision.
+    The inverse u(x) is tabulated at 32 sub-steps per segment as a monotone cubic Hermite
+    spline (slopes 1/x'(u), limited as Fritsch and Carlson do), which gives a first guess
+    good to ~1e-9; one Newton step on the true cubic then solves to machine precision.
+    Where the guess is poor (x'(u) near 0, at a zero-length handle) a bracketed
+    Newton–bisection finishes, on those samples only.
     """
 
-    SUBSTEPS = 16
+    SUBSTEPS = 32
 
     def __init__(self, x: np.ndarray, y: np.ndarray):
         """x, y: (4, nseg) Bernstein control coordinates, x monotone per segment."""
@@ -185,62 +189,74 @@ class BezierSegments:
         self.py = _power(y)
         nseg = x.shape[1]
         k = self.SUBSTEPS
-        u = np.arange(k) / k
-        xs = ((self.px[3][:, None] * u + self.px[2][:, None]) * u + self.px[1][:, None]) * u + self.px[0][:, None]
-        self.table_x = np.concatenate([xs.ravel(), x[3, -1:]])
-        self.table_s = np.concatenate([(np.arange(nseg)[:, None] + u).ravel(), [float(nseg)]])
-        # repeated x (zero-length segments or flat starts) are removed so interp stays defined
-        keep = np.concatenate([[True], np.diff(self.table_x) > 0])
-        self.table_x, self.table_s = self.table_x[keep], self.table_s[keep]
+        u = np.arange(k + 1) / k
+        a3, a2, a1, a0 = (self.px[j][:, None] for j in (3, 2, 1, 0))
+        xs = ((a3 * u + a2) * u + a1) * u + a0  # (nseg, k+1): both ends of every segment
+        dxs = (3 * a3 * u + 2 * a2) * u + a1
+        ss = np.arange(nseg)[:, None] + u
+        # one cubic Hermite piece per sub-interval, slopes taken inside the segment (x'(u)
+        # jumps at the keys), limited to 3 secants so each piece stays monotone
+        h = np.diff(xs, axis=1)
+        secant = (1.0 / k) / np.where(h > 0, h, np.inf)
+        with np.errstate(divide="ignore"):
+            inv = np.where(dxs > 0, 1.0 / dxs, np.inf)
+        m0 = np.minimum(inv[:, :-1], 3 * secant)
+        m1 = np.minimum(inv[:, 1:], 3 * secant)
+        hh = np.where(h > 0, h, 1.0)
+        c = np.stack([(m0 + m1 - 2 * secant) / hh**2, (3 * secant - 2 * m0 - m1) / hh, m0, ss[:, :-1]])
+        breaks = np.concatenate([xs[:, :-1].ravel(), xs[-1, -1:]])
+        c = c.reshape(4, -1)
+        keep = np.concatenate([np.diff(breaks) > 0, [True]])[:-1]  # drop empty sub-intervals
+        bk = np.concatenate([breaks[:-1][keep], breaks[-1:]])
+        self._guess = PPoly(np.ascontiguousarray(c[:, keep]), bk, extrapolate=True)
+        self.table_x = bk
+        self.table_s = np.concatenate([ss[:, :-1].ravel()[keep], [float(nseg)]])
         self.nseg = nseg
+
+    def _x(self, i, u):
+        a3, a2, a1, a0 = (self.px[j].take(i) for j in (3, 2, 1, 0))
+        return ((a3 * u + a2) * u + a1) * u + a0, (3 * a3 * u + 2 * a2) * u + a1
 
     def solve(self, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Segment index and Bézier parameter u with x_i(u) = t (t inside the key range)."""
-        s = np.interp(t, self.table_x, self.table_s)
+        s = self._guess(t)
+        np.clip(s, 0.0, self.nseg, out=s)
         i = np.minimum(s.astype(np.intp), self.nseg - 1)
         u = s - i
-        k = self.SUBSTEPS
-        lo = np.floor(u * k) / k
-        lo = np.minimum(lo, 1.0 - 1.0 / k)
-        hi = lo + 1.0 / k
-        a3, a2, a1, a0 = (self.px[j].take(i) for j in (3, 2, 1, 0))
-        for it in range(64):
-            f = ((a3 * u + a2) * u + a1) * u + a0 - t
-            df = (3 * a3 * u + 2 * a2) * u + a1
-            lo = np.where(f < 0, u, lo)
-            hi = np.where(f > 0, u, hi)
-            with np.errstate(divide="ignore", invalid="ignore"):
-                nu = u - f / df
-            inside = (nu > lo) & (nu < hi)
-            nu = np.where(inside, nu, 0.5 * (lo + hi))
-            if it >= 3:
-                done = (np.abs(nu - u) <= 1e-14) | (hi - lo <= 1e-14)
-                if done.all():
-                    u = nu
-                    break
-                if it == 3 and done.mean() > 0.9:  # finish the stragglers on a subset only
-                    idx = np.flatnonzero(~done)
-                    u = nu
-                    sub_i, sub_u = self._refine(t[idx], i[idx], u[idx], lo[idx], hi[idx])
-                    u[idx] = sub_u
-                    break
-            u = nu
+        f, df = self._x(i, u)
+        f -= t
+        with np.errstate(divide="ignore", invalid="ignore"):
+            step = f / df
+        u -= step
+        np.clip(u, 0.0, 1.0, out=u)
+        bad = ~(np.abs(step) <= 1e-6)  # left after this step: ~ step² · x''/2x'; also catches NaN (df = 0)
+        if bad.any():
+            idx = np.flatnonzero(bad)
+            u[idx] = self._bracketed(t[idx], i[idx])
         return i, u
 
-    def _refine(self, t, i, u, lo, hi):
-        a3, a2, a1, a0 = (self.px[j].take(i) for j in (3, 2, 1, 0))
-        for _ in range(80):
-            f = ((a3 * u + a2) * u + a1) * u + a0 - t
-            df = (3 * a3 * u + 2 * a2) * u + a1
+    def _bracketed(self, t: np.ndarray, i: np.ndarray) -> np.ndarray:
+        """Newton kept inside a bisection bracket (the segment), run to convergence."""
+        lo, hi = np.zeros_like(t), np.ones_like(t)
+        k = np.searchsorted(self.table_x, t, side="right") - 1  # the table interval is a tighter bracket
+        k = np.clip(k, 0, len(self.table_x) - 2)
+        same = np.floor(self.table_s[k]).astype(np.intp) == i
+        lo = np.where(same, self.table_s[k] - i, lo)
+        nxt = self.table_s[k + 1] - i
+        hi = np.where(same & (nxt <= 1), nxt, hi)
+        u = 0.5 * (lo + hi)
+        for _ in range(100):
+            f, df = self._x(i, u)
+            f -= t
             lo = np.where(f < 0, u, lo)
             hi = np.where(f > 0, u, hi)
             with np.errstate(divide="ignore", invalid="ignore"):
                 nu = u - f / df
             nu = np.where((nu > lo) & (nu < hi), nu, 0.5 * (lo + hi))
-            if np.all((np.abs(nu - u) <= 1e-14) | (hi - lo <= 1e-14)):
-                return i, nu
-            u = nu
-        return i, u
+            if np.all((f == 0) | (np.abs(nu - u) <= 1e-15) | (hi - lo <= 1e-15)):
+                return np.where(f == 0, u, nu)
+            u = np.where(f == 0, u, nu)
+        return u
 
     def value(self, i: np.ndarray, u: np.ndarray) -> np.ndarray:
         b3, b2, b1, b0 = (self.py[j].take(i) for j in (3, 2, 1, 0))

@@ -99,7 +99,7 @@ def monotone_slopes(t: np.ndarray, p: np.ndarray) -> np.ndarray:
     w2 = h[1:] + 2 * h[:-1]
     d0, d1 = delta[:-1], delta[1:]
     same = (np.sign(d0) * np.sign(d1)) > 0
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         harmonic = (w1 + w2) / (w1 / d0 + w2 / d1)
     m[1:-1] = np.where(same, harmonic, 0.0)
     m[0] = _pchip_end(h[0], h[1], delta[0], delta[1])
