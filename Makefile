@@ -6,14 +6,14 @@ PYTHON ?= python3
 
 .PHONY: demo test bench chromium clean
 
-$(VENV)/.runtime: pyproject.toml
+$(VENV)/.runtime: pyproject.toml constraints.txt
 	@$(PYTHON) -c 'import sys; sys.exit(sys.version_info < (3, 11))' || { echo "inbetweener needs Python 3.11 or newer ($(PYTHON) is older)"; exit 1; }
 	@test -x $(PY) || $(PYTHON) -m venv $(VENV)
-	$(PY) -m pip install -q --disable-pip-version-check -e .
+	$(PY) -m pip install -q --disable-pip-version-check -c constraints.txt -e .
 	@touch $@
 
 $(VENV)/.test: $(VENV)/.runtime requirements-test.txt
-	$(PY) -m pip install -q --disable-pip-version-check -r requirements-test.txt
+	$(PY) -m pip install -q --disable-pip-version-check -c constraints.txt -r requirements-test.txt
 	@touch $@
 
 # Blender (bpy) pins numpy<2, so the Blender oracle lives in a venv of its own and runs as a subprocess.

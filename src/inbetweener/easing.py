@@ -94,7 +94,7 @@ def _elastic_setup(t, c, d, amplitude, period):
     """
     c = np.asarray(c, dtype=float)
     small = (amplitude == 0) | (amplitude < np.abs(c))
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         s_big = period / (2 * math.pi) * np.arcsin(np.clip(c / amplitude, -1, 1)) if amplitude else 0.0
     s = np.where(small, period / 4, s_big)
     f = np.ones_like(t * c)

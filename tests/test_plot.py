@@ -1,0 +1,40 @@
+"""Curve plots: the demo scene's figure against the golden image in docs/ (a tolerance, not bytes)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+from PIL import Image
+
+from inbetweener import load_scene
+from inbetweener.cli import demo_scene_path
+from inbetweener.render.plot import plot_scene
+
+GOLDEN = Path(__file__).resolve().parents[1] / "docs" / "demo.png"
+
+
+def test_demo_plot_matches_the_golden_image(tmp_path):
+    out = tmp_path / "demo.png"
+    plot_scene(load_scene(demo_scene_path()), out)
+    ours = np.asarray(Image.open(out).convert("RGB"), dtype=float)
+    golden = np.asarray(Image.open(GOLDEN).convert("RGB"), dtype=float)
+    assert ours.shape == golden.shape
+    diff = np.abs(ours - golden)
+    # anti-aliasing and font hinting may move a little; a wrong curve moves a lot
+    assert diff.mean() < 1.0, f"mean difference {diff.mean():.2f}"
+    assert (diff.max(axis=2) > 64).mean() < 0.002
+
+
+def test_plot_draws_the_curve_where_the_track_is(tmp_path):
+    # a one-track scene: the dark curve pixels must follow v = t on a square-ish panel
+    scene = load_scene({"inbetweener": 1, "duration": 1.0, "objects": [{"id": "a", "tracks": {"x": {"keys": [{"t": 0, "v": 0}, {"t": 1, "v": 1}]}}}]})
+    out = tmp_path / "line.png"
+    plot_scene(scene, out)
+    img = np.asarray(Image.open(out).convert("RGB"), dtype=float)
+    blue = (img[:, :, 2] > 150) & (img[:, :, 0] < 80)  # matplotlib's default first color (#1f77b4)
+    ys, xs = np.nonzero(blue)
+    assert len(xs) > 200
+    slope = np.polyfit(xs, -ys, 1)[0]
+    assert slope > 0  # rising from left to right
+    assert np.corrcoef(xs, ys)[0, 1] < -0.98  # a straight line
