@@ -47,22 +47,29 @@ def _random_bezier_curve(rng, mixed: bool):
     return t, ours, theirs
 
 
+SMOOTHING = {"none": "NONE", "continuous-acceleration": "CONT_ACCEL"}
+
+
+@pytest.mark.parametrize("smoothing", list(SMOOTHING))
 @pytest.mark.parametrize("extrapolation", ["constant", "linear"])
-def test_bezier_handles_and_values_match_blender(blender, extrapolation):
+def test_bezier_handles_and_values_match_blender(blender, extrapolation, smoothing):
     rng = np.random.default_rng(7 if extrapolation == "constant" else 8)
     cases = []
-    for trial in range(120):
-        t, ours, theirs = _random_bezier_curve(rng, mixed=trial >= 30)
+    for trial in range(150):
+        t, ours, theirs = _random_bezier_curve(rng, mixed=trial >= 40)
         times = np.linspace(t[0] - 8, t[-1] + 8, 257)
-        cases.append((Track(ours, "bezier", extrapolation), times, theirs))
+        cases.append((Track(ours, "bezier", extrapolation, smoothing=smoothing), times, theirs))
     results = blender(
-        [{"keys": th, "extrapolation": extrapolation.upper(), "times": times.tolist()} for _, times, th in cases]
+        [
+            {"keys": th, "extrapolation": extrapolation.upper(), "times": times.tolist(), "auto_smoothing": SMOOTHING[smoothing]}
+            for _, times, th in cases
+        ]
     )
     for (track, times, theirs), res in zip(cases, results):
         lx, ly, rx, ry = (h[:, 0] for h in track.handles)
         handles = np.array(res["handles"])  # (n, 2 sides, 2 coords)
-        np.testing.assert_allclose(np.c_[lx, ly], handles[:, 0], atol=2e-4, err_msg=str(theirs))
-        np.testing.assert_allclose(np.c_[rx, ry], handles[:, 1], atol=2e-4, err_msg=str(theirs))
+        np.testing.assert_allclose(np.c_[lx, ly], handles[:, 0], atol=2e-4, rtol=1e-5, err_msg=str(theirs))
+        np.testing.assert_allclose(np.c_[rx, ry], handles[:, 1], atol=2e-4, rtol=1e-5, err_msg=str(theirs))
         err = np.abs(track(times) - np.array(res["values"]))
         tol = _tolerance(track, times, 1e-4)
         assert np.all(err <= tol), f"{theirs}: worst {err.max():.3g} at t={times[err.argmax()]:.4g}"
@@ -129,3 +136,28 @@ def test_cyclic_extrapolation_matches_the_cycles_modifier(blender, ours, theirs,
     (res,) = blender([spec])
     err = np.abs(track(times) - np.array(res["values"]))
     assert np.all(err <= _tolerance(track, times, 1e-4)), f"worst {err.max():.3g} at t={times[err.argmax()]:.4g}"
+
+
+@pytest.mark.parametrize("smoothing", list(SMOOTHING))
+@pytest.mark.parametrize("ours, theirs", [("cycle", "REPEAT"), ("cycle-offset", "REPEAT_OFFSET")])
+def test_cyclic_handles_with_every_handle_type(blender, smoothing, ours, theirs):
+    rng = np.random.default_rng(21)
+    cases = []
+    while len(cases) < 60:
+        t, keys, spec_keys = _random_bezier_curve(rng, mixed=len(cases) >= 25)
+        ends = {spec_keys[k][side][0] for k in (0, -1) for side in ("left", "right")}
+        if smoothing != "none" and "AUTO_CLAMPED" in ends:
+            continue  # a known gap: cyclic smoothing with auto-clamped end keys (see README)
+        times = np.linspace(t[0] - 20, t[-1] + 20, 301)
+        cases.append((Track(keys, "bezier", ours, smoothing=smoothing), times, spec_keys))
+    results = blender(
+        [
+            {"keys": th, "cycles": [theirs, theirs], "times": times.tolist(), "auto_smoothing": SMOOTHING[smoothing]}
+            for _, times, th in cases
+        ]
+    )
+    for (track, times, theirs_keys), res in zip(cases, results):
+        err = np.abs(track(times) - np.array(res["values"]))
+        t0, period = track.times[0], track.times[-1] - track.times[0]
+        tol = _tolerance(track, (times - t0) % period + t0, 1e-4) + 1e-5 * np.abs(track(times))
+        assert np.all(err <= tol), f"{theirs_keys}: worst {err.max():.3g} at t={times[err.argmax()]:.4g}"

@@ -41,6 +41,7 @@ MODES = (
     "quadratic-bezier",
 )
 EXTRAPOLATIONS = ("constant", "linear", "cycle", "cycle-offset", "ping-pong")
+SMOOTHINGS = ("none", "continuous-acceleration")  # Blender's F-curve auto-handle smoothing
 SMOOTH_MODES = tuple(m for m in MODES if m != "step")
 
 
@@ -141,6 +142,7 @@ class Track:
         bias: float = 0.0,
         slopes: tuple[Any, Any] = (0.0, 0.0),
         bspline_fit: str = "approximating",
+        smoothing: str = "continuous-acceleration",
         angle: str | None = None,
         wrap: str = "none",
         back: float = 1.70158,
@@ -158,6 +160,9 @@ class Track:
         self.angle = angle
         if interpolation not in MODES:
             raise InputError(f"unknown interpolation {interpolation!r}; expected one of {', '.join(MODES)}", "interpolation")
+        if smoothing not in SMOOTHINGS:
+            raise InputError(f"unknown auto smoothing {smoothing!r}; expected one of {', '.join(SMOOTHINGS)}", "smoothing")
+        self.smoothing = smoothing
         if bspline_fit not in ("approximating", "interpolating"):
             raise InputError(f"unknown bspline fit {bspline_fit!r}; expected 'approximating' or 'interpolating'", "bspline")
         if angle not in (None, "deg", "rad"):
@@ -349,21 +354,7 @@ class Track:
     def _build_bezier(self) -> None:
         t, p = self.times, self.values
         n, dim = p.shape
-        lt, rt = [], []
-        left = np.full((n, 2, dim), np.nan)
-        right = np.full((n, 2, dim), np.nan)
-        for i, k in enumerate(self.keys):
-            for side, h, types, arr in (("left", k.left, lt, left), ("right", k.right, rt, right)):
-                h = h or Handle()
-                types.append(h.type)
-                if h.dt is not None:
-                    arr[i, 0] = h.dt
-                    arr[i, 1] = self._key_vector(i, f"handles.{side}.dv", h.dv)
-        before, after = self.extrapolation
-        # Blender treats a curve as cyclic for its handles only when both sides repeat
-        cyclic = before in ("cycle", "cycle-offset") and after in ("cycle", "cycle-offset")
-        flat_ends = (before != "linear", after != "linear")
-        self.handles = bezier.fcurve_handles(t, p, lt, rt, left, right, flat_ends=flat_ends, cyclic=cyclic)
+        self.handles = self._fcurve_handles()
         lx, ly, rx, ry = self.handles
         tt = np.broadcast_to(t[:, None], (n, dim))
         x = np.stack([tt[:-1], rx[:-1], lx[1:], tt[1:]])  # (4, nseg, dim)
@@ -375,6 +366,32 @@ class Track:
         y = np.where(sel, y, np.stack([p[:-1]] * 2 + [p[1:]] * 2))
         x, y = bezier.correct_segments(x, y)
         self._bezier = [bezier.BezierSegments(x[:, :, d], y[:, :, d]) for d in range(dim)]
+
+    def _fcurve_handles(self):
+        """Every key's Bézier handles, computed as Blender does (they also steer extrapolation)."""
+        t, p = self.times, self.values
+        n, dim = p.shape
+        lt, rt = [], []
+        left = np.full((n, 2, dim), np.nan)
+        right = np.full((n, 2, dim), np.nan)
+        for i, k in enumerate(self.keys):
+            for side, h, types, arr in (("left", k.left, lt, left), ("right", k.right, rt, right)):
+                h = h or Handle()
+                types.append(h.type)
+                if h.dt is not None:
+                    arr[i, 0] = h.dt
+                    arr[i, 1] = self._key_vector(i, f"handles.{side}.dv", h.dv)
+        before, after = self.extrapolation
+        # Blender treats a curve as cyclic for its handles only when both sides repeat and
+        # both end keys have two auto handles
+        autos = ("auto", "auto-clamped")
+        cyclic = (
+            before in ("cycle", "cycle-offset")
+            and after in ("cycle", "cycle-offset")
+            and all(x in autos for x in (lt[0], rt[0], lt[-1], rt[-1]))
+        )
+        flat_ends = (before != "linear", after != "linear")
+        return bezier.fcurve_handles(t, p, lt, rt, left, right, flat_ends=flat_ends, cyclic=cyclic, smoothing=self.smoothing)
 
     def _build_easing(self) -> None:
         """Group the segments by their easing; each group is applied with one array call."""
@@ -500,11 +517,13 @@ class Track:
         t, p = self.times, self.values
         if mode == "step":
             return np.zeros(p.shape[1])
-        if mode == "linear":
+        ease = self.keys[k].ease if self.keys[k].ease is not None else self.ease
+        blender_easing = ease is not None and _easing.is_penner(ease)  # an easing "interpolation" in Blender
+        if mode == "linear" and not blender_easing:
             a, b = (0, 1) if side == 0 else (-2, -1)
             return (p[b] - p[a]) / (t[b] - t[a])
-        if mode == "bezier":
-            lx, ly, rx, ry = self.handles
+        if mode == "bezier" or blender_easing:
+            lx, ly, rx, ry = self.handles if self._has_bezier_key else self._fcurve_handles()
             hx, hy = (lx[k], ly[k]) if side == 0 else (rx[k], ry[k])
             dx = t[k] - hx
             with np.errstate(divide="ignore", invalid="ignore"):

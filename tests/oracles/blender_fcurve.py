@@ -25,7 +25,7 @@ def evaluate(specs):
     out = []
     for n, spec in enumerate(specs):
         fc = _fcurve(action, slot, n)
-        fc.auto_smoothing = spec.get("auto_smoothing", "NONE")
+        fc.auto_smoothing = spec.get("auto_smoothing", "CONT_ACCEL")  # Blender's default for new curves
         keys = spec["keys"]
         fc.keyframe_points.add(len(keys))
         for kp, k in zip(fc.keyframe_points, keys):

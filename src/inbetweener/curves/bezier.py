@@ -21,6 +21,8 @@ from __future__ import annotations
 import numpy as np
 from scipy.interpolate import PPoly
 
+from .smoothing import smooth_auto_handles
+
 HANDLE_TYPES = ("free", "aligned", "vector", "auto", "auto-clamped")
 AUTO_HANDLE_LENGTH = 2.5614  # Blender's auto-handle length divisor (arc of a circle by 4 Béziers)
 
@@ -55,13 +57,15 @@ def fcurve_handles(
     right: np.ndarray,
     flat_ends: tuple[bool, bool],
     cyclic: bool = False,
+    smoothing: str = "none",
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Absolute handle positions (left_x, left_y, right_x, right_y), each (n, D).
 
     ``left``/``right`` are (n, 2, D) offsets (dt, dv) of user-given handles (``free`` and
     ``aligned``; NaN elsewhere).  ``flat_ends`` (first, last): give an end key with two auto
     handles flat handles (Blender does this under constant extrapolation).  Each value
-    component is its own F-curve, as in Blender.
+    component is its own F-curve, as in Blender.  ``smoothing`` is Blender's F-curve auto
+    smoothing: ``none`` or ``continuous-acceleration`` (see :func:`smooth_auto_handles`).
     """
     n, dim = p.shape
     tt = np.broadcast_to(t[:, None], (n, dim)).astype(float)
@@ -92,9 +96,13 @@ def fcurve_handles(
     len_b = np.where(bx == 0, 1.0, bx)
     tvx = bx / len_b + ax / len_a
     tvy = by / len_b + ay / len_a
-    length = tvx * AUTO_HANDLE_LENGTH
-    la = np.minimum(len_a, 5 * len_b)
-    lb = np.minimum(len_b, 5 * la)
+    if smoothing == "none":
+        length = tvx * AUTO_HANDLE_LENGTH
+        la = np.minimum(len_a, 5 * len_b)
+        lb = np.minimum(len_b, 5 * la)
+    else:  # time lengths of a third of each interval: x(u) is then linear in time
+        length = np.full_like(tvx, 6.0)
+        la, lb = len_a, len_b
     ok = length != 0
     safe = np.where(ok, length, 1.0)
 
@@ -129,10 +137,21 @@ def fcurve_handles(
     lx, ly = np.where(l_vec, tt - ax / 3, lx), np.where(l_vec, p - ay / 3, ly)
     rx, ry = np.where(r_vec, tt + bx / 3, rx), np.where(r_vec, p + by / 3, ry)
 
+    both_auto = np.isin(lt, ("auto", "auto-clamped")) & np.isin(rt, ("auto", "auto-clamped"))
+    locked = both_auto & ((lt == "auto-clamped") | (rt == "auto-clamped")) & has_both & extremum
+    if cyclic and n > 2:
+        # where auto-clamping acted on an end key of a cycle, both ends go flat (symmetric)
+        acted = (l_clamp | r_clamp) & extremum
+        ends = acted[0] | acted[-1]
+        for k in (0, n - 1):
+            ly[k] = np.where(ends, p[k], ly[k])
+            ry[k] = np.where(ends, p[k], ry[k])
+            locked[k] |= ends
     if not cyclic:
         for k, flat in zip((0, n - 1), flat_ends):
-            if flat and left_type[k] in ("auto", "auto-clamped") and right_type[k] in ("auto", "auto-clamped"):
+            if flat and both_auto[k, 0]:
                 ly[k] = ry[k] = p[k]
+                locked[k] = True
 
     # aligned handles: keep their own length, point away from the other handle
     both_set = ~(np.isin(lt, ("free",)) | np.isin(rt, ("free",)))
@@ -145,8 +164,35 @@ def fcurve_handles(
     l_align = both_set & (lt == "aligned") & (lb_ > 1e-6)
     lx = np.where(l_align, tt + la_ / lb_ * (tt - rx), lx)
     ly = np.where(l_align, p + la_ / lb_ * (p - ry), ly)
-    # a handle may not cross its key in time
-    return np.minimum(lx, tt), ly, np.maximum(rx, tt), ry
+    lx, rx = np.minimum(lx, tt), np.maximum(rx, tt)  # a handle may not cross its key in time
+    if smoothing != "none":  # a second pass, over whole runs of auto keys
+        clamped = np.broadcast_to((lt == "auto-clamped") | (rt == "auto-clamped"), (n, dim))
+        free = np.broadcast_to(both_auto & ~locked, (n, dim))
+        if cyclic and n > 2 and free[0].all() and free[-1].all():
+            return _smooth_cyclic(t, p, lx, ly, rx, ry, free, locked, clamped, lt, rt)
+        lx, ly, rx, ry = smooth_auto_handles(t, p, lx, ly, rx, ry, free, locked, clamped, lt, rt)
+    return lx, ly, rx, ry
+
+
+def _smooth_cyclic(t, p, lx, ly, rx, ry, free, locked, clamped, lt, rt, reach: int = 40):
+    """Smoothing of a cyclic curve: unroll the cycle far enough each way, solve, keep the middle.
+
+    The spline's response to a distant key decays by 2 - sqrt(3) ~ 0.27 per key, so with
+    ``reach`` keys on each side the middle copy is the periodic solution to rounding.
+    """
+    n = len(t)
+    period, offset = t[-1] - t[0], p[-1] - p[0]
+    laps = -(-reach // (n - 1))
+    idx = np.concatenate([np.arange(n - 1)] * (2 * laps + 1) + [[0]])
+    lap = np.concatenate([np.full(n - 1, k) for k in range(-laps, laps + 1)] + [[laps + 1]])
+    shift_t, shift_v = lap * period, lap[:, None] * offset
+    out = smooth_auto_handles(
+        t[idx] + shift_t, p[idx] + shift_v,
+        lx[idx] + shift_t[:, None], ly[idx] + shift_v, rx[idx] + shift_t[:, None], ry[idx] + shift_v,
+        free[idx], locked[idx], clamped[idx], lt[idx], rt[idx],
+    )  # fmt: skip
+    mid = slice(laps * (n - 1), laps * (n - 1) + n)  # lap 0: its last key is key n-1 itself
+    return tuple(a[mid] for a in out)
 
 
 def correct_segments(x: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

@@ -17,13 +17,13 @@ import yaml
 
 from ..color import ColorTrack, is_color
 from ..errors import InputError
-from ..track import MODES, Handle, Key, Track
+from ..track import MODES, SMOOTHINGS, Handle, Key, Track
 
 SCENE_VERSION = 1
 
 _TRACK_FIELDS = {
     "keys", "interpolation", "extrapolation", "ease", "alpha", "tension", "continuity", "bias",
-    "slopes", "bspline", "angle", "wrap", "space", "hue", "back", "amplitude", "period",
+    "slopes", "bspline", "smoothing", "angle", "wrap", "space", "hue", "back", "amplitude", "period",
 }
 _KEY_FIELDS = {
     "t", "v", "interpolation", "ease", "handles", "tangent", "in_tangent", "out_tangent",
@@ -253,6 +253,8 @@ def build_track(spec: Any, path: str = ""):
         kwargs["slopes"] = tuple(s)
     if "bspline" in spec:
         kwargs["bspline_fit"] = _string(spec["bspline"], _join(path, "bspline"), ("approximating", "interpolating"))
+    if "smoothing" in spec:
+        kwargs["smoothing"] = _string(spec["smoothing"], _join(path, "smoothing"), SMOOTHINGS)
     if "angle" in spec:
         kwargs["angle"] = _string(spec["angle"], _join(path, "angle"), ("deg", "rad"))
     if "wrap" in spec:
