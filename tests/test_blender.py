@@ -158,6 +158,7 @@ def test_cyclic_handles_with_every_handle_type(blender, smoothing, ours, theirs)
     )
     for (track, times, theirs_keys), res in zip(cases, results):
         err = np.abs(track(times) - np.array(res["values"]))
-        t0, period = track.times[0], track.times[-1] - track.times[0]
-        tol = _tolerance(track, (times - t0) % period + t0, 1e-4) + 1e-5 * np.abs(track(times))
+        # Blender maps the time into the cycle in float32: its rounding grows with |t|, not the mapped time
+        slope = np.abs(np.nan_to_num(track.derivative(times), posinf=1e9, neginf=1e9))
+        tol = 1e-4 + slope * np.maximum(1.0, np.abs(times)) * 4 * F32_TIME + 1e-5 * np.abs(track(times))
         assert np.all(err <= tol), f"{theirs_keys}: worst {err.max():.3g} at t={times[err.argmax()]:.4g}"
