@@ -5,20 +5,27 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
+import pytest
 from PIL import Image
 
 from inbetweener import load_scene
 from inbetweener.cli import demo_scene_path
 from inbetweener.render.plot import plot_scene
 
-GOLDEN = Path(__file__).resolve().parents[1] / "docs" / "demo.png"
+ROOT = Path(__file__).resolve().parents[1]
+FIGURES = {
+    "demo.png": demo_scene_path(),
+    "interpolators.png": ROOT / "examples" / "interpolators.json",
+    "easing.png": ROOT / "examples" / "easing.json",
+}
 
 
-def test_demo_plot_matches_the_golden_image(tmp_path):
-    out = tmp_path / "demo.png"
-    plot_scene(load_scene(demo_scene_path()), out)
+@pytest.mark.parametrize("figure", list(FIGURES))
+def test_docs_figures_match_the_code(tmp_path, figure):
+    out = tmp_path / figure
+    plot_scene(load_scene(FIGURES[figure]), out)
     ours = np.asarray(Image.open(out).convert("RGB"), dtype=float)
-    golden = np.asarray(Image.open(GOLDEN).convert("RGB"), dtype=float)
+    golden = np.asarray(Image.open(ROOT / "docs" / figure).convert("RGB"), dtype=float)
     assert ours.shape == golden.shape
     diff = np.abs(ours - golden)
     # anti-aliasing and font hinting may move a little; a wrong curve moves a lot

@@ -270,20 +270,9 @@ class Track:
         if mode == "catmull-rom":
             return tangents.catmull_rom(t, p, prm["alpha"])
         if mode == "cardinal":
-            tens = [k.tension for k in self.keys]
-            if any(x is not None for x in tens):
-                # per-key tension: evaluate the cardinal tangents key by key
-                tv = np.array([prm["tension"] if x is None else x for x in tens])
-                q = tangents.reflect_ends(p)
-                m = (1.0 - tv[:, None]) * (q[2:] - q[:-2]) / 2.0
-                return piecewise.hermite_coeffs(p[:-1], p[1:], m[:-1], m[1:])
-            return tangents.cardinal(t, p, prm["tension"])
+            return tangents.cardinal(t, p, self._per_key("tension"))
         if mode == "kochanek-bartels":
-            per = {
-                name: np.array([prm[name] if getattr(k, name) is None else getattr(k, name) for k in self.keys])
-                for name in ("tension", "continuity", "bias")
-            }
-            return tangents.kochanek_bartels(t, p, per["tension"], per["continuity"], per["bias"])
+            return tangents.kochanek_bartels(t, p, *(self._per_key(name) for name in ("tension", "continuity", "bias")))
         if mode == "natural":
             return spline.natural(t, p)
         if mode == "clamped":
@@ -321,6 +310,10 @@ class Track:
             return tangents.quadratic_bezier(t, p, ctrl)
         raise AssertionError(mode)
 
+    def _per_key(self, name: str) -> np.ndarray:
+        """A per-key parameter (n,): the key's own value, else the track's."""
+        return np.array([self._params[name] if getattr(k, name) is None else getattr(k, name) for k in self.keys], dtype=float)
+
     def _slope_value(self, s, path) -> np.ndarray:
         try:
             a = np.broadcast_to(np.asarray(s, dtype=float), self.value_shape).reshape(-1)
@@ -329,7 +322,6 @@ class Track:
         return a
 
     def _check_handles(self) -> None:
-        n = len(self.keys)
         for i, k in enumerate(self.keys):
             if k.left is None and k.right is None:
                 continue
@@ -349,7 +341,6 @@ class Track:
                         f"keys[{i}].handles.{side}.dt",
                     )
                 self._key_vector(i, f"handles.{side}.dv", h.dv)
-        del n
 
     def _build_bezier(self) -> None:
         t, p = self.times, self.values

@@ -51,10 +51,14 @@ def catmull_rom(t: np.ndarray, p: np.ndarray, alpha: float = 0.0) -> np.ndarray:
     return hermite_coeffs(p[:-1], p[1:], m[:-1] * seg, m[1:] * seg)
 
 
-def cardinal(t: np.ndarray, p: np.ndarray, tension: float = 0.0) -> np.ndarray:
-    """Cardinal spline: tangents (1 - tension) (P[i+1] - P[i-1]) / 2 in the uniform parameter."""
+def cardinal(t: np.ndarray, p: np.ndarray, tension=0.0) -> np.ndarray:
+    """Cardinal spline: tangents (1 - tension) (P[i+1] - P[i-1]) / 2 in the uniform parameter.
+
+    ``tension`` is one number or one per key.
+    """
     q = reflect_ends(p)
-    m = (1.0 - tension) * (q[2:] - q[:-2]) / 2.0
+    c = np.broadcast_to(np.asarray(tension, dtype=float), (len(t),))[:, None]
+    m = (1.0 - c) * (q[2:] - q[:-2]) / 2.0
     return hermite_coeffs(p[:-1], p[1:], m[:-1], m[1:])
 
 

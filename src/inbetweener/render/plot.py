@@ -57,7 +57,9 @@ def _value_panel(ax, tr, t):
     if v.shape[1] > 1 and v.shape[1] <= 8:
         ax.legend(fontsize=7, loc="best")
     modes = sorted(set(tr.modes[:-1] or tr.modes))
-    ax.text(0.99, 0.04, ", ".join(modes), transform=ax.transAxes, ha="right", fontsize=8, color="0.3")
+    eases = sorted({k.ease or tr.ease for k in tr.keys[:-1]} - {None})
+    label = ", ".join(modes) + (f"  ·  ease {', '.join(eases)}" if eases else "")
+    ax.text(0.99, 0.04, label, transform=ax.transAxes, ha="right", fontsize=8, color="0.3")
 
 
 def _color_panel(ax, tr: ColorTrack, t):
