@@ -24,14 +24,17 @@ from inbetweener import Handle, Key, Track  # noqa: E402
 N_KEYS, N_SAMPLES, REPEAT = 1_000, 1_000_000, 5
 
 
-def best_time(fn, repeat=REPEAT):
-    fn()  # warm up
-    times = []
+def best_times(ours, peer, repeat=REPEAT):
+    """Best-of-``repeat`` seconds of both, timed alternately so that drift in the machine's
+    speed (frequency scaling, a busy neighbour) hits both alike."""
+    ours(), peer()  # warm up
+    best = [float("inf"), float("inf")]
     for _ in range(repeat):
-        t0 = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t0)
-    return min(times)
+        for j, fn in enumerate((ours, peer)):
+            t0 = time.perf_counter()
+            fn()
+            best[j] = min(best[j], time.perf_counter() - t0)
+    return best
 
 
 def newton_bezier_peer(track: Track):
@@ -91,8 +94,7 @@ def main() -> None:
             if name.startswith("bezier"):
                 err = np.abs(track(ts[:1000]) - peer(ts[:1000])).max()
                 assert err < 1e-6, f"peer disagrees with the track by {err}"
-            ours = best_time(lambda: track(ts))
-            theirs = best_time(lambda: peer(ts))
+            ours, theirs = best_times(lambda: track(ts), lambda: peer(ts))
             print(f"{name:24s} {order:9s} {N_SAMPLES / ours / 1e6:16.1f} {N_SAMPLES / theirs / 1e6:16.1f} {theirs / ours:7.2f}  {peer_name}")
 
 
