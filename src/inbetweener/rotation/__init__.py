@@ -1,0 +1,51 @@
+"""Orientation: quaternion algebra, conversions between every representation, interpolation.
+
+Quaternions are (w, x, y, z); see :mod:`.quaternion` and :mod:`.convert` for the conventions.
+"""
+
+from .convert import (
+    GimbalLockWarning,
+    from_axis_angle,
+    from_euler,
+    from_heading_pitch_bank,
+    from_matrix,
+    from_rotvec,
+    from_two_vectors,
+    look_at,
+    parse_sequence,
+    reparameterize,
+    to_axis_angle,
+    to_euler,
+    to_heading_pitch_bank,
+    to_matrix,
+    to_matrix4,
+    to_rotvec,
+)
+from .quaternion import (
+    IDENTITY,
+    add,
+    angle_between,
+    canonicalize,
+    conjugate,
+    dot,
+    exp,
+    from_xyzw,
+    inverse,
+    log,
+    mean,
+    mul,
+    norm,
+    normalize,
+    power,
+    rotate,
+    scale,
+    to_xyzw,
+)
+from .interpolate import bezier, bspline_segment, catmull_rom, euler_lerp, matrix_lerp, nlerp, slerp, squad_controls
+from .interpolate import squad as squad_segment
+from .track import OrientationTrack
+
+
+def squad(times, quats) -> OrientationTrack:
+    """``squad(times, quats)(t)``: Shoemake's spline through the keys, as an OrientationTrack."""
+    return OrientationTrack(times, quats, "squad")

@@ -1,0 +1,194 @@
+"""Quaternion interpolation: slerp, nlerp, squad, Bézier and Catmull-Rom by de Casteljau,
+the cumulative cubic B-spline, the exponential map, and — for teaching — naive Euler and
+matrix interpolation.  All take arrays and broadcast.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.linalg import solve_banded
+
+from ..errors import InputError
+from . import quaternion as qt
+
+_NLERP_BELOW = 1e-6  # half-angle (rad) under which slerp falls back to normalized lerp
+
+
+def _shorter(q0: np.ndarray, q1: np.ndarray) -> np.ndarray:
+    """q1 or -q1, whichever is nearer q0 (the chapter's test); a tie (dot = 0) keeps q1."""
+    return np.where((qt.dot(q0, q1) < 0)[..., None], -q1, q1)
+
+
+def slerp(q0, q1, t, shortest: bool = True) -> np.ndarray:
+    """Spherical linear interpolation sin((1-t)θ)/sin θ · q0 + sin(tθ)/sin θ · q1.
+
+    θ is computed as 2·atan2(|q0 - q1|, |q0 + q1|), accurate for all angles; below 1e-6 rad
+    the normalized lerp is used, and t = 0 and t = 1 return q0 and q1 exactly.  Rotations
+    exactly 180° apart (q0·q1 = 0) have two equally short arcs: q1 is kept as given.
+    """
+    q0 = qt.normalize(q0)
+    q1 = qt.normalize(q1)
+    if shortest:
+        q1 = _shorter(q0, q1)
+    t = np.asarray(t, dtype=float)[..., None]
+    theta = 2 * np.arctan2(np.linalg.norm(q0 - q1, axis=-1), np.linalg.norm(q0 + q1, axis=-1))[..., None]
+    small = theta < _NLERP_BELOW
+    s = np.sin(theta)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        a = np.where(small, 1 - t, np.sin((1 - t) * theta) / np.where(small, 1, s))
+        b = np.where(small, t, np.sin(t * theta) / np.where(small, 1, s))
+    out = a * q0 + b * q1
+    out = out / np.linalg.norm(out, axis=-1, keepdims=True)
+    out = np.where(t == 0, q0, out)
+    return np.where(t == 1, q1, out)
+
+
+def nlerp(q0, q1, t, shortest: bool = True) -> np.ndarray:
+    """Normalized linear interpolation: cheap, right path, uneven angular speed."""
+    q0 = qt.normalize(q0)
+    q1 = qt.normalize(q1)
+    if shortest:
+        q1 = _shorter(q0, q1)
+    t = np.asarray(t, dtype=float)[..., None]
+    out = (1 - t) * q0 + t * q1
+    return out / np.linalg.norm(out, axis=-1, keepdims=True)
+
+
+def squad_controls(q: np.ndarray) -> np.ndarray:
+    """Shoemake's inner quadrangle points s_i = q_i exp(-(log(q_i⁻¹q_{i+1}) + log(q_i⁻¹q_{i-1}))/4).
+
+    The ends use themselves as neighbours (s_0 = q_0, s_{n-1} = q_{n-1}).
+    """
+    q = qt.canonicalize(qt.normalize(q))
+    prev = np.concatenate([q[:1], q[:-1]])
+    nxt = np.concatenate([q[1:], q[-1:]])
+    inv = qt.conjugate(q)
+    return qt.mul(q, qt.exp(-(qt.log(qt.mul(inv, nxt)) + qt.log(qt.mul(inv, prev))) / 4))
+
+
+def squad(q0, q1, s0, s1, u) -> np.ndarray:
+    """squad = slerp(slerp(q0, q1, u), slerp(s0, s1, u), 2u(1-u)), without hemisphere flips."""
+    u = np.asarray(u, dtype=float)
+    return slerp(slerp(q0, q1, u, shortest=False), slerp(s0, s1, u, shortest=False), 2 * u * (1 - u), shortest=False)
+
+
+def bezier(ctrl, u) -> np.ndarray:
+    """Quaternion Bézier curve by de Casteljau on slerps; ctrl (k+1, ..., 4), u broadcast."""
+    pts = [qt.normalize(c) for c in np.asarray(ctrl, dtype=float)]
+    u = np.asarray(u, dtype=float)
+    while len(pts) > 1:
+        pts = [slerp(a, b, u, shortest=False) for a, b in zip(pts[:-1], pts[1:])]
+    return pts[0]
+
+
+def catmull_rom(q_prev, q0, q1, q_next, u) -> np.ndarray:
+    """Uniform Catmull-Rom on the sphere: Barry and Goldman's pyramid, every lerp a slerp."""
+    u = np.asarray(u, dtype=float)
+    a1 = slerp(q_prev, q0, u + 1, shortest=False)
+    a2 = slerp(q0, q1, u, shortest=False)
+    a3 = slerp(q1, q_next, u - 1, shortest=False)
+    b1 = slerp(a1, a2, (u + 1) / 2, shortest=False)
+    b2 = slerp(a2, a3, u / 2, shortest=False)
+    return slerp(b1, b2, u, shortest=False)
+
+
+
+
+def reflect_ends(q: np.ndarray) -> np.ndarray:
+    """Phantom keys q_{-1} = q_0 (q_1⁻¹ q_0) and q_n = q_{n-1} (q_{n-2}⁻¹ q_{n-1})."""
+    first = qt.mul(q[0], qt.mul(qt.conjugate(q[1]), q[0]))
+    last = qt.mul(q[-1], qt.mul(qt.conjugate(q[-2]), q[-1]))
+    return np.concatenate([first[None], q, last[None]])
+
+
+# --------------------------------------------------------------------------- cumulative B-spline
+def _cumulative_basis(u: np.ndarray):
+    """Cumulative uniform cubic B-spline basis B̃1, B̃2, B̃3 (Kim, Kim and Shin 1995)."""
+    u2, u3 = u * u, u * u * u
+    return (5 + 3 * u - 3 * u2 + u3) / 6, (1 + 3 * u + 3 * u2 - 2 * u3) / 6, u3 / 6
+
+
+def bspline_segment(c0, c1, c2, c3, u) -> np.ndarray:
+    """q(u) = c0 · exp(B̃1 ω1) · exp(B̃2 ω2) · exp(B̃3 ω3), ω_j = log(c_{j-1}⁻¹ c_j): C2 on S³."""
+    b1, b2, b3 = _cumulative_basis(np.asarray(u, dtype=float))
+    w1 = qt.log(qt.mul(qt.conjugate(c0), c1))
+    w2 = qt.log(qt.mul(qt.conjugate(c1), c2))
+    w3 = qt.log(qt.mul(qt.conjugate(c2), c3))
+    out = qt.mul(c0, qt.exp(b1[..., None] * w1))
+    out = qt.mul(out, qt.exp(b2[..., None] * w2))
+    return qt.mul(out, qt.exp(b3[..., None] * w3))
+
+
+def bspline_control_points(keys: np.ndarray, iterations: int = 100, tol: float = 1e-14) -> np.ndarray:
+    """Control quaternions whose cumulative B-spline passes through the keys.
+
+    Solved by iteration in the tangent space: the linear B-spline system
+    (c_{i-1} + 4c_i + c_{i+1})/6 = r_i is solved for corrections of each key's residual
+    r_i = log(q(t_i)⁻¹ key_i) (moved into each control point's frame) and applied on the
+    right, halved while the residual would grow, until it is below ``tol``.
+    """
+    keys = qt.canonicalize(qt.normalize(keys))
+    c = keys.copy()
+    n = len(keys)
+    ab = np.zeros((3, n))
+    ab[1] = 4.0 / 6
+    ab[0, 1:] = 1.0 / 6
+    ab[2, :-1] = 1.0 / 6
+    ab[1, 0] = ab[1, -1] = 1.0  # reflected ends: the curve starts and ends on its end points
+    ab[0, 1] = ab[2, -2] = 0.0
+    def residual(ctrl):
+        at_keys = evaluate_bspline_at_keys(ctrl)
+        return at_keys, qt.log(qt.mul(qt.conjugate(at_keys), keys))  # half-angle, in the curve's frame
+
+    at_keys, r = residual(c)
+    for _ in range(iterations):
+        size = np.abs(r).max()
+        if size < tol:
+            break
+        step = solve_banded((1, 1), ab, qt.rotate(qt.mul(qt.conjugate(c), at_keys), r))  # seen from each control point
+        for _ in range(30):  # backtrack: keys far apart make the linearization overshoot
+            trial = qt.canonicalize(qt.mul(c, qt.exp(step)))
+            trial_keys, trial_r = residual(trial)
+            if np.abs(trial_r).max() < size:
+                break
+            step = step / 2
+        else:
+            break
+        c, at_keys, r = trial, trial_keys, trial_r
+    if np.abs(r).max() > 1e-9:
+        raise InputError(
+            f"the interpolating quaternion B-spline did not converge (keys {np.degrees(4 * np.abs(r).max()):.3g}° off): "
+            "neighbouring keys are too far apart; add keys or use 'squad'"
+        )
+    return c
+
+
+def evaluate_bspline_at_keys(c: np.ndarray) -> np.ndarray:
+    """The cumulative B-spline of control points c (reflected ends) at each key time."""
+    q = reflect_ends(c)
+    n = len(c)
+    # key i is the start (u = 0) of segment i, which uses q[i], q[i+1], q[i+2], q[i+3]
+    idx = np.arange(n)
+    last = idx == n - 1
+    i = np.where(last, n - 2, idx)
+    u = np.where(last, 1.0, 0.0)
+    return bspline_segment(q[i], q[i + 1], q[i + 2], q[i + 3], u)
+
+
+# --------------------------------------------------------------------------- naive, for teaching
+def euler_lerp(e0, e1, t) -> np.ndarray:
+    """Per-angle linear interpolation of Euler angles (what the chapter warns about)."""
+    t = np.asarray(t, dtype=float)[..., None]
+    return (1 - t) * np.asarray(e0, float) + t * np.asarray(e1, float)
+
+
+def matrix_lerp(m0, m1, t, orthonormalize: bool = False) -> np.ndarray:
+    """Per-element matrix interpolation; optionally projected back onto rotations (polar/SVD)."""
+    t = np.asarray(t, dtype=float)[..., None, None]
+    m = (1 - t) * np.asarray(m0, float) + t * np.asarray(m1, float)
+    if orthonormalize:
+        u, _, vt = np.linalg.svd(m)
+        d = np.sign(np.linalg.det(u @ vt))
+        u[..., :, -1] *= d[..., None]
+        m = u @ vt
+    return m
