@@ -119,42 +119,47 @@ def bspline_segment(c0, c1, c2, c3, u) -> np.ndarray:
     return qt.mul(out, qt.exp(b3[..., None] * w3))
 
 
-def bspline_control_points(keys: np.ndarray, iterations: int = 100, tol: float = 1e-14) -> np.ndarray:
+def bspline_control_points(keys: np.ndarray, iterations: int = 50, tol: float = 1e-14) -> np.ndarray:
     """Control quaternions whose cumulative B-spline passes through the keys.
 
-    Solved by iteration in the tangent space: the linear B-spline system
-    (c_{i-1} + 4c_i + c_{i+1})/6 = r_i is solved for corrections of each key's residual
-    r_i = log(q(t_i)⁻¹ key_i) (moved into each control point's frame) and applied on the
-    right, halved while the residual would grow, until it is below ``tol``.
+    Newton's method on the residuals r_i = log(q(t_i)⁻¹ key_i): control point j moves by
+    exp(δ_j) on the right, and since key i depends only on control points i-1, i, i+1 the
+    Jacobian is block-tridiagonal; it is measured by finite differences (every third control
+    point at once) and solved as a banded system.  Steps are halved while the residual grows.
     """
     keys = qt.canonicalize(qt.normalize(keys))
-    c = keys.copy()
     n = len(keys)
-    ab = np.zeros((3, n))
-    ab[1] = 4.0 / 6
-    ab[0, 1:] = 1.0 / 6
-    ab[2, :-1] = 1.0 / 6
-    ab[1, 0] = ab[1, -1] = 1.0  # reflected ends: the curve starts and ends on its end points
-    ab[0, 1] = ab[2, -2] = 0.0
-    def residual(ctrl):
-        at_keys = evaluate_bspline_at_keys(ctrl)
-        return at_keys, qt.log(qt.mul(qt.conjugate(at_keys), keys))  # half-angle, in the curve's frame
 
-    at_keys, r = residual(c)
+    def residual(ctrl):
+        return qt.log(qt.mul(qt.conjugate(evaluate_bspline_at_keys(ctrl)), keys)).ravel()
+
+    c = keys.copy()
+    r = residual(c)
+    eps = 1e-7
     for _ in range(iterations):
         size = np.abs(r).max()
         if size < tol:
             break
-        step = solve_banded((1, 1), ab, qt.rotate(qt.mul(qt.conjugate(c), at_keys), r))  # seen from each control point
-        for _ in range(30):  # backtrack: keys far apart make the linearization overshoot
+        ab = np.zeros((11, 3 * n))  # the Jacobian in band storage: 5 diagonals each side
+        for phase in range(3):
+            for d in range(3):
+                delta = np.zeros((n, 3))
+                delta[phase::3, d] = eps
+                dr = (residual(qt.mul(c, qt.exp(delta))) - r) / eps
+                for j in range(phase, n, 3):  # the key rows control point j touches
+                    rows = np.arange(3 * max(j - 1, 0), 3 * min(j + 2, n))
+                    col = 3 * j + d
+                    ab[5 + rows - col, col] = dr[rows]
+        step = -solve_banded((5, 5), ab, r).reshape(n, 3)
+        for _ in range(30):  # backtrack while the residual would grow
             trial = qt.canonicalize(qt.mul(c, qt.exp(step)))
-            trial_keys, trial_r = residual(trial)
+            trial_r = residual(trial)
             if np.abs(trial_r).max() < size:
                 break
             step = step / 2
         else:
             break
-        c, at_keys, r = trial, trial_keys, trial_r
+        c, r = trial, trial_r
     if np.abs(r).max() > 1e-9:
         raise InputError(
             f"the interpolating quaternion B-spline did not converge (keys {np.degrees(4 * np.abs(r).max()):.3g}° off): "
