@@ -16,6 +16,7 @@ from ..errors import InputError
 from ..track import Key, Track
 from . import convert
 from . import interpolate as it
+from . import kernels
 from . import quaternion as qt
 
 MODES = ("slerp", "nlerp", "squad", "catmull-rom", "bspline", "expmap", "euler", "matrix")
@@ -66,8 +67,14 @@ class OrientationTrack:
         self._eases = [None if e in (None, "linear") else _easing(e, duration=float(t[i + 1] - t[i])) for i, e in enumerate(eases or [])]
         if n == 1:
             return
+        q = self.keys
+        if interpolation == "slerp":
+            self._slerp = kernels.SlerpSegments(q[:-1], q[1:])
         if interpolation == "squad":
             self._controls = it.squad_controls(self.keys)
+            self._slerp = kernels.SlerpSegments(q[:-1], q[1:])
+            c = self._controls
+            self._slerp_controls = kernels.SlerpSegments(c[:-1], c[1:])
         elif interpolation == "catmull-rom":
             self._ext = it.reflect_ends(self.keys)
         elif interpolation == "bspline":
@@ -75,6 +82,7 @@ class OrientationTrack:
                 raise InputError(f"unknown bspline fit {bspline_fit!r}; expected 'approximating' or 'interpolating'", "bspline")
             ctrl = it.bspline_control_points(self.keys) if bspline_fit == "interpolating" else self.keys
             self._ext = it.reflect_ends(ctrl)
+            self._bspline = kernels.BsplineSegments(self._ext)
         elif interpolation == "expmap":
             self._ref = self.keys[0]
             v = np.asarray(rotvecs, dtype=float) if rotvecs is not None else _continuous_rotvecs(qt.mul(qt.conjugate(self._ref), self.keys))
@@ -91,7 +99,11 @@ class OrientationTrack:
         t = np.asarray(times, dtype=float)
         shape = t.shape
         out = self._evaluate(t.reshape(-1))
-        out = np.where(out[..., :1] < 0, -out, out)
+        if isinstance(out, list):  # component arrays from a kernel
+            sign = np.where(out[0] < 0, -1.0, 1.0)
+            out = np.stack([c * sign for c in out], axis=-1)
+        else:
+            out = np.where(out[..., :1] < 0, -out, out)
         return out.reshape(shape + (4,))
 
     def _segments(self, t: np.ndarray):
@@ -113,18 +125,16 @@ class OrientationTrack:
         i, u = self._segments(t)
         q, mode = self.keys, self.interpolation
         if mode == "slerp":
-            return it.slerp(q[i], q[i + 1], u)
+            return self._slerp(i, u)
         if mode == "nlerp":
             return it.nlerp(q[i], q[i + 1], u)
         if mode == "squad":
-            c = self._controls
-            return it.squad(q[i], q[i + 1], c[i], c[i + 1], u)
+            return kernels.slerp4(self._slerp(i, u), self._slerp_controls(i, u), 2 * u * (1 - u))
         if mode == "catmull-rom":
             e = self._ext
             return it.catmull_rom(e[i], e[i + 1], e[i + 2], e[i + 3], u)
         if mode == "bspline":
-            e = self._ext
-            return it.bspline_segment(e[i], e[i + 1], e[i + 2], e[i + 3], u)
+            return self._bspline(i, u)
         if mode == "expmap":
             tt = self.times[i] + u * (self.times[i + 1] - self.times[i])
             return qt.mul(self._ref, convert.from_rotvec(self._rotvec_track(tt)))
