@@ -39,6 +39,7 @@ test: $(VENV)/.test $(BLENDER_VENV)/.installed chromium
 
 bench: $(VENV)/.test
 	$(PY) bench/tracks.py
+	$(PY) bench/rotation.py
 
 clean:
 	rm -rf $(VENV) $(BLENDER_VENV) out .pytest_cache .hypothesis

@@ -67,7 +67,7 @@ def test_plot_and_demo_write_pngs(tmp_path, capsys):
 
 def test_console_script_and_help():
     exe = Path(sys.executable).with_name("inbetweener")
-    for sub in ([], ["bake"], ["plot"], ["inbetween"], ["schema"], ["demo"]):
+    for sub in ([], ["bake"], ["plot"], ["inbetween"], ["rotations"], ["schema"], ["demo"]):
         proc = subprocess.run([str(exe), *sub, "--help"], capture_output=True, text=True)
         assert proc.returncode == 0 and "usage: inbetweener" in proc.stdout
 
@@ -150,3 +150,32 @@ def test_bake_matches_the_library(capsys):
 
     tr = load_scene(BALL).objects[0].tracks["x"]
     np.testing.assert_allclose(json.loads(out)["objects"]["ball"]["x"], tr(np.array([0.1, 0.7, 1.9])))
+
+
+def test_rotations_compares_methods(tmp_path, capsys):
+    out = tmp_path / "cmp.png"
+    code, stdout, _ = run(["rotations", str(ROOT / "examples" / "orientation.json"), "-o", str(out)], capsys)
+    assert code == 0 and out.read_bytes()[:4] == b"\x89PNG"
+    ratios = {line.split()[0]: float(line.split()[1]) for line in stdout.splitlines()[1:]}
+    assert set(ratios) == {"euler", "matrix", "slerp", "squad", "bspline"}
+    assert ratios["slerp"] == pytest.approx(1.0) and ratios["euler"] > 1.2
+    keys = tmp_path / "keys.json"
+    keys.write_text(json.dumps([{"t": 0, "euler": [0, 0, 0]}, {"t": 1, "euler": [170, 85, 120]}]))
+    assert run(["rotations", str(keys), "-o", str(tmp_path / "k.png")], capsys)[0] == 0
+
+
+@pytest.mark.parametrize(
+    "content, message",
+    [
+        ([{"t": 0, "euler": [0, 0, 0], "order": "XXZ"}, {"t": 1, "euler": [1, 0, 0]}], "meaningless Euler order"),
+        ([{"t": 0, "quat": [0, 0, 0, 0]}, {"t": 1, "euler": [1, 0, 0]}], "zero quaternion"),
+        ([{"t": 0, "euler": [0, 0, 0]}], "at least two keys"),
+        ({"inbetweener": 1, "objects": []}, "no orientation track"),
+    ],
+)
+def test_rotations_bad_input(tmp_path, capsys, content, message):
+    src = tmp_path / "in.json"
+    src.write_text(json.dumps(content))
+    out = tmp_path / "o.png"
+    code, _, err = run(["rotations", str(src), "-o", str(out)], capsys)
+    assert code == 2 and message in err and len(err.strip().splitlines()) == 1 and not out.exists()

@@ -17,6 +17,7 @@ FIGURES = {
     "demo.png": demo_scene_path(),
     "interpolators.png": ROOT / "examples" / "interpolators.json",
     "easing.png": ROOT / "examples" / "easing.json",
+    "orientation.png": ROOT / "examples" / "orientation.json",
 }
 
 
@@ -45,3 +46,14 @@ def test_plot_draws_the_curve_where_the_track_is(tmp_path):
     slope = np.polyfit(xs, -ys, 1)[0]
     assert slope > 0  # rising from left to right
     assert np.corrcoef(xs, ys)[0, 1] < -0.98  # a straight line
+
+
+def test_rotations_figure_matches_the_code(tmp_path):
+    from inbetweener.render.rotations import plot_rotations
+
+    tr = load_scene(ROOT / "examples" / "orientation.json").objects[0].tracks["orientation"]
+    out = tmp_path / "rotations.png"
+    plot_rotations(tr.times, tr.keys, out, title="leaf.orientation")
+    ours = np.asarray(Image.open(out).convert("RGB"), dtype=float)
+    golden = np.asarray(Image.open(ROOT / "docs" / "rotations.png").convert("RGB"), dtype=float)
+    assert ours.shape == golden.shape and np.abs(ours - golden).mean() < 1.0

@@ -157,3 +157,40 @@ def test_bad_orientation_input():
         rot.OrientationTrack([0, 1], [[1, 0, 0, 0], [0, 0, 0, 0]])
     with pytest.raises(InputError, match="unknown orientation interpolation"):
         rot.OrientationTrack([0, 1], KEYS[:2], "cubic")
+
+
+def test_results_are_continuous_in_sign():
+    for mode in MODES:
+        out = rot.OrientationTrack(T, KEYS, mode)(np.linspace(T[0], T[-1], 2000))
+        assert rot.dot(out[1:], out[:-1]).min() > 0.9, mode
+
+
+@pytest.mark.parametrize("ext", ["cycle", "cycle-offset", "ping-pong", "linear"])
+def test_orientation_extrapolation(ext):
+    tr = rot.OrientationTrack(T[:4], KEYS[:4], "slerp", extrapolation=ext)
+    period = T[3] - T[0]
+    inner = np.linspace(T[0] + 0.01, T[3] - 0.01, 50)
+    if ext == "cycle":
+        assert angle(tr(inner + period), tr(inner)).max() < 1e-12
+    elif ext == "cycle-offset":
+        lap = rot.mul(KEYS[3], rot.conjugate(KEYS[0]))
+        assert angle(tr(inner + period), rot.mul(lap, tr(inner))).max() < 1e-12
+    elif ext == "ping-pong":
+        assert angle(tr(T[3] + (inner - T[0])), tr(T[3] - (inner - T[0]))).max() < 1e-12
+    else:
+        w = tr.angular_velocity([T[3]])[0]
+        after = tr(T[3] + 0.7)
+        assert angle(after, rot.mul(rot.from_rotvec(0.7 * w), KEYS[3])).max() < 1e-12
+        np.testing.assert_allclose(tr.angular_velocity([T[3] + 5.0])[0], w)
+
+
+def test_kochanek_bartels_on_quaternions():
+    even = np.arange(12.0)
+    kb = rot.OrientationTrack(even, KEYS, "kochanek-bartels")
+    assert angle(kb(even), KEYS).max() < 1e-12
+    assert _jump(kb, even[1:-1], 1) < 2e-2  # C1 with continuity 0
+    tight = rot.OrientationTrack(even, KEYS, "kochanek-bartels", tension=1.0)
+    # tension 1: zero tangents, the motion stops at every key
+    assert np.linalg.norm(tight.angular_velocity(even[1:-1] + 1e-3), axis=-1).max() < 0.05
+    corner = rot.OrientationTrack(even, KEYS, "kochanek-bartels", continuity=-1.0)
+    assert _jump(corner, even[1:-1], 1) > 0.05

@@ -84,3 +84,55 @@ def test_loader_and_schema_both_reject(doc, message):
     if "duplicate" not in message:  # uniqueness of ids is beyond JSON Schema
         with pytest.raises(jsonschema.ValidationError):
             jsonschema.Draft202012Validator(schema()).validate(doc)
+
+
+def test_orientation_tracks_from_every_key_form():
+    from inbetweener import rotation as rot
+
+    doc = {"inbetweener": 1, "objects": [{"id": "o", "tracks": {"r": {"type": "orientation", "keys": [
+        {"t": 0, "euler": [90, 0, 0]},
+        {"t": 1, "quat": [0.5, 0.5, 0.5, 0.5]},
+        {"t": 2, "matrix": [[1, 0, 0], [0, 0, -1], [0, 1, 0]]},
+        {"t": 3, "axis": [0, 0, 1], "angle": 30},
+        {"t": 4, "euler": [10, 20, 30], "order": "zyx", "degrees": True}]}}}]}
+    jsonschema.Draft202012Validator(schema()).validate(doc)
+    tr = load_scene(doc).objects[0].tracks["r"]
+    expected = [rot.from_euler([90, 0, 0], "YXZ", degrees=True), [0.5, 0.5, 0.5, 0.5], rot.from_axis_angle([1, 0, 0], 90, degrees=True),
+                rot.from_axis_angle([0, 0, 1], 30, degrees=True), rot.from_euler([10, 20, 30], "zyx", degrees=True)]
+    assert rot.angle_between(tr(np.arange(5.0)), np.array(expected)).max() < 1e-12
+
+
+def test_keyed_turns_do_not_vanish():
+    from inbetweener import rotation as rot
+
+    def spin(keys):
+        doc = {"inbetweener": 1, "objects": [{"id": "o", "tracks": {"r": {"keys": keys}}}]}
+        return load_scene(doc).objects[0].tracks["r"]
+
+    twice = spin([{"t": 0, "axis": [0, 0, 1], "angle": 0}, {"t": 1, "axis": [0, 0, 1], "angle": 720}])
+    np.testing.assert_allclose(twice.angular_velocity([0.5])[0], [0, 0, 4 * np.pi])
+    heading = spin([{"t": 0, "euler": [0, 10, 0]}, {"t": 1, "euler": [540, 10, 0]}])  # 1.5 turns of heading
+    assert np.linalg.norm(heading.angular_velocity([0.3])[0]) == pytest.approx(3 * np.pi)
+    assert rot.angle_between(heading(0.5), rot.from_euler([270, 10, 0], "YXZ", degrees=True)) < 1e-12
+    short = spin([{"t": 0, "euler": [0, 0, 0]}, {"t": 1, "euler": [30, 40, 0]}])  # two angles change: shortest way
+    assert np.linalg.norm(short.angular_velocity([0.5])[0]) < np.radians(60)
+
+
+@pytest.mark.parametrize(
+    "keys, message",
+    [
+        ([{"t": 0, "euler": [0, 0, 0], "order": "XXZ"}], "meaningless Euler order 'XXZ'"),
+        ([{"t": 0, "quat": [0, 0, 0, 0]}], "keys[0].quat: a zero quaternion"),
+        ([{"t": 0, "matrix": [[1, 0, 0], [0, 1, 0], [0, 0, -1]]}], "keys[0].matrix: not a rotation matrix"),
+        ([{"t": 0, "axis": [0, 0, 1]}], "keys[0].axis: an axis key needs 'angle'"),
+        ([{"t": 0, "euler": [0, 0, 0], "quat": [1, 0, 0, 0]}], "exactly one of"),
+        ([{"t": 0, "euler": [0, 0, 0]}, {"t": 0, "euler": [1, 0, 0]}], "keys[1].t: key times must increase"),
+        ([{"t": 0, "euler": [0, 0]}], "keys[0].euler: Euler angles need 3 values"),
+    ],
+)
+def test_bad_orientation_keys(keys, message):
+    doc = {"inbetweener": 1, "objects": [{"id": "o", "tracks": {"r": {"type": "orientation", "keys": keys}}}]}
+    with pytest.raises(InputError) as err:
+        load_scene(doc)
+    assert message in str(err.value), str(err.value)
+    assert "objects[0].tracks.r" in str(err.value)

@@ -120,6 +120,44 @@ def _cmd_inbetween(args) -> int:
     return 0
 
 
+def _orientation_keys(args):
+    """(times, quaternions, order, label) from a scene's orientation track or a keys file."""
+    from .rotation.keys import key_quaternion
+    from .rotation.track import OrientationTrack
+    from .scene import load_scene, read_document
+
+    doc = read_document(args.source)
+    if isinstance(doc, list):  # a bare list of orientation keys
+        order = args.order
+        try:
+            times = [float(k["t"]) for k in doc]
+            quats = [key_quaternion(k, order, True, f"[{i}]")[0] for i, k in enumerate(doc)]
+        except (TypeError, KeyError):
+            raise InputError("expected a list of keys with 't' and one of euler, quat, matrix, axis", file=args.source) from None
+        except InputError as e:
+            raise e.at(file=args.source) from None
+        return np.array(times), np.array(quats), order, Path(args.source).name
+    scene = load_scene(args.source)
+    for obj in scene.objects:
+        for name, tr in obj.tracks.items():
+            if isinstance(tr, OrientationTrack) and (args.track in (None, f"{obj.id}.{name}")):
+                return tr.times, tr.keys, args.order, f"{obj.id}.{name}"
+    raise InputError(f"no orientation track{' ' + args.track if args.track else ''} in the scene", file=args.source)
+
+
+def _cmd_rotations(args) -> int:
+    from .render.rotations import plot_rotations
+
+    times, quats, order, label = _orientation_keys(args)
+    if len(times) < 2:
+        raise InputError("comparing interpolations needs at least two keys", file=args.source)
+    ratios = plot_rotations(times, quats, args.output, euler_order=order, title=label)
+    print("worst max/min angular speed within a segment (1 = constant):")
+    for m, r in ratios.items():
+        print(f"  {m:8s} {r:.4g}")
+    return 0
+
+
 def _cmd_schema(args) -> int:
     from .scene import schema
 
@@ -172,6 +210,18 @@ def build_parser() -> argparse.ArgumentParser:
     ib.add_argument("--ease", default=None, help="easing of the parameter, e.g. ease-in-out or back-out")
     ib.add_argument("--space", default="srgb", help="color space for colors (default: srgb)")
     ib.set_defaults(func=_cmd_inbetween)
+
+    r = sub.add_parser(
+        "rotations",
+        help="compare orientation interpolations",
+        description="For the same orientation keys, plot angular speed and a body axis on the unit sphere under "
+        "euler, matrix, slerp, squad and bspline interpolation, and print each one's max/min angular-speed ratio.",
+    )
+    r.add_argument("source", metavar="SCENE|KEYS", help="a scene with an orientation track, or a JSON/YAML list of orientation keys")
+    r.add_argument("-o", "--output", required=True, help="PNG file to write")
+    r.add_argument("--track", help="OBJECT.TRACK, when the scene has several orientation tracks")
+    r.add_argument("--order", default="YXZ", help="Euler order for the euler method and for euler keys (default YXZ)")
+    r.set_defaults(func=_cmd_rotations)
 
     s = sub.add_parser("schema", help="print the scene-file JSON Schema", description="Print the scene-file JSON Schema.")
     s.set_defaults(func=_cmd_schema)

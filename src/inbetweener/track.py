@@ -41,6 +41,7 @@ MODES = (
     "quadratic-bezier",
 )
 EXTRAPOLATIONS = ("constant", "linear", "cycle", "cycle-offset", "ping-pong")
+CYCLIC = ("cycle", "cycle-offset", "ping-pong")
 SMOOTHINGS = ("none", "continuous-acceleration")  # Blender's F-curve auto-handle smoothing
 SMOOTH_MODES = tuple(m for m in MODES if m != "step")
 
@@ -85,9 +86,11 @@ class Key:
     period: float | None = None
 
 
-def _extrapolation_pair(extrapolation) -> tuple[str, str]:
+def extrapolation_pair(extrapolation) -> tuple[str, str]:
     if isinstance(extrapolation, str):
         pair = (extrapolation, extrapolation)
+    elif isinstance(extrapolation, tuple) and len(extrapolation) == 2:
+        pair = extrapolation
     elif isinstance(extrapolation, Mapping):
         unknown = set(extrapolation) - {"before", "after"}
         if unknown:
@@ -154,7 +157,7 @@ class Track:
             raise InputError("a track needs at least one key", "keys")
         self.keys = tuple(keys)
         self.interpolation = interpolation
-        self.extrapolation = _extrapolation_pair(extrapolation)
+        self.extrapolation = extrapolation_pair(extrapolation)
         self.ease = ease
         self.alpha = alpha
         self.angle = angle
@@ -245,7 +248,7 @@ class Track:
             self._build_bezier()
         self._build_easing()
         self._end_slopes = (self._end_slope(0), self._end_slope(1))
-        self._cyclic_side = any(m in ("cycle", "cycle-offset", "ping-pong") for m in self.extrapolation)
+        self._cyclic_side = any(m in CYCLIC for m in self.extrapolation)
         plain = not self._bezier_sel.any() and not self._ease_groups
         self._interp_only = plain and self._all_linear and all(m != "linear" for m in self.extrapolation)
         self._ppoly = None
@@ -455,38 +458,7 @@ class Track:
         return v.reshape(shape + self.value_shape)
 
     def _map_time(self, t: np.ndarray):
-        """Map times outside the keys into them for cyclic extrapolation (NaN stays NaN).
-
-        Returns the mapped times, the number of whole periods to offset the value by
-        (``cycle-offset``; else None) and the derivative sign (-1 on mirrored ping-pong laps).
-        """
-        t0, t1 = self.times[0], self.times[-1]
-        period = t1 - t0
-        tm = t.copy()
-        cycles = None
-        sign = np.ones_like(t)
-        if period <= 0:
-            return np.full_like(t, t0), None, sign
-        for side, mask in (("before", t < t0), ("after", t > t1)):
-            mode = self.extrapolation[0 if side == "before" else 1]
-            if mode not in ("cycle", "cycle-offset", "ping-pong") or not mask.any():
-                continue
-            k = np.floor((t[mask] - t0) / period)
-            local = t[mask] - k * period
-            if side == "after":  # the end of a lap belongs to that lap, as in Blender's Cycles modifier
-                at_end = local == t0
-                local = np.where(at_end, t1, local)
-                k = np.where(at_end, k - 1, k)
-            if mode == "ping-pong":
-                odd = np.mod(k, 2) == 1
-                local = np.where(odd, t0 + t1 - local, local)
-                sign[mask] = np.where(odd, -1.0, 1.0)
-            if mode == "cycle-offset":
-                if cycles is None:
-                    cycles = np.zeros_like(t)
-                cycles[mask] = k
-            tm[mask] = local
-        return tm, cycles, sign
+        return map_cyclic_time(t, self.times[0], self.times[-1], self.extrapolation)
 
     def _extend_linear(self, t: np.ndarray, v: np.ndarray, derivative: bool) -> np.ndarray:
         for side, mask in ((0, t < self.times[0]), (1, t > self.times[-1])):
@@ -595,6 +567,40 @@ class Track:
 
     def __repr__(self) -> str:
         return f"Track({len(self.keys)} keys, interpolation={self.interpolation!r}, extrapolation={self.extrapolation!r})"
+
+
+def map_cyclic_time(t: np.ndarray, t0: float, t1: float, extrapolation: tuple[str, str]):
+    """Map times outside [t0, t1] into it for cyclic extrapolation (NaN stays NaN).
+
+    Returns the mapped times, the number of whole periods to offset the value by
+    (``cycle-offset``; else None) and the derivative sign (-1 on mirrored ping-pong laps).
+    """
+    period = t1 - t0
+    tm = t.copy()
+    cycles = None
+    sign = np.ones_like(t)
+    if period <= 0:
+        return np.full_like(t, t0), None, sign
+    for side, mask in (("before", t < t0), ("after", t > t1)):
+        mode = extrapolation[0 if side == "before" else 1]
+        if mode not in ("cycle", "cycle-offset", "ping-pong") or not mask.any():
+            continue
+        k = np.floor((t[mask] - t0) / period)
+        local = t[mask] - k * period
+        if side == "after":  # the end of a lap belongs to that lap, as in Blender's Cycles modifier
+            at_end = local == t0
+            local = np.where(at_end, t1, local)
+            k = np.where(at_end, k - 1, k)
+        if mode == "ping-pong":
+            odd = np.mod(k, 2) == 1
+            local = np.where(odd, t0 + t1 - local, local)
+            sign[mask] = np.where(odd, -1.0, 1.0)
+        if mode == "cycle-offset":
+            if cycles is None:
+                cycles = np.zeros_like(t)
+            cycles[mask] = k
+        tm[mask] = local
+    return tm, cycles, sign
 
 
 def inbetweens(p0, p1, n: int) -> np.ndarray:

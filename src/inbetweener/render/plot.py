@@ -8,6 +8,7 @@ from pathlib import Path
 import numpy as np
 
 from ..color import ColorTrack
+from ..rotation.track import OrientationTrack
 from ..fileio import write_atomic
 from ..scene.load import Scene
 
@@ -29,6 +30,8 @@ def plot_scene(scene: Scene, path: str | Path, samples: int = 600, dpi: int = 10
         ax.grid(alpha=0.3)
         if isinstance(tr, ColorTrack):
             _color_panel(ax, tr, t)
+        elif isinstance(tr, OrientationTrack):
+            _orientation_panel(ax, tr, t)
         elif tr.discrete:
             _discrete_panel(ax, tr, t)
         else:
@@ -71,6 +74,16 @@ def _color_panel(ax, tr: ColorTrack, t):
     ax.plot(tr.times, np.full(len(tr.times), 0.5), "o", ms=6, mfc="white", mec="black")
     ax.set_ylim(0, 1)
     ax.text(0.99, 0.04, f"{tr.space}, hue {tr.hue}", transform=ax.transAxes, ha="right", fontsize=8, color="0.2")
+
+
+def _orientation_panel(ax, tr: OrientationTrack, t):
+    q = tr(t)
+    for j, name in enumerate("wxyz"):
+        line, = ax.plot(t, q[:, j], lw=1.4, label=name)
+        ax.plot(tr.times, tr(tr.times)[:, j], "o", ms=4, color=line.get_color(), mec="black", mew=0.5)
+    ax.set_ylim(-1.05, 1.05)
+    ax.legend(fontsize=7, loc="upper left", ncol=4)
+    ax.text(0.99, 0.04, f"quaternion, {tr.interpolation}", transform=ax.transAxes, ha="right", fontsize=8, color="0.3")
 
 
 def _discrete_panel(ax, tr, t):

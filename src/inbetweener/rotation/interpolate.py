@@ -94,6 +94,30 @@ def catmull_rom(q_prev, q0, q1, q_next, u) -> np.ndarray:
 
 
 
+def kochanek_bartels_controls(q: np.ndarray, tension, continuity, bias) -> tuple[np.ndarray, np.ndarray]:
+    """Inner Bézier control points of Kochanek–Bartels segments on S³ (per-key T, C, B).
+
+    The TCB tangents are formed in the tangent space of each key from g0 = log(q_{i-1}⁻¹ q_i)
+    and g1 = log(q_i⁻¹ q_{i+1}); segment i is the quaternion Bézier q_i, q_i exp(TS_i/3),
+    q_{i+1} exp(-TD_{i+1}/3), q_{i+1}.  With T = C = B = 0 the tangent is (g0 + g1)/2.
+    """
+    ext = reflect_ends(q)
+    n = len(q)
+    T, C, B = (np.broadcast_to(np.asarray(a, float), (n,))[:, None] for a in (tension, continuity, bias))
+    g0 = log_between(ext[:-2], ext[1:-1])
+    g1 = log_between(ext[1:-1], ext[2:])
+    outgoing = (1 - T) * (1 + C) * (1 + B) / 2 * g0 + (1 - T) * (1 - C) * (1 - B) / 2 * g1
+    incoming = (1 - T) * (1 - C) * (1 + B) / 2 * g0 + (1 - T) * (1 + C) * (1 - B) / 2 * g1
+    after = qt.mul(q, qt.exp(outgoing / 3))  # leaving key i
+    before = qt.mul(q, qt.exp(-incoming / 3))  # arriving at key i
+    return after, before
+
+
+def log_between(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """log(a⁻¹ b): the half-angle rotation vector from a to b, in a's frame."""
+    return qt.log(qt.mul(qt.conjugate(a), b))
+
+
 def reflect_ends(q: np.ndarray) -> np.ndarray:
     """Phantom keys q_{-1} = q_0 (q_1⁻¹ q_0) and q_n = q_{n-1} (q_{n-2}⁻¹ q_{n-1})."""
     first = qt.mul(q[0], qt.mul(qt.conjugate(q[1]), q[0]))

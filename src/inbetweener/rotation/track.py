@@ -1,8 +1,9 @@
 """Orientation tracks: quaternion keys at times, interpolated without flips.
 
 ``OrientationTrack(times, quats, interpolation="slerp")(t) -> (..., 4)`` unit quaternions
-(w, x, y, z), canonical (w >= 0).  Keys are canonicalized into one hemisphere first, so no
-segment takes the long way round.
+(w, x, y, z).  Keys are canonicalized into one hemisphere first (each key's sign chosen
+nearest its predecessor), so no segment takes the long way round, and the result's sign
+follows the curve continuously in time — baked samples have no sign jumps.
 """
 
 from __future__ import annotations
@@ -13,20 +14,22 @@ import numpy as np
 
 from ..easing import easing as _easing
 from ..errors import InputError
-from ..track import Key, Track
+from ..track import CYCLIC, Key, Track, extrapolation_pair, map_cyclic_time
 from . import convert
 from . import interpolate as it
 from . import kernels
 from . import quaternion as qt
 
-MODES = ("slerp", "nlerp", "squad", "catmull-rom", "bspline", "expmap", "euler", "matrix")
+MODES = ("slerp", "nlerp", "squad", "catmull-rom", "kochanek-bartels", "bspline", "expmap", "euler", "matrix")
 
 
 class OrientationTrack:
     """Quaternion keys and an interpolation mode (see :data:`MODES`).
 
     * ``slerp``/``nlerp``: per segment; ``squad``: Shoemake's C1 spline through the keys;
-    * ``catmull-rom``: uniform, by slerp pyramids; ``bspline``: the C2 cumulative B-spline
+    * ``catmull-rom``: uniform, by slerp pyramids; ``kochanek-bartels``: TCB tangents
+      (``tension``, ``continuity``, ``bias``, one value or one per key) on quaternion Bézier
+      segments; ``bspline``: the C2 cumulative B-spline
       (Kim, Kim and Shin 1995), ``bspline_fit`` ``"approximating"`` or ``"interpolating"``;
     * ``expmap``: rotation vectors relative to the first key, interpolated as a Catmull-Rom
       track (or ``rotvecs`` given by the caller, for keys that spin more than half a turn);
@@ -45,6 +48,11 @@ class OrientationTrack:
         bspline_fit: str = "approximating",
         euler_order: str = "YXZ",
         rotvecs=None,
+        extrapolation="constant",
+        spins=None,
+        tension=0.0,
+        continuity=0.0,
+        bias=0.0,
     ):
         if interpolation not in MODES:
             raise InputError(f"unknown orientation interpolation {interpolation!r}; expected one of {', '.join(MODES)}", "interpolation")
@@ -59,12 +67,31 @@ class OrientationTrack:
             raise InputError(f"expected {t.size} quaternions, got shape {list(q.shape)}", "keys")
         self.times = t
         self.keys = qt.canonicalize(q / qt.norm(q)[:, None])
+        self.value_shape = (4,)  # baked as (w, x, y, z)
+        self.discrete = False
+        self.extrapolation = extrapolation_pair(extrapolation)
+        self._spins = None
+        if spins is not None and t.size > 1:
+            v = np.asarray(spins, dtype=float)
+            if v.shape != (t.size - 1, 3):
+                raise InputError(f"expected one spin (rotation vector or NaNs) per segment, got shape {list(v.shape)}", "spins")
+            keyed = ~np.isnan(v).any(axis=1)
+            if keyed.any():
+                turns = np.linalg.norm(np.nan_to_num(v), axis=1)
+                if interpolation != "slerp" and np.any(turns[keyed] > np.pi + 1e-9):
+                    raise InputError(
+                        f"keys turn {np.degrees(turns.max()):.4g}° in one segment; only 'slerp' follows turns of more "
+                        "than half a revolution as keyed", "interpolation",
+                    )
+                if interpolation == "slerp":
+                    self._spins = (keyed, np.nan_to_num(v))
         self.interpolation = interpolation
         self.bspline_fit = bspline_fit
         n = t.size
         if eases is not None and len(eases) != max(n - 1, 0):
             raise InputError(f"expected one ease per segment ({n - 1}), got {len(eases)}", "eases")
         self._eases = [None if e in (None, "linear") else _easing(e, duration=float(t[i + 1] - t[i])) for i, e in enumerate(eases or [])]
+        self._cyclic = False
         if n == 1:
             return
         q = self.keys
@@ -77,6 +104,8 @@ class OrientationTrack:
             self._slerp_controls = kernels.SlerpSegments(c[:-1], c[1:])
         elif interpolation == "catmull-rom":
             self._ext = it.reflect_ends(self.keys)
+        elif interpolation == "kochanek-bartels":
+            self._kb = it.kochanek_bartels_controls(self.keys, tension, continuity, bias)
         elif interpolation == "bspline":
             if bspline_fit not in ("approximating", "interpolating"):
                 raise InputError(f"unknown bspline fit {bspline_fit!r}; expected 'approximating' or 'interpolating'", "bspline")
@@ -94,16 +123,28 @@ class OrientationTrack:
             self._euler = e[:1] + np.concatenate([np.zeros((1, 3)), np.cumsum(_wrap(np.diff(e, axis=0)), axis=0)])
         elif interpolation == "matrix":
             self._matrices = convert.to_matrix(self.keys)
+        self._cyclic = any(m in CYCLIC for m in self.extrapolation)
+        self._lap = qt.mul(self.keys[-1], qt.conjugate(self.keys[0]))  # the turn of one whole lap
+        self._end_omega = (np.zeros(3), np.zeros(3))
+        if "linear" in self.extrapolation:
+            self._end_omega = tuple(self._omega_inside(np.array([end]))[0] for end in (t[0], t[-1]))
 
     def __call__(self, times) -> np.ndarray:
         t = np.asarray(times, dtype=float)
         shape = t.shape
-        out = self._evaluate(t.reshape(-1))
+        t = t.reshape(-1)
+        x = self.times
+        tm, cycles, _ = map_cyclic_time(t, x[0], x[-1], self.extrapolation) if self._cyclic else (t, None, None)
+        out = self._evaluate(np.clip(tm, x[0], x[-1]))
         if isinstance(out, list):  # component arrays from a kernel
-            sign = np.where(out[0] < 0, -1.0, 1.0)
-            out = np.stack([c * sign for c in out], axis=-1)
-        else:
-            out = np.where(out[..., :1] < 0, -out, out)
+            out = np.stack(out, axis=-1)
+        if cycles is not None:  # each lap on, turned once more by the whole curve's turn
+            out = qt.mul(qt.power(self._lap, cycles), out)
+        for side, mask in ((0, t < x[0]), (1, t > x[-1])):
+            if self.extrapolation[side] == "linear" and mask.any():
+                end = x[0] if side == 0 else x[-1]
+                w = self._end_omega[side]
+                out[mask] = qt.mul(qt.exp(np.outer(t[mask] - end, w) / 2), self.keys[0 if side == 0 else -1])
         return out.reshape(shape + (4,))
 
     def _segments(self, t: np.ndarray):
@@ -125,7 +166,14 @@ class OrientationTrack:
         i, u = self._segments(t)
         q, mode = self.keys, self.interpolation
         if mode == "slerp":
-            return self._slerp(i, u)
+            out = self._slerp(i, u)
+            if self._spins is not None:  # keyed multi-turn segments: exp(u v / 2) q_i, unreduced
+                keyed, v = self._spins
+                m = keyed[i]
+                if m.any():
+                    out = np.stack(out, axis=-1)
+                    out[m] = qt.mul(qt.exp(u[m, None] * v[i[m]] / 2), q[i[m]])
+            return out
         if mode == "nlerp":
             return it.nlerp(q[i], q[i + 1], u)
         if mode == "squad":
@@ -135,20 +183,26 @@ class OrientationTrack:
             return it.catmull_rom(e[i], e[i + 1], e[i + 2], e[i + 3], u)
         if mode == "bspline":
             return self._bspline(i, u)
+        if mode == "kochanek-bartels":
+            after, before = self._kb
+            return it.bezier(np.stack([q[i], after[i], before[i + 1], q[i + 1]]), u)
         if mode == "expmap":
             tt = self.times[i] + u * (self.times[i + 1] - self.times[i])
-            return qt.mul(self._ref, convert.from_rotvec(self._rotvec_track(tt)))
-        if mode == "euler":
+            out = qt.mul(self._ref, convert.from_rotvec(self._rotvec_track(tt)))
+        elif mode == "euler":
             e = self._euler
-            return convert.from_euler(it.euler_lerp(e[i], e[i + 1], u), self._order)
-        m = self._matrices
-        return convert.from_matrix(it.matrix_lerp(m[i], m[i + 1], u, orthonormalize=True))
+            out = convert.from_euler(it.euler_lerp(e[i], e[i + 1], u), self._order)
+        else:
+            m = self._matrices
+            out = convert.from_matrix(it.matrix_lerp(m[i], m[i + 1], u, orthonormalize=True))
+        # these schemes leave the quaternion's sign free: keep it on the keys' side, continuous
+        return np.where((qt.dot(out, q[i]) < 0)[..., None], -out, out)
 
     def angular_velocity(self, times) -> np.ndarray:
         """World-frame angular velocity ω = 2 (dq/dt) q* (rad per time unit), (..., 3).
 
-        Slerp is differentiated analytically (constant ω per segment times the ease's slope);
-        the other schemes by a fourth-order central difference inside each segment.
+        Slerp is differentiated analytically (constant ω per segment); eased segments and the
+        other schemes by a fourth-order central difference inside each segment.
         """
         t = np.asarray(times, dtype=float)
         shape = t.shape
@@ -156,25 +210,40 @@ class OrientationTrack:
         x = self.times
         if x.size == 1:
             return np.zeros(shape + (3,))
+        tm, cycles, sign = map_cyclic_time(t, x[0], x[-1], self.extrapolation) if self._cyclic else (t, None, None)
+        out = self._omega_inside(np.clip(tm, x[0], x[-1]))
+        if sign is not None:
+            out *= sign[:, None]
+        if cycles is not None:
+            out = qt.rotate(qt.power(self._lap, cycles), out)
+        for side, mask in ((0, t < x[0]), (1, t > x[-1])):
+            if mask.any() and self.extrapolation[side] not in CYCLIC:
+                out[mask] = self._end_omega[side] if self.extrapolation[side] == "linear" else 0.0
+        return out.reshape(shape + (3,))
+
+    def _omega_inside(self, t: np.ndarray) -> np.ndarray:
+        x = self.times
         if self.interpolation == "slerp" and not any(e is not None for e in self._eases):
             s = np.interp(t, x, np.arange(x.size, dtype=float))
             i = np.minimum(s.astype(np.intp), x.size - 2)
-            rel = it._shorter(self.keys[:-1], self.keys[1:])
-            w = 2 * qt.log(qt.mul(rel, qt.conjugate(self.keys[:-1]))) / np.diff(x)[:, None]
-            out = w[i]
-            out[(t < x[0]) | (t > x[-1])] = 0.0
-            return out.reshape(shape + (3,))
+            w = 2 * qt.log(qt.mul(self.keys[1:], qt.conjugate(self.keys[:-1])))
+            if self._spins is not None:
+                keyed, v = self._spins
+                w = np.where(keyed[:, None], v, w)
+            return (w / np.diff(x)[:, None])[i]
         i = np.clip(np.searchsorted(x, t, side="right") - 1, 0, x.size - 2)
         lo, hi = x[i], x[i + 1]
         h = 1e-3 * (hi - lo)
         tc = np.clip(t, lo + 2 * h, hi - 2 * h)  # stay inside the segment: one-sided at keys
-        q = [self(tc + k * h) for k in (-2, -1, 1, 2)]
-        q0 = self(tc)
+        q0 = self._inside(tc)
+        q = [self._inside(tc + k * h) for k in (-2, -1, 1, 2)]
         q = [np.where((qt.dot(a, q0) < 0)[..., None], -a, a) for a in q]
         dq = (q[0] - 8 * q[1] + 8 * q[2] - q[3]) / (12 * h[:, None])
-        out = 2 * qt.mul(dq, qt.conjugate(q0))[..., 1:]
-        out[(t < x[0]) | (t > x[-1])] = 0.0
-        return out.reshape(shape + (3,))
+        return 2 * qt.mul(dq, qt.conjugate(q0))[..., 1:]
+
+    def _inside(self, t: np.ndarray) -> np.ndarray:
+        out = self._evaluate(t)
+        return np.stack(out, axis=-1) if isinstance(out, list) else out
 
 
 def _wrap(a):

@@ -9,6 +9,7 @@ import json
 import numpy as np
 
 from ..color import ColorTrack
+from ..rotation.track import OrientationTrack
 from .load import Scene
 
 _COLOR_CHANNELS = ("r", "g", "b", "a")
@@ -39,9 +40,9 @@ def to_csv(baked: dict, scene: Scene) -> str:
                 columns.append((label, data))
                 continue
             flat = np.asarray(data, dtype=float).reshape(len(data), -1)
-            is_color = isinstance(track, ColorTrack)
+            names = _COLOR_CHANNELS if isinstance(track, ColorTrack) else "wxyz" if isinstance(track, OrientationTrack) else None
             for j in range(flat.shape[1]):
-                suffix = _COLOR_CHANNELS[j] if is_color else str(j)
+                suffix = names[j] if names else str(j)
                 columns.append((f"{label}.{suffix}", flat[:, j].tolist()))
     buf = io.StringIO()
     w = csv.writer(buf, lineterminator="\n")

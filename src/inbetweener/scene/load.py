@@ -17,7 +17,10 @@ import yaml
 
 from ..color import ColorTrack, is_color
 from ..errors import InputError
-from ..track import MODES, SMOOTHINGS, Handle, Key, Track
+from ..rotation.keys import KEY_FORMS, key_quaternion, keyed_turn
+from ..rotation.track import MODES as ORIENTATION_MODES
+from ..rotation.track import OrientationTrack
+from ..track import MODES, SMOOTHINGS, Handle, Key, Track, extrapolation_pair
 
 SCENE_VERSION = 1
 
@@ -30,6 +33,10 @@ _KEY_FIELDS = {
     "tension", "continuity", "bias", "control", "back", "amplitude", "period",
 }
 _HANDLE_FIELDS = {"type", "dt", "dv"}
+_ORIENTATION_TRACK_FIELDS = {
+    "type", "keys", "interpolation", "extrapolation", "ease", "order", "degrees", "bspline", "tension", "continuity", "bias",
+}
+_ORIENTATION_KEY_FIELDS = {"t", "euler", "order", "degrees", "quat", "matrix", "axis", "angle", "ease"}
 _SCENE_FIELDS = {"inbetweener", "fps", "duration", "objects", "name", "$schema"}
 _OBJECT_FIELDS = {"id", "tracks"}
 
@@ -227,9 +234,60 @@ def _key(k: Any, path: str, track_mode: str) -> Key:
     return Key(t, k["v"], interpolation=mode, ease=ease, left=left, right=right, **extra)
 
 
+def _is_orientation(spec: Mapping) -> bool:
+    if spec.get("type") == "orientation":
+        return True
+    keys = spec.get("keys")
+    return isinstance(keys, list) and any(isinstance(k, Mapping) and any(f in k for f in KEY_FORMS) for k in keys)
+
+
+def build_orientation_track(spec: Mapping, path: str = "") -> OrientationTrack:
+    """An orientation track: keys as Euler angles, quaternions, matrices or axis–angle."""
+    _unknown(spec, _ORIENTATION_TRACK_FIELDS, path)
+    if spec.get("type", "orientation") != "orientation":
+        raise InputError(f"unknown track type {spec['type']!r}; expected 'orientation'", _join(path, "type"))
+    keys_raw = spec.get("keys")
+    if not isinstance(keys_raw, list) or not keys_raw:
+        raise InputError("expected a non-empty list of keys", _join(path, "keys"))
+    mode = _string(spec.get("interpolation", "slerp"), _join(path, "interpolation"), ORIENTATION_MODES)
+    order = spec.get("order", "YXZ")
+    degrees = spec.get("degrees", True)
+    if not isinstance(degrees, bool):
+        raise InputError(f"expected true or false, got {_kind(degrees)}", _join(path, "degrees"))
+    times, quats, turns, eases = [], [], [], []
+    track_ease = _string(spec["ease"], _join(path, "ease")) if "ease" in spec else None
+    for i, k in enumerate(keys_raw):
+        kp = f"{_join(path, 'keys')}[{i}]"
+        k = _mapping(k, kp, "a key object with 't' and one of euler, quat, matrix, axis")
+        _unknown(k, _ORIENTATION_KEY_FIELDS, kp)
+        if "t" not in k:
+            raise InputError("missing field 't'", _join(kp, "t"))
+        times.append(_number(k["t"], _join(kp, "t")))
+        q, turn = key_quaternion(k, order, degrees, kp)
+        quats.append(q)
+        turns.append(turn)
+        eases.append(_string(k["ease"], _join(kp, "ease")) if "ease" in k else track_ease)
+    spins = np.full((max(len(times) - 1, 0), 3), np.nan)
+    for i in range(len(times) - 1):
+        v = keyed_turn(turns[i], turns[i + 1])
+        if v is not None:
+            spins[i] = v
+    try:
+        extrapolation = extrapolation_pair(spec.get("extrapolation", "constant"))
+        return OrientationTrack(
+            times, np.array(quats), mode, eases=eases[:-1], extrapolation=extrapolation, spins=spins,
+            bspline_fit=spec.get("bspline", "approximating"), euler_order=order if isinstance(order, str) else "YXZ",
+            **{name: _number(spec[name], _join(path, name)) for name in ("tension", "continuity", "bias") if name in spec},
+        )
+    except InputError as e:
+        raise e.at(path) from None
+
+
 def build_track(spec: Any, path: str = ""):
-    """One track from its scene description (a mapping); returns a Track or ColorTrack."""
+    """One track from its scene description (a mapping): a Track, ColorTrack or OrientationTrack."""
     spec = _mapping(spec, path, "a track object with 'keys'")
+    if _is_orientation(spec):
+        return build_orientation_track(spec, path)
     _unknown(spec, _TRACK_FIELDS, path)
     keys_raw = spec.get("keys")
     if not isinstance(keys_raw, list) or not keys_raw:

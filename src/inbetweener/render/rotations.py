@@ -1,0 +1,71 @@
+"""The orientation comparison figure: angular speed over time and a body axis on the unit sphere,
+for the same keys under euler, matrix, slerp, squad and bspline interpolation."""
+
+from __future__ import annotations
+
+import io
+from pathlib import Path
+
+import numpy as np
+
+from ..fileio import write_atomic
+from ..rotation import quaternion as qt
+from ..rotation.track import OrientationTrack
+
+METHODS = ("euler", "matrix", "slerp", "squad", "bspline")
+
+
+def speed_ratios(times: np.ndarray, keys: np.ndarray, euler_order: str = "YXZ", samples: int = 400) -> dict[str, float]:
+    """Worst max/min angular-speed ratio inside one segment, per method (1 = constant speed)."""
+    out = {}
+    for m in METHODS:
+        tr = OrientationTrack(times, keys, m, euler_order=euler_order)
+        worst = 1.0
+        for a, b in zip(times[:-1], times[1:]):
+            ts = np.linspace(a, b, samples)[1:-1]
+            s = np.linalg.norm(tr.angular_velocity(ts), axis=-1)
+            if s.max() > 1e-12:
+                worst = max(worst, s.max() / max(s.min(), 1e-300))
+        out[m] = worst
+    return out
+
+
+def plot_rotations(times, keys, path: str | Path, euler_order: str = "YXZ", axis=(0.0, 0.0, 1.0), title: str = "") -> dict[str, float]:
+    """Draw the comparison to ``path`` (PNG, written atomically); returns :func:`speed_ratios`."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    times = np.asarray(times, dtype=float)
+    t = np.linspace(times[0], times[-1], 800)
+    fig = plt.figure(figsize=(12, 5.2), layout="constrained")
+    ax1 = fig.add_subplot(1, 2, 1)
+    ax2 = fig.add_subplot(1, 2, 2, projection="3d")
+    u, v = np.meshgrid(np.linspace(0, 2 * np.pi, 37), np.linspace(0, np.pi, 19))
+    ax2.plot_wireframe(np.cos(u) * np.sin(v), np.sin(u) * np.sin(v), np.cos(v), color="0.85", lw=0.4)
+    ratios = speed_ratios(times, keys, euler_order)
+    for m in METHODS:
+        tr = OrientationTrack(times, keys, m, euler_order=euler_order)
+        speed = np.degrees(np.linalg.norm(tr.angular_velocity(t), axis=-1))
+        line, = ax1.plot(t, speed, lw=1.5, label=f"{m}  (max/min {ratios[m]:.3g})")
+        p = qt.rotate(tr(t), np.asarray(axis, dtype=float))
+        ax2.plot(p[:, 0], p[:, 1], p[:, 2], color=line.get_color(), lw=1.5)
+    k = qt.rotate(keys, np.asarray(axis, dtype=float))
+    ax2.scatter(k[:, 0], k[:, 1], k[:, 2], color="black", s=18, depthshade=False)
+    for tk in times:
+        ax1.axvline(tk, color="0.8", lw=0.8, zorder=0)
+    ax1.set_xlabel("time")
+    ax1.set_ylabel("angular speed (°/time unit)")
+    ax1.set_title("angular speed: constant within a segment only for slerp", fontsize=10)
+    ax1.legend(fontsize=8)
+    ax1.grid(alpha=0.3)
+    ax2.set_title(f"path of the body axis {tuple(axis)} on the unit sphere", fontsize=10)
+    ax2.set_box_aspect((1, 1, 1))
+    if title:
+        fig.suptitle(title, fontsize=11)
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=100)
+    plt.close(fig)
+    write_atomic(path, buf.getvalue())
+    return ratios
