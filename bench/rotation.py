@@ -10,28 +10,17 @@ from __future__ import annotations
 
 import os
 import sys
-import time
 
 import numpy as np
 from scipy.spatial.transform import Rotation as R
 from scipy.spatial.transform import RotationSpline, Slerp
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "src"))
+sys.path.insert(0, os.path.dirname(__file__))
+from timing import best_times  # noqa: E402
 from inbetweener import rotation as rot  # noqa: E402
 
 N_KEYS, N_SAMPLES, REPEAT = 1_000, 1_000_000, 3
-
-
-def best_times(ours, peer, repeat=REPEAT):
-    """Best of ``repeat``, ours and the peer timed alternately."""
-    ours(), peer()
-    best = [float("inf"), float("inf")]
-    for _ in range(repeat):
-        for j, fn in enumerate((ours, peer)):
-            t0 = time.perf_counter()
-            fn()
-            best[j] = min(best[j], time.perf_counter() - t0)
-    return best
 
 
 def main() -> None:
@@ -56,7 +45,7 @@ def main() -> None:
     print(f"{N_KEYS} keys, {N_SAMPLES:,} samples, best of {REPEAT}; ratio = peer time / our time (> 1: we are faster)")
     print(f"{'case':22s} {'ours Msamples/s':>16s} {'peer Msamples/s':>16s} {'ratio':>7s}  peer")
     for name, ours, peer_name, peer in cases:
-        a, b = best_times(ours, peer)
+        a, b = best_times(ours, peer, REPEAT)
         print(f"{name:22s} {N_SAMPLES / a / 1e6:16.2f} {N_SAMPLES / b / 1e6:16.2f} {b / a:7.2f}  {peer_name}")
 
 

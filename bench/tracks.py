@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import os
 import sys
-import time
 
 os.environ.setdefault("OMP_NUM_THREADS", "1")
 
@@ -19,22 +18,11 @@ import numpy as np  # noqa: E402
 from scipy.interpolate import CubicSpline, PchipInterpolator  # noqa: E402
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "src"))
+sys.path.insert(0, os.path.dirname(__file__))
+from timing import best_times  # noqa: E402
 from inbetweener import Handle, Key, Track  # noqa: E402
 
 N_KEYS, N_SAMPLES, REPEAT = 1_000, 1_000_000, 5
-
-
-def best_times(ours, peer, repeat=REPEAT):
-    """Best-of-``repeat`` seconds of both, timed alternately so that drift in the machine's
-    speed (frequency scaling, a busy neighbour) hits both alike."""
-    ours(), peer()  # warm up
-    best = [float("inf"), float("inf")]
-    for _ in range(repeat):
-        for j, fn in enumerate((ours, peer)):
-            t0 = time.perf_counter()
-            fn()
-            best[j] = min(best[j], time.perf_counter() - t0)
-    return best
 
 
 def newton_bezier_peer(track: Track):
@@ -94,7 +82,7 @@ def main() -> None:
             if name.startswith("bezier"):
                 err = np.abs(track(ts[:1000]) - peer(ts[:1000])).max()
                 assert err < 1e-6, f"peer disagrees with the track by {err}"
-            ours, theirs = best_times(lambda: track(ts), lambda: peer(ts))
+            ours, theirs = best_times(lambda: track(ts), lambda: peer(ts), REPEAT)
             print(f"{name:24s} {order:9s} {N_SAMPLES / ours / 1e6:16.1f} {N_SAMPLES / theirs / 1e6:16.1f} {theirs / ours:7.2f}  {peer_name}")
 
 

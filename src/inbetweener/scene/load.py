@@ -126,6 +126,16 @@ def _mapping(x, path: str, what: str) -> Mapping:
     return x
 
 
+def _record(x, path: str, what: str, allowed: set, required: tuple = ()) -> Mapping:
+    """A JSON object with only ``allowed`` fields and every ``required`` one."""
+    x = _mapping(x, path, what)
+    _unknown(x, allowed, path)
+    for name in required:
+        if name not in x:
+            raise InputError(f"missing field {name!r}", _join(path, name))
+    return x
+
+
 def _kind(x) -> str:
     return {dict: "an object", list: "a list", str: "a string", bool: "a boolean", type(None): "null"}.get(
         type(x), type(x).__name__
@@ -166,10 +176,7 @@ def _scene(doc: Any, name: str | None) -> Scene:
     last_key = 0.0
     for i, o in enumerate(objects_raw):
         path = f"objects[{i}]"
-        o = _mapping(o, path, "an object with 'id' and 'tracks'")
-        _unknown(o, _OBJECT_FIELDS, path)
-        if "id" not in o:
-            raise InputError("missing field 'id'", _join(path, "id"))
+        o = _record(o, path, "an object with 'id' and 'tracks'", _OBJECT_FIELDS, ("id",))
         oid = _string(o["id"], _join(path, "id"))
         if oid in seen:
             raise InputError(f"duplicate object id {oid!r}", _join(path, "id"))
@@ -189,8 +196,7 @@ def _scene(doc: Any, name: str | None) -> Scene:
 
 
 def _handle(h: Any, path: str) -> Handle:
-    h = _mapping(h, path, "a handle object with 'type' (and 'dt', 'dv' for free/aligned)")
-    _unknown(h, _HANDLE_FIELDS, path)
+    h = _record(h, path, "a handle object with 'type' (and 'dt', 'dv' for free/aligned)", _HANDLE_FIELDS)
     htype = _string(h.get("type", "auto-clamped"), _join(path, "type"), ("free", "aligned", "vector", "auto", "auto-clamped"))
     dt = _number(h["dt"], _join(path, "dt")) if "dt" in h else None
     try:
@@ -200,11 +206,7 @@ def _handle(h: Any, path: str) -> Handle:
 
 
 def _key(k: Any, path: str, track_mode: str) -> Key:
-    k = _mapping(k, path, "a key object with 't' and 'v'")
-    _unknown(k, _KEY_FIELDS, path)
-    for req in ("t", "v"):
-        if req not in k:
-            raise InputError(f"missing field {req!r}", _join(path, req))
+    k = _record(k, path, "a key object with 't' and 'v'", _KEY_FIELDS, ("t", "v"))
     t = _number(k["t"], _join(path, "t"))
     mode = k.get("interpolation")
     if mode is not None:
@@ -258,10 +260,7 @@ def build_orientation_track(spec: Mapping, path: str = "") -> OrientationTrack:
     track_ease = _string(spec["ease"], _join(path, "ease")) if "ease" in spec else None
     for i, k in enumerate(keys_raw):
         kp = f"{_join(path, 'keys')}[{i}]"
-        k = _mapping(k, kp, "a key object with 't' and one of euler, quat, matrix, axis")
-        _unknown(k, _ORIENTATION_KEY_FIELDS, kp)
-        if "t" not in k:
-            raise InputError("missing field 't'", _join(kp, "t"))
+        k = _record(k, kp, "a key object with 't' and one of euler, quat, matrix, axis", _ORIENTATION_KEY_FIELDS, ("t",))
         times.append(_number(k["t"], _join(kp, "t")))
         q, turn = key_quaternion(k, order, degrees, kp)
         quats.append(q)
