@@ -38,17 +38,25 @@ def _canonical(q: np.ndarray) -> np.ndarray:
 
 # --------------------------------------------------------------------------- matrices
 def to_matrix(q) -> np.ndarray:
-    """Unit quaternions (..., 4) -> rotation matrices (..., 3, 3)."""
-    q = qt.normalize(q)
-    w, x, y, z = np.moveaxis(q, -1, 0)
-    return np.stack(
-        [
-            np.stack([1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)], axis=-1),
-            np.stack([2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)], axis=-1),
-            np.stack([2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)], axis=-1),
-        ],
-        axis=-2,
-    )
+    """Quaternions (..., 4) -> rotation matrices (..., 3, 3); non-unit input is scaled by 2/|q|²."""
+    q = qt.as_quat(q)
+    w, x, y, z = (q[..., k] for k in range(4))
+    s = 2.0 / (w * w + x * x + y * y + z * z)
+    out = np.empty(q.shape[:-1] + (3, 3))
+    xs, ys, zs = x * s, y * s, z * s
+    wx, wy, wz = w * xs, w * ys, w * zs
+    xx, xy, xz = x * xs, x * ys, x * zs
+    yy, yz, zz = y * ys, y * zs, z * zs
+    out[..., 0, 0] = 1 - (yy + zz)
+    out[..., 0, 1] = xy - wz
+    out[..., 0, 2] = xz + wy
+    out[..., 1, 0] = xy + wz
+    out[..., 1, 1] = 1 - (xx + zz)
+    out[..., 1, 2] = yz - wx
+    out[..., 2, 0] = xz - wy
+    out[..., 2, 1] = yz + wx
+    out[..., 2, 2] = 1 - (xx + yy)
+    return out
 
 
 def to_matrix4(q) -> np.ndarray:
@@ -180,9 +188,19 @@ def from_euler(angles, seq: str, degrees: bool = False) -> np.ndarray:
         raise InputError("Euler angles must be finite")
     if degrees:
         a = np.radians(a)
-    q1, q2, q3 = (_elementary(ax, a[..., k]) for k, ax in enumerate(axes))
-    q = qt.mul(qt.mul(q1, q2), q3) if intrinsic else qt.mul(qt.mul(q3, q2), q1)
-    return q
+    # the product of three elementary rotations, on component arrays (no stacking in between)
+    half = a / 2
+    c, s_ = np.cos(half), np.sin(half)
+    elem = []
+    for k, ax in enumerate(axes):
+        comp = [c[..., k], 0.0, 0.0, 0.0]
+        comp[1 + ax] = s_[..., k]
+        elem.append(comp)
+    first, second, third = elem if intrinsic else elem[::-1]
+    w, x, y, z = qt.mul_components(qt.mul_components(first, second), third)
+    out = np.empty(a.shape[:-1] + (4,))
+    out[..., 0], out[..., 1], out[..., 2], out[..., 3] = w, x, y, z
+    return out
 
 
 def to_euler(q, seq: str, degrees: bool = False, return_lock: bool = False):

@@ -10,18 +10,6 @@ from . import quaternion as qt
 _SMALL = 1e-6
 
 
-def mul4(a, b):
-    """Hamilton product on component tuples (w, x, y, z)."""
-    aw, ax, ay, az = a
-    bw, bx, by, bz = b
-    return (
-        aw * bw - ax * bx - ay * by - az * bz,
-        aw * bx + ax * bw + ay * bz - az * by,
-        aw * by - ax * bz + ay * bw + az * bx,
-        aw * bz + ax * by - ay * bx + az * bw,
-    )
-
-
 class SlerpSegments:
     """slerp between consecutive quaternions q[i], q[i+1] (already in one hemisphere)."""
 
@@ -87,5 +75,5 @@ class BsplineSegments:
             ang = basis[j] * self.angles[j].take(i)
             s = np.sin(ang)
             e = (np.cos(ang), s * self.axes[j][0].take(i), s * self.axes[j][1].take(i), s * self.axes[j][2].take(i))
-            q = mul4(q, e)
+            q = qt.mul_components(q, e)
         return list(q)
