@@ -107,7 +107,7 @@ def test_angular_velocity_matches_the_rotation_rate(mode):
     h = 1e-6  # independent check: the world-frame rotation from t-h to t+h is exp(ω·2h)
     rel = rot.mul(tr(ts + h), rot.conjugate(tr(ts - h)))
     rel = np.where(rel[:, :1] < 0, -rel, rel)
-    np.testing.assert_allclose(w, rot.to_rotvec(rel) / (2 * h), atol=2e-5, rtol=1e-5)
+    np.testing.assert_allclose(w, rot.to_rotvec(rel) / (2 * h), atol=1e-6, rtol=1e-6)
 
 
 def test_slerp_angular_velocity_is_constant_per_segment():
@@ -194,3 +194,15 @@ def test_kochanek_bartels_on_quaternions():
     assert np.linalg.norm(tight.angular_velocity(even[1:-1] + 1e-3), axis=-1).max() < 0.05
     corner = rot.OrientationTrack(even, KEYS, "kochanek-bartels", continuity=-1.0)
     assert _jump(corner, even[1:-1], 1) > 0.05
+
+
+@pytest.mark.parametrize("mode", ["slerp", "bspline", "squad", "euler"])
+def test_angular_velocity_of_eased_segments(mode):
+    eases = ["ease-in-out", None, "back-out"] + [None] * 8
+    tr = rot.OrientationTrack(T, KEYS, mode, eases=eases)
+    ts = np.linspace(T[0] + 0.02, T[3] - 0.02, 97)
+    ts = ts[np.min(np.abs(ts[:, None] - T[None, :]), axis=1) > 2e-2]
+    h = 1e-6
+    rel = rot.mul(tr(ts + h), rot.conjugate(tr(ts - h)))
+    rel = np.where(rel[:, :1] < 0, -rel, rel)
+    np.testing.assert_allclose(tr.angular_velocity(ts), rot.to_rotvec(rel) / (2 * h), atol=1e-5, rtol=1e-5)

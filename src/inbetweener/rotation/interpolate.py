@@ -16,7 +16,19 @@ _NLERP_BELOW = 1e-6  # half-angle (rad) under which slerp falls back to normaliz
 
 def _shorter(q0: np.ndarray, q1: np.ndarray) -> np.ndarray:
     """q1 or -q1, whichever is nearer q0 (the chapter's test); a tie (dot = 0) keeps q1."""
-    return np.where((qt.dot(q0, q1) < 0)[..., None], -q1, q1)
+    return np.where((np.einsum("...i,...i->...", q0, q1).real < 0)[..., None], -q1, q1)
+
+
+def _norm(x):
+    """|x| as sqrt(x·x): the same for real input, and analytic, so complex-step derivatives work."""
+    return np.sqrt(np.einsum("...i,...i->...", x, x))
+
+
+def _arc(q0, q1):
+    """The angle θ between unit quaternions, 2·atan2(|q0 - q1|, |q0 + q1|)."""
+    if np.iscomplexobj(q0) or np.iscomplexobj(q1):
+        return 2 * np.arctan(_norm(q0 - q1) / _norm(q0 + q1))
+    return 2 * np.arctan2(np.linalg.norm(q0 - q1, axis=-1), np.linalg.norm(q0 + q1, axis=-1))
 
 
 def slerp(q0, q1, t, shortest: bool = True) -> np.ndarray:
@@ -25,20 +37,24 @@ def slerp(q0, q1, t, shortest: bool = True) -> np.ndarray:
     θ is computed as 2·atan2(|q0 - q1|, |q0 + q1|), accurate for all angles; below 1e-6 rad
     the normalized lerp is used, and t = 0 and t = 1 return q0 and q1 exactly.  Rotations
     exactly 180° apart (q0·q1 = 0) have two equally short arcs: q1 is kept as given.
+    Complex input (a complex-step derivative) is carried through analytically.
     """
-    q0 = qt.normalize(q0)
-    q1 = qt.normalize(q1)
+    complex_step = any(np.iscomplexobj(a) for a in (q0, q1, t))
+    if complex_step:
+        q0, q1, t = (np.asarray(a, dtype=complex) for a in (q0, q1, t))
+    else:
+        q0, q1, t = qt.normalize(q0), qt.normalize(q1), np.asarray(t, dtype=float)
     if shortest:
         q1 = _shorter(q0, q1)
-    t = np.asarray(t, dtype=float)[..., None]
-    theta = 2 * np.arctan2(np.linalg.norm(q0 - q1, axis=-1), np.linalg.norm(q0 + q1, axis=-1))[..., None]
-    small = theta < _NLERP_BELOW
+    t = t[..., None]
+    theta = _arc(q0, q1)[..., None]
+    small = theta.real < _NLERP_BELOW
     s = np.sin(theta)
     with np.errstate(invalid="ignore", divide="ignore"):
         a = np.where(small, 1 - t, np.sin((1 - t) * theta) / np.where(small, 1, s))
         b = np.where(small, t, np.sin(t * theta) / np.where(small, 1, s))
     out = a * q0 + b * q1
-    out = out / np.linalg.norm(out, axis=-1, keepdims=True)
+    out = out / _norm(out)[..., None]
     out = np.where(t == 0, q0, out)
     return np.where(t == 1, q1, out)
 
@@ -68,14 +84,15 @@ def squad_controls(q: np.ndarray) -> np.ndarray:
 
 def squad(q0, q1, s0, s1, u) -> np.ndarray:
     """squad = slerp(slerp(q0, q1, u), slerp(s0, s1, u), 2u(1-u)), without hemisphere flips."""
-    u = np.asarray(u, dtype=float)
+    u = np.asarray(u)
     return slerp(slerp(q0, q1, u, shortest=False), slerp(s0, s1, u, shortest=False), 2 * u * (1 - u), shortest=False)
 
 
 def bezier(ctrl, u) -> np.ndarray:
     """Quaternion Bézier curve by de Casteljau on slerps; ctrl (k+1, ..., 4), u broadcast."""
-    pts = [qt.normalize(c) for c in np.asarray(ctrl, dtype=float)]
-    u = np.asarray(u, dtype=float)
+    ctrl = np.asarray(ctrl)
+    pts = list(ctrl) if np.iscomplexobj(ctrl) else [qt.normalize(c) for c in np.asarray(ctrl, dtype=float)]
+    u = np.asarray(u)
     while len(pts) > 1:
         pts = [slerp(a, b, u, shortest=False) for a, b in zip(pts[:-1], pts[1:])]
     return pts[0]
@@ -83,7 +100,7 @@ def bezier(ctrl, u) -> np.ndarray:
 
 def catmull_rom(q_prev, q0, q1, q_next, u) -> np.ndarray:
     """Uniform Catmull-Rom on the sphere: Barry and Goldman's pyramid, every lerp a slerp."""
-    u = np.asarray(u, dtype=float)
+    u = np.asarray(u)
     a1 = slerp(q_prev, q0, u + 1, shortest=False)
     a2 = slerp(q0, q1, u, shortest=False)
     a3 = slerp(q1, q_next, u - 1, shortest=False)

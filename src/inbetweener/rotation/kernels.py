@@ -66,14 +66,29 @@ class BsplineSegments:
             self.angles.append(a)
             self.axes.append([np.ascontiguousarray(axis[:, k]) for k in range(3)])
 
-    def __call__(self, i: np.ndarray, u: np.ndarray):
+    def _factors(self, i, u):
         u2 = u * u
         u3 = u2 * u
         basis = ((5 + 3 * u - 3 * u2 + u3) / 6, (1 + 3 * u + 3 * u2 - 2 * u3) / 6, u3 / 6)
-        q = [c.take(i) for c in self.c0]
+        factors = []
         for j in range(3):
             ang = basis[j] * self.angles[j].take(i)
             s = np.sin(ang)
-            e = (np.cos(ang), s * self.axes[j][0].take(i), s * self.axes[j][1].take(i), s * self.axes[j][2].take(i))
+            factors.append((np.cos(ang), s * self.axes[j][0].take(i), s * self.axes[j][1].take(i), s * self.axes[j][2].take(i)))
+        return factors
+
+    def __call__(self, i: np.ndarray, u: np.ndarray):
+        q = [c.take(i) for c in self.c0]
+        for e in self._factors(i, u):
             q = qt.mul_components(q, e)
         return list(q)
+
+    def omega(self, i: np.ndarray, u: np.ndarray) -> np.ndarray:
+        """World angular velocity per unit u, differentiated exactly: each factor exp(B̃_j ω_j)
+        turns at B̃_j' · 2ω_j about its own axis, seen through the factors after it."""
+        e1, e2, e3 = (np.stack(f, axis=-1) for f in self._factors(i, u))
+        d = ((3 - 6 * u + 3 * u * u) / 6, (3 + 6 * u - 6 * u * u) / 6, 3 * u * u / 6)
+        w = [2 * d[j][:, None] * self.angles[j].take(i)[:, None] * np.stack([a.take(i) for a in self.axes[j]], -1) for j in range(3)]
+        body = w[2] + qt.rotate(qt.conjugate(e3), w[1]) + qt.rotate(qt.conjugate(qt.mul(e2, e3)), w[0])
+        q = np.stack(self(i, u), axis=-1)
+        return qt.rotate(q, body)

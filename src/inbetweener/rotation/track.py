@@ -201,8 +201,12 @@ class OrientationTrack:
     def angular_velocity(self, times) -> np.ndarray:
         """World-frame angular velocity ω = 2 (dq/dt) q* (rad per time unit), (..., 3).
 
-        Slerp is differentiated analytically (constant ω per segment); eased segments and the
-        other schemes by a fourth-order central difference inside each segment.
+        Exact for every scheme but one: analytic for slerp (constant per segment), nlerp, the
+        B-spline (product rule over its three exponential factors), expmap (the left Jacobian
+        of the exponential map) and euler; a complex step (exact to rounding) through the slerp
+        pyramids of squad, catmull-rom and kochanek-bartels; the naive matrix scheme, whose SVD
+        projection is not analytic, by a fourth-order central difference.  Easing enters by the
+        chain rule (its slope by central differences).
         """
         t = np.asarray(times, dtype=float)
         shape = t.shape
@@ -222,28 +226,114 @@ class OrientationTrack:
         return out.reshape(shape + (3,))
 
     def _omega_inside(self, t: np.ndarray) -> np.ndarray:
+        """Angular velocity inside the key range, differentiated exactly (see the scheme list)."""
         x = self.times
-        if self.interpolation == "slerp" and not any(e is not None for e in self._eases):
-            s = np.interp(t, x, np.arange(x.size, dtype=float))
-            i = np.minimum(s.astype(np.intp), x.size - 2)
-            w = 2 * qt.log(qt.mul(self.keys[1:], qt.conjugate(self.keys[:-1])))
+        s = np.interp(t, x, np.arange(x.size, dtype=float))
+        i = np.minimum(s.astype(np.intp), x.size - 2)
+        u0 = s - i
+        u, du = self._eased(i, u0)
+        rate = (du / np.diff(x)[i])[:, None]  # d(eased u)/dt
+        q, mode = self.keys, self.interpolation
+        if mode == "slerp":  # constant turn per segment
+            w = 2 * qt.log(qt.mul(q[1:], qt.conjugate(q[:-1])))
             if self._spins is not None:
                 keyed, v = self._spins
                 w = np.where(keyed[:, None], v, w)
-            return (w / np.diff(x)[:, None])[i]
-        i = np.clip(np.searchsorted(x, t, side="right") - 1, 0, x.size - 2)
+            return w[i] * rate
+        if mode == "bspline":
+            return self._bspline.omega(i, u) * rate
+        if mode == "nlerp":
+            n = (1 - u)[:, None] * q[i] + u[:, None] * q[i + 1]
+            dn = q[i + 1] - q[i]
+            size = np.linalg.norm(n, axis=-1, keepdims=True)
+            dq = dn / size - n * (np.einsum("ij,ij->i", n, dn)[:, None] / size**3)
+            return 2 * qt.mul(dq, qt.conjugate(n / size))[:, 1:] * rate
+        if mode == "expmap":
+            tt = x[i] + u * (x[i + 1] - x[i])
+            v = self._rotvec_track(tt)
+            dv = self._rotvec_track.derivative(tt) * du[:, None]
+            return qt.rotate(self._ref, _left_jacobian(v, dv))
+        if mode == "euler":
+            return self._euler_omega(i, u) * rate
+        if mode in ("squad", "catmull-rom", "kochanek-bartels"):  # complex step: exact to rounding
+            h = 1e-20
+            qc = self._generic(i, u + 1j * h)
+            dq, qr = qc.imag / h, qc.real
+            return 2 * qt.mul(dq, qt.conjugate(qr))[:, 1:] * rate
+        # matrix: the SVD projection is not analytic; a fourth-order central difference
         lo, hi = x[i], x[i + 1]
-        h = 1e-3 * (hi - lo)
-        tc = np.clip(t, lo + 2 * h, hi - 2 * h)  # stay inside the segment: one-sided at keys
+        hh = 1e-3 * (hi - lo)
+        tc = np.clip(t, lo + 2 * hh, hi - 2 * hh)
         q0 = self._inside(tc)
-        q = [self._inside(tc + k * h) for k in (-2, -1, 1, 2)]
-        q = [np.where((qt.dot(a, q0) < 0)[..., None], -a, a) for a in q]
-        dq = (q[0] - 8 * q[1] + 8 * q[2] - q[3]) / (12 * h[:, None])
+        qs = [self._inside(tc + k * hh) for k in (-2, -1, 1, 2)]
+        qs = [np.where((qt.dot(a, q0) < 0)[..., None], -a, a) for a in qs]
+        dq = (qs[0] - 8 * qs[1] + 8 * qs[2] - qs[3]) / (12 * hh[:, None])
         return 2 * qt.mul(dq, qt.conjugate(q0))[..., 1:]
+
+    def _eased(self, i: np.ndarray, u: np.ndarray):
+        """Eased parameter and its slope d(eased u)/du (central differences of the easing)."""
+        du = np.ones_like(u)
+        if not self._eases or all(e is None for e in self._eases):
+            return u, du
+        u = u.copy()
+        for k, e in enumerate(self._eases):
+            if e is None:
+                continue
+            m = i == k
+            um = u[m]
+            lo, hi = np.maximum(um - 1e-6, 0), np.minimum(um + 1e-6, 1)
+            du[m] = (e(hi) - e(lo)) / (hi - lo)
+            u[m] = e(um)
+        return u, du
+
+    def _generic(self, i: np.ndarray, u: np.ndarray) -> np.ndarray:
+        """The segment schemes built from slerps, on possibly complex u (for complex steps)."""
+        q, mode = self.keys, self.interpolation
+        if mode == "squad":
+            c = self._controls
+            return it.squad(q[i], q[i + 1], c[i], c[i + 1], u)
+        if mode == "catmull-rom":
+            e = self._ext
+            return it.catmull_rom(e[i], e[i + 1], e[i + 2], e[i + 3], u)
+        after, before = self._kb
+        return it.bezier(np.stack([q[i], after[i], before[i + 1], q[i + 1]]), u)
+
+    def _euler_omega(self, i: np.ndarray, u: np.ndarray) -> np.ndarray:
+        """ω per unit u of per-angle interpolation: each angle's rate about its axis, carried
+        by the rotations composed after it (intrinsic: before it in the product)."""
+        axes, intrinsic = convert.parse_sequence(self._order)
+        e = self._euler[i] + u[:, None] * (self._euler[i + 1] - self._euler[i])
+        rates = self._euler[i + 1] - self._euler[i]
+        elem = [_elementary(ax, e[:, k]) for k, ax in enumerate(axes)]
+        out = np.zeros((u.size, 3))
+        order = range(3) if intrinsic else range(2, -1, -1)
+        carrier = np.broadcast_to(qt.IDENTITY, (u.size, 4))
+        for k in order:
+            out += rates[:, k, None] * qt.rotate(carrier, np.eye(3)[axes[k]])
+            carrier = qt.mul(carrier, elem[k])
+        return out
 
     def _inside(self, t: np.ndarray) -> np.ndarray:
         out = self._evaluate(t)
         return np.stack(out, axis=-1) if isinstance(out, list) else out
+
+
+def _elementary(axis: int, angle: np.ndarray) -> np.ndarray:
+    q = np.zeros(angle.shape + (4,))
+    q[..., 0] = np.cos(angle / 2)
+    q[..., 1 + axis] = np.sin(angle / 2)
+    return q
+
+
+def _left_jacobian(v: np.ndarray, dv: np.ndarray) -> np.ndarray:
+    """J_l(v) dv: the world angular velocity of exp([v]×) as v moves at dv (exact, stable at 0)."""
+    a = np.linalg.norm(v, axis=-1, keepdims=True)
+    small = a < 1e-5
+    safe = np.where(small, 1.0, a)
+    c1 = np.where(small, 0.5 - a * a / 24, (1 - np.cos(a)) / safe**2)
+    c2 = np.where(small, 1 / 6 - a * a / 120, (a - np.sin(a)) / safe**3)
+    vx = np.cross(v, dv)
+    return dv + c1 * vx + c2 * np.cross(v, vx)
 
 
 def _wrap(a):
