@@ -136,3 +136,13 @@ def test_bad_orientation_keys(keys, message):
         load_scene(doc)
     assert message in str(err.value), str(err.value)
     assert "objects[0].tracks.r" in str(err.value)
+
+
+def test_orientation_bakes_as_quaternions():
+    scene = load_scene(ROOT / "examples" / "orientation.json")
+    baked = bake(scene, [0.0, 1.0])
+    q = np.asarray(baked["objects"]["leaf"]["spin"])
+    assert q.shape == (2, 4)
+    np.testing.assert_allclose(q[1], [0, 0, 0, 1], atol=1e-12)  # 180° about z after one second of 720°/4 s
+    header = to_csv(baked, scene).splitlines()[0].split(",")
+    assert header[1:5] == ["leaf.orientation.w", "leaf.orientation.x", "leaf.orientation.y", "leaf.orientation.z"]
