@@ -97,7 +97,7 @@ class OrientationTrack:
         q = self.keys
         if interpolation == "slerp":
             self._slerp = kernels.SlerpSegments(q[:-1], q[1:])
-        if interpolation == "squad":
+        elif interpolation == "squad":
             self._controls = it.squad_controls(self.keys)
             self._slerp = kernels.SlerpSegments(q[:-1], q[1:])
             c = self._controls
@@ -148,17 +148,11 @@ class OrientationTrack:
         return out.reshape(shape + (4,))
 
     def _segments(self, t: np.ndarray):
+        """Segment index and (eased) local parameter of each time inside the keys."""
         x = self.times
         s = np.interp(t, x, np.arange(x.size, dtype=float))
         i = np.minimum(s.astype(np.intp), x.size - 2)
-        u = s - i
-        if self._eases and any(e is not None for e in self._eases):
-            u = u.copy()
-            for k, e in enumerate(self._eases):
-                if e is not None:
-                    m = i == k
-                    u[m] = e(u[m])
-        return i, u
+        return i, self._eased(i, s - i)[0]
 
     def _evaluate(self, t: np.ndarray) -> np.ndarray:
         if self.times.size == 1:
@@ -230,8 +224,7 @@ class OrientationTrack:
         x = self.times
         s = np.interp(t, x, np.arange(x.size, dtype=float))
         i = np.minimum(s.astype(np.intp), x.size - 2)
-        u0 = s - i
-        u, du = self._eased(i, u0)
+        u, du = self._eased(i, s - i)
         rate = (du / np.diff(x)[i])[:, None]  # d(eased u)/dt
         q, mode = self.keys, self.interpolation
         if mode == "slerp":  # constant turn per segment
