@@ -158,6 +158,22 @@ def _cmd_rotations(args) -> int:
     return 0
 
 
+def _cmd_path(args) -> int:
+    from .render.pathplot import plot_path
+    from .scene import load_scene
+
+    scene = load_scene(args.scene)
+    for obj in scene.objects:
+        ch = obj.tracks.get("position")
+        if getattr(ch, "path", None) is not None and args.object in (None, obj.id):
+            ratios = plot_path(ch.path, args.output, n=args.samples, title=f"{obj.id}: length {ch.path.length:.6g}")
+            print(f"{obj.id}: length {ch.path.length:.10g}")
+            for name, r in ratios.items():
+                print(f"  {name}: speed max/min {r:.6g}")
+            return 0
+    raise InputError(f"no object{' ' + args.object if args.object else ''} with a path in the scene", file=args.scene)
+
+
 def _cmd_schema(args) -> int:
     from .scene import schema
 
@@ -222,6 +238,18 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--track", help="OBJECT.TRACK, when the scene has several orientation tracks")
     r.add_argument("--order", default="YXZ", help="Euler order for the euler method and for euler keys (default YXZ)")
     r.set_defaults(func=_cmd_rotations)
+
+    pa = sub.add_parser(
+        "path",
+        help="equal parameter steps vs equal distances on a scene's path",
+        description="Draw an object's path with samples at equal parameter steps and at equal distances, "
+        "and print how unevenly each is spaced.",
+    )
+    pa.add_argument("scene")
+    pa.add_argument("-o", "--output", required=True, help="PNG file to write")
+    pa.add_argument("--object", help="the object whose path to draw (default: the first with one)")
+    pa.add_argument("-n", "--samples", type=int, default=24, help="samples per side (default 24)")
+    pa.set_defaults(func=_cmd_path)
 
     s = sub.add_parser("schema", help="print the scene-file JSON Schema", description="Print the scene-file JSON Schema.")
     s.set_defaults(func=_cmd_schema)

@@ -32,6 +32,8 @@ def plot_scene(scene: Scene, path: str | Path, samples: int = 600, dpi: int = 10
             _color_panel(ax, tr, t)
         elif isinstance(tr, OrientationTrack):
             _orientation_panel(ax, tr, t)
+        elif getattr(tr, "sampled", False):
+            _sampled_panel(ax, tr, t)
         elif tr.discrete:
             _discrete_panel(ax, tr, t)
         else:
@@ -84,6 +86,17 @@ def _orientation_panel(ax, tr: OrientationTrack, t):
     ax.set_ylim(-1.05, 1.05)
     ax.legend(fontsize=7, loc="upper left", ncol=4)
     ax.text(0.99, 0.04, f"quaternion, {tr.interpolation}", transform=ax.transAxes, ha="right", fontsize=8, color="0.3")
+
+
+def _sampled_panel(ax, tr, t):
+    """A channel computed from time (an object on a path): its components, no keys."""
+    v = np.asarray(tr(t), dtype=float).reshape(len(t), -1)
+    labels = "wxyz" if tr.kind == "orientation" else "xyz"
+    for d in range(v.shape[1]):
+        ax.plot(t, v[:, d], lw=1.4, label=labels[d] if v.shape[1] > 1 else None)
+    if v.shape[1] > 1:
+        ax.legend(fontsize=7, loc="upper left", ncol=4)
+    ax.text(0.99, 0.04, f"along the path ({tr.kind})", transform=ax.transAxes, ha="right", fontsize=8, color="0.3")
 
 
 def _discrete_panel(ax, tr, t):

@@ -40,7 +40,8 @@ def to_csv(baked: dict, scene: Scene) -> str:
                 columns.append((label, data))
                 continue
             flat = np.asarray(data, dtype=float).reshape(len(data), -1)
-            names = _COLOR_CHANNELS if isinstance(track, ColorTrack) else "wxyz" if isinstance(track, OrientationTrack) else None
+            orientation = isinstance(track, OrientationTrack) or getattr(track, "kind", None) == "orientation"
+            names = _COLOR_CHANNELS if isinstance(track, ColorTrack) else "wxyz" if orientation else None
             for j in range(flat.shape[1]):
                 suffix = names[j] if names else str(j)
                 columns.append((f"{label}.{suffix}", flat[:, j].tolist()))

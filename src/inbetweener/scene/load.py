@@ -38,7 +38,9 @@ _ORIENTATION_TRACK_FIELDS = {
 }
 _ORIENTATION_KEY_FIELDS = {"t", "euler", "order", "degrees", "quat", "matrix", "axis", "angle", "ease"}
 _SCENE_FIELDS = {"inbetweener", "fps", "duration", "objects", "name", "$schema"}
-_OBJECT_FIELDS = {"id", "tracks"}
+_OBJECT_FIELDS = {"id", "tracks", "path"}
+_PATH_FIELDS = {"svg", "points", "curve", "alpha", "speed", "velocity", "progress", "orient", "offset_angle", "up", "bank", "outside"}
+_CURVES = ("polyline", "catmull-rom", "bspline", "bezier", "quadratic-bezier")
 
 
 @dataclass(frozen=True)
@@ -190,6 +192,13 @@ def _scene(doc: Any, name: str | None) -> Scene:
             except InputError as e:
                 raise (e if e.path.startswith(tpath) else e.at(tpath)) from None
             last_key = max(last_key, float(tracks[str(tname)].times[-1]))
+        if "path" in o:
+            ppath = _join(path, "path")
+            channels = build_path(o["path"], ppath)
+            for name in channels:
+                if name in tracks:
+                    raise InputError(f"the path makes '{name}'; the object also has a '{name}' track", _join(path, f"tracks.{name}"))
+            tracks.update(channels)
         objects.append(SceneObject(oid, tracks))
     duration = _number(doc["duration"], "duration", positive=True) if "duration" in doc else max(last_key, 1.0 / fps)
     return Scene(fps, duration, tuple(objects), name, dict(doc))
@@ -234,6 +243,62 @@ def _key(k: Any, path: str, track_mode: str) -> Key:
         if name in k:
             extra[name] = k[name]
     return Key(t, k["v"], interpolation=mode, ease=ease, left=left, right=right, **extra)
+
+
+def build_path(spec: Any, path: str) -> dict:
+    """The channels (position, rotation or orientation) of an object moving along a path."""
+    from ..path import Path
+    from ..path.motion import path_channels
+    from ..path.speed import PathMotion, integrate_velocity, preset
+
+    spec = _record(spec, path, "a path object with 'svg' or 'points'", _PATH_FIELDS)
+    try:
+        if "svg" in spec:
+            curve = Path.from_svg(_string(spec["svg"], _join(path, "svg")))
+        elif "points" in spec:
+            kind = _string(spec.get("curve", "catmull-rom"), _join(path, "curve"), _CURVES)
+            pts = spec["points"]
+            if kind == "polyline":
+                curve = Path.polyline(pts)
+            elif kind == "catmull-rom":
+                curve = Path.catmull_rom(pts, _number(spec.get("alpha", 0.5), _join(path, "alpha")))
+            elif kind == "bspline":
+                curve = Path.bspline(pts)
+            else:
+                curve = Path.bezier(pts, 3 if kind == "bezier" else 2)
+        else:
+            raise InputError("a path needs 'svg' (path data) or 'points'")
+    except InputError as e:
+        raise e.at(_join(path, "svg" if "svg" in spec else "points")) from None
+    progress = _string(spec.get("progress", "distance"), _join(path, "progress"), ("distance", "normalized", "parameter"))
+    if "speed" in spec and "velocity" in spec:
+        raise InputError("give either 'speed' or 'velocity', not both", _join(path, "velocity"))
+    if "velocity" in spec:
+        vtrack = build_track(spec["velocity"], _join(path, "velocity"))
+        speed = integrate_velocity(vtrack, float(vtrack.times[0]))
+        if progress != "distance":
+            raise InputError("a velocity curve integrates to a distance: 'progress' must be 'distance'", _join(path, "progress"))
+    else:
+        sp = spec.get("speed", {"preset": "linear", "duration": None})
+        if isinstance(sp, Mapping) and "preset" in sp:
+            sp = _record(sp, _join(path, "speed"), "a speed preset", {"preset", "duration", "profile", "accel"}, ("preset",))
+            duration = sp.get("duration")
+            try:
+                prog = preset(sp["preset"], _number(duration, _join(path, "speed.duration"), positive=True) if duration is not None else 1.0,
+                              sp.get("profile", "sine"), float(sp.get("accel", 0.25)))
+            except InputError as e:
+                raise e.at(_join(path, "speed")) from None
+            total = curve.length if progress == "distance" else (curve.domain[1] if progress == "parameter" else 1.0)
+            speed = (lambda t, p=prog, k=total: p(t) * k)
+        else:
+            speed = build_track(sp, _join(path, "speed"))
+    motion = PathMotion(curve, speed, progress, _string(spec.get("outside", "clamp"), _join(path, "outside"), ("clamp", "error")))
+    orient = _string(spec["orient"], _join(path, "orient"), ("tangent", "frenet", "rmf")) if "orient" in spec else None
+    try:
+        return path_channels(curve, motion, orient, _number(spec.get("offset_angle", 0), _join(path, "offset_angle")),
+                             spec.get("up", (0.0, 0.0, 1.0)), _number(spec.get("bank", 0), _join(path, "bank")))
+    except InputError as e:
+        raise e.at(path) from None
 
 
 def _is_orientation(spec: Mapping) -> bool:

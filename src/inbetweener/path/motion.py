@@ -1,0 +1,67 @@
+"""Objects moving along paths: the position and orientation channels a scene bakes."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Callable
+
+import numpy as np
+
+from ..errors import InputError
+from ..rotation.track import OrientationTrack
+from . import frames
+from .speed import PathMotion
+
+ORIENTS = ("tangent", "frenet", "rmf")
+
+
+@dataclass(frozen=True)
+class Channel:
+    """A baked quantity computed from time (not keyed): ``channel(t)`` -> (..., *value_shape)."""
+
+    fn: Callable
+    value_shape: tuple
+    kind: str = "vector"  # "vector", "angle" or "orientation"
+    path: object = None  # the Path it moves along
+    discrete: bool = False
+    sampled: bool = True
+
+    def __call__(self, t):
+        return self.fn(np.asarray(t, dtype=float))
+
+
+def path_channels(path, motion: PathMotion, orient: str | None, offset_angle: float = 0.0,
+                  up=(0.0, 0.0, 1.0), bank_gain: float = 0.0) -> dict[str, Channel]:
+    """``position`` and, with ``orient``, ``rotation`` (2-D, degrees) or ``orientation`` (3-D, quaternions)."""
+    out = {"position": Channel(motion.position, (path.dim,), path=path)}
+    if orient is None:
+        return out
+    if orient not in ORIENTS:
+        raise InputError(f"unknown orient {orient!r}; expected one of {', '.join(ORIENTS)}", "orient")
+    if path.dim == 2:
+        if orient != "tangent":
+            raise InputError(f"a 2-D path orients by 'tangent' (its heading), not {orient!r}", "orient")
+
+        def rotation(t):
+            u = motion.parameter(t)
+            angle = frames.heading(path, u, offset_angle)
+            if bank_gain:
+                raise InputError("banking needs a 3-D path", "bank")
+            return angle
+
+        out["rotation"] = Channel(rotation, (), kind="angle")
+        return out
+    # 3-D: frames on a dense grid of the path parameter, then slerped at u(t)
+    grid = np.linspace(*path.domain, 64 * path.n_segments + 1)
+    if orient == "rmf":
+        q = frames.rmf(path, grid, up)
+    elif orient == "frenet":
+        t, n, b = frames.frenet(path, grid)
+        q = frames._frame_quat(t, n)
+    else:  # tangent: the shortest turn from body x to the tangent, keeping 'up' as far as it goes
+        q = frames.rmf(path, grid, up)
+    if bank_gain:
+        q = frames.bank(q, frames.signed_curvature(path, grid, up), bank_gain)
+    along = OrientationTrack(grid, q, "slerp")
+    out["orientation"] = Channel(lambda t: along(motion.parameter(t)), (4,), kind="orientation")
+    return out
