@@ -40,6 +40,7 @@ test: $(VENV)/.test $(BLENDER_VENV)/.installed chromium
 bench: $(VENV)/.test
 	$(PY) bench/tracks.py
 	$(PY) bench/rotation.py
+	$(PY) bench/path.py
 
 clean:
 	rm -rf $(VENV) $(BLENDER_VENV) out .pytest_cache .hypothesis

@@ -67,7 +67,7 @@ def test_plot_and_demo_write_pngs(tmp_path, capsys):
 
 def test_console_script_and_help():
     exe = Path(sys.executable).with_name("inbetweener")
-    for sub in ([], ["bake"], ["plot"], ["inbetween"], ["rotations"], ["schema"], ["demo"]):
+    for sub in ([], ["bake"], ["plot"], ["inbetween"], ["rotations"], ["path"], ["schema"], ["demo"]):
         proc = subprocess.run([str(exe), *sub, "--help"], capture_output=True, text=True)
         assert proc.returncode == 0 and "usage: inbetweener" in proc.stdout
 
@@ -179,3 +179,15 @@ def test_rotations_bad_input(tmp_path, capsys, content, message):
     out = tmp_path / "o.png"
     code, _, err = run(["rotations", str(src), "-o", str(out)], capsys)
     assert code == 2 and message in err and len(err.strip().splitlines()) == 1 and not out.exists()
+
+
+def test_path_figure_and_ratios(tmp_path, capsys):
+    out = tmp_path / "path.png"
+    code, stdout, _ = run(["path", str(ROOT / "examples" / "peach.json"), "-o", str(out)], capsys)
+    assert code == 0 and out.read_bytes()[:4] == b"\x89PNG"
+    lines = stdout.splitlines()
+    assert lines[0].startswith("peach: length 814.17")
+    ratios = [float(line.rsplit(" ", 1)[1]) for line in lines[1:]]
+    assert ratios[0] > 1.9 and ratios[1] == pytest.approx(1.0, abs=1e-4)
+    code, _, err = run(["path", BALL, "-o", str(tmp_path / "x.png")], capsys)
+    assert code == 2 and "no object with a path" in err

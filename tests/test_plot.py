@@ -57,3 +57,14 @@ def test_rotations_figure_matches_the_code(tmp_path):
     ours = np.asarray(Image.open(out).convert("RGB"), dtype=float)
     golden = np.asarray(Image.open(ROOT / "docs" / "rotations.png").convert("RGB"), dtype=float)
     assert ours.shape == golden.shape and np.abs(ours - golden).mean() < 1.0
+
+
+def test_path_figure_matches_the_code(tmp_path):
+    from inbetweener.render.pathplot import plot_path
+
+    ch = load_scene(ROOT / "examples" / "peach.json").objects[0].tracks["position"]
+    out = tmp_path / "path.png"
+    plot_path(ch.path, out, title=f"peach: length {ch.path.length:.6g}")
+    ours = np.asarray(Image.open(out).convert("RGB"), dtype=float)
+    golden = np.asarray(Image.open(ROOT / "docs" / "path.png").convert("RGB"), dtype=float)
+    assert ours.shape == golden.shape and np.abs(ours - golden).mean() < 1.0

@@ -31,12 +31,17 @@ class ArcLength:
         v0 = np.zeros(n)
         v1 = np.ones(n)
         done_seg, done_v0, done_v1, done_len = [], [], [], []
-        for _ in range(max_rounds):
+        scale = None
+        for rnd in range(max_rounds):
             whole = self._gl(seg, v0, v1)
             mid = (v0 + v1) / 2
             halves = self._gl(seg, v0, mid) + self._gl(seg, mid, v1)
-            scale = max(float(np.sum(halves)), 1e-300)
-            ok = np.abs(whole - halves) <= 1e-3 * tol * scale * (v1 - v0) + 1e-300
+            if scale is None:  # the whole path's length sets the tolerance, once
+                scale = max(float(np.sum(halves)), 1e-300)
+            # the error budget is shared by parameter width; rounding (~1e-15 of a piece) always passes
+            ok = np.abs(whole - halves) <= np.maximum(1e-3 * tol * scale * (v1 - v0), 1e-14 * np.abs(halves))
+            if rnd == max_rounds - 1:
+                ok[:] = True
             for lst, val in ((done_seg, seg[ok]), (done_v0, v0[ok]), (done_v1, v1[ok]), (done_len, halves[ok])):
                 lst.append(val)
             if ok.all():
@@ -70,7 +75,7 @@ class ArcLength:
         if length <= 0:
             raise InputError("the path has zero length")
         self.length = length
-        for _ in range(60):
+        for rnd in range(60):
             keep = lengths > 0  # zero-length pieces carry no distance: skipped, never divided by
             seg, v0, v1, lengths = seg[keep], v0[keep], v1[keep], lengths[keep]
             s0 = np.concatenate([[0.0], np.cumsum(lengths)[:-1]])
@@ -82,12 +87,15 @@ class ArcLength:
                 m1 = np.minimum(np.where(sp1 > 0, 1 / sp1, np.inf), 3 * secant)
             h = lengths
             c = np.stack([(m0 + m1 - 2 * secant) / h**2, (3 * secant - 2 * m0 - m1) / h, m0, v0])
-            # check each piece where its error peaks, at the middle of its s-range
-            sm = h / 2
-            v_mid = ((c[0] * sm + c[1]) * sm + c[2]) * sm + c[3]
-            exact = self._gl(seg, v0, np.clip(v_mid, v0, v1))
-            bad = np.abs(exact - sm) > tol * length
-            if not bad.any():
+            # check each piece at a quarter, half and three quarters of its s-range (near a
+            # point of zero speed the inverse is sqrt-like, and the middle alone can pass)
+            bad = np.zeros(len(h), bool)
+            for frac in (0.25, 0.5, 0.75):
+                sm = frac * h
+                v_at = ((c[0] * sm + c[1]) * sm + c[2]) * sm + c[3]
+                exact = self._gl(seg, v0, np.clip(v_at, v0, v1))
+                bad |= np.abs(exact - sm) > np.maximum(tol * length, 1e-14 * h)
+            if not bad.any() or rnd == 59:
                 break
             # split the bad pieces at their parameter midpoint, with exact lengths for both halves
             mid = (v0[bad] + v1[bad]) / 2

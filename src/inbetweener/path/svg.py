@@ -22,7 +22,8 @@ def _tokens(d: str):
             return
         m = _TOKEN.match(d, pos)
         if not m or m.end() == pos:
-            raise InputError(f"malformed SVG path data at character {pos}: {d[pos:pos + 12]!r}")
+            bad = pos + len(d[pos:]) - len(d[pos:].lstrip(" \t\r\n,"))  # the offending character itself
+            raise InputError(f"malformed SVG path data at character {bad}: unexpected {d[bad:bad + 12]!r}")
         start = m.start(1) if m.group(1) else m.start(2)
         yield (m.group(1), None, start) if m.group(1) else (None, m.group(2), start)
         pos = m.end()
@@ -52,6 +53,8 @@ def parse_svg(d: str) -> tuple[list, list[int]]:
     while k < len(toks):
         letter, _, at = toks[k]
         if letter is not None:
+            if cmd is None and letter not in "Mm":
+                raise InputError(f"malformed SVG path data at character {at}: a path must start with a moveto (M or m)")
             cmd = letter
             k += 1
         elif cmd is None:
@@ -155,11 +158,13 @@ def _arc(p0, p1, rx, ry, phi_deg, large: bool, sweep: bool):
     x1 = cp * dx + sp * dy
     y1 = -sp * dx + cp * dy
     lam = (x1 / rx) ** 2 + (y1 / ry) ** 2
-    if lam > 1:
+    if lam >= 1:  # radii too small: scaled up until the chord is a diameter, centre at its middle
         rx, ry = rx * math.sqrt(lam), ry * math.sqrt(lam)
-    num = rx * rx * ry * ry - rx * rx * y1 * y1 - ry * ry * x1 * x1
-    den = rx * rx * y1 * y1 + ry * ry * x1 * x1
-    co = math.sqrt(max(0.0, num / den))
+        co = 0.0
+    else:
+        num = rx * rx * ry * ry - rx * rx * y1 * y1 - ry * ry * x1 * x1
+        den = rx * rx * y1 * y1 + ry * ry * x1 * x1
+        co = math.sqrt(max(0.0, num / den))
     if large == sweep:
         co = -co
     cx1, cy1 = co * rx * y1 / ry, -co * ry * x1 / rx
