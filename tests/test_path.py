@@ -195,3 +195,19 @@ def test_objects_on_paths_in_scenes():
         load_scene({"inbetweener": 1, "objects": [{"id": "a", "path": {"points": [[0, 0], [float("nan"), 0]]}}]})
     with pytest.raises(InputError, match=r"objects\[0\].path.svg: malformed SVG path data at character 7"):
         load_scene({"inbetweener": 1, "objects": [{"id": "a", "path": {"svg": "M 0 0 Q"}}]})
+
+
+def test_arc_length_methods_and_the_tangent_frame():
+    path = Path.catmull_rom([[0, 0, 0], [1, 2, 0], [3, 1, 1], [4, 3, 2]])
+    s = np.linspace(0, path.length, 40)
+    fd = path.parameter_at(s, method="table")
+    assert np.abs(fd - path.parameter_at(s)).max() < 1e-4
+    with pytest.raises(InputError, match="unknown arc-length method"):
+        path.parameter_at(s, method="simpson")
+    from inbetweener.path.frames import along_tangent
+
+    u = np.linspace(*path.domain, 50)
+    m = rot.to_matrix(along_tangent(path, u, up=[0, 0, 1]))
+    np.testing.assert_allclose(m[:, :, 0], path.tangent(u) / path.speed(u)[:, None], atol=1e-12)
+    assert np.all(m[:, 2, 1] > 0)  # body y leans towards +z
+    np.testing.assert_allclose(np.einsum("nij,nik->njk", m, m), np.broadcast_to(np.eye(3), m.shape), atol=1e-12)

@@ -152,13 +152,29 @@ class Path:
     def length(self) -> float:
         return self.arclength.length
 
-    def arc_length(self, u) -> np.ndarray:
-        """s = A(u), the distance along the path from its start."""
-        return self.arclength.s_of_u(u)
+    def arclength_table(self, samples_per_segment: int = 1000):
+        """The chapter's forward-difference table (chords at equal parameter steps), cached."""
+        from .arclength import ArcLengthTable
 
-    def parameter_at(self, s, exact: bool = False) -> np.ndarray:
+        key = ("table", samples_per_segment)
+        if getattr(self, "_table_key", None) != key:
+            self._table, self._table_key = ArcLengthTable(self, samples_per_segment), key
+        return self._table
+
+    def _method(self, method: str):
+        if method == "quadrature":
+            return self.arclength
+        if method == "table":
+            return self.arclength_table()
+        raise InputError(f"unknown arc-length method {method!r}; expected 'quadrature' or 'table'")
+
+    def arc_length(self, u, method: str = "quadrature") -> np.ndarray:
+        """s = A(u), the distance along the path from its start."""
+        return self._method(method).s_of_u(u)
+
+    def parameter_at(self, s, exact: bool = False, method: str = "quadrature") -> np.ndarray:
         """u = A⁻¹(s); ``exact`` refines the table lookup by bracketed Newton steps."""
-        return self.arclength.u_of_s(s, exact=exact)
+        return self._method(method).u_of_s(s, exact=exact)
 
     def unit_speed(self, n: int) -> np.ndarray:
         """n points at equal distances along the whole path, (n, dim)."""

@@ -96,6 +96,28 @@ def rmf(path, u, up=(0.0, 0.0, 1.0)) -> np.ndarray:
     return qt.canonicalize(_frame_quat(t, r))
 
 
+def along_tangent(path, u, up=(0.0, 0.0, 1.0)) -> np.ndarray:
+    """Body x along the tangent, body y as near ``up`` as it can be (a camera's look-along frame).
+
+    Unlike the RMF this keeps the world's up, so it turns (and may flip) where the path runs
+    along ``up``; there the frame of the nearest sample that defines it is used.
+    """
+    if path.dim != 3:
+        raise InputError("a 3-D frame needs a 3-D path")
+    t = _unit(path.tangent(u))
+    up = np.asarray(up, dtype=float)
+    r = up - (t @ up)[:, None] * t
+    size = np.linalg.norm(r, axis=1)
+    ok = size > 1e-9
+    if not ok.any():
+        raise InputError("the path runs along the up vector everywhere: choose another 'up'")
+    good = np.flatnonzero(ok)
+    nearest = good[np.clip(np.searchsorted(good, np.arange(len(ok))), 0, len(good) - 1)]
+    r = np.where(ok[:, None], r, r[nearest])
+    r = _unit(r - np.einsum("ij,ij->i", r, t)[:, None] * t)
+    return qt.canonicalize(_frame_quat(t, r))
+
+
 def _prefix_product(q: np.ndarray) -> np.ndarray:
     """Running products P_k = q_k q_{k-1} ... q_0 by Hillis–Steele doubling."""
     p = q.copy()

@@ -58,8 +58,8 @@ def path_channels(path, motion: PathMotion, orient: str | None, offset_angle: fl
     elif orient == "frenet":
         t, n, b = frames.frenet(path, grid)
         q = frames._frame_quat(t, n)
-    else:  # tangent: the shortest turn from body x to the tangent, keeping 'up' as far as it goes
-        q = frames.rmf(path, grid, up)
+    else:  # tangent: body x along the path, body y kept towards 'up'
+        q = frames.along_tangent(path, grid, up)
     if bank_gain:
         q = frames.bank(q, frames.signed_curvature(path, grid, up), bank_gain)
     along = OrientationTrack(grid, q, "slerp")
