@@ -2,12 +2,11 @@
 
 from __future__ import annotations
 
-import io
 from pathlib import Path as FilePath
 
 import numpy as np
 
-from ..fileio import write_atomic
+from .figure import pyplot, save_png
 
 
 def speed_ratios(path, n: int = 2000) -> dict[str, float]:
@@ -22,10 +21,7 @@ def speed_ratios(path, n: int = 2000) -> dict[str, float]:
 
 def plot_path(path, out: str | FilePath, n: int = 24, title: str = "") -> dict[str, float]:
     """Draw equal-u and equal-s samples side by side; returns their spacing ratios."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     dense = path.point(np.linspace(*path.domain, 2000))
     equal_u = path.point(np.linspace(*path.domain, n))
@@ -42,10 +38,5 @@ def plot_path(path, out: str | FilePath, n: int = 24, title: str = "") -> dict[s
             ax.set_aspect("equal")
             ax.invert_yaxis()  # scene coordinates, y down as in SVG
             ax.grid(alpha=0.3)
-    if title:
-        fig.suptitle(title, fontsize=11)
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=100)
-    plt.close(fig)
-    write_atomic(out, buf.getvalue())
+    save_png(fig, out, title)
     return ratios

@@ -2,23 +2,19 @@
 
 from __future__ import annotations
 
-import io
 from pathlib import Path
 
 import numpy as np
 
 from ..color import ColorTrack
 from ..rotation.track import OrientationTrack
-from ..fileio import write_atomic
 from ..scene.load import Scene
+from .figure import pyplot, save_png
 
 
 def plot_scene(scene: Scene, path: str | Path, samples: int = 600, dpi: int = 100) -> None:
     """Draw every track of ``scene`` to a PNG at ``path`` (written atomically)."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     panels = [(obj.id, name, tr) for obj in scene.objects for name, tr in obj.tracks.items()]
     if not panels:
@@ -40,10 +36,7 @@ def plot_scene(scene: Scene, path: str | Path, samples: int = 600, dpi: int = 10
             _value_panel(ax, tr, t)
         ax.set_xlim(t[0], t[-1])
     axes[-1, 0].set_xlabel("time")
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=dpi)
-    plt.close(fig)
-    write_atomic(path, buf.getvalue())
+    save_png(fig, path, dpi=dpi)
 
 
 def _value_panel(ax, tr, t):

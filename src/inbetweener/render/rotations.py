@@ -3,14 +3,13 @@ for the same keys under euler, matrix, slerp, squad and bspline interpolation.""
 
 from __future__ import annotations
 
-import io
 from pathlib import Path
 
 import numpy as np
 
-from ..fileio import write_atomic
 from ..rotation import quaternion as qt
 from ..rotation.track import OrientationTrack
+from .figure import pyplot, save_png
 
 METHODS = ("euler", "matrix", "slerp", "squad", "bspline")
 
@@ -32,10 +31,7 @@ def speed_ratios(times: np.ndarray, keys: np.ndarray, euler_order: str = "YXZ", 
 
 def plot_rotations(times, keys, path: str | Path, euler_order: str = "YXZ", axis=(0.0, 0.0, 1.0), title: str = "") -> dict[str, float]:
     """Draw the comparison to ``path`` (PNG, written atomically); returns :func:`speed_ratios`."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     times = np.asarray(times, dtype=float)
     t = np.linspace(times[0], times[-1], 800)
@@ -62,10 +58,5 @@ def plot_rotations(times, keys, path: str | Path, euler_order: str = "YXZ", axis
     ax1.grid(alpha=0.3)
     ax2.set_title(f"path of the body axis {tuple(axis)} on the unit sphere", fontsize=10)
     ax2.set_box_aspect((1, 1, 1))
-    if title:
-        fig.suptitle(title, fontsize=11)
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=100)
-    plt.close(fig)
-    write_atomic(path, buf.getvalue())
+    save_png(fig, path, title)
     return ratios
