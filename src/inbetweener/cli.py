@@ -174,6 +174,102 @@ def _cmd_path(args) -> int:
     raise InputError(f"no object{' ' + args.object if args.object else ''} with a path in the scene", file=args.scene)
 
 
+def _read_outline(text: str):
+    from .morph import shape as sh
+    from .path import Path as Curve
+    from .scene import read_document
+
+    if text in sh.EXAMPLES:
+        return sh.EXAMPLES[text]()
+    doc = read_document(text)
+    try:
+        if isinstance(doc, dict) and "svg" in doc:
+            return Curve.from_svg(doc["svg"]).unit_speed(int(doc.get("samples", 64)) + 1)[:-1]
+        pts = doc["points"] if isinstance(doc, dict) else doc
+        return sh.as_outline(pts)
+    except (KeyError, TypeError):
+        raise InputError("expected a list of [x, y] points, {'points': [...]} or {'svg': path data}", file=text) from None
+    except InputError as e:
+        raise e.at(file=text) from None
+
+
+def _cmd_morph_shapes(args) -> int:
+    from .morph.shape import METHODS
+    from .render.morphplot import plot_strip
+
+    methods = [m.strip() for m in args.method.split(",") if m.strip()]
+    for m in methods:
+        if m not in METHODS:
+            raise InputError(f"--method: unknown shape blending method {m!r}; expected one of {', '.join(METHODS)}")
+    a, b = _read_outline(args.a), _read_outline(args.b)
+    report = plot_strip(a, b, args.n, methods, args.output, match=args.match)
+    for m, r in report.items():
+        print(f"{m:10s} worst area change {r['area_change']:.3%}   self-intersecting: {'yes' if r['self_intersects'] else 'no'}")
+    return 0
+
+
+def _cmd_morph(args) -> int:
+    from PIL import Image
+
+    from .fileio import write_atomic
+    from .morph import image
+    from .scene import read_document
+
+    def load(p):
+        try:
+            with Image.open(p) as im:
+                return np.asarray(im.convert("RGBA" if im.mode in ("RGBA", "LA", "P") else "RGB"), dtype=float) / 255.0
+        except FileNotFoundError:
+            raise InputError("no such file", file=p) from None
+        except OSError as e:
+            raise InputError(f"cannot read the image: {e}", file=p) from None
+
+    src, dst = load(args.src), load(args.dst)
+    if src.shape[-1] != dst.shape[-1]:
+        keep = min(src.shape[-1], dst.shape[-1])
+        src, dst = src[..., :keep], dst[..., :keep]
+    if src.shape != dst.shape:
+        if not args.fit:
+            raise InputError(f"the images differ in size ({src.shape[1]}x{src.shape[0]} and {dst.shape[1]}x{dst.shape[0]}); --fit resizes the target", file=args.dst)
+        im = Image.fromarray((dst * 255).round().astype(np.uint8)).resize((src.shape[1], src.shape[0]), Image.LANCZOS)
+        dst = np.asarray(im, dtype=float) / 255.0
+    lines = points = None
+    for name, flag in (("lines", args.lines), ("points", args.points)):
+        if flag:
+            doc = read_document(flag)
+            if not isinstance(doc, dict) or name not in doc:
+                raise InputError(f"expected {{'{name}': [...]}}", file=flag)
+            try:
+                value = np.asarray(doc[name], dtype=float)
+                (image.check_lines if name == "lines" else image.check_points)(value, src.shape)
+            except (TypeError, ValueError):
+                raise InputError(f"{name}: expected nested lists of numbers", file=flag) from None
+            except InputError as e:
+                raise e.at(name, file=flag) from None
+            lines, points = (value, points) if name == "lines" else (lines, value)
+    t = np.arange(1, args.n + 1) / (args.n + 1)
+    frames = [image.morph(src, dst, x, args.method, lines=lines, points=points, linear_light=args.linear_light) for x in t]
+    images = [Image.fromarray((f * 255).round().astype(np.uint8).squeeze()) for f in frames]
+    out = Path(args.output)
+    if out.suffix.lower() == ".gif":
+        import io
+
+        buf = io.BytesIO()
+        images[0].save(buf, format="GIF", save_all=True, append_images=images[1:], duration=100, loop=0)
+        write_atomic(out, buf.getvalue())
+    elif out.suffix == "":
+        import io
+
+        for k, im in enumerate(images):
+            buf = io.BytesIO()
+            im.save(buf, format="PNG")
+            write_atomic(out / f"frame_{k + 1:04d}.png", buf.getvalue())
+    else:
+        raise InputError(f"unsupported output {out.suffix!r}: a folder of PNG frames or a .gif (video output comes with the renderer)")
+    print(f"wrote {len(images)} in-between(s) to {out}")
+    return 0
+
+
 def _cmd_schema(args) -> int:
     from .scene import schema
 
@@ -250,6 +346,32 @@ def build_parser() -> argparse.ArgumentParser:
     pa.add_argument("--object", help="the object whose path to draw (default: the first with one)")
     pa.add_argument("-n", "--samples", type=int, default=24, help="samples per side (default 24)")
     pa.set_defaults(func=_cmd_path)
+
+    ms = sub.add_parser(
+        "morph-shapes",
+        help="in-betweens of two outlines, method by method",
+        description="Draw the in-betweens of outlines A and B (files of points or SVG, or 'star' / 'sword', the chapter's) "
+        "for each method, and print each one's worst area change and whether any in-between crosses itself.",
+    )
+    ms.add_argument("a", metavar="A")
+    ms.add_argument("b", metavar="B")
+    ms.add_argument("-n", type=int, default=4, help="number of in-betweens (default 4)")
+    ms.add_argument("-o", "--output", required=True, help="PNG file to write")
+    ms.add_argument("--method", default="linear,intrinsic,arap", help="comma-separated: linear, intrinsic, arap")
+    ms.add_argument("--match", choices=("index", "auto"), default=None, help="vertex correspondence (default: by index when counts agree)")
+    ms.set_defaults(func=_cmd_morph_shapes)
+
+    mo = sub.add_parser("morph", help="in-between images of two images", description="Morph image SRC into DST: n in-betweens.")
+    mo.add_argument("src", metavar="SRC")
+    mo.add_argument("dst", metavar="DST")
+    mo.add_argument("--method", choices=("dissolve", "field", "mesh"), default="dissolve")
+    mo.add_argument("--lines", help="JSON/YAML file: {'lines': [[[[x1,y1],[x2,y2]], [[x1',y1'],[x2',y2']]], ...]}")
+    mo.add_argument("--points", help="JSON/YAML file: {'points': [[[x,y],[x',y']], ...]}")
+    mo.add_argument("-n", type=int, default=4, help="number of in-betweens (default 4)")
+    mo.add_argument("--fit", action="store_true", help="resize DST to SRC's size")
+    mo.add_argument("--linear-light", action="store_true", help="dissolve in linear light instead of sRGB")
+    mo.add_argument("-o", "--output", required=True, help="a folder for PNG frames, or a .gif")
+    mo.set_defaults(func=_cmd_morph)
 
     s = sub.add_parser("schema", help="print the scene-file JSON Schema", description="Print the scene-file JSON Schema.")
     s.set_defaults(func=_cmd_schema)

@@ -1,0 +1,5 @@
+"""Morphing: shape blending of outlines and image metamorphosis."""
+
+from . import image, shape
+
+__all__ = ["image", "shape"]

@@ -1,0 +1,51 @@
+"""The shape-morph strip: each method's in-betweens of A and B side by side, with measures."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from ..morph import shape as sh
+from .figure import pyplot, save_png
+
+
+def morph_report(a, b, n: int, methods, match=None) -> dict[str, dict]:
+    """Per method: the in-betweens at t = i/(n+1), the worst area change relative to the linear
+    interpolation of the two areas, and whether any in-between crosses itself."""
+    t = np.arange(1, n + 1) / (n + 1)
+    A, B = sh.correspond(a, b, match)
+    area_a, area_b = abs(sh.area(A)), abs(sh.area(B))
+    out = {}
+    for m in methods:
+        shapes = sh.blend(A, B, t, m)
+        expected = (1 - t) * area_a + t * area_b
+        change = np.abs(np.abs(sh.area(shapes)) - expected) / expected
+        out[m] = {"shapes": shapes, "area_change": float(change.max()), "self_intersects": any(sh.self_intersects(s) for s in shapes)}
+    return out
+
+
+def plot_strip(a, b, n: int, methods, path: str | Path, match=None) -> dict[str, dict]:
+    plt = pyplot()
+    report = morph_report(a, b, n, methods, match)
+    A, B = sh.correspond(a, b, match)
+    fig, axes = plt.subplots(len(methods), n + 2, figsize=(1.6 * (n + 2), 1.8 * len(methods)), squeeze=False, layout="constrained")
+    lim = np.abs(np.vstack([A, B])).max() * 1.15
+    for r, m in enumerate(methods):
+        row = [A, *report[m]["shapes"], B]
+        for c, poly in enumerate(row):
+            ax = axes[r, c]
+            closed = np.vstack([poly, poly[:1]])
+            ax.fill(closed[:, 0], closed[:, 1], color="C0" if 0 < c < n + 1 else "0.55", alpha=0.5)
+            ax.plot(closed[:, 0], closed[:, 1], color="black", lw=0.8)
+            ax.set_xlim(-lim, lim)
+            ax.set_ylim(-lim, lim)
+            ax.set_aspect("equal")
+            ax.set_xticks([])
+            ax.set_yticks([])
+            if c == 0:
+                ax.set_ylabel(m, fontsize=10)
+        axes[r, -1].set_title(f"area {report[m]['area_change']:.1%}" + ("  crossing!" if report[m]["self_intersects"] else ""),
+                              fontsize=8)
+    save_png(fig, path)
+    return report

@@ -1,0 +1,119 @@
+"""Morphing: the chapter's star -> sword formula, rigid motions kept rigid, image warps."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+from PIL import Image
+
+from inbetweener import InputError
+from inbetweener.cli import main
+from inbetweener.morph import image
+from inbetweener.morph import shape as sh
+
+
+def test_star_to_sword_is_the_chapters_per_vertex_formula():
+    A, E = sh.star(), sh.sword()
+    assert A.shape == E.shape == (16, 2)
+    t = np.array([0.2, 0.4, 0.6, 0.8])
+    out = sh.blend(A, E, t, "linear")
+    for k, x in enumerate(t):
+        np.testing.assert_allclose(out[k], (1 - x) * A + x * E, atol=1e-15)  # B_i = (1-t) A_i + t E_i
+
+
+def _rotation(deg):
+    a = np.radians(deg)
+    return np.array([[np.cos(a), -np.sin(a)], [np.sin(a), np.cos(a)]])
+
+
+@pytest.mark.parametrize("method", ["intrinsic", "arap"])
+def test_a_rigid_turn_stays_rigid(method):
+    square = np.array([[0, 0], [2, 0], [2, 1], [0, 1]], float)
+    c = square.mean(axis=0)
+    turned = (square - c) @ _rotation(170).T + c
+    mid = sh.blend(square, turned, 0.5, method)
+    np.testing.assert_allclose(mid, (square - c) @ _rotation(85).T + c, atol=1e-9)
+    assert abs(sh.area(sh.blend(square, turned, 0.5, "linear"))) < 0.1 * sh.area(square)  # linear collapses
+
+
+def test_auto_matching_finds_the_start_and_direction():
+    A = sh.star()
+    rolled = np.roll(A, 5, axis=0)
+    mid = sh.blend(A, rolled, 0.5, "linear", match="auto")
+    np.testing.assert_allclose(sh.area(mid), sh.area(A), rtol=1e-6)
+    different = sh.blend(A, sh.resample(sh.sword(), 40), 0.5, "linear")  # counts differ: matched automatically
+    assert different.shape == (40, 2)
+
+
+def test_measures_and_bad_outlines():
+    assert sh.self_intersects(np.array([[0, 0], [1, 1], [1, 0], [0, 1]], float))
+    assert not sh.self_intersects(sh.star())
+    assert sh.area(np.array([[0, 0], [1, 0], [1, 1], [0, 1]], float)) == pytest.approx(1.0)
+    with pytest.raises(InputError, match="at least 3 points"):
+        sh.blend([[0, 0], [1, 1]], [[0, 0], [1, 1]], 0.5)
+    with pytest.raises(InputError, match="unknown shape blending method"):
+        sh.blend(sh.star(), sh.star(), 0.5, "morphy")
+    with pytest.raises(InputError, match="turning the same way"):
+        sh.blend(sh.star(), sh.star()[::-1], 0.5, "intrinsic")
+
+
+def _boxes(h=60, w=80):
+    y, x = np.mgrid[0:h, 0:w]
+    src = np.zeros((h, w, 3))
+    src[(x >= 10) & (x <= 30) & (y >= 20) & (y <= 40)] = 1
+    dst = np.zeros((h, w, 3))
+    dst[(x >= 40) & (x <= 60) & (y >= 20) & (y <= 40)] = 1
+    return src, dst
+
+
+def test_image_dissolve_and_warps_move_the_box_halfway():
+    src, dst = _boxes()
+    np.testing.assert_allclose(image.dissolve(src, dst, 0.2)[30, 20], [0.8] * 3)
+    lines = [[[[10, 20], [10, 40]], [[40, 20], [40, 40]]], [[[30, 20], [30, 40]], [[60, 20], [60, 40]]]]
+    points = [[[10, 20], [40, 20]], [[30, 20], [60, 20]], [[10, 40], [40, 40]], [[30, 40], [60, 40]]]
+    for method, kw in (("field", {"lines": lines}), ("mesh", {"points": points})):
+        mid = image.morph(src, dst, 0.5, method, **kw)
+        ys, xs = np.nonzero(mid[..., 0] > 0.5)
+        assert abs(xs.min() - 25) <= 1 and abs(xs.max() - 45) <= 1, method
+    # in linear light a half-way grey is brighter than in sRGB
+    assert image.dissolve(src, dst, 0.5, linear_light=True)[30, 20, 0] > 0.7
+
+
+@pytest.mark.parametrize(
+    "kw, message",
+    [
+        ({"method": "field", "lines": [[[[1, 1], [1, 1]], [[2, 2], [3, 3]]]]}, "line pair 0: the source line has zero length"),
+        ({"method": "field", "lines": [[[[1, 1], [500, 1]], [[2, 2], [3, 3]]]]}, "outside the 80x60 image"),
+        ({"method": "mesh", "points": [[[10, 10], [70, 50]], [[70, 50], [10, 10]], [[40, 10], [40, 10]], [[10, 50], [70, 10]]]}, "fold over"),
+        ({"method": "mesh"}, "needs point pairs"),
+        ({"method": "swirl"}, "unknown image morph method"),
+    ],
+)
+def test_bad_morph_input(kw, message):
+    src, dst = _boxes()
+    with pytest.raises(InputError, match=message):
+        image.morph(src, dst, 0.5, **kw)
+    with pytest.raises(InputError, match="differ in size"):
+        image.morph(src, dst[:50], 0.5)
+
+
+def test_morph_commands(tmp_path, capsys):
+    code = main(["morph-shapes", "star", "sword", "-n", "3", "-o", str(tmp_path / "strip.png")])
+    out = capsys.readouterr().out
+    assert code == 0 and (tmp_path / "strip.png").exists()
+    assert [line.split()[0] for line in out.splitlines()] == ["linear", "intrinsic", "arap"]
+    src, dst = _boxes()
+    for name, arr in (("a.png", src), ("b.png", dst)):
+        Image.fromarray((arr * 255).astype(np.uint8)).save(tmp_path / name)
+    (tmp_path / "lines.json").write_text(json.dumps({"lines": [[[[10, 20], [10, 40]], [[40, 20], [40, 40]]]]}))
+    assert main(["morph", str(tmp_path / "a.png"), str(tmp_path / "b.png"), "--method", "field", "--lines",
+                 str(tmp_path / "lines.json"), "-n", "2", "-o", str(tmp_path / "frames")]) == 0
+    assert sorted(p.name for p in (tmp_path / "frames").iterdir()) == ["frame_0001.png", "frame_0002.png"]
+    assert main(["morph", str(tmp_path / "a.png"), str(tmp_path / "b.png"), "-n", "3", "-o", str(tmp_path / "m.gif")]) == 0
+    Image.fromarray((dst[:50] * 255).astype(np.uint8)).save(tmp_path / "small.png")
+    capsys.readouterr()
+    assert main(["morph", str(tmp_path / "a.png"), str(tmp_path / "small.png"), "-o", str(tmp_path / "x.gif")]) == 2
+    assert "--fit resizes the target" in capsys.readouterr().err and not (tmp_path / "x.gif").exists()
+    assert main(["morph", str(tmp_path / "a.png"), str(tmp_path / "small.png"), "--fit", "-o", str(tmp_path / "y.gif")]) == 0
