@@ -117,3 +117,58 @@ def test_morph_commands(tmp_path, capsys):
     assert main(["morph", str(tmp_path / "a.png"), str(tmp_path / "small.png"), "-o", str(tmp_path / "x.gif")]) == 2
     assert "--fit resizes the target" in capsys.readouterr().err and not (tmp_path / "x.gif").exists()
     assert main(["morph", str(tmp_path / "a.png"), str(tmp_path / "small.png"), "--fit", "-o", str(tmp_path / "y.gif")]) == 0
+
+
+def test_the_chapters_curve_inbetweens():
+    P = np.array([[2.5, 8], [3.5, 6], [3.5, 3.5], [2, 1]])
+    Q = np.array([[8.8, 8], [8.5, 6], [8.8, 3.5], [10, 1]])
+    for t, weights in ((0.25, (0.75, 0.25)), (0.5, (0.5, 0.5)), (0.75, (0.25, 0.75))):
+        curve = sh.blend_curves(P, Q, t, fit="bezier")
+        R = weights[0] * P + weights[1] * Q  # R_i = 3/4 P_i + 1/4 Q_i, ...
+        u = np.linspace(0, 1, 9)
+        bern = np.stack([(1 - u) ** 3, 3 * u * (1 - u) ** 2, 3 * u**2 * (1 - u), u**3], axis=1)
+        np.testing.assert_allclose(curve.point(u * (1 - 1e-15)), bern @ R, atol=1e-12)
+        through = sh.blend_curves(P, Q, t, fit="catmull-rom")
+        np.testing.assert_allclose(through.point(np.arange(3.0)), R[:3], atol=1e-12)  # passes through R
+    with pytest.raises(InputError, match="same number of points"):
+        sh.blend_curves(P, Q[:3], 0.5)
+
+
+def test_dissolve_frog_to_prince_at_the_chapters_steps():
+    frog = np.random.default_rng(0).uniform(size=(8, 8, 3))
+    prince = np.random.default_rng(1).uniform(size=(8, 8, 3))
+    for t in (0.2, 0.4, 0.6, 0.8):
+        np.testing.assert_allclose(image.dissolve(frog, prince, t), (1 - t) * frog + t * prince, atol=1e-15)
+
+
+def test_show_features(tmp_path):
+    src, dst = _boxes()
+    for name, arr in (("a.png", src), ("b.png", dst)):
+        Image.fromarray((arr * 255).astype(np.uint8)).save(tmp_path / name)
+    (tmp_path / "pts.json").write_text(json.dumps({"points": [[[10, 20], [40, 20]], [[30, 40], [60, 40]]]}))
+    out = tmp_path / "features.png"
+    assert main(["morph", str(tmp_path / "a.png"), str(tmp_path / "b.png"), "--method", "mesh", "--points",
+                 str(tmp_path / "pts.json"), "--show-features", str(out), "-n", "1", "-o", str(tmp_path / "f")]) == 0
+    assert out.read_bytes()[:4] == b"\x89PNG"
+
+
+def test_shape_tracks_in_scenes():
+    from pathlib import Path as FilePath
+
+    import jsonschema
+
+    from inbetweener import load_scene
+    from inbetweener.scene import schema
+
+    src = FilePath(__file__).parents[1] / "examples" / "morph.json"
+    jsonschema.Draft202012Validator(schema()).validate(json.loads(src.read_text()))
+    tr = load_scene(src).objects[0].tracks["outline"]
+    np.testing.assert_allclose(tr(np.array([0.0, 2.0])), tr.keys, atol=1e-12)
+    assert tr(np.array([0.3, 1.0, 1.7])).shape == (3, 16, 2)
+    doc = {"inbetweener": 1, "objects": [{"id": "s", "tracks": {"o": {"type": "shape", "method": "intrinsic", "keys": [
+        {"t": 0, "points": [[0, 0], [1, 0], [1, 1], [0, 1]]}, {"t": 1, "svg": "M 0 0 L 2 0 L 1 2 Z", "samples": 12}]}}}]}
+    mixed = load_scene(doc).objects[0].tracks["o"]
+    assert mixed(0.5).shape == (12, 2)  # resampled to a common count
+    doc["objects"][0]["tracks"]["o"]["keys"][1] = {"t": 1}
+    with pytest.raises(InputError, match=r"objects\[0\].tracks.o.keys\[1\]: a shape key needs 'points' or 'svg'"):
+        load_scene(doc)

@@ -247,6 +247,10 @@ def _cmd_morph(args) -> int:
             except InputError as e:
                 raise e.at(name, file=flag) from None
             lines, points = (value, points) if name == "lines" else (lines, value)
+    if args.show_features:
+        from .render.morphplot import show_features
+
+        show_features(src, dst, args.show_features, lines=lines, points=points)
     t = np.arange(1, args.n + 1) / (args.n + 1)
     frames = [image.morph(src, dst, x, args.method, lines=lines, points=points, linear_light=args.linear_light) for x in t]
     images = [Image.fromarray((f * 255).round().astype(np.uint8).squeeze()) for f in frames]
@@ -370,6 +374,7 @@ def build_parser() -> argparse.ArgumentParser:
     mo.add_argument("-n", type=int, default=4, help="number of in-betweens (default 4)")
     mo.add_argument("--fit", action="store_true", help="resize DST to SRC's size")
     mo.add_argument("--linear-light", action="store_true", help="dissolve in linear light instead of sRGB")
+    mo.add_argument("--show-features", metavar="PNG", help="also draw the line or point pairs over both images")
     mo.add_argument("-o", "--output", required=True, help="a folder for PNG frames, or a .gif")
     mo.set_defaults(func=_cmd_morph)
 

@@ -49,3 +49,26 @@ def plot_strip(a, b, n: int, methods, path: str | Path, match=None) -> dict[str,
                               fontsize=8)
     save_png(fig, path)
     return report
+
+
+def show_features(src, dst, path, lines=None, points=None) -> None:
+    """Both images side by side with their features drawn: line pairs as numbered arrows, point
+    pairs as numbered dots — for checking correspondences before morphing."""
+    plt = pyplot()
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4.2), layout="constrained")
+    for side, (ax, img) in enumerate(zip(axes, (src, dst))):
+        ax.imshow(np.clip(img, 0, 1).squeeze(), cmap="gray" if img.shape[-1] == 1 else None)
+        ax.set_title("source" if side == 0 else "target", fontsize=10)
+        ax.set_xticks([])
+        ax.set_yticks([])
+        if lines is not None:
+            for k, pair in enumerate(np.asarray(lines)):
+                (x1, y1), (x2, y2) = pair[side]
+                ax.annotate("", (x2, y2), (x1, y1), arrowprops={"arrowstyle": "->", "color": f"C{k % 10}", "lw": 1.8})
+                ax.text(x1, y1, str(k), color=f"C{k % 10}", fontsize=8, weight="bold")
+        if points is not None:
+            for k, pair in enumerate(np.asarray(points)):
+                x, y = pair[side]
+                ax.plot(x, y, "o", color=f"C{k % 10}", ms=5, mec="white")
+                ax.text(x + 2, y - 2, str(k), color=f"C{k % 10}", fontsize=8, weight="bold")
+    save_png(fig, path)

@@ -7,6 +7,7 @@ from pathlib import Path
 import numpy as np
 
 from ..color import ColorTrack
+from ..morph.track import ShapeTrack
 from ..rotation.track import OrientationTrack
 from ..scene.load import Scene
 from .figure import pyplot, save_png
@@ -28,6 +29,9 @@ def plot_scene(scene: Scene, path: str | Path, samples: int = 600, dpi: int = 10
             _color_panel(ax, tr, t)
         elif isinstance(tr, OrientationTrack):
             _orientation_panel(ax, tr, t)
+        elif isinstance(tr, ShapeTrack):
+            _shape_panel(ax, tr, t)
+            continue
         elif getattr(tr, "sampled", False):
             _sampled_panel(ax, tr, t)
         elif tr.discrete:
@@ -35,7 +39,8 @@ def plot_scene(scene: Scene, path: str | Path, samples: int = 600, dpi: int = 10
         else:
             _value_panel(ax, tr, t)
         ax.set_xlim(t[0], t[-1])
-    axes[-1, 0].set_xlabel("time")
+    if not isinstance(panels[-1][2], ShapeTrack):
+        axes[-1, 0].set_xlabel("time")
     save_png(fig, path, dpi=dpi)
 
 
@@ -79,6 +84,26 @@ def _orientation_panel(ax, tr: OrientationTrack, t):
     ax.set_ylim(-1.05, 1.05)
     ax.legend(fontsize=7, loc="upper left", ncol=4)
     ax.text(0.99, 0.04, f"quaternion, {tr.interpolation}", transform=ax.transAxes, ha="right", fontsize=8, color="0.3")
+
+
+def _shape_panel(ax, tr: ShapeTrack, t):
+    """A shape track: its outline at seven times, early ones light, late ones dark, side by side."""
+    times = np.linspace(t[0], t[-1], 7)
+    outlines = tr(times)
+    width = np.ptp(outlines[..., 0]) * 1.25 + 1e-9
+    for k, (tk, poly) in enumerate(zip(times, outlines)):
+        closed = np.vstack([poly, poly[:1]]) + [k * width, 0]
+        ax.fill(closed[:, 0], closed[:, 1], color=plt_color(k / 6), alpha=0.6)
+        ax.plot(closed[:, 0], closed[:, 1], color="black", lw=0.6)
+        ax.text(k * width + poly[:, 0].mean(), outlines[..., 1].min() - 0.1 * np.ptp(outlines[..., 1]), f"t={tk:.3g}",
+                ha="center", va="top", fontsize=7)
+    ax.set_aspect("equal")
+    ax.set_xticks([])
+    ax.text(0.99, 0.04, f"shape, {tr.method}", transform=ax.transAxes, ha="right", fontsize=8, color="0.3")
+
+
+def plt_color(x: float):
+    return (0.2 + 0.6 * (1 - x), 0.4, 0.9 - 0.6 * (1 - x))
 
 
 def _sampled_panel(ax, tr, t):

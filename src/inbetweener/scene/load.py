@@ -301,6 +301,45 @@ def build_path(spec: Any, path: str) -> dict:
         raise e.at(path) from None
 
 
+_SHAPE_TRACK_FIELDS = {"type", "keys", "method", "match", "ease"}
+_SHAPE_KEY_FIELDS = {"t", "points", "svg", "samples", "ease"}
+
+
+def build_shape_track(spec: Mapping, path: str = ""):
+    """A shape track: keys are outlines (points or SVG path data), blended by ``method``."""
+    from ..morph.track import ShapeTrack
+    from ..path import Path as Curve
+
+    _unknown(spec, _SHAPE_TRACK_FIELDS, path)
+    keys_raw = spec.get("keys")
+    if not isinstance(keys_raw, list) or not keys_raw:
+        raise InputError("expected a non-empty list of keys", _join(path, "keys"))
+    times, outlines, eases = [], [], []
+    track_ease = _string(spec["ease"], _join(path, "ease")) if "ease" in spec else None
+    for i, k in enumerate(keys_raw):
+        kp = f"{_join(path, 'keys')}[{i}]"
+        k = _record(k, kp, "a key with 't' and 'points' or 'svg'", _SHAPE_KEY_FIELDS, ("t",))
+        times.append(_number(k["t"], _join(kp, "t")))
+        try:
+            if "svg" in k:
+                n = int(_number(k.get("samples", 64), _join(kp, "samples"), positive=True))
+                outlines.append(Curve.from_svg(_string(k["svg"], _join(kp, "svg"))).unit_speed(n + 1)[:-1])
+            elif "points" in k:
+                outlines.append(k["points"])
+            else:
+                raise InputError("a shape key needs 'points' or 'svg'")
+        except InputError as e:
+            raise e.at(kp) from None
+        eases.append(_string(k["ease"], _join(kp, "ease")) if "ease" in k else track_ease)
+    match = spec.get("match")
+    if match not in (None, "index", "auto"):
+        raise InputError(f"unknown match {match!r}; expected 'index' or 'auto'", _join(path, "match"))
+    try:
+        return ShapeTrack(times, outlines, _string(spec.get("method", "linear"), _join(path, "method")), match, eases[:-1])
+    except InputError as e:
+        raise e.at(path) from None
+
+
 def _is_orientation(spec: Mapping) -> bool:
     if spec.get("type") == "orientation":
         return True
@@ -350,6 +389,8 @@ def build_orientation_track(spec: Mapping, path: str = "") -> OrientationTrack:
 def build_track(spec: Any, path: str = ""):
     """One track from its scene description (a mapping): a Track, ColorTrack or OrientationTrack."""
     spec = _mapping(spec, path, "a track object with 'keys'")
+    if spec.get("type") == "shape":
+        return build_shape_track(spec, path)
     if _is_orientation(spec):
         return build_orientation_track(spec, path)
     _unknown(spec, _TRACK_FIELDS, path)

@@ -1,0 +1,62 @@
+"""Shape keyframes: a track whose keys are outlines, in-betweened by a blending method."""
+
+from __future__ import annotations
+
+from typing import Sequence
+
+import numpy as np
+
+from ..easing import easing as _easing
+from ..errors import InputError
+from . import shape as sh
+
+
+class ShapeTrack:
+    """Keys (time, outline) -> ``track(t)`` of shape (..., N, 2).
+
+    Outlines with different vertex counts (or ``match="auto"``) are resampled to a common count
+    and each aligned to the one before it (start vertex and direction); ``method`` is one of
+    ``linear``, ``intrinsic``, ``arap``; ``eases`` one easing (or None) per segment.
+    """
+
+    def __init__(self, times: Sequence[float], outlines: Sequence, method: str = "linear", match=None, eases=None):
+        if method not in sh.METHODS:
+            raise InputError(f"unknown shape blending method {method!r}; expected one of {', '.join(sh.METHODS)}", "method")
+        t = np.asarray(times, dtype=float)
+        if t.ndim != 1 or len(t) == 0 or not np.all(np.isfinite(t)) or np.any(np.diff(t) <= 0):
+            raise InputError("shape key times must increase strictly", "keys")
+        keys = [sh.as_outline(o, f"keys[{i}]") for i, o in enumerate(outlines)]
+        counts = {len(k) for k in keys}
+        if match == "auto" or len(counts) > 1:
+            n = max(counts)
+            keys = [sh.resample(keys[0], n)] + [None] * (len(keys) - 1)
+            for i in range(1, len(keys)):
+                keys[i] = sh.match(keys[i - 1], sh.as_outline(outlines[i]), n)[1]
+        self.times, self.keys, self.method = t, np.array(keys), method
+        self.value_shape = self.keys.shape[1:]
+        self.discrete = False
+        self._eases = [None if e in (None, "linear") else _easing(e, duration=float(t[i + 1] - t[i])) for i, e in enumerate(eases or [])]
+        self._arap = {}
+
+    def __call__(self, times) -> np.ndarray:
+        t = np.asarray(times, dtype=float)
+        shape = t.shape
+        t = t.reshape(-1)
+        x = self.times
+        if len(x) == 1:
+            return np.broadcast_to(self.keys[0], shape + self.value_shape).copy()
+        s = np.interp(t, x, np.arange(len(x), dtype=float))
+        i = np.minimum(s.astype(np.intp), len(x) - 2)
+        u = s - i
+        out = np.empty((len(t),) + self.value_shape)
+        for k in np.unique(i):  # one blend per segment, vectorized over its samples
+            m = i == k
+            uk = u[m] if k >= len(self._eases) or self._eases[k] is None else self._eases[k](u[m])
+            a, b = self.keys[k], self.keys[k + 1]
+            if self.method == "arap":
+                if k not in self._arap:
+                    self._arap[k] = sh.ARAP(a, b)
+                out[m] = self._arap[k](uk)
+            else:
+                out[m] = sh.blend(a, b, uk, self.method)
+        return out.reshape(shape + self.value_shape)
