@@ -343,7 +343,7 @@ def build_parser() -> argparse.ArgumentParser:
         "path",
         help="equal parameter steps vs equal distances on a scene's path",
         description="Draw an object's path with samples at equal parameter steps and at equal distances, "
-        "and print how unevenly each is spaced.",
+        "and print the max/min speed of the motion under each.",
     )
     pa.add_argument("scene")
     pa.add_argument("-o", "--output", required=True, help="PNG file to write")
