@@ -26,6 +26,10 @@ def evaluate(specs):
     for n, spec in enumerate(specs):
         fc = _fcurve(action, slot, n)
         fc.auto_smoothing = spec.get("auto_smoothing", "CONT_ACCEL")  # Blender's default for new curves
+        fc.extrapolation = spec.get("extrapolation", "CONSTANT")
+        if spec.get("cycles"):  # before the keys, so that no handle is ever computed without the cycle
+            mod = fc.modifiers.new("CYCLES")
+            mod.mode_before, mod.mode_after = spec["cycles"]
         keys = spec["keys"]
         fc.keyframe_points.add(len(keys))
         for kp, k in zip(fc.keyframe_points, keys):
@@ -45,10 +49,6 @@ def evaluate(specs):
                 kp.handle_left = (k["t"] + ldt, k["v"] + ldv)
             if rt in ("FREE", "ALIGNED"):
                 kp.handle_right = (k["t"] + rdt, k["v"] + rdv)
-        fc.extrapolation = spec.get("extrapolation", "CONSTANT")
-        if spec.get("cycles"):
-            mod = fc.modifiers.new("CYCLES")
-            mod.mode_before, mod.mode_after = spec["cycles"]
         fc.update()
         out.append(
             {
