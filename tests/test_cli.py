@@ -67,7 +67,7 @@ def test_plot_and_demo_write_pngs(tmp_path, capsys):
 
 def test_console_script_and_help():
     exe = Path(sys.executable).with_name("inbetweener")
-    for sub in ([], ["bake"], ["plot"], ["inbetween"], ["rotations"], ["path"], ["morph-shapes"], ["morph"], ["schema"], ["demo"]):
+    for sub in ([], ["bake"], ["plot"], ["inbetween"], ["rotations"], ["path"], ["morph-shapes"], ["morph"], ["render"], ["schema"], ["demo"]):
         proc = subprocess.run([str(exe), *sub, "--help"], capture_output=True, text=True)
         assert proc.returncode == 0 and "usage: inbetweener" in proc.stdout
 

@@ -274,6 +274,30 @@ def _cmd_morph(args) -> int:
     return 0
 
 
+def _frame_range(text: str):
+    try:
+        a, b = (int(x) for x in text.split(":"))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected A:B (frame numbers), got {text!r}") from None
+    return a, b
+
+
+def _cmd_render(args) -> int:
+    import os
+
+    from .render.video import render
+    from .scene import load_scene
+
+    scene = load_scene(args.scene)
+    if not any(obj.shape for obj in scene.objects):
+        raise InputError("the scene has no object with a 'shape' to draw", file=args.scene)
+    workers = args.workers or os.cpu_count() or 1
+    n = render(scene, args.scene, args.output, workers=workers, frames=args.frames, frame=args.frame, scale=args.scale,
+               resume=args.resume)
+    print(f"wrote {n} frame(s) to {args.output}")
+    return 0
+
+
 def _cmd_schema(args) -> int:
     from .scene import schema
 
@@ -377,6 +401,17 @@ def build_parser() -> argparse.ArgumentParser:
     mo.add_argument("--show-features", metavar="PNG", help="also draw the line or point pairs over both images")
     mo.add_argument("-o", "--output", required=True, help="a folder for PNG frames, or a .gif")
     mo.set_defaults(func=_cmd_morph)
+
+    rd = sub.add_parser("render", help="render a scene to images or video",
+                        description="Render a scene's shapes: .png (with --frame), a folder or name_%%04d.png, .gif, .mp4 or .webm.")
+    rd.add_argument("scene")
+    rd.add_argument("-o", "--output", required=True)
+    rd.add_argument("--workers", type=int, default=None, help="worker processes (default: the cores)")
+    rd.add_argument("--frames", type=_frame_range, help="A:B, the frames to render (B excluded)")
+    rd.add_argument("--frame", type=int, help="render only frame K (output .png)")
+    rd.add_argument("--scale", type=_positive, default=1.0, help="resolution scale (default 1)")
+    rd.add_argument("--resume", action="store_true", help="skip frames a sequence already has")
+    rd.set_defaults(func=_cmd_render)
 
     s = sub.add_parser("schema", help="print the scene-file JSON Schema", description="Print the scene-file JSON Schema.")
     s.set_defaults(func=_cmd_schema)

@@ -15,7 +15,7 @@ from typing import Any, Mapping
 import numpy as np
 import yaml
 
-from ..color import ColorTrack, is_color
+from ..color import ColorTrack, is_color, parse_color
 from ..errors import InputError
 from ..rotation.keys import KEY_FORMS, key_quaternion, keyed_turn
 from ..rotation.track import MODES as ORIENTATION_MODES
@@ -37,18 +37,22 @@ _ORIENTATION_TRACK_FIELDS = {
     "type", "keys", "interpolation", "extrapolation", "ease", "order", "degrees", "bspline", "tension", "continuity", "bias",
 }
 _ORIENTATION_KEY_FIELDS = {"t", "euler", "order", "degrees", "quat", "matrix", "axis", "angle", "ease"}
-_SCENE_FIELDS = {"inbetweener", "fps", "duration", "objects", "name", "$schema"}
-_OBJECT_FIELDS = {"id", "tracks", "path"}
+_SCENE_FIELDS = {"inbetweener", "fps", "duration", "objects", "name", "$schema", "canvas"}
+_OBJECT_FIELDS = {"id", "tracks", "path", "shape"}
+_CANVAS_FIELDS = {"width", "height", "background"}
+_SHAPE_FIELDS = {"kind", "width", "height", "radius", "inner", "sides", "points", "svg", "fill", "stroke", "stroke_width",
+                 "position", "rotation", "scale", "anchor", "opacity", "z"}
 _PATH_FIELDS = {"svg", "points", "curve", "alpha", "speed", "velocity", "progress", "orient", "offset_angle", "up", "bank", "outside"}
 _CURVES = ("polyline", "catmull-rom", "bspline", "bezier", "quadratic-bezier")
 
 
 @dataclass(frozen=True)
 class SceneObject:
-    """An animated object: an id and its named tracks."""
+    """An animated object: an id, its named tracks, and (to be drawn) a shape with static style."""
 
     id: str
     tracks: dict[str, Any]
+    shape: dict | None = None
 
 
 @dataclass(frozen=True)
@@ -59,6 +63,7 @@ class Scene:
     duration: float
     objects: tuple[SceneObject, ...]
     source: str | None = None
+    canvas: dict = field(default_factory=lambda: {"width": 640, "height": 360, "background": "#ffffff"})
     raw: dict = field(default_factory=dict, repr=False, compare=False)
 
     def frame_times(self, fps: float | None = None) -> np.ndarray:
@@ -199,9 +204,35 @@ def _scene(doc: Any, name: str | None) -> Scene:
                 if name in tracks:
                     raise InputError(f"the path makes '{name}'; the object also has a '{name}' track", _join(path, f"tracks.{name}"))
             tracks.update(channels)
-        objects.append(SceneObject(oid, tracks))
+        shape = None
+        if "shape" in o:
+            shape = dict(_record(o["shape"], _join(path, "shape"), "a shape object with 'kind'", _SHAPE_FIELDS))
+            kind = _string(shape.get("kind", "rect"), _join(path, "shape.kind"), ("rect", "ellipse", "polygon", "regular", "star", "path"))
+            if kind == "polygon" and "points" not in shape:
+                raise InputError("a polygon needs 'points'", _join(path, "shape.points"))
+            if kind == "path" and "svg" not in shape:
+                raise InputError("a path shape needs 'svg'", _join(path, "shape.svg"))
+            for key in ("fill", "stroke"):
+                if shape.get(key) is not None:
+                    try:
+                        parse_color(shape[key])
+                    except InputError as e:
+                        raise e.at(_join(path, f"shape.{key}")) from None
+        objects.append(SceneObject(oid, tracks, shape))
     duration = _number(doc["duration"], "duration", positive=True) if "duration" in doc else max(last_key, 1.0 / fps)
-    return Scene(fps, duration, tuple(objects), name, dict(doc))
+    canvas = {"width": 640, "height": 360, "background": "#ffffff"}
+    if "canvas" in doc:
+        c = _record(doc["canvas"], "canvas", "a canvas object with width and height", _CANVAS_FIELDS)
+        for key in ("width", "height"):
+            if key in c:
+                canvas[key] = _number(c[key], f"canvas.{key}", positive=True)
+        if "background" in c:
+            try:
+                parse_color(c["background"])
+            except InputError as e:
+                raise e.at("canvas.background") from None
+            canvas["background"] = c["background"]
+    return Scene(fps, duration, tuple(objects), source=name, raw=dict(doc), canvas=canvas)
 
 
 def _handle(h: Any, path: str) -> Handle:

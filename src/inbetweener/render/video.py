@@ -1,0 +1,158 @@
+"""Rendering a scene to files: one PNG, a PNG sequence, a GIF, or an H.264 / VP9 video.
+
+Frames render in parallel worker processes (each loads the scene itself) and are written in
+order, so the output is identical whatever the number of workers.  Every file is written
+under a temporary name and renamed when complete; an interrupted sequence resumes with
+``resume=True``.
+"""
+
+from __future__ import annotations
+
+import io
+import os
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import InputError
+from ..fileio import write_atomic
+
+_SCENE = None
+
+
+def _init(scene_source, scale):
+    global _SCENE
+    from ..scene import load_scene
+
+    _SCENE = (load_scene(scene_source), scale)
+
+
+def _render(t):
+    from .raster import draw_frame
+
+    scene, scale = _SCENE
+    return draw_frame(scene, t, scale)
+
+
+class Progress:
+    """A one-line progress bar on stderr: frames done, frames/s and time left."""
+
+    def __init__(self, total: int, stream=sys.stderr):
+        self.total, self.stream, self.start, self.done = total, stream, time.perf_counter(), 0
+
+    def step(self):
+        self.done += 1
+        elapsed = time.perf_counter() - self.start
+        rate = self.done / elapsed if elapsed > 0 else 0.0
+        left = (self.total - self.done) / rate if rate > 0 else 0.0
+        bar = "#" * int(30 * self.done / self.total)
+        end = "\n" if self.done == self.total else ""
+        if self.stream.isatty() or end:
+            self.stream.write(f"\r[{bar:<30s}] {self.done}/{self.total} frames  {rate:.1f} frames/s  {left:.0f} s left{end}")
+            self.stream.flush()
+
+
+def _frames(scene_source, times, workers: int, scale: float):
+    """Frames in order, rendered by ``workers`` processes (1: in this process)."""
+    if workers <= 1:
+        _init(scene_source, scale)
+        for t in times:
+            yield _render(t)
+        return
+    import multiprocessing as mp
+
+    with mp.get_context("fork").Pool(workers, initializer=_init, initargs=(scene_source, scale)) as pool:
+        yield from pool.imap(_render, times, chunksize=2)
+
+
+def render(scene, scene_source, output: str, workers: int = 1, frames: tuple[int, int] | None = None,
+           frame: int | None = None, scale: float = 1.0, resume: bool = False, progress: bool = True) -> int:
+    """Render ``scene`` (loaded from ``scene_source``) to ``output``; returns the number of frames."""
+    from PIL import Image
+
+    times_all = scene.frame_times()
+    out = Path(output)
+    suffix = out.suffix.lower()
+    if frame is not None:
+        if suffix != ".png":
+            raise InputError("--frame renders one frame: the output must be a .png")
+        if not 0 <= frame < len(times_all):
+            raise InputError(f"--frame {frame} is outside the scene's {len(times_all)} frames (0..{len(times_all) - 1})")
+        indices = [frame]
+    else:
+        a, b = frames if frames is not None else (0, len(times_all))
+        if not 0 <= a < b <= len(times_all):
+            raise InputError(f"--frames {a}:{b} is outside the scene's {len(times_all)} frames")
+        indices = list(range(a, b))
+    pattern = None
+    if suffix == "" or "%" in out.name:
+        pattern = str(out / "frame_%04d.png") if "%" not in out.name else str(out)
+        if resume:
+            indices = [i for i in indices if not os.path.exists(pattern % i)]
+    elif suffix not in (".png", ".gif", ".mp4", ".webm"):
+        raise InputError(f"unsupported output {out.suffix!r}: use .png, a folder or name_%04d.png, .gif, .mp4 or .webm")
+    bar = Progress(len(indices)) if progress and indices else None
+    times = [float(times_all[i]) for i in indices]
+    stream = _frames(scene_source, times, workers, scale)
+    if suffix == ".png" and pattern is None:
+        write_atomic(out, _png(next(stream)))
+    elif pattern is not None:
+        for i, img in zip(indices, stream):
+            write_atomic(pattern % i, _png(img))
+            if bar:
+                bar.step()
+    elif suffix == ".gif":
+        images = []
+        for img in stream:
+            images.append(Image.fromarray(img).convert("RGB"))
+            if bar:
+                bar.step()
+        buf = io.BytesIO()
+        images[0].save(buf, format="GIF", save_all=True, append_images=images[1:], duration=int(1000 / scene.fps), loop=0)
+        write_atomic(out, buf.getvalue())
+    else:
+        _video(out, stream, scene.fps, "libx264" if suffix == ".mp4" else "libvpx-vp9", bar)
+    return len(indices)
+
+
+def _png(img: np.ndarray) -> bytes:
+    from PIL import Image
+
+    buf = io.BytesIO()
+    Image.fromarray(img).save(buf, format="PNG")
+    return buf.getvalue()
+
+
+def _video(out: Path, stream, fps: float, codec: str, bar) -> None:
+    """Encode frames with PyAV (yuv420p, plays in browsers) into a temp file, then rename."""
+    import av
+    from fractions import Fraction
+
+    out.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{out.name}.", suffix=out.suffix, dir=out.parent)
+    os.close(fd)
+    try:
+        with av.open(tmp, mode="w") as container:
+            vs = None
+            for img in stream:
+                if vs is None:
+                    vs = container.add_stream(codec, rate=Fraction(fps).limit_denominator(1000))
+                    vs.width, vs.height = img.shape[1] // 2 * 2, img.shape[0] // 2 * 2
+                    vs.pix_fmt = "yuv420p"
+                rgb = np.ascontiguousarray(img[: vs.height, : vs.width, :3])
+                for packet in vs.encode(av.VideoFrame.from_ndarray(rgb, format="rgb24")):
+                    container.mux(packet)
+                if bar:
+                    bar.step()
+            if vs is not None:
+                for packet in vs.encode():
+                    container.mux(packet)
+        os.chmod(tmp, 0o644)
+        os.replace(tmp, out)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise

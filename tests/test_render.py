@@ -1,0 +1,87 @@
+"""Rendering: a golden frame, identical output for any number of workers, every output kind."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import av
+import numpy as np
+import pytest
+from PIL import Image
+
+from inbetweener import InputError, load_scene
+from inbetweener.cli import main
+from inbetweener.render.raster import draw_frame
+
+ROOT = Path(__file__).resolve().parents[1]
+SHAPES = ROOT / "examples" / "shapes.json"
+
+
+def test_frame_matches_the_golden_image():
+    ours = draw_frame(load_scene(SHAPES), 1.0).astype(float)
+    golden = np.asarray(Image.open(ROOT / "docs" / "render-frame30.png"), dtype=float)
+    assert ours.shape == golden.shape == (270, 480, 4)
+    assert np.abs(ours - golden).mean() < 0.5
+
+
+def test_shapes_land_where_their_tracks_say():
+    scene = load_scene(SHAPES)
+    img = draw_frame(scene, 1.0)
+    x, y = (np.round(scene.objects[0].tracks["position"](1.0))).astype(int)  # the ball's centre at t = 1
+    ball = np.asarray(scene.objects[0].tracks["fill"](1.0)[:3] * 255)
+    assert np.abs(img[y, x, :3].astype(float) - ball).max() < 3
+    assert np.abs(img[5, 5, :3].astype(float) - [0xF4, 0xEF, 0xE6]).max() <= 1  # background
+
+
+def test_workers_do_not_change_the_output(tmp_path):
+    for w in (1, 2):
+        assert main(["render", str(SHAPES), "-o", str(tmp_path / f"seq{w}"), "--workers", str(w), "--frames", "0:8"]) == 0
+    a = sorted((tmp_path / "seq1").iterdir())
+    b = sorted((tmp_path / "seq2").iterdir())
+    assert [p.name for p in a] == [f"frame_{i:04d}.png" for i in range(8)]
+    assert all(x.read_bytes() == y.read_bytes() for x, y in zip(a, b))
+
+
+def test_video_gif_and_resume(tmp_path, capsys):
+    out = tmp_path / "clip.mp4"
+    assert main(["render", str(SHAPES), "-o", str(out), "--frames", "0:10"]) == 0
+    with av.open(str(out)) as container:
+        stream = container.streams.video[0]
+        frames = [f.to_ndarray(format="rgb24") for f in container.decode(stream)]
+        assert stream.codec_context.name == "h264" and stream.codec_context.pix_fmt == "yuv420p"
+    assert len(frames) == 10 and frames[0].shape == (270, 480, 3)
+    assert main(["render", str(SHAPES), "-o", str(tmp_path / "clip.gif"), "--frames", "0:4", "--scale", "0.5"]) == 0
+    with Image.open(tmp_path / "clip.gif") as gif:
+        assert gif.size == (240, 135) and gif.n_frames == 4
+    seq = tmp_path / "seq"
+    assert main(["render", str(SHAPES), "-o", str(seq), "--frames", "0:3"]) == 0
+    capsys.readouterr()
+    assert main(["render", str(SHAPES), "-o", str(seq), "--frames", "0:5", "--resume"]) == 0
+    assert "wrote 2 frame(s)" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize(
+    "change, args, message",
+    [
+        ({"objects": [{"id": "a", "shape": {"kind": "blob"}}]}, [], "shape.kind: unknown value 'blob'"),
+        ({"objects": [{"id": "a", "shape": {"kind": "rect", "fill": "#12"}}]}, [], "shape.fill: malformed color"),
+        ({"objects": [{"id": "a", "shape": {"kind": "polygon"}}]}, [], "a polygon needs 'points'"),
+        ({"canvas": {"width": -4}}, [], "canvas.width: expected a positive number"),
+        ({"objects": [{"id": "a"}]}, [], "no object with a 'shape'"),
+        ({}, ["--frame", "999"], "outside the scene's"),
+    ],
+)
+def test_bad_render_input(tmp_path, capsys, change, args, message):
+    doc = {"inbetweener": 1, "duration": 1.0, "objects": [{"id": "a", "shape": {"kind": "rect"}}]}
+    doc.update(change)
+    scene = tmp_path / "s.json"
+    scene.write_text(json.dumps(doc))
+    out = tmp_path / "o.png"
+    code = main(["render", str(scene), "-o", str(out), *(args or ["--frame", "0"])])
+    err = capsys.readouterr().err
+    assert code == 2 and message in err and len(err.strip().splitlines()) == 1 and not out.exists()
+    with pytest.raises(InputError):
+        from inbetweener.render.video import render
+
+        render(load_scene(SHAPES), str(SHAPES), str(tmp_path / "x.avi"))
