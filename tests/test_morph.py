@@ -172,3 +172,15 @@ def test_shape_tracks_in_scenes():
     doc["objects"][0]["tracks"]["o"]["keys"][1] = {"t": 1}
     with pytest.raises(InputError, match=r"objects\[0\].tracks.o.keys\[1\]: a shape key needs 'points' or 'svg'"):
         load_scene(doc)
+
+
+def test_morph_to_video(tmp_path):
+    import av
+
+    src, dst = _boxes()
+    for name, arr in (("a.png", src), ("b.png", dst)):
+        Image.fromarray((arr * 255).astype(np.uint8)).save(tmp_path / name)
+    out = tmp_path / "m.mp4"
+    assert main(["morph", str(tmp_path / "a.png"), str(tmp_path / "b.png"), "-n", "6", "--fps", "12", "-o", str(out)]) == 0
+    with av.open(str(out)) as c:
+        assert sum(1 for _ in c.decode(c.streams.video[0])) == 6

@@ -85,3 +85,26 @@ def test_bad_render_input(tmp_path, capsys, change, args, message):
         from inbetweener.render.video import render
 
         render(load_scene(SHAPES), str(SHAPES), str(tmp_path / "x.avi"))
+
+
+def test_image_sprite_with_a_morph_track_dissolves_as_the_chapter():
+    scene = load_scene(ROOT / "examples" / "frog-prince.json")
+    frog = np.asarray(Image.open(ROOT / "examples" / "assets" / "frog.png").convert("RGB"), dtype=float)
+    prince = np.asarray(Image.open(ROOT / "examples" / "assets" / "prince.png").convert("RGB"), dtype=float)
+    for t in (0.2, 0.4, 0.6, 0.8):
+        img = draw_frame(scene, t).astype(float)
+        expected = (1 - t) * frog[5, 5] + t * prince[5, 5]  # a flat corner of both, scaled 2x
+        np.testing.assert_allclose(img[10, 10, :3], expected, atol=1.5)
+
+
+def test_missing_assets_are_errors_naming_the_path(tmp_path):
+    doc = {"inbetweener": 1, "objects": [{"id": "a", "shape": {"kind": "image", "src": "nope.png"}}]}
+    scene = tmp_path / "s.json"
+    scene.write_text(json.dumps(doc))
+    with pytest.raises(InputError, match=r"objects\[0\].shape.src: missing asset '.*nope.png'"):
+        load_scene(scene)
+    doc = {"inbetweener": 1, "objects": [{"id": "a", "shape": {"kind": "image"}, "tracks": {"morph": {
+        "type": "image-morph", "images": ["x.png", "y.png"], "keys": [{"t": 0, "v": 0}]}}}]}
+    scene.write_text(json.dumps(doc))
+    with pytest.raises(InputError, match=r"objects\[0\].tracks.morph.images\[0\]: missing asset"):
+        load_scene(scene)

@@ -255,13 +255,19 @@ def _cmd_morph(args) -> int:
     frames = [image.morph(src, dst, x, args.method, lines=lines, points=points, linear_light=args.linear_light) for x in t]
     images = [Image.fromarray((f * 255).round().astype(np.uint8).squeeze()) for f in frames]
     out = Path(args.output)
-    if out.suffix.lower() == ".gif":
+    suffix = out.suffix.lower()
+    if suffix == ".gif":
         import io
 
         buf = io.BytesIO()
-        images[0].save(buf, format="GIF", save_all=True, append_images=images[1:], duration=100, loop=0)
+        images[0].save(buf, format="GIF", save_all=True, append_images=images[1:], duration=int(1000 / args.fps), loop=0)
         write_atomic(out, buf.getvalue())
-    elif out.suffix == "":
+    elif suffix in (".mp4", ".webm"):
+        from .render.video import write_video
+
+        rgba = [np.asarray(im.convert("RGBA")) for im in images]
+        write_video(out, rgba, fps=args.fps, codec="libx264" if suffix == ".mp4" else "libvpx-vp9")
+    elif suffix == "":
         import io
 
         for k, im in enumerate(images):
@@ -269,7 +275,7 @@ def _cmd_morph(args) -> int:
             im.save(buf, format="PNG")
             write_atomic(out / f"frame_{k + 1:04d}.png", buf.getvalue())
     else:
-        raise InputError(f"unsupported output {out.suffix!r}: a folder of PNG frames or a .gif (video output comes with the renderer)")
+        raise InputError(f"unsupported output {out.suffix!r}: a folder of PNG frames, .gif, .mp4 or .webm")
     print(f"wrote {len(images)} in-between(s) to {out}")
     return 0
 
@@ -399,7 +405,8 @@ def build_parser() -> argparse.ArgumentParser:
     mo.add_argument("--fit", action="store_true", help="resize DST to SRC's size")
     mo.add_argument("--linear-light", action="store_true", help="dissolve in linear light instead of sRGB")
     mo.add_argument("--show-features", metavar="PNG", help="also draw the line or point pairs over both images")
-    mo.add_argument("-o", "--output", required=True, help="a folder for PNG frames, or a .gif")
+    mo.add_argument("-o", "--output", required=True, help="a folder for PNG frames, .gif, .mp4 or .webm")
+    mo.add_argument("--fps", type=_positive, default=10.0, help="frame rate of .gif/.mp4/.webm output (default 10)")
     mo.set_defaults(func=_cmd_morph)
 
     rd = sub.add_parser("render", help="render a scene to images or video",

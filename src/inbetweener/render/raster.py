@@ -11,7 +11,7 @@ import numpy as np
 from ..color import parse_color
 from ..errors import InputError
 
-SHAPE_KINDS = ("rect", "ellipse", "polygon", "regular", "star", "path")
+SHAPE_KINDS = ("rect", "ellipse", "polygon", "regular", "star", "path", "image")
 
 
 def _skia():
@@ -65,6 +65,21 @@ def _color(value, opacity: float):
     return skia.Color4f(float(rgba[0]), float(rgba[1]), float(rgba[2]), float(rgba[3] * opacity))
 
 
+def _draw_image(canvas, obj, shape, t, opacity):
+    """A sprite centred on the object's origin (or the blend of its morph track), scaled to width/height."""
+    skia = _skia()
+    from ..morph.imagetrack import load_image
+
+    morph = obj.tracks.get("morph")
+    pixels = morph.frame(t) if morph is not None and hasattr(morph, "frame") else load_image(shape["src"])
+    rgba = np.ascontiguousarray((np.clip(pixels, 0, 1) * 255).round().astype(np.uint8))
+    h, w = rgba.shape[:2]
+    img = skia.Image.fromarray(rgba, colorType=skia.ColorType.kRGBA_8888_ColorType, alphaType=skia.AlphaType.kUnpremul_AlphaType)
+    dw, dh = float(shape.get("width", w)), float(shape.get("height", shape.get("width", w) * h / w))
+    paint = skia.Paint(AntiAlias=True, Alphaf=opacity)
+    canvas.drawImageRect(img, skia.Rect.MakeXYWH(-dw / 2, -dh / 2, dw, dh), skia.SamplingOptions(skia.FilterMode.kLinear), paint)
+
+
 def draw_frame(scene, t: float, scale: float = 1.0) -> np.ndarray:
     """The frame at time t as an (H, W, 4) uint8 RGBA array (straight alpha)."""
     skia = _skia()
@@ -88,12 +103,16 @@ def draw_frame(scene, t: float, scale: float = 1.0) -> np.ndarray:
         sc = np.broadcast_to(np.asarray(props.get("scale", shape.get("scale", 1)), dtype=float), (2,))
         anchor = np.asarray(props.get("anchor", shape.get("anchor", [0, 0])), dtype=float)
         opacity = float(np.clip(props.get("opacity", shape.get("opacity", 1)), 0, 1))
-        path = shape_path(shape, props.get("outline"))
         canvas.save()
         canvas.translate(float(position[0]), float(position[1]))
         canvas.rotate(rotation)
         canvas.scale(float(sc[0]), float(sc[1]))
         canvas.translate(float(-anchor[0]), float(-anchor[1]))
+        if shape.get("kind") == "image":
+            _draw_image(canvas, obj, shape, t, opacity)
+            canvas.restore()
+            continue
+        path = shape_path(shape, props.get("outline"))
         fill = props.get("fill", shape.get("fill", "#3366cc"))
         if fill is not None:
             canvas.drawPath(path, skia.Paint(Color4f=_color(fill, opacity), AntiAlias=True, Style=skia.Paint.kFill_Style))

@@ -126,6 +126,11 @@ def _png(img: np.ndarray) -> bytes:
     return buf.getvalue()
 
 
+def write_video(out, frames, fps: float, codec: str = "libx264") -> None:
+    """Encode a sequence of (H, W, 3 or 4) uint8 frames to ``out`` (atomically)."""
+    _video(Path(out), iter(frames), fps, codec, None)
+
+
 def _video(out: Path, stream, fps: float, codec: str, bar) -> None:
     """Encode frames with PyAV (yuv420p, plays in browsers) into a temp file, then rename."""
     import av

@@ -41,7 +41,7 @@ _SCENE_FIELDS = {"inbetweener", "fps", "duration", "objects", "name", "$schema",
 _OBJECT_FIELDS = {"id", "tracks", "path", "shape"}
 _CANVAS_FIELDS = {"width", "height", "background"}
 _SHAPE_FIELDS = {"kind", "width", "height", "radius", "inner", "sides", "points", "svg", "fill", "stroke", "stroke_width",
-                 "position", "rotation", "scale", "anchor", "opacity", "z"}
+                 "position", "rotation", "scale", "anchor", "opacity", "z", "src"}
 _PATH_FIELDS = {"svg", "points", "curve", "alpha", "speed", "velocity", "progress", "orient", "offset_angle", "up", "bank", "outside"}
 _CURVES = ("polyline", "catmull-rom", "bspline", "bezier", "quadratic-bezier")
 
@@ -167,7 +167,16 @@ def _string(x, path: str, choices=None) -> str:
     return x
 
 
+def _asset(path_text: Any, where: str, base: Path) -> str:
+    """An asset path, relative to the scene file, that must exist."""
+    p = base / _string(path_text, where)
+    if not p.exists():
+        raise InputError(f"missing asset {str(p)!r}", where)
+    return str(p)
+
+
 def _scene(doc: Any, name: str | None) -> Scene:
+    base = Path(name).parent if name else Path(".")
     doc = _mapping(doc, "", "a scene object at the top level")
     _unknown(doc, _SCENE_FIELDS, "")
     if "inbetweener" not in doc:
@@ -193,7 +202,7 @@ def _scene(doc: Any, name: str | None) -> Scene:
         for tname, spec in tracks_raw.items():
             tpath = f"{path}.tracks.{tname}"
             try:
-                tracks[str(tname)] = build_track(spec, tpath)
+                tracks[str(tname)] = build_track(spec, tpath, base)
             except InputError as e:
                 raise (e if e.path.startswith(tpath) else e.at(tpath)) from None
             last_key = max(last_key, float(tracks[str(tname)].times[-1]))
@@ -207,7 +216,12 @@ def _scene(doc: Any, name: str | None) -> Scene:
         shape = None
         if "shape" in o:
             shape = dict(_record(o["shape"], _join(path, "shape"), "a shape object with 'kind'", _SHAPE_FIELDS))
-            kind = _string(shape.get("kind", "rect"), _join(path, "shape.kind"), ("rect", "ellipse", "polygon", "regular", "star", "path"))
+            kind = _string(shape.get("kind", "rect"), _join(path, "shape.kind"), ("rect", "ellipse", "polygon", "regular", "star", "path", "image"))
+            if kind == "image":
+                if "src" not in shape and "morph" not in tracks:
+                    raise InputError("an image needs 'src' (or a 'morph' track)", _join(path, "shape.src"))
+                if "src" in shape:
+                    shape["src"] = _asset(shape["src"], _join(path, "shape.src"), base)
             if kind == "polygon" and "points" not in shape:
                 raise InputError("a polygon needs 'points'", _join(path, "shape.points"))
             if kind == "path" and "svg" not in shape:
@@ -417,11 +431,30 @@ def build_orientation_track(spec: Mapping, path: str = "") -> OrientationTrack:
         raise e.at(path) from None
 
 
-def build_track(spec: Any, path: str = ""):
-    """One track from its scene description (a mapping): a Track, ColorTrack or OrientationTrack."""
+def build_image_morph_track(spec: Mapping, path: str, base: Path):
+    """An image morph: ``images`` (files), ``method``, and a value track 0 -> n-1 as ``keys``."""
+    from ..morph.imagetrack import ImageMorphTrack
+
+    _unknown(spec, {"type", "images", "method", "lines", "points", "keys", "interpolation", "ease", "extrapolation"}, path)
+    imgs = spec.get("images")
+    if not isinstance(imgs, list) or len(imgs) < 2:
+        raise InputError("expected a list of at least two image files", _join(path, "images"))
+    files = [_asset(p, f"{_join(path, 'images')}[{i}]", base) for i, p in enumerate(imgs)]
+    value = build_track({k: v for k, v in spec.items() if k in ("keys", "interpolation", "ease", "extrapolation")}, path)
+    try:
+        return ImageMorphTrack(value, files, spec.get("method", "dissolve"), spec.get("lines"), spec.get("points"))
+    except InputError as e:
+        raise e.at(path) from None
+
+
+def build_track(spec: Any, path: str = "", base: Path | None = None):
+    """One track from its scene description (a mapping): a Track, ColorTrack, OrientationTrack,
+    ShapeTrack or ImageMorphTrack (``base``: the folder that asset paths are relative to)."""
     spec = _mapping(spec, path, "a track object with 'keys'")
     if spec.get("type") == "shape":
         return build_shape_track(spec, path)
+    if spec.get("type") == "image-morph":
+        return build_image_morph_track(spec, path, base or Path("."))
     if _is_orientation(spec):
         return build_orientation_track(spec, path)
     _unknown(spec, _TRACK_FIELDS, path)
