@@ -184,3 +184,19 @@ def test_morph_to_video(tmp_path):
     assert main(["morph", str(tmp_path / "a.png"), str(tmp_path / "b.png"), "-n", "6", "--fps", "12", "-o", str(out)]) == 0
     with av.open(str(out)) as c:
         assert sum(1 for _ in c.decode(c.streams.video[0])) == 6
+
+
+def test_endpoints_are_exact_for_every_method():
+    src, dst = _boxes()
+    src = src * np.random.default_rng(2).uniform(0.2, 1, src.shape)
+    lines = [[[[10, 20], [10, 40]], [[40, 20], [40, 40]]], [[[30, 20], [30, 40]], [[60, 20], [60, 40]]]]
+    points = [[[10, 20], [40, 20]], [[30, 20], [60, 20]], [[10, 40], [40, 40]], [[30, 40], [60, 40]]]
+    for method, kw in (("dissolve", {}), ("field", {"lines": lines}), ("mesh", {"points": points})):
+        np.testing.assert_allclose(image.morph(src, dst, 0.0, method, **kw), src, atol=1e-12, err_msg=method)
+        np.testing.assert_allclose(image.morph(src, dst, 1.0, method, **kw), dst, atol=1e-12, err_msg=method)
+
+
+def test_one_line_pair_is_a_pure_translation():
+    img = np.random.default_rng(3).uniform(size=(40, 50, 3))
+    moved = image.field_warp(img, np.array([[[15.0, 10], [15, 30]]]), np.array([[[10.0, 10], [10, 30]]]))
+    np.testing.assert_allclose(moved[:, 5:], img[:, :-5], atol=1e-12)  # shifted right by 5 px
