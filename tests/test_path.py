@@ -211,3 +211,12 @@ def test_arc_length_methods_and_the_tangent_frame():
     np.testing.assert_allclose(m[:, :, 0], path.tangent(u) / path.speed(u)[:, None], atol=1e-12)
     assert np.all(m[:, 2, 1] > 0)  # body y leans towards +z
     np.testing.assert_allclose(np.einsum("nij,nik->njk", m, m), np.broadcast_to(np.eye(3), m.shape), atol=1e-12)
+
+
+def test_unit_speed_deviation_is_reported_and_small():
+    path = Path.catmull_rom(np.cumsum(np.random.default_rng(4).normal(size=(30, 3)), axis=0), alpha=0.5)
+    dev = path.speed_deviation(5000)
+    assert 0 < dev < 1e-3  # the tabulated inverse is not exactly unit speed between its nodes, but close
+    pts = path.unit_speed(400)
+    chords = np.linalg.norm(np.diff(pts, axis=0), axis=1)
+    assert chords.max() <= path.length / 399 * (1 + 1e-9)  # no chord longer than its arc
