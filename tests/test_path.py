@@ -220,3 +220,9 @@ def test_unit_speed_deviation_is_reported_and_small():
     pts = path.unit_speed(400)
     chords = np.linalg.norm(np.diff(pts, axis=0), axis=1)
     assert chords.max() <= path.length / 399 * (1 + 1e-9)  # no chord longer than its arc
+
+
+def test_a_path_without_speed_spans_the_scene():
+    doc = {"inbetweener": 1, "duration": 4.0, "objects": [{"id": "a", "path": {"points": [[0, 0], [10, 0]], "curve": "polyline"}}]}
+    pos = load_scene(doc).objects[0].tracks["position"]
+    np.testing.assert_allclose(pos(np.array([0.0, 2.0, 4.0])), [[0, 0], [5, 0], [10, 0]], atol=1e-12)

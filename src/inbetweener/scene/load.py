@@ -208,7 +208,8 @@ def _scene(doc: Any, name: str | None) -> Scene:
             last_key = max(last_key, float(tracks[str(tname)].times[-1]))
         if "path" in o:
             ppath = _join(path, "path")
-            channels = build_path(o["path"], ppath)
+            scene_duration = doc["duration"] if isinstance(doc.get("duration"), (int, float)) and doc["duration"] > 0 else 1.0
+            channels = build_path(o["path"], ppath, float(scene_duration))
             for name in channels:
                 if name in tracks:
                     raise InputError(f"the path makes '{name}'; the object also has a '{name}' track", _join(path, f"tracks.{name}"))
@@ -290,8 +291,12 @@ def _key(k: Any, path: str, track_mode: str) -> Key:
     return Key(t, k["v"], interpolation=mode, ease=ease, left=left, right=right, **extra)
 
 
-def build_path(spec: Any, path: str) -> dict:
-    """The channels (position, rotation or orientation) of an object moving along a path."""
+def build_path(spec: Any, path: str, duration: float = 1.0) -> dict:
+    """The channels (position, rotation or orientation) of an object moving along a path.
+
+    Without a speed curve the object travels the whole path at constant speed over ``duration``
+    (the scene's); a preset without its own duration uses it too.
+    """
     from ..path import Path
     from ..path.motion import path_channels
     from ..path.speed import PathMotion, integrate_velocity, preset
@@ -327,9 +332,9 @@ def build_path(spec: Any, path: str) -> dict:
         sp = spec.get("speed", {"preset": "linear", "duration": None})
         if isinstance(sp, Mapping) and "preset" in sp:
             sp = _record(sp, _join(path, "speed"), "a speed preset", {"preset", "duration", "profile", "accel"}, ("preset",))
-            duration = sp.get("duration")
+            preset_duration = sp.get("duration")
             try:
-                prog = preset(sp["preset"], _number(duration, _join(path, "speed.duration"), positive=True) if duration is not None else 1.0,
+                prog = preset(sp["preset"], _number(preset_duration, _join(path, "speed.duration"), positive=True) if preset_duration is not None else duration,
                               sp.get("profile", "sine"), float(sp.get("accel", 0.25)))
             except InputError as e:
                 raise e.at(_join(path, "speed")) from None
