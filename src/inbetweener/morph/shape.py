@@ -34,13 +34,10 @@ def as_outline(p, name: str = "outline") -> np.ndarray:
 
 def resample(p: np.ndarray, n: int) -> np.ndarray:
     """n points at equal arc-length steps around the closed outline p, starting at p[0]."""
-    q = np.vstack([p, p[:1]])
-    seg = np.linalg.norm(np.diff(q, axis=0), axis=1)
-    s = np.concatenate([[0.0], np.cumsum(seg)])
-    if s[-1] <= 0:
+    closed = np.vstack([p, p[:1]])
+    if not np.linalg.norm(np.diff(closed, axis=0), axis=1).sum() > 0:
         raise InputError("an outline of zero length")
-    targets = np.arange(n) * s[-1] / n
-    return np.stack([np.interp(targets, s, q[:, k]) for k in range(2)], axis=1)
+    return resample_open(closed, n)
 
 
 def match(a: np.ndarray, b: np.ndarray, n: int | None = None) -> tuple[np.ndarray, np.ndarray]:

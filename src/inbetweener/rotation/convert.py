@@ -167,7 +167,9 @@ def parse_sequence(seq: str) -> tuple[list[int], bool]:
     return axes, seq.isupper()
 
 
-def _elementary(axis: int, angle: np.ndarray) -> np.ndarray:
+def elementary(axis: int, angle) -> np.ndarray:
+    """The rotation by ``angle`` (radians) about coordinate axis 0, 1 or 2, as quaternions."""
+    angle = np.asarray(angle, dtype=float)
     q = np.zeros(angle.shape + (4,))
     q[..., 0] = np.cos(angle / 2)
     q[..., 1 + axis] = np.sin(angle / 2)
@@ -246,7 +248,7 @@ def to_euler(q, seq: str, degrees: bool = False, return_lock: bool = False):
     angles = np.stack([first, middle, third], axis=-1)
     if intrinsic:
         angles = angles[..., ::-1]
-    angles = _wrap(angles)
+    angles = wrap_angle(angles)
     if np.any(locked):
         warnings.warn(f"gimbal lock in {np.count_nonzero(locked)} rotation(s) for order {seq!r}: the third angle is set to 0",
                       GimbalLockWarning, stacklevel=2)
@@ -255,7 +257,7 @@ def to_euler(q, seq: str, degrees: bool = False, return_lock: bool = False):
     return (angles, locked) if return_lock else angles
 
 
-def _wrap(a: np.ndarray) -> np.ndarray:
+def wrap_angle(a: np.ndarray) -> np.ndarray:
     """Angles into (-π, π]."""
     return np.pi - np.mod(np.pi - a, 2 * np.pi)
 

@@ -64,7 +64,7 @@ def keyed_turn(a: tuple | None, b: tuple | None) -> np.ndarray | None:
         return None
     j = int(changed[0])
     axes, intrinsic = convert.parse_sequence(seq)
-    elem = [convert._elementary(ax, np.asarray(e0[m])) for m, ax in enumerate(axes)]
+    elem = [convert.elementary(ax, e0[m]) for m, ax in enumerate(axes)]
     unit = np.eye(3)[axes[j]]
     # the world axis of a change in angle j: the elementary axis carried by the rotations applied after it
     if intrinsic:  # q = q1 q2 q3: rotations before j (in the product) carry the axis

@@ -120,7 +120,7 @@ class OrientationTrack:
             convert.parse_sequence(euler_order)
             self._order = euler_order
             e = convert.to_euler(self.keys, euler_order)
-            self._euler = e[:1] + np.concatenate([np.zeros((1, 3)), np.cumsum(_wrap(np.diff(e, axis=0)), axis=0)])
+            self._euler = e[:1] + np.concatenate([np.zeros((1, 3)), np.cumsum(convert.wrap_angle(np.diff(e, axis=0)), axis=0)])
         elif interpolation == "matrix":
             self._matrices = convert.to_matrix(self.keys)
         self._cyclic = any(m in CYCLIC for m in self.extrapolation)
@@ -297,7 +297,7 @@ class OrientationTrack:
         axes, intrinsic = convert.parse_sequence(self._order)
         e = self._euler[i] + u[:, None] * (self._euler[i + 1] - self._euler[i])
         rates = self._euler[i + 1] - self._euler[i]
-        elem = [_elementary(ax, e[:, k]) for k, ax in enumerate(axes)]
+        elem = [convert.elementary(ax, e[:, k]) for k, ax in enumerate(axes)]
         out = np.zeros((u.size, 3))
         order = range(3) if intrinsic else range(2, -1, -1)
         carrier = np.broadcast_to(qt.IDENTITY, (u.size, 4))
@@ -311,13 +311,6 @@ class OrientationTrack:
         return np.stack(out, axis=-1) if isinstance(out, list) else out
 
 
-def _elementary(axis: int, angle: np.ndarray) -> np.ndarray:
-    q = np.zeros(angle.shape + (4,))
-    q[..., 0] = np.cos(angle / 2)
-    q[..., 1 + axis] = np.sin(angle / 2)
-    return q
-
-
 def _left_jacobian(v: np.ndarray, dv: np.ndarray) -> np.ndarray:
     """J_l(v) dv: the world angular velocity of exp([v]×) as v moves at dv (exact, stable at 0)."""
     a = np.linalg.norm(v, axis=-1, keepdims=True)
@@ -327,10 +320,6 @@ def _left_jacobian(v: np.ndarray, dv: np.ndarray) -> np.ndarray:
     c2 = np.where(small, 1 / 6 - a * a / 120, (a - np.sin(a)) / safe**3)
     vx = np.cross(v, dv)
     return dv + c1 * vx + c2 * np.cross(v, vx)
-
-
-def _wrap(a):
-    return np.pi - np.mod(np.pi - a, 2 * np.pi)
 
 
 def _continuous_rotvecs(q: np.ndarray) -> np.ndarray:
