@@ -253,27 +253,19 @@ def _cmd_morph(args) -> int:
         show_features(src, dst, args.show_features, lines=lines, points=points)
     t = np.arange(1, args.n + 1) / (args.n + 1)
     frames = [image.morph(src, dst, x, args.method, lines=lines, points=points, linear_light=args.linear_light) for x in t]
-    images = [Image.fromarray((f * 255).round().astype(np.uint8).squeeze()) for f in frames]
+    from .render.video import gif_bytes, png_bytes, write_video
+
+    images = [(f * 255).round().astype(np.uint8).squeeze() for f in frames]
     out = Path(args.output)
     suffix = out.suffix.lower()
     if suffix == ".gif":
-        import io
-
-        buf = io.BytesIO()
-        images[0].save(buf, format="GIF", save_all=True, append_images=images[1:], duration=int(1000 / args.fps), loop=0)
-        write_atomic(out, buf.getvalue())
+        write_atomic(out, gif_bytes(images, args.fps))
     elif suffix in (".mp4", ".webm"):
-        from .render.video import write_video
-
-        rgba = [np.asarray(im.convert("RGBA")) for im in images]
-        write_video(out, rgba, fps=args.fps, codec="libx264" if suffix == ".mp4" else "libvpx-vp9")
+        rgb = [np.asarray(Image.fromarray(im).convert("RGB")) for im in images]
+        write_video(out, rgb, fps=args.fps, codec="libx264" if suffix == ".mp4" else "libvpx-vp9")
     elif suffix == "":
-        import io
-
         for k, im in enumerate(images):
-            buf = io.BytesIO()
-            im.save(buf, format="PNG")
-            write_atomic(out / f"frame_{k + 1:04d}.png", buf.getvalue())
+            write_atomic(out / f"frame_{k + 1:04d}.png", png_bytes(im))
     else:
         raise InputError(f"unsupported output {out.suffix!r}: a folder of PNG frames, .gif, .mp4 or .webm")
     print(f"wrote {len(images)} in-between(s) to {out}")

@@ -40,8 +40,9 @@ def _render(t):
 class Progress:
     """A one-line progress bar on stderr: frames done, frames/s and time left."""
 
-    def __init__(self, total: int, stream=sys.stderr):
-        self.total, self.stream, self.start, self.done = total, stream, time.perf_counter(), 0
+    def __init__(self, total: int, stream=None):
+        # the stream is looked up when the bar starts, not when this module was imported
+        self.total, self.stream, self.start, self.done = total, stream or sys.stderr, time.perf_counter(), 0
 
     def step(self):
         self.done += 1
@@ -64,15 +65,14 @@ def _frames(scene_source, times, workers: int, scale: float):
         return
     import multiprocessing as mp
 
-    with mp.get_context("fork").Pool(workers, initializer=_init, initargs=(scene_source, scale)) as pool:
+    # spawn, not fork: forking a process that runs threads (BLAS, a browser driver) can deadlock
+    with mp.get_context("spawn").Pool(workers, initializer=_init, initargs=(str(scene_source), scale)) as pool:
         yield from pool.imap(_render, times, chunksize=2)
 
 
 def render(scene, scene_source, output: str, workers: int = 1, frames: tuple[int, int] | None = None,
            frame: int | None = None, scale: float = 1.0, resume: bool = False, progress: bool = True) -> int:
     """Render ``scene`` (loaded from ``scene_source``) to ``output``; returns the number of frames."""
-    from PIL import Image
-
     times_all = scene.frame_times()
     out = Path(output)
     suffix = out.suffix.lower()
@@ -98,31 +98,40 @@ def render(scene, scene_source, output: str, workers: int = 1, frames: tuple[int
     times = [float(times_all[i]) for i in indices]
     stream = _frames(scene_source, times, workers, scale)
     if suffix == ".png" and pattern is None:
-        write_atomic(out, _png(next(stream)))
+        write_atomic(out, png_bytes(next(stream)))
     elif pattern is not None:
         for i, img in zip(indices, stream):
-            write_atomic(pattern % i, _png(img))
+            write_atomic(pattern % i, png_bytes(img))
             if bar:
                 bar.step()
     elif suffix == ".gif":
         images = []
         for img in stream:
-            images.append(Image.fromarray(img).convert("RGB"))
+            images.append(img)
             if bar:
                 bar.step()
-        buf = io.BytesIO()
-        images[0].save(buf, format="GIF", save_all=True, append_images=images[1:], duration=int(1000 / scene.fps), loop=0)
-        write_atomic(out, buf.getvalue())
+        write_atomic(out, gif_bytes(images, scene.fps))
     else:
         _video(out, stream, scene.fps, "libx264" if suffix == ".mp4" else "libvpx-vp9", bar)
     return len(indices)
 
 
-def _png(img: np.ndarray) -> bytes:
+def png_bytes(img: np.ndarray) -> bytes:
+    """One uint8 frame as PNG file bytes."""
     from PIL import Image
 
     buf = io.BytesIO()
     Image.fromarray(img).save(buf, format="PNG")
+    return buf.getvalue()
+
+
+def gif_bytes(frames, fps: float) -> bytes:
+    """uint8 frames as an animated, looping GIF's bytes."""
+    from PIL import Image
+
+    images = [Image.fromarray(f).convert("RGB") for f in frames]
+    buf = io.BytesIO()
+    images[0].save(buf, format="GIF", save_all=True, append_images=images[1:], duration=int(1000 / fps), loop=0)
     return buf.getvalue()
 
 
