@@ -41,6 +41,7 @@ bench: $(VENV)/.test
 	$(PY) bench/tracks.py
 	$(PY) bench/rotation.py
 	$(PY) bench/path.py
+	$(PY) bench/morph.py
 
 clean:
 	rm -rf $(VENV) $(BLENDER_VENV) out .pytest_cache .hypothesis

@@ -7,6 +7,7 @@ import json
 import numpy as np
 import pytest
 from PIL import Image
+from scipy.ndimage import map_coordinates
 
 from inbetweener import InputError
 from inbetweener.cli import main
@@ -200,3 +201,143 @@ def test_one_line_pair_is_a_pure_translation():
     img = np.random.default_rng(3).uniform(size=(40, 50, 3))
     moved = image.field_warp(img, np.array([[[15.0, 10], [15, 30]]]), np.array([[[10.0, 10], [10, 30]]]))
     np.testing.assert_allclose(moved[:, 5:], img[:, :-5], atol=1e-12)  # shifted right by 5 px
+
+
+def _pixels(h, w):
+    y, x = np.mgrid[0:h, 0:w].astype(float)
+    return np.stack([x, y], axis=-1)
+
+
+def _smooth_image(h=80, w=100):
+    X = _pixels(h, w)
+    return np.stack([0.5 + 0.4 * np.sin(X[..., 0] / 9 + c) * np.cos(X[..., 1] / 7 - c) for c in range(3)], axis=-1)
+
+
+def test_one_line_pair_turns_the_image_about_the_line():
+    """A single pair whose target line is the source line turned about c: Beier–Neely is that rotation."""
+    h, w, c = 80, 100, np.array([47.0, 38.0])
+    src_line = np.array([[30.0, 30], [60, 45]])
+    R = _rotation(25)
+    to_line = (src_line - c) @ R.T + c
+    coords = image.field_map((h, w), to_line[None], src_line[None])
+    np.testing.assert_allclose(coords, (_pixels(h, w) - c) @ R + c, atol=2e-3)  # source = R^-1 (X - c) + c
+    img = _smooth_image(h, w)
+    analytic = np.stack([map_coordinates(img[..., k], [coords[..., 1], coords[..., 0]], order=1, mode="nearest")
+                         for k in range(3)], axis=-1)
+    np.testing.assert_allclose(image.field_warp(img, to_line[None], src_line[None]), analytic, atol=5e-3)
+
+
+def test_one_line_pair_scales_along_the_line_only():
+    """Beier and Neely's single pair: u scales with the line, v stays a distance in pixels."""
+    h, w, s = 80, 100, 1.6
+    src_line = np.array([[20.0, 40], [50, 40]])
+    to_line = np.array([[20.0, 40], [20 + 30 * s, 40]])
+    coords = image.field_map((h, w), to_line[None], src_line[None])
+    X = _pixels(h, w)
+    expected = np.stack([20 + (X[..., 0] - 20) / s, X[..., 1]], axis=-1)
+    np.testing.assert_allclose(coords, expected, atol=2e-3)
+
+
+def test_identical_lines_are_the_identity_warp():
+    rng = np.random.default_rng(4)
+    lines = rng.uniform(5, 70, (6, 2, 2))
+    np.testing.assert_allclose(image.field_map((80, 100), lines, lines), _pixels(80, 100), atol=1e-3)
+    img = rng.uniform(size=(80, 100, 3))
+    np.testing.assert_array_equal(image.field_warp(img, lines, lines), img)
+
+
+def test_coarse_field_matches_the_full_resolution_field():
+    rng = np.random.default_rng(5)
+    starts = rng.uniform(20, 180, (8, 2))
+    lines = np.stack([np.stack([starts, starts + rng.normal(0, 25, (8, 2))], 1)] * 2, 1)
+    lines[:, 1] = np.clip(lines[:, 1] + rng.normal(0, 6, lines[:, 1].shape), 0, 199)
+    lines[:, 0] = np.clip(lines[:, 0], 0, 199)
+    coarse = image.field_map((200, 200), lines[:, 1], lines[:, 0])
+    exact = image.field_map((200, 200), lines[:, 1], lines[:, 0], step=1)
+    assert np.abs(coarse - exact).mean() < 0.03 and np.percentile(np.abs(coarse - exact), 99) < 0.25
+
+
+def test_mesh_warp_puts_every_feature_point_at_its_in_between_position():
+    h, w = 120, 160
+    rng = np.random.default_rng(6)
+    src_pts = np.array([[40, 30], [110, 28], [75, 60], [36, 90], [120, 95], [80, 100]], float)
+    dst_pts = src_pts + rng.integers(-4, 5, src_pts.shape) * 2  # even moves: the half-way points are pixel centres
+    points = np.stack([src_pts, dst_pts], axis=1)
+    mid = (src_pts + dst_pts) / 2
+    X = _pixels(h, w)
+    blobs = lambda pts: np.exp(-((X[..., None, :] - pts) ** 2).sum(-1) / (2 * 1.2**2)).sum(-1)[..., None].repeat(3, -1)
+    a, b, map_a, map_b = image.warps(blobs(src_pts), blobs(dst_pts), 0.5, "mesh", points=points)
+    for k, (mx, my) in enumerate(mid.astype(int)):
+        np.testing.assert_allclose(map_a[my, mx], src_pts[k], atol=1e-3)  # the map takes the point home exactly
+        np.testing.assert_allclose(map_b[my, mx], dst_pts[k], atol=1e-3)
+        for warped in (a, b):  # and the warped image's blob is centred there, within half a pixel
+            win = warped[my - 6:my + 7, mx - 6:mx + 7, 0]
+            yy, xx = np.mgrid[my - 6:my + 7, mx - 6:mx + 7]
+            centroid = np.array([(win * xx).sum(), (win * yy).sum()]) / win.sum()
+            assert np.linalg.norm(centroid - mid[k]) < 0.5
+
+
+def test_mesh_morph_agrees_with_scikit_image():
+    from skimage.transform import PiecewiseAffineTransform, warp
+
+    h, w = 90, 120
+    src, dst = _smooth_image(h, w), _smooth_image(h, w)[::-1].copy()
+    rng = np.random.default_rng(7)
+    pts = rng.uniform(15, 75, (12, 2)) * [1.4, 1]
+    points = np.stack([pts, pts + rng.normal(0, 2.5, pts.shape)], axis=1)
+    corners = np.array([[0, 0], [w - 1, 0], [0, h - 1], [w - 1, h - 1]], float)
+    P = np.concatenate([points, np.stack([corners, corners], 1)])
+    mid = P.mean(axis=1)
+    expect = [warp(img, PiecewiseAffineTransform.from_estimate(mid, P[:, side]), order=1, mode="edge")
+              for side, img in ((0, src), (1, dst))]
+    ours = image.morph(src, dst, 0.5, "mesh", points=points)
+    np.testing.assert_allclose(ours, 0.5 * (expect[0] + expect[1]), atol=4e-3)
+
+
+def test_vertex_pairs_meet_their_partners():
+    square = np.array([[0, 0], [4, 0], [4, 4], [0, 4]], float)
+    diamond = np.array([[2, -1], [5, 2], [2, 5], [-1, 2], [2, 2.5]], float)[:4]
+    A, B = sh.correspond(square, diamond, pairs=[[0, 1], [2, 3]])
+    assert len(A) == len(B)
+    k = np.flatnonzero((A == square[2]).all(axis=1))
+    assert k.size == 1 and (B[k[0]] == diamond[3]).all()  # corresponding vertices share an index
+    np.testing.assert_array_equal(A[0], square[0])
+    np.testing.assert_array_equal(B[0], diamond[1])
+    mid = sh.blend(square, diamond, 0.5, "linear", pairs=[[0, 1], [2, 3]])
+    np.testing.assert_allclose(mid[0], (square[0] + diamond[1]) / 2)
+    with pytest.raises(InputError, match="does not exist"):
+        sh.correspond(square, diamond, pairs=[[0, 9]])
+
+
+def test_quality_report_knows_a_good_morph_from_a_dissolve():
+    from inbetweener.morph import quality
+
+    src, dst = _boxes()  # the box moves 30 px right
+    lines = [[[[10, 20], [10, 40]], [[40, 20], [40, 40]]], [[[30, 20], [30, 40]], [[60, 20], [60, 40]]]]
+    good = quality.image_report(src, dst, "field", lines=lines)
+    ghost = quality.image_report(src, dst, "dissolve")
+    assert good["edge_agreement"] > 0.95 and good["fold_fraction"] == 0
+    assert ghost["edge_agreement"] < 0.1 and ghost["fold_fraction"] == 0
+    crossed = [[[[10, 20], [10, 40]], [[50, 20], [50, 40]]], [[[30, 20], [30, 40]], [[40, 20], [40, 40]]]]
+    assert quality.image_report(src, dst, "field", lines=crossed)["fold_fraction"] > 0.01  # the lines swap sides
+
+
+@pytest.mark.parametrize("method, lo, hi", [("linear", 0.0, 0.7), ("intrinsic", 0.99, 1.01), ("arap", 0.99, 1.01)])
+def test_shape_report_on_a_rigid_turn(method, lo, hi):
+    from inbetweener.morph import quality
+
+    rect = np.array([[0, 0], [3, 0], [3, 1], [0, 1]], float)
+    turned = (rect - rect.mean(0)) @ _rotation(150).T + rect.mean(0)
+    r = quality.shape_report(sh.resample(rect, 40), sh.resample(turned, 40), method)
+    assert lo <= r["area_ratio"] <= hi and r["self_intersections"] == 0
+
+
+def test_report_flags(tmp_path, capsys):
+    src, dst = _boxes()
+    for name, arr in (("a.png", src), ("b.png", dst)):
+        Image.fromarray((arr * 255).astype(np.uint8)).save(tmp_path / name)
+    assert main(["morph", str(tmp_path / "a.png"), str(tmp_path / "b.png"), "--report", "-n", "1", "-o", str(tmp_path / "f")]) == 0
+    assert "ghosting" in capsys.readouterr().out
+    assert main(["morph-shapes", "star", "sword", "--report", "-o", str(tmp_path / "s.png")]) == 0
+    out = capsys.readouterr().out
+    assert "area ratio" in out and "self-intersections 0" in out

@@ -205,26 +205,25 @@ def _cmd_morph_shapes(args) -> int:
     report = plot_strip(a, b, args.n, methods, args.output, match=args.match)
     for m, r in report.items():
         print(f"{m:10s} worst area change {r['area_change']:.3%}   self-intersecting: {'yes' if r['self_intersects'] else 'no'}")
+    if args.report:
+        from .morph.quality import shape_report
+        from .morph.shape import correspond
+
+        A, B = correspond(a, b, args.match)
+        for m in methods:
+            r = shape_report(A, B, m)
+            print(f"{m:10s} at t = 0.5: area ratio {r['area_ratio']:.4f}, self-intersections {r['self_intersections']}")
     return 0
 
 
 def _cmd_morph(args) -> int:
     from PIL import Image
 
-    from .fileio import write_atomic
+    from .fileio import read_image, write_atomic
     from .morph import image
     from .scene import read_document
 
-    def load(p):
-        try:
-            with Image.open(p) as im:
-                return np.asarray(im.convert("RGBA" if im.mode in ("RGBA", "LA", "P") else "RGB"), dtype=float) / 255.0
-        except FileNotFoundError:
-            raise InputError("no such file", file=p) from None
-        except OSError as e:
-            raise InputError(f"cannot read the image: {e}", file=p) from None
-
-    src, dst = load(args.src), load(args.dst)
+    src, dst = read_image(args.src), read_image(args.dst)
     if src.shape[-1] != dst.shape[-1]:
         keep = min(src.shape[-1], dst.shape[-1])
         src, dst = src[..., :keep], dst[..., :keep]
@@ -251,6 +250,12 @@ def _cmd_morph(args) -> int:
         from .render.morphplot import show_features
 
         show_features(src, dst, args.show_features, lines=lines, points=points)
+    if args.report:
+        from .morph.quality import image_report
+
+        r = image_report(src, dst, args.method, 0.5, lines=lines, points=points)
+        print(f"at t = 0.5: edges within 1 px of the other warp's edges {r['edge_agreement']:.1%} (ghosting: 100% is none), "
+              f"warp folds over on {r['fold_fraction']:.2%} of pixels")
     t = np.arange(1, args.n + 1) / (args.n + 1)
     frames = [image.morph(src, dst, x, args.method, lines=lines, points=points, linear_light=args.linear_light) for x in t]
     from .render.video import gif_bytes, png_bytes, write_video
@@ -385,6 +390,7 @@ def build_parser() -> argparse.ArgumentParser:
     ms.add_argument("-o", "--output", required=True, help="PNG file to write")
     ms.add_argument("--method", default="linear,intrinsic,arap", help="comma-separated: linear, intrinsic, arap")
     ms.add_argument("--match", choices=("index", "auto"), default=None, help="vertex correspondence (default: by index when counts agree)")
+    ms.add_argument("--report", action="store_true", help="also print each method's area ratio and self-intersection count at t = 0.5")
     ms.set_defaults(func=_cmd_morph_shapes)
 
     mo = sub.add_parser("morph", help="in-between images of two images", description="Morph image SRC into DST: n in-betweens.")
@@ -399,6 +405,8 @@ def build_parser() -> argparse.ArgumentParser:
     mo.add_argument("--show-features", metavar="PNG", help="also draw the line or point pairs over both images")
     mo.add_argument("-o", "--output", required=True, help="a folder for PNG frames, .gif, .mp4 or .webm")
     mo.add_argument("--fps", type=_positive, default=10.0, help="frame rate of .gif/.mp4/.webm output (default 10)")
+    mo.add_argument("--report", action="store_true",
+                    help="print ghosting (edge agreement of the two warps) and fold-over fraction at t = 0.5")
     mo.set_defaults(func=_cmd_morph)
 
     rd = sub.add_parser("render", help="render a scene to images or video",

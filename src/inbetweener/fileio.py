@@ -27,3 +27,20 @@ def _umask() -> int:
     mask = os.umask(0)
     os.umask(mask)
     return mask
+
+
+def read_image(path: str | Path) -> "np.ndarray":
+    """An image file as floats in [0, 1]: (H, W, 4) when it has transparency, else (H, W, 3)."""
+    import numpy as np
+    from PIL import Image
+
+    from .errors import InputError
+
+    try:
+        with Image.open(path) as im:
+            has_alpha = im.mode in ("RGBA", "LA", "PA") or (im.mode == "P" and "transparency" in im.info)
+            return np.asarray(im.convert("RGBA" if has_alpha else "RGB"), dtype=float) / 255.0
+    except FileNotFoundError:
+        raise InputError("no such image file", file=str(path)) from None
+    except OSError as e:
+        raise InputError(f"cannot read the image: {e}", file=str(path)) from None

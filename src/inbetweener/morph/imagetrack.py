@@ -7,21 +7,15 @@ from functools import lru_cache
 import numpy as np
 
 from ..errors import InputError
+from ..fileio import read_image
 from . import image as im
 
 
 @lru_cache(maxsize=32)
 def load_image(path: str) -> np.ndarray:
     """An image file as floats (H, W, 4) in [0, 1] (RGBA), cached per process."""
-    from PIL import Image
-
-    try:
-        with Image.open(path) as f:
-            return np.asarray(f.convert("RGBA"), dtype=float) / 255.0
-    except FileNotFoundError:
-        raise InputError("no such image file", file=path) from None
-    except OSError as e:
-        raise InputError(f"cannot read the image: {e}", file=path) from None
+    pixels = read_image(path)
+    return pixels if pixels.shape[-1] == 4 else np.concatenate([pixels, np.ones(pixels.shape[:2] + (1,))], axis=-1)
 
 
 class ImageMorphTrack:

@@ -235,6 +235,11 @@ def area(p: np.ndarray) -> np.ndarray:
 
 def self_intersects(p: np.ndarray) -> bool:
     """True if two non-adjacent edges of the closed outline cross."""
+    return self_intersections(p) > 0
+
+
+def self_intersections(p: np.ndarray) -> int:
+    """How many pairs of non-adjacent edges of the closed outline cross."""
     a, b = p, np.roll(p, -1, axis=0)
     n = len(p)
     i, j = np.triu_indices(n, 2)
@@ -246,7 +251,7 @@ def self_intersects(p: np.ndarray) -> bool:
 
     o1, o2 = orient(a[i], b[i], a[j]), orient(a[i], b[i], b[j])
     o3, o4 = orient(a[j], b[j], a[i]), orient(a[j], b[j], b[i])
-    return bool(np.any((o1 * o2 < 0) & (o3 * o4 < 0)))
+    return int(np.count_nonzero((o1 * o2 < 0) & (o3 * o4 < 0)))
 
 
 def star(points: int = 8, outer: float = 2.0, inner: float = 0.8) -> np.ndarray:

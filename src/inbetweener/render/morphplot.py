@@ -7,27 +7,13 @@ from pathlib import Path
 import numpy as np
 
 from ..morph import shape as sh
+from ..morph.quality import strip_measures
 from .figure import pyplot, save_png
-
-
-def morph_report(a, b, n: int, methods, match=None) -> dict[str, dict]:
-    """Per method: the in-betweens at t = i/(n+1), the worst area change relative to the linear
-    interpolation of the two areas, and whether any in-between crosses itself."""
-    t = np.arange(1, n + 1) / (n + 1)
-    A, B = sh.correspond(a, b, match)
-    area_a, area_b = abs(sh.area(A)), abs(sh.area(B))
-    out = {}
-    for m in methods:
-        shapes = sh.blend(A, B, t, m)
-        expected = (1 - t) * area_a + t * area_b
-        change = np.abs(np.abs(sh.area(shapes)) - expected) / expected
-        out[m] = {"shapes": shapes, "area_change": float(change.max()), "self_intersects": any(sh.self_intersects(s) for s in shapes)}
-    return out
 
 
 def plot_strip(a, b, n: int, methods, path: str | Path, match=None) -> dict[str, dict]:
     plt = pyplot()
-    report = morph_report(a, b, n, methods, match)
+    report = strip_measures(a, b, n, methods, match)
     A, B = sh.correspond(a, b, match)
     fig, axes = plt.subplots(len(methods), n + 2, figsize=(1.6 * (n + 2), 1.8 * len(methods)), squeeze=False, layout="constrained")
     lim = np.abs(np.vstack([A, B])).max() * 1.15
