@@ -89,6 +89,9 @@ def test_image_dissolve_and_warps_move_the_box_halfway():
         ({"method": "field", "lines": [[[[1, 1], [500, 1]], [[2, 2], [3, 3]]]]}, "outside the 80x60 image"),
         ({"method": "mesh", "points": [[[10, 10], [70, 50]], [[70, 50], [10, 10]], [[40, 10], [40, 10]], [[10, 50], [70, 10]]]}, "fold over"),
         ({"method": "mesh"}, "needs point pairs"),
+        ({"method": "field", "lines": [[[[1, 1], [5, 1]]]]}, "must be \\(source line, target line\\) pairs"),
+        ({"method": "mesh", "points": [[[1, 1], [5, 1], [6, 6]]]}, "must be \\(source point, target point\\) pairs"),
+        ({"method": "mesh", "points": [[[1, 1], [500, 1]]]}, "point pair 0 has a point outside"),
         ({"method": "swirl"}, "unknown image morph method"),
     ],
 )
@@ -118,6 +121,10 @@ def test_morph_commands(tmp_path, capsys):
     assert main(["morph", str(tmp_path / "a.png"), str(tmp_path / "small.png"), "-o", str(tmp_path / "x.gif")]) == 2
     assert "--fit resizes the target" in capsys.readouterr().err and not (tmp_path / "x.gif").exists()
     assert main(["morph", str(tmp_path / "a.png"), str(tmp_path / "small.png"), "--fit", "-o", str(tmp_path / "y.gif")]) == 0
+    (tmp_path / "broken.png").write_bytes(b"not a png")
+    capsys.readouterr()
+    assert main(["morph", str(tmp_path / "broken.png"), str(tmp_path / "a.png"), "-o", str(tmp_path / "z.gif")]) == 2
+    assert "broken.png" in capsys.readouterr().err and not (tmp_path / "z.gif").exists()
 
 
 def test_the_chapters_curve_inbetweens():
