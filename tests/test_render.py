@@ -66,7 +66,7 @@ def test_video_gif_and_resume(tmp_path, capsys):
     [
         ({"objects": [{"id": "a", "shape": {"kind": "blob"}}]}, [], "shape.kind: unknown value 'blob'"),
         ({"objects": [{"id": "a", "shape": {"kind": "rect", "fill": "#12"}}]}, [], "shape.fill: malformed color"),
-        ({"objects": [{"id": "a", "shape": {"kind": "polygon"}}]}, [], "a polygon needs 'points'"),
+        ({"objects": [{"id": "a", "shape": {"kind": "polygon"}}]}, [], "a polygon shape needs 'points'"),
         ({"canvas": {"width": -4}}, [], "canvas.width: expected a positive number"),
         ({"objects": [{"id": "a"}]}, [], "no object with a 'shape'"),
         ({}, ["--frame", "999"], "outside the scene's"),

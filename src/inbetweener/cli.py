@@ -44,6 +44,16 @@ def _positive(text: str) -> float:
     return v
 
 
+def _count(text: str) -> int:
+    try:
+        n = int(text)
+    except ValueError:
+        n = 0
+    if n < 1:
+        raise argparse.ArgumentTypeError(f"expected a whole number of at least 1, got {text!r}")
+    return n
+
+
 def demo_scene_path() -> Path:
     """The scene embedded in the package, rendered by ``inbetweener demo``."""
     return Path(str(resources.files("inbetweener").joinpath("examples/demo.json")))
@@ -296,7 +306,7 @@ def _cmd_render(args) -> int:
         raise InputError("the scene has no object with a 'shape' to draw", file=args.scene)
     workers = args.workers or os.cpu_count() or 1
     n = render(scene, args.scene, args.output, workers=workers, frames=args.frames, frame=args.frame, scale=args.scale,
-               resume=args.resume)
+               resume=args.resume, motion_blur=args.motion_blur)
     print(f"wrote {n} frame(s) to {args.output}")
     return 0
 
@@ -418,6 +428,7 @@ def build_parser() -> argparse.ArgumentParser:
     rd.add_argument("--frame", type=int, help="render only frame K (output .png)")
     rd.add_argument("--scale", type=_positive, default=1.0, help="resolution scale (default 1)")
     rd.add_argument("--resume", action="store_true", help="skip frames a sequence already has")
+    rd.add_argument("--motion-blur", type=_count, default=1, metavar="N", help="average N sub-frame renders per frame (default 1: none)")
     rd.set_defaults(func=_cmd_render)
 
     s = sub.add_parser("schema", help="print the scene-file JSON Schema", description="Print the scene-file JSON Schema.")

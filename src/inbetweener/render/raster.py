@@ -1,17 +1,27 @@
-"""Drawing a scene's frame with skia: shapes with their animated transform, fill, stroke, opacity.
+"""Drawing a scene's frame with skia: shapes, sprites, text and groups, flat or as cards in 3-D.
 
-Coordinates are the scene's (x right, y down, in canvas units); an object is placed by
-translate(position) · rotate(rotation°) · scale(scale) · translate(-anchor).
+Flat objects use the scene's canvas coordinates (x right, y down); an object is placed by
+translate(position) · rotate(rotation°) · scale(scale) · translate(-anchor), and a child of a
+group by its parent's placement followed by its own.  Siblings are drawn in order of ``z``
+(ties: file order).  An object with a 3-D ``position`` or an ``orientation`` track is a *card*:
+its shape lies in a plane of the world and is drawn through the camera's projective transform
+(see :mod:`.camera`).  Cards are depth-sorted back to front and drawn as one layer at z = 0
+among the top-level flat objects.  A group with opacity < 1 is composited as one layer, as in SVG.
 """
 
 from __future__ import annotations
+
+from functools import lru_cache
+from pathlib import Path
 
 import numpy as np
 
 from ..color import parse_color
 from ..errors import InputError
+from ..rotation.convert import to_matrix
+from . import camera as cam
 
-SHAPE_KINDS = ("rect", "ellipse", "polygon", "regular", "star", "path", "image")
+FONT = Path(__file__).parent / "fonts" / "DejaVuSans.ttf"
 
 
 def _skia():
@@ -20,13 +30,22 @@ def _skia():
     return skia
 
 
+@lru_cache(maxsize=1)
+def typeface():
+    """The bundled DejaVu Sans, so that text renders the same on every machine."""
+    return _skia().Typeface.MakeFromFile(str(FONT))
+
+
+def _points(skia, pts):
+    return [skia.Point(float(x), float(y)) for x, y in np.asarray(pts, dtype=float)]
+
+
 def shape_path(shape: dict, outline: np.ndarray | None = None):
-    """The skia.Path of a shape description in its local coordinates."""
+    """The skia.Path of a shape description in its local coordinates (None for text and groups)."""
     skia = _skia()
     p = skia.Path()
     if outline is not None:
-        pts = np.asarray(outline, dtype=float)
-        p.addPoly([skia.Point(float(x), float(y)) for x, y in pts], True)
+        p.addPoly(_points(skia, outline), True)
         return p
     kind = shape.get("kind", "rect")
     if kind == "rect":
@@ -44,25 +63,42 @@ def shape_path(shape: dict, outline: np.ndarray | None = None):
         count = 2 * n if kind == "star" else n
         a = -np.pi / 2 + np.arange(count) * 2 * np.pi / count
         rad = np.where(np.arange(count) % 2 == 0, r, inner) if kind == "star" else np.full(count, r)
-        p.addPoly([skia.Point(float(x), float(y)) for x, y in zip(rad * np.cos(a), rad * np.sin(a))], True)
+        p.addPoly(_points(skia, np.c_[rad * np.cos(a), rad * np.sin(a)]), True)
     elif kind == "polygon":
-        p.addPoly([skia.Point(float(x), float(y)) for x, y in shape["points"]], True)
+        p.addPoly(_points(skia, shape["points"]), True)
     elif kind == "path":
         parsed = skia.Path.FromSVGString(shape["svg"])
         if parsed is None:
             raise InputError("skia could not read the SVG path data")
         p = parsed
+    elif kind in ("text", "group", "image"):
+        return None
     else:
-        raise InputError(f"unknown shape kind {kind!r}; expected one of {', '.join(SHAPE_KINDS)}")
+        raise InputError(f"unknown shape kind {kind!r}")
     return p
 
 
-def _color(value, opacity: float):
-    skia = _skia()
+def _rgba(value, opacity: float = 1.0, shade: float = 1.0) -> tuple[float, float, float, float]:
     rgba = np.clip(np.asarray(value if not isinstance(value, str) else parse_color(value), dtype=float), 0, 1)
     if rgba.shape[-1] == 3:
         rgba = np.append(rgba, 1.0)
-    return skia.Color4f(float(rgba[0]), float(rgba[1]), float(rgba[2]), float(rgba[3] * opacity))
+    return (float(rgba[0] * shade), float(rgba[1] * shade), float(rgba[2] * shade), float(rgba[3] * opacity))
+
+
+def _paint(value, opacity: float, shade: float = 1.0, **kw):
+    skia = _skia()
+    return skia.Paint(Color4f=skia.Color4f(*_rgba(value, opacity, shade)), AntiAlias=True, **kw)
+
+
+def _background(canvas, spec, width: float, height: float) -> None:
+    """A color, or a list of colors: a vertical gradient from the top down."""
+    skia = _skia()
+    if isinstance(spec, list) and spec and not isinstance(spec[0], (int, float)):
+        colors = [skia.Color4f(*_rgba(c)).toColor() for c in spec]
+        shader = skia.GradientShader.MakeLinear([skia.Point(0, 0), skia.Point(0, height)], colors)
+        canvas.drawPaint(skia.Paint(Shader=shader))
+    else:
+        canvas.clear(skia.Color4f(*_rgba(spec)))
 
 
 def _draw_image(canvas, obj, shape, t, opacity):
@@ -80,47 +116,164 @@ def _draw_image(canvas, obj, shape, t, opacity):
     canvas.drawImageRect(img, skia.Rect.MakeXYWH(-dw / 2, -dh / 2, dw, dh), skia.SamplingOptions(skia.FilterMode.kLinear), paint)
 
 
-def draw_frame(scene, t: float, scale: float = 1.0) -> np.ndarray:
-    """The frame at time t as an (H, W, 4) uint8 RGBA array (straight alpha)."""
+def _draw_text(canvas, shape, props, opacity):
+    """One line of text in the bundled font, its baseline's middle (or end) at the origin, centred on x height."""
     skia = _skia()
-    canvas_spec = scene.canvas
-    width, height = int(round(canvas_spec["width"] * scale)), int(round(canvas_spec["height"] * scale))
+    font = skia.Font(typeface(), float(shape.get("size", 24)))
+    font.setEdging(skia.Font.Edging.kAntiAlias)
+    text = str(shape["text"])
+    width = font.measureText(text)
+    x = {"left": 0.0, "center": -width / 2, "right": -width}[shape.get("align", "center")]
+    metrics = font.getMetrics()
+    y = -(metrics.fAscent + metrics.fDescent) / 2  # vertically centred on the glyphs' extent
+    canvas.drawString(text, x, y, font, _paint(props.get("fill", shape.get("fill", "#000000")), opacity))
+
+
+class _Frame:
+    """The properties of every object at one time, and the camera if there is one."""
+
+    def __init__(self, scene, t: float):
+        tt = np.array([t])
+        self.t = t
+        self.props = {o.id: {name: tr(tt)[0] for name, tr in o.tracks.items()} for o in scene.objects}
+        self.camera = None
+        if scene.camera is not None:
+            value = {k: (v(tt)[0] if callable(v) else v) for k, v in scene.camera.items()}
+            eye = np.asarray(value["position"], dtype=float)
+            V = cam.view_matrix(eye, value["look_at"], value["up"])
+            K = cam.intrinsics(float(value["fov"]), scene.canvas["width"], scene.canvas["height"])
+            self.camera = (K, V, eye)
+
+    def get(self, obj, name: str, default):
+        props = self.props[obj.id]
+        return props[name] if name in props else obj.shape.get(name, default)
+
+
+def is_card(obj) -> bool:
+    """Planar objects in 3-D: a 3-D position (track or constant) or an orientation."""
+    if obj.shape is None:
+        return False
+    if "orientation" in obj.tracks or "orientation" in obj.shape:
+        return True
+    position = obj.tracks.get("position")
+    if position is not None:
+        return tuple(getattr(position, "value_shape", ())) == (3,)
+    return len(obj.shape.get("position", [0, 0])) == 3
+
+
+def _draw_object(canvas, scene, frame: _Frame, obj, flat: bool = True) -> None:
+    """The object in its parent's coordinates, then its children (sorted by z) in its own."""
+    skia = _skia()
+    shape = obj.shape
+    opacity = float(np.clip(frame.get(obj, "opacity", 1), 0, 1))
+    rotation = float(frame.get(obj, "rotation", 0))
+    sc = np.broadcast_to(np.asarray(frame.get(obj, "scale", 1), dtype=float), (2,))
+    anchor = np.asarray(frame.get(obj, "anchor", [0, 0]), dtype=float)
+    canvas.save()
+    if flat:
+        position = np.asarray(frame.get(obj, "position", [0, 0]), dtype=float)
+        canvas.translate(float(position[0]), float(position[1]))
+    canvas.rotate(rotation)
+    if flat:
+        canvas.scale(float(sc[0]), float(sc[1]))
+    canvas.translate(float(-anchor[0]), float(-anchor[1]))
+    children = [c for c in scene.children(obj.id) if c.shape is not None]
+    layered = bool(children) and opacity < 1
+    if layered:  # the group fades as a whole: children composited together, then faded
+        canvas.saveLayer(None, skia.Paint(Alphaf=opacity))
+    own = 1.0 if layered else opacity
+    kind = shape.get("kind", "rect")
+    shade, back = frame.props[obj.id].get("_shade", 1.0), frame.props[obj.id].get("_back", False)
+    if kind == "image":
+        _draw_image(canvas, obj, shape, frame.t, own)
+    elif kind == "text":
+        _draw_text(canvas, shape, frame.props[obj.id], own)
+    elif kind != "group":
+        path = shape_path(shape, frame.props[obj.id].get("outline"))
+        fill = shape.get("back", frame.get(obj, "fill", "#3366cc")) if back else frame.get(obj, "fill", "#3366cc")
+        if fill is not None:
+            canvas.drawPath(path, _paint(fill, own, shade, Style=skia.Paint.kFill_Style))
+        stroke = frame.get(obj, "stroke", None)
+        width = float(frame.get(obj, "stroke_width", 0))
+        if stroke is not None and width > 0:
+            canvas.drawPath(path, _paint(stroke, own, shade, Style=skia.Paint.kStroke_Style, StrokeWidth=width))
+    for child in sorted(children, key=lambda c: float(frame.get(c, "z", 0))):
+        _draw_object(canvas, scene, frame, child)
+    if layered:
+        canvas.restore()
+    canvas.restore()
+
+
+def _card_transform(frame: _Frame, obj):
+    """The card's homography (skia.Matrix) and depth, or None when any of it is behind the camera."""
+    skia = _skia()
+    if frame.camera is None:
+        raise InputError(f"object {obj.id!r} is a card in 3-D (a 3-D position or an orientation); the scene needs a 'camera'")
+    K, V, eye = frame.camera
+    position = np.asarray(frame.get(obj, "position", [0, 0, 0]), dtype=float)
+    if position.shape != (3,):
+        raise InputError(f"object {obj.id!r}: a card's position must be [x, y, z]")
+    q = frame.props[obj.id].get("orientation", obj.shape.get("orientation", [1.0, 0, 0, 0]))
+    R = to_matrix(np.asarray(q, dtype=float))
+    sc = np.broadcast_to(np.asarray(frame.get(obj, "scale", 1), dtype=float), (2,))
+    H = cam.card_homography(K, V, eye, position, R, sc)
+    path = shape_path(obj.shape, frame.props[obj.id].get("outline"))
+    r = path.getBounds() if path is not None else skia.Rect.MakeXYWH(-50, -50, 100, 100)
+    corners = np.array([[r.left(), r.top(), 1], [r.right(), r.top(), 1], [r.left(), r.bottom(), 1], [r.right(), r.bottom(), 1]])
+    if ((corners @ H.T)[:, 2] <= 1e-6 * K[0, 0]).any():  # some of the card is behind the camera
+        return None
+    depth = float(V[2] @ (position - eye))
+    to_camera = eye - position
+    normal = cam.card_normal(R)
+    facing = float(normal @ to_camera) / max(float(np.linalg.norm(to_camera)), 1e-12)
+    strength = float(obj.shape.get("shade", 0))
+    frame.props[obj.id]["_shade"] = 1 - strength + strength * abs(facing)
+    frame.props[obj.id]["_back"] = facing < 0
+    m = H / H[2, 2] if abs(H[2, 2]) > 1e-12 else H
+    matrix = skia.Matrix.MakeAll(*(float(x) for x in m.ravel()))
+    return matrix, depth
+
+
+def draw_frame(scene, t: float, scale: float = 1.0, motion_blur: int = 1, shutter: float = 0.5) -> np.ndarray:
+    """The frame at time t as an (H, W, 4) uint8 RGBA array (straight alpha).  With motion_blur = N > 1,
+    the mean of N renders at sub-frame times spread over ``shutter`` frames centred on t."""
+    if motion_blur > 1:
+        offsets = ((np.arange(motion_blur) + 0.5) / motion_blur - 0.5) * shutter / scene.fps
+        acc = None
+        for dt in offsets:
+            img = _draw(scene, t + float(dt), scale).astype(np.float64)
+            img[..., :3] *= img[..., 3:] / 255.0  # average premultiplied colors
+            acc = img if acc is None else acc + img
+        acc /= motion_blur
+        alpha = acc[..., 3:]
+        acc[..., :3] = np.where(alpha > 0, acc[..., :3] * 255.0 / np.maximum(alpha, 1e-9), 0)
+        return np.clip(np.round(acc), 0, 255).astype(np.uint8)
+    return _draw(scene, t, scale)
+
+
+def _draw(scene, t: float, scale: float) -> np.ndarray:
+    skia = _skia()
+    width, height = int(round(scene.canvas["width"] * scale)), int(round(scene.canvas["height"] * scale))
     surface = skia.Surface(width, height)
     canvas = surface.getCanvas()
-    canvas.clear(_color(canvas_spec.get("background", "#ffffff"), 1.0))
     canvas.scale(scale, scale)
-    tt = np.array([t])
-    drawn = []
-    for obj in scene.objects:
-        if obj.shape is None:
+    _background(canvas, scene.canvas.get("background", "#ffffff"), scene.canvas["width"], scene.canvas["height"])
+    frame = _Frame(scene, t)
+    top = [o for o in scene.children(None) if o.shape is not None]
+    flat = [o for o in top if not is_card(o)]
+    cards = [o for o in top if is_card(o)]
+    placed = [(tf, o) for o in cards if (tf := _card_transform(frame, o)) is not None]
+    placed.sort(key=lambda item: -item[0][1])  # far to near
+    layers = [(float(frame.get(o, "z", 0)), 0, i, o) for i, o in enumerate(flat)]
+    layers.append((0.0, 1, 0, None))  # the cards' layer, above flat objects of z = 0
+    for z, _, _, obj in sorted(layers, key=lambda item: item[:3]):
+        if obj is not None:
+            _draw_object(canvas, scene, frame, obj)
             continue
-        props = {name: tr(tt)[0] for name, tr in obj.tracks.items()}
-        drawn.append((float(props.get("z", obj.shape.get("z", 0))), obj, props))
-    for _, obj, props in sorted(drawn, key=lambda d: d[0]):
-        shape = obj.shape
-        position = np.asarray(props.get("position", shape.get("position", [0, 0])), dtype=float)
-        rotation = float(props.get("rotation", shape.get("rotation", 0)))
-        sc = np.broadcast_to(np.asarray(props.get("scale", shape.get("scale", 1)), dtype=float), (2,))
-        anchor = np.asarray(props.get("anchor", shape.get("anchor", [0, 0])), dtype=float)
-        opacity = float(np.clip(props.get("opacity", shape.get("opacity", 1)), 0, 1))
-        canvas.save()
-        canvas.translate(float(position[0]), float(position[1]))
-        canvas.rotate(rotation)
-        canvas.scale(float(sc[0]), float(sc[1]))
-        canvas.translate(float(-anchor[0]), float(-anchor[1]))
-        if shape.get("kind") == "image":
-            _draw_image(canvas, obj, shape, t, opacity)
+        for (matrix, _), card in placed:
+            canvas.save()
+            canvas.concat(matrix)
+            _draw_object(canvas, scene, frame, card, flat=False)
             canvas.restore()
-            continue
-        path = shape_path(shape, props.get("outline"))
-        fill = props.get("fill", shape.get("fill", "#3366cc"))
-        if fill is not None:
-            canvas.drawPath(path, skia.Paint(Color4f=_color(fill, opacity), AntiAlias=True, Style=skia.Paint.kFill_Style))
-        stroke = props.get("stroke", shape.get("stroke"))
-        width_s = float(props.get("stroke_width", shape.get("stroke_width", 0)))
-        if stroke is not None and width_s > 0:
-            paint = skia.Paint(Color4f=_color(stroke, opacity), AntiAlias=True, Style=skia.Paint.kStroke_Style, StrokeWidth=width_s)
-            canvas.drawPath(path, paint)
-        canvas.restore()
     image = surface.makeImageSnapshot()
     return image.toarray(colorType=skia.ColorType.kRGBA_8888_ColorType, alphaType=skia.AlphaType.kUnpremul_AlphaType)

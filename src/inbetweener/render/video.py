@@ -23,18 +23,18 @@ from ..fileio import write_atomic
 _SCENE = None
 
 
-def _init(scene_source, scale):
+def _init(scene_source, scale, motion_blur=1):
     global _SCENE
     from ..scene import load_scene
 
-    _SCENE = (load_scene(scene_source), scale)
+    _SCENE = (load_scene(scene_source), scale, motion_blur)
 
 
 def _render(t):
     from .raster import draw_frame
 
-    scene, scale = _SCENE
-    return draw_frame(scene, t, scale)
+    scene, scale, motion_blur = _SCENE
+    return draw_frame(scene, t, scale, motion_blur)
 
 
 class Progress:
@@ -56,22 +56,23 @@ class Progress:
             self.stream.flush()
 
 
-def _frames(scene_source, times, workers: int, scale: float):
+def _frames(scene_source, times, workers: int, scale: float, motion_blur: int = 1):
     """Frames in order, rendered by ``workers`` processes (1: in this process)."""
     if workers <= 1:
-        _init(scene_source, scale)
+        _init(scene_source, scale, motion_blur)
         for t in times:
             yield _render(t)
         return
     import multiprocessing as mp
 
     # spawn, not fork: forking a process that runs threads (BLAS, a browser driver) can deadlock
-    with mp.get_context("spawn").Pool(workers, initializer=_init, initargs=(str(scene_source), scale)) as pool:
+    with mp.get_context("spawn").Pool(workers, initializer=_init, initargs=(scene_source if isinstance(scene_source, dict) else str(scene_source), scale, motion_blur)) as pool:
         yield from pool.imap(_render, times, chunksize=2)
 
 
 def render(scene, scene_source, output: str, workers: int = 1, frames: tuple[int, int] | None = None,
-           frame: int | None = None, scale: float = 1.0, resume: bool = False, progress: bool = True) -> int:
+           frame: int | None = None, scale: float = 1.0, resume: bool = False, progress: bool = True,
+           motion_blur: int = 1) -> int:
     """Render ``scene`` (loaded from ``scene_source``) to ``output``; returns the number of frames."""
     times_all = scene.frame_times()
     out = Path(output)
@@ -96,7 +97,7 @@ def render(scene, scene_source, output: str, workers: int = 1, frames: tuple[int
         raise InputError(f"unsupported output {out.suffix!r}: use .png, a folder or name_%04d.png, .gif, .mp4 or .webm")
     bar = Progress(len(indices)) if progress and indices else None
     times = [float(times_all[i]) for i in indices]
-    stream = _frames(scene_source, times, workers, scale)
+    stream = _frames(scene_source, times, min(workers, max(len(times) // 4, 1)), scale, motion_blur)
     if suffix == ".png" and pattern is None:
         write_atomic(out, png_bytes(next(stream)))
     elif pattern is not None:

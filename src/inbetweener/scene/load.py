@@ -37,11 +37,14 @@ _ORIENTATION_TRACK_FIELDS = {
     "type", "keys", "interpolation", "extrapolation", "ease", "order", "degrees", "bspline", "tension", "continuity", "bias",
 }
 _ORIENTATION_KEY_FIELDS = {"t", "euler", "order", "degrees", "quat", "matrix", "axis", "angle", "ease"}
-_SCENE_FIELDS = {"inbetweener", "fps", "duration", "objects", "name", "$schema", "canvas"}
-_OBJECT_FIELDS = {"id", "tracks", "path", "shape"}
-_CANVAS_FIELDS = {"width", "height", "background"}
+_SCENE_FIELDS = {"inbetweener", "fps", "duration", "objects", "name", "$schema", "canvas", "camera"}
+_OBJECT_FIELDS = {"id", "tracks", "path", "shape", "children"}
+_CANVAS_FIELDS = {"width", "height", "background", "fps", "duration"}
+_CAMERA_FIELDS = {"position", "look_at", "fov", "up"}
 _SHAPE_FIELDS = {"kind", "width", "height", "radius", "inner", "sides", "points", "svg", "fill", "stroke", "stroke_width",
-                 "position", "rotation", "scale", "anchor", "opacity", "z", "src"}
+                 "position", "rotation", "scale", "anchor", "opacity", "z", "src", "text", "size", "align", "back", "shade",
+                 "orientation"}
+SHAPE_KINDS = ("rect", "ellipse", "polygon", "regular", "star", "path", "image", "text", "group")
 _PATH_FIELDS = {"svg", "points", "curve", "alpha", "speed", "velocity", "progress", "orient", "offset_angle", "up", "bank", "outside"}
 _CURVES = ("polyline", "catmull-rom", "bspline", "bezier", "quadratic-bezier")
 
@@ -53,6 +56,7 @@ class SceneObject:
     id: str
     tracks: dict[str, Any]
     shape: dict | None = None
+    parent: str | None = None  # the id of the group it moves with (its transform is relative to the parent's)
 
 
 @dataclass(frozen=True)
@@ -65,6 +69,11 @@ class Scene:
     source: str | None = None
     canvas: dict = field(default_factory=lambda: {"width": 640, "height": 360, "background": "#ffffff"})
     raw: dict = field(default_factory=dict, repr=False, compare=False)
+    camera: dict | None = None  # position, look_at, fov: constants or tracks; up: a constant
+
+    def children(self, parent: str | None) -> list[SceneObject]:
+        """The objects whose parent is ``parent`` (None: the top level), in file order."""
+        return [o for o in self.objects if o.parent == parent]
 
     def frame_times(self, fps: float | None = None) -> np.ndarray:
         """Times of frames 0, 1/fps, ..., duration (the last frame included when it falls on one)."""
@@ -183,57 +192,24 @@ def _scene(doc: Any, name: str | None) -> Scene:
         raise InputError(f"missing field 'inbetweener' (the scene format version, {SCENE_VERSION})", "inbetweener")
     if doc["inbetweener"] != SCENE_VERSION or isinstance(doc["inbetweener"], bool):
         raise InputError(f"unsupported scene version {doc['inbetweener']!r}; expected {SCENE_VERSION}", "inbetweener")
-    fps = _number(doc.get("fps", 30), "fps", positive=True)
     objects_raw = doc.get("objects", [])
     if not isinstance(objects_raw, list):
         raise InputError(f"expected a list of objects, got {_kind(objects_raw)}", "objects")
-    objects = []
+    if isinstance(doc.get("canvas"), Mapping):  # the canvas may carry the frame rate and duration too
+        for key in ("fps", "duration"):
+            if key in doc["canvas"]:
+                if key in doc and doc[key] != doc["canvas"][key]:
+                    raise InputError(f"the canvas says {key} {doc['canvas'][key]!r} but the scene says {doc[key]!r}", f"canvas.{key}")
+                doc = {**doc, key: doc["canvas"][key]}
+                _number(doc[key], f"canvas.{key}", positive=True)
+    fps = _number(doc.get("fps", 30), "fps", positive=True)
+    objects: list[SceneObject] = []
     seen: set[str] = set()
-    last_key = 0.0
+    last_key = [0.0]
+    scene_duration = doc["duration"] if isinstance(doc.get("duration"), (int, float)) and doc["duration"] > 0 else 1.0
     for i, o in enumerate(objects_raw):
-        path = f"objects[{i}]"
-        o = _record(o, path, "an object with 'id' and 'tracks'", _OBJECT_FIELDS, ("id",))
-        oid = _string(o["id"], _join(path, "id"))
-        if oid in seen:
-            raise InputError(f"duplicate object id {oid!r}", _join(path, "id"))
-        seen.add(oid)
-        tracks_raw = _mapping(o.get("tracks", {}), _join(path, "tracks"), "an object of named tracks")
-        tracks = {}
-        for tname, spec in tracks_raw.items():
-            tpath = f"{path}.tracks.{tname}"
-            try:
-                tracks[str(tname)] = build_track(spec, tpath, base)
-            except InputError as e:
-                raise (e if e.path.startswith(tpath) else e.at(tpath)) from None
-            last_key = max(last_key, float(tracks[str(tname)].times[-1]))
-        if "path" in o:
-            ppath = _join(path, "path")
-            scene_duration = doc["duration"] if isinstance(doc.get("duration"), (int, float)) and doc["duration"] > 0 else 1.0
-            channels = build_path(o["path"], ppath, float(scene_duration))
-            for name in channels:
-                if name in tracks:
-                    raise InputError(f"the path makes '{name}'; the object also has a '{name}' track", _join(path, f"tracks.{name}"))
-            tracks.update(channels)
-        shape = None
-        if "shape" in o:
-            shape = dict(_record(o["shape"], _join(path, "shape"), "a shape object with 'kind'", _SHAPE_FIELDS))
-            kind = _string(shape.get("kind", "rect"), _join(path, "shape.kind"), ("rect", "ellipse", "polygon", "regular", "star", "path", "image"))
-            if kind == "image":
-                if "src" not in shape and "morph" not in tracks:
-                    raise InputError("an image needs 'src' (or a 'morph' track)", _join(path, "shape.src"))
-                if "src" in shape:
-                    shape["src"] = _asset(shape["src"], _join(path, "shape.src"), base)
-            if kind == "polygon" and "points" not in shape:
-                raise InputError("a polygon needs 'points'", _join(path, "shape.points"))
-            if kind == "path" and "svg" not in shape:
-                raise InputError("a path shape needs 'svg'", _join(path, "shape.svg"))
-            for key in ("fill", "stroke"):
-                if shape.get(key) is not None:
-                    try:
-                        parse_color(shape[key])
-                    except InputError as e:
-                        raise e.at(_join(path, f"shape.{key}")) from None
-        objects.append(SceneObject(oid, tracks, shape))
+        _object(o, f"objects[{i}]", None, base, float(scene_duration), objects, seen, last_key)
+    last_key = last_key[0]
     duration = _number(doc["duration"], "duration", positive=True) if "duration" in doc else max(last_key, 1.0 / fps)
     canvas = {"width": 640, "height": 360, "background": "#ffffff"}
     if "canvas" in doc:
@@ -242,12 +218,99 @@ def _scene(doc: Any, name: str | None) -> Scene:
             if key in c:
                 canvas[key] = _number(c[key], f"canvas.{key}", positive=True)
         if "background" in c:
+            bg = c["background"]
+            gradient = isinstance(bg, list) and len(bg) >= 2 and all(isinstance(x, (str, list)) for x in bg)
+            for k, color in enumerate(bg if gradient else [bg]):
+                try:
+                    parse_color(color)
+                except InputError as e:
+                    raise e.at(f"canvas.background[{k}]" if gradient else "canvas.background") from None
+            canvas["background"] = bg
+    camera = _camera(doc["camera"], base) if "camera" in doc else None
+    return Scene(fps, duration, tuple(objects), source=name, raw=dict(doc), canvas=canvas, camera=camera)
+
+
+def _object(o, path: str, parent: str | None, base: Path, scene_duration: float, objects: list, seen: set, last_key: list):
+    """Check one object (and, depth first, its children) and append it to ``objects``."""
+    o = _record(o, path, "an object with 'id' and 'tracks'", _OBJECT_FIELDS, ("id",))
+    oid = _string(o["id"], _join(path, "id"))
+    if oid in seen:
+        raise InputError(f"duplicate object id {oid!r}", _join(path, "id"))
+    seen.add(oid)
+    tracks_raw = _mapping(o.get("tracks", {}), _join(path, "tracks"), "an object of named tracks")
+    tracks = {}
+    for tname, spec in tracks_raw.items():
+        tpath = f"{path}.tracks.{tname}"
+        try:
+            tracks[str(tname)] = build_track(spec, tpath, base)
+        except InputError as e:
+            raise (e if e.path.startswith(tpath) else e.at(tpath)) from None
+        last_key[0] = max(last_key[0], float(tracks[str(tname)].times[-1]))
+    if "path" in o:
+        ppath = _join(path, "path")
+        channels = build_path(o["path"], ppath, scene_duration)
+        for cname in channels:
+            if cname in tracks:
+                raise InputError(f"the path makes '{cname}'; the object also has a '{cname}' track", _join(path, f"tracks.{cname}"))
+        tracks.update(channels)
+    shape = _shape(o["shape"], _join(path, "shape"), tracks, base) if "shape" in o else None
+    children = o.get("children", [])
+    if not isinstance(children, list):
+        raise InputError(f"expected a list of objects, got {_kind(children)}", _join(path, "children"))
+    if children and shape is None:
+        shape = {"kind": "group"}
+    objects.append(SceneObject(oid, tracks, shape, parent))
+    for j, child in enumerate(children):
+        _object(child, f"{path}.children[{j}]", oid, base, scene_duration, objects, seen, last_key)
+
+
+def _shape(raw, path: str, tracks: dict, base: Path) -> dict:
+    shape = dict(_record(raw, path, "a shape object with 'kind'", _SHAPE_FIELDS))
+    kind = _string(shape.get("kind", "rect"), _join(path, "kind"), SHAPE_KINDS)
+    if kind == "image":
+        if "src" not in shape and "morph" not in tracks:
+            raise InputError("an image needs 'src' (or a 'morph' track)", _join(path, "src"))
+        if "src" in shape:
+            shape["src"] = _asset(shape["src"], _join(path, "src"), base)
+    required = {"polygon": "points", "path": "svg", "text": "text"}
+    if kind in required and required[kind] not in shape:
+        raise InputError(f"a {kind} shape needs {required[kind]!r}", _join(path, required[kind]))
+    if kind == "text":
+        _string(shape["text"], _join(path, "text"))
+    for key in ("width", "height", "radius", "size"):
+        if key in shape:
+            _number(shape[key], _join(path, key), positive=True)
+    if "shade" in shape and not 0 <= _number(shape["shade"], _join(path, "shade")) <= 1:
+        raise InputError("expected a shading strength in [0, 1]", _join(path, "shade"))
+    if "align" in shape:
+        _string(shape["align"], _join(path, "align"), ("left", "center", "right"))
+    for key in ("fill", "stroke", "back"):
+        if shape.get(key) is not None:
             try:
-                parse_color(c["background"])
+                parse_color(shape[key])
             except InputError as e:
-                raise e.at("canvas.background") from None
-            canvas["background"] = c["background"]
-    return Scene(fps, duration, tuple(objects), source=name, raw=dict(doc), canvas=canvas)
+                raise e.at(_join(path, key)) from None
+    return shape
+
+
+def _camera(raw, base: Path) -> dict:
+    """The perspective camera: position, look_at (3-vectors or tracks), fov (degrees, or a track), up."""
+    c = _record(raw, "camera", "a camera object with position, look_at and fov", _CAMERA_FIELDS)
+    out = {"position": np.array([0.0, 0.0, 1000.0]), "look_at": np.zeros(3), "fov": 40.0, "up": np.array([0.0, 1.0, 0.0])}
+    for key in ("position", "look_at", "up", "fov"):
+        if key not in c:
+            continue
+        where = f"camera.{key}"
+        if isinstance(c[key], Mapping) and key != "up":
+            out[key] = build_track(c[key], where, base)
+        elif key == "fov":
+            out[key] = _number(c[key], where, positive=True)
+        else:
+            v = c[key]
+            if not (isinstance(v, list) and len(v) == 3):
+                raise InputError(f"expected [x, y, z], got {_kind(v)}", where)
+            out[key] = np.array([_number(x, f"{where}[{k}]") for k, x in enumerate(v)])
+    return out
 
 
 def _handle(h: Any, path: str) -> Handle:
