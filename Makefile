@@ -24,7 +24,7 @@ $(BLENDER_VENV)/.installed: requirements-blender.txt
 	@touch $@
 
 demo: $(VENV)/.runtime
-	$(VENV)/bin/inbetweener demo -o out
+	$(VENV)/bin/inbetweener demo leaves -o out/leaves.mp4 --contact-sheet out/leaves.png
 
 # Debian's Chromium for the CSS easing oracle (the studio's browser tests will use it too).
 chromium:

@@ -61,7 +61,7 @@ def test_schema_prints_json(capsys):
 def test_plot_and_demo_write_pngs(tmp_path, capsys):
     assert run(["plot", BALL, "-o", str(tmp_path / "c.png")], capsys)[0] == 0
     assert (tmp_path / "c.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
-    assert run(["demo", "-o", str(tmp_path / "demo")], capsys)[0] == 0
+    assert run(["demo", "curves", "-o", str(tmp_path / "demo")], capsys)[0] == 0
     assert {p.name for p in (tmp_path / "demo").iterdir()} == {"demo.csv", "demo.png"}
 
 

@@ -319,15 +319,36 @@ def _cmd_schema(args) -> int:
 
 
 def _cmd_demo(args) -> int:
-    from .fileio import write_atomic
-    from .render.plot import plot_scene
-    from .scene import bake, load_scene, to_csv
+    import os
 
-    scene = load_scene(demo_scene_path())
-    out = Path(args.output)
-    write_atomic(out / "demo.csv", to_csv(bake(scene, scene.frame_times()), scene))
-    plot_scene(scene, out / "demo.png")
-    print(f"wrote {out / 'demo.csv'} and {out / 'demo.png'}")
+    from .fileio import write_atomic
+
+    if args.which == "curves":
+        from .render.plot import plot_scene
+        from .scene import bake, load_scene, to_csv
+
+        scene = load_scene(demo_scene_path())
+        out = Path(args.output or "out")
+        write_atomic(out / "demo.csv", to_csv(bake(scene, scene.frame_times()), scene))
+        plot_scene(scene, out / "demo.png")
+        print(f"wrote {out / 'demo.csv'} and {out / 'demo.png'}")
+        return 0
+    from .render.sheet import contact_sheet
+    from .render.video import render
+    from .scene import load_scene
+    from .scene.falling import falling_scene
+
+    doc = falling_scene(args.which, count=args.count, seed=args.seed, duration=args.duration)
+    if args.save_scene:
+        write_atomic(args.save_scene, json.dumps(doc, indent=1) + "\n")
+        print(f"wrote the scene to {args.save_scene}")
+    scene = load_scene(doc)
+    output = args.output or f"{args.which}.mp4"
+    n = render(scene, doc, output, workers=args.workers or os.cpu_count() or 1, scale=args.scale, motion_blur=args.motion_blur)
+    print(f"wrote {n} frame(s) to {output}")
+    if args.contact_sheet:
+        contact_sheet(scene, args.contact_sheet, frames=8)
+        print(f"wrote the contact sheet to {args.contact_sheet}")
     return 0
 
 
@@ -434,8 +455,19 @@ def build_parser() -> argparse.ArgumentParser:
     s = sub.add_parser("schema", help="print the scene-file JSON Schema", description="Print the scene-file JSON Schema.")
     s.set_defaults(func=_cmd_schema)
 
-    d = sub.add_parser("demo", help="bake and plot the built-in demo scene", description="Bake the built-in demo scene to OUT/demo.csv and plot it to OUT/demo.png.")
-    d.add_argument("-o", "--output", default="out", help="output folder (default: out)")
+    d = sub.add_parser("demo", help="the falling-leaves or petals film, or the curves demo",
+                       description="leaves / petals: build the falling-leaves (or petals) scene, seeded, and render it to OUT "
+                       "(.mp4, .webm, .gif or a folder). curves: bake the built-in curves scene to OUT/demo.csv and plot OUT/demo.png.")
+    d.add_argument("which", nargs="?", choices=("leaves", "petals", "curves"), default="leaves")
+    d.add_argument("-o", "--output", help="output file (default: leaves.mp4 / petals.mp4; for curves a folder, default out)")
+    d.add_argument("--save-scene", metavar="JSON", help="also write the generated scene, which `inbetweener render` turns into the same film")
+    d.add_argument("--contact-sheet", metavar="PNG", help="also write a contact sheet of 8 frames")
+    d.add_argument("--count", type=_count, default=None, help="how many leaves or petals (default 60 / 80)")
+    d.add_argument("--seed", type=int, default=7, help="the random seed (default 7)")
+    d.add_argument("--duration", type=_positive, default=6.0, help="seconds (default 6)")
+    d.add_argument("--workers", type=int, default=None, help="worker processes (default: the cores)")
+    d.add_argument("--scale", type=_positive, default=1.0, help="resolution scale of the 1280x720 film (default 1)")
+    d.add_argument("--motion-blur", type=_count, default=1, metavar="N", help="sub-frame samples per frame (default 1)")
     d.set_defaults(func=_cmd_demo)
     return p
 

@@ -67,14 +67,38 @@ def shape_path(shape: dict, outline: np.ndarray | None = None):
     elif kind == "polygon":
         p.addPoly(_points(skia, shape["points"]), True)
     elif kind == "path":
-        parsed = skia.Path.FromSVGString(shape["svg"])
-        if parsed is None:
-            raise InputError("skia could not read the SVG path data")
-        p = parsed
+        p = svg_path(shape["svg"])
     elif kind in ("text", "group", "image"):
         return None
     else:
         raise InputError(f"unknown shape kind {kind!r}")
+    return p
+
+
+def svg_path(d: str):
+    """SVG path data as a skia.Path, through inbetweener's own parser: cubics stay cubics, arcs are
+    sampled finely enough (a point every 3°) that no chord is visible."""
+    from ..path.curve import Arc
+    from ..path.svg import parse_svg
+
+    skia = _skia()
+    segments, starts = parse_svg(d)
+    p = skia.Path()
+    for k, seg in enumerate(segments):
+        if isinstance(seg, Arc):
+            n = max(2, int(np.ceil(abs(np.degrees(seg.sweep)) / 3)))
+            th = seg.theta0 + seg.sweep * np.linspace(0, 1, n + 1)
+            pts = seg.center + np.outer(np.cos(th), seg.a) + np.outer(np.sin(th), seg.b)
+        else:
+            c0, c1, c2, c3 = np.asarray(seg, dtype=float)  # power basis -> Bernstein control points
+            pts = np.array([c0, c0 + c1 / 3, c0 + 2 * c1 / 3 + c2 / 3, c0 + c1 + c2 + c3])
+        if k in starts:
+            p.moveTo(*map(float, pts[0]))
+        if isinstance(seg, Arc):
+            for x, y in pts[1:]:
+                p.lineTo(float(x), float(y))
+        else:
+            p.cubicTo(*(float(v) for v in pts[1:].ravel()))
     return p
 
 

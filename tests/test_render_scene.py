@@ -1,0 +1,182 @@
+"""The renderer's objects: cards in 3-D, groups, text, opacity, motion blur, the falling-leaves film."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import av
+import numpy as np
+import pytest
+from PIL import Image
+
+from inbetweener import InputError, load_scene
+from inbetweener.cli import main
+from inbetweener.render import camera as cam
+from inbetweener.render.raster import draw_frame
+from inbetweener.rotation import from_euler, to_matrix
+
+ROOT = Path(__file__).resolve().parents[1]
+CARDS = ROOT / "examples" / "cards.json"
+GOLDEN = Path(__file__).parent / "golden"
+
+
+def _scene(objects, **extra):
+    return load_scene({"inbetweener": 1, "duration": 1, "fps": 10, "canvas": {"width": 200, "height": 100, "background": "#000000"},
+                       "objects": objects, **extra})
+
+
+def _where(img, rgb, tol=40):
+    """Pixel coordinates (x, y) whose color is within tol of rgb."""
+    ys, xs = np.nonzero(np.abs(img[..., :3].astype(int) - rgb).max(axis=-1) <= tol)
+    return xs, ys
+
+
+def test_card_homography_is_the_perspective_projection():
+    rng = np.random.default_rng(1)
+    eye, target = np.array([30.0, -20, 500]), np.array([5.0, 10, -40])
+    V, K = cam.view_matrix(eye, target), cam.intrinsics(50, 640, 360)
+    for _ in range(20):
+        R = to_matrix(from_euler(rng.uniform(-180, 180, 3), "XYZ", degrees=True))
+        p, s = rng.uniform(-80, 80, 3), rng.uniform(0.5, 2, 2)
+        local = rng.uniform(-40, 40, (10, 2))
+        H = cam.card_homography(K, V, eye, p, R, s)
+        h = np.c_[local, np.ones(10)] @ H.T
+        world = p + np.c_[s[0] * local[:, 0], -s[1] * local[:, 1], np.zeros(10)] @ R.T
+        # the pinhole by hand: camera axes right = f x up, down = f x right; pixel = c + f (x, y) / depth
+        f = target - eye
+        f /= np.linalg.norm(f)
+        right = np.cross(f, [0, 1, 0])
+        right /= np.linalg.norm(right)
+        down = np.cross(f, right)
+        d = world - eye
+        focal = 180 / np.tan(np.radians(25))
+        expected = np.c_[320 + focal * (d @ right) / (d @ f), 180 + focal * (d @ down) / (d @ f)]
+        np.testing.assert_allclose(h[:, :2] / h[:, 2:], expected, atol=1e-9)
+
+
+def test_a_card_facing_the_camera_projects_to_its_size():
+    scene = _scene([{"id": "c", "shape": {"kind": "rect", "width": 40, "height": 20, "fill": "#ff0000", "position": [0, 0, 0]}}],
+                   camera={"position": [0, 0, 100], "fov": 90})
+    xs, ys = _where(draw_frame(scene, 0), [255, 0, 0])
+    # f = 50 px at 100 units: a 40 x 20 card is 20 x 10 px about the centre (100, 50)
+    assert (xs.min(), xs.max(), ys.min(), ys.max()) == (90, 109, 45, 54)
+
+
+def test_cards_are_drawn_back_to_front_and_show_their_backs():
+    near = {"id": "near", "shape": {"kind": "rect", "width": 60, "height": 60, "fill": "#00ff00", "position": [10, 0, 50]}}
+    far = {"id": "far", "shape": {"kind": "rect", "width": 60, "height": 60, "fill": "#ff0000", "position": [-10, 0, 0]}}
+    for order in ([near, far], [far, near]):
+        img = draw_frame(_scene(order, camera={"position": [0, 0, 200], "fov": 60}), 0)
+        assert (np.abs(img[50, 100, :3].astype(int) - [0, 255, 0]) < 10).all()  # the overlap shows the near card
+    flipped = {"id": "f", "shape": {"kind": "rect", "width": 60, "height": 60, "fill": "#ff0000", "back": "#0000ff",
+                                    "position": [0, 0, 0], "orientation": [0, 0, 1, 0]}}  # turned 180° about y
+    img = draw_frame(_scene([flipped], camera={"position": [0, 0, 200], "fov": 60}), 0)
+    assert (np.abs(img[50, 100, :3].astype(int) - [0, 0, 255]) < 10).all()
+
+
+def test_cards_behind_the_camera_are_not_drawn_and_cards_need_a_camera():
+    behind = {"id": "b", "shape": {"kind": "rect", "width": 60, "height": 60, "fill": "#ff0000", "position": [0, 0, 300]}}
+    img = draw_frame(_scene([behind], camera={"position": [0, 0, 200]}), 0)
+    assert img[..., :3].max() == 0
+    with pytest.raises(InputError, match="needs a 'camera'"):
+        draw_frame(_scene([behind]), 0)
+
+
+def test_a_child_moves_with_its_parent():
+    arm = {"id": "arm", "shape": {"kind": "group", "position": [100, 50]},
+           "tracks": {"rotation": {"keys": [{"t": 0, "v": 0}, {"t": 1, "v": 90}]}},
+           "children": [{"id": "hand", "shape": {"kind": "ellipse", "width": 8, "fill": "#ffffff", "position": [40, 0]}}]}
+    scene = _scene([arm])
+    for t, (x, y) in ((0.0, (140, 50)), (1.0, (100, 90)), (0.5, (100 + 40 * np.cos(np.pi / 4), 50 + 40 * np.sin(np.pi / 4)))):
+        weight = draw_frame(scene, t)[..., 0].astype(float)
+        yy, xx = np.mgrid[0:100, 0:200] + 0.5  # pixel centres
+        cx, cy = (weight * xx).sum() / weight.sum(), (weight * yy).sum() / weight.sum()
+        assert abs(cx - x) < 0.15 and abs(cy - y) < 0.15  # anti-aliasing coverage is not exactly symmetric
+
+
+def test_group_opacity_fades_the_group_as_one_layer():
+    group = {"id": "g", "shape": {"kind": "group", "position": [100, 50], "opacity": 0.5}, "children": [
+        {"id": "a", "shape": {"kind": "rect", "width": 40, "height": 40, "fill": "#ffffff", "position": [-10, 0]}},
+        {"id": "b", "shape": {"kind": "rect", "width": 40, "height": 40, "fill": "#ffffff", "position": [10, 0]}}]}
+    img = draw_frame(_scene([group]), 0).astype(int)
+    assert abs(img[50, 100, 0] - 128) <= 1 and abs(img[50, 75, 0] - 128) <= 1  # overlap as light as the rest
+    single = {"id": "s", "shape": {"kind": "rect", "width": 40, "height": 40, "fill": "#ffffff", "opacity": 0.25, "position": [100, 50]}}
+    assert abs(draw_frame(_scene([single]), 0)[50, 100, 0] - 64) <= 1
+
+
+def test_text_uses_the_bundled_font():
+    text = {"id": "t", "shape": {"kind": "text", "text": "Hi", "size": 40, "fill": "#ffffff", "position": [100, 50]}}
+    img = draw_frame(_scene([text]), 0)
+    xs, ys = _where(img, [255, 255, 255], tol=128)
+    # DejaVu Sans: "Hi" at 40 px is about 38 px wide and 29 px tall (cap height), centred on (100, 50)
+    assert 33 <= xs.max() - xs.min() <= 42 and 26 <= ys.max() - ys.min() <= 31
+    assert abs((xs.max() + xs.min()) / 2 - 100) <= 1.5 and abs((ys.max() + ys.min()) / 2 - 50) <= 1.5
+
+
+def test_motion_blur_smears_over_the_shutter():
+    box = {"id": "b", "shape": {"kind": "rect", "width": 10, "height": 10, "fill": "#ffffff"},
+           "tracks": {"position": {"keys": [{"t": 0, "v": [0, 50]}, {"t": 1, "v": [200, 50]}]}}}
+    scene = _scene([box])  # 200 px/s at 10 fps: half a frame of shutter is 10 px of travel
+    sharp, blurred = draw_frame(scene, 0.5).astype(float), draw_frame(scene, 0.5, motion_blur=16).astype(float)
+    row_s, row_b = sharp[50, :, 0], blurred[50, :, 0]
+    assert np.count_nonzero(row_s > 250) == 10
+    assert np.count_nonzero(row_b > 5) in range(19, 23) and row_b.sum() == pytest.approx(row_s.sum(), rel=0.02)
+    assert row_b.max() < 255 and 90 <= np.argmax(row_b) <= 110
+
+
+@pytest.mark.parametrize("t, blur", [(0.5, 1), (1.5, 8)])
+def test_cards_scene_matches_its_golden_frame(t, blur):
+    ours = draw_frame(load_scene(CARDS), t, 0.5, motion_blur=blur).astype(float)
+    golden = np.asarray(Image.open(GOLDEN / f"cards-{t:g}-blur{blur}.png"), dtype=float)
+    assert ours.shape == golden.shape == (135, 240, 4)
+    err = np.abs(ours - golden)
+    assert err.mean() < 0.5 and np.percentile(err, 99.9) < 64
+
+
+def test_the_leaves_film_and_its_saved_scene_give_the_same_frames(tmp_path):
+    args = ["--count", "12", "--duration", "0.3", "--scale", "0.25", "--workers", "1"]
+    assert main(["demo", "leaves", "-o", str(tmp_path / "a"), "--save-scene", str(tmp_path / "leaves.json"), *args[:-2]]) == 0
+    assert main(["render", str(tmp_path / "leaves.json"), "-o", str(tmp_path / "b"), "--scale", "0.25", "--workers", "2"]) == 0
+    a, b = sorted((tmp_path / "a").iterdir()), sorted((tmp_path / "b").iterdir())
+    assert len(a) == 10 and [p.name for p in a] == [p.name for p in b]
+    assert all(x.read_bytes() == y.read_bytes() for x, y in zip(a, b))
+    doc = json.loads((tmp_path / "leaves.json").read_text())
+    assert len(doc["objects"]) == 12 and doc["camera"]["fov"] == 40
+    frame = np.asarray(Image.open(a[5]), dtype=int)
+    assert frame.shape == (180, 320, 4) and np.abs(np.diff(frame[:, :, :3], axis=0)).max() > 40  # leaves, not just sky
+
+
+def test_demo_video_decodes_to_the_frames_of_the_scene(tmp_path):
+    out = tmp_path / "petals.mp4"
+    assert main(["demo", "petals", "-o", str(out), "--count", "30", "--duration", "1", "--scale", "0.5",
+                 "--contact-sheet", str(tmp_path / "sheet.png")]) == 0
+    with av.open(str(out)) as c:
+        s = c.streams.video[0]
+        frames = [f.to_ndarray(format="rgb24") for f in c.decode(s)]
+        assert s.average_rate == 30 and s.codec_context.pix_fmt == "yuv420p"
+    assert len(frames) == 31 and frames[0].shape == (360, 640, 3)
+    from inbetweener.scene.falling import falling_scene
+
+    png = draw_frame(load_scene(falling_scene("petals", count=30, duration=1)), 10 / 30, 0.5)[..., :3].astype(float)
+    assert np.abs(frames[10].astype(float) - png).mean() < 2.0  # H.264 at its default quality
+    with Image.open(tmp_path / "sheet.png") as sheet:
+        assert sheet.size[0] > 4 * 320
+
+
+@pytest.mark.parametrize(
+    "doc, message",
+    [
+        ({"canvas": {"width": 0}}, "canvas.width: expected a positive number"),
+        ({"fps": -3}, "fps: expected a positive number"),
+        ({"canvas": {"fps": 24}, "fps": 30}, "canvas.fps: the canvas says fps 24"),
+        ({"camera": {"fov": "wide"}}, "camera.fov: expected a number"),
+        ({"camera": {"position": [0, 1]}}, "camera.position: expected \\[x, y, z\\]"),
+        ({"objects": [{"id": "g", "children": [{"id": "g"}]}]}, "objects\\[0\\].children\\[0\\].id: duplicate object id"),
+        ({"objects": [{"id": "t", "shape": {"kind": "text"}}]}, "objects\\[0\\].shape.text: a text shape needs 'text'"),
+        ({"canvas": {"background": ["#fff", "#zz"]}}, "canvas.background\\[1\\]: malformed color"),
+    ],
+)
+def test_bad_scenes_name_the_path(doc, message):
+    with pytest.raises(InputError, match=message):
+        load_scene({"inbetweener": 1, "duration": 1, **doc})
