@@ -311,6 +311,48 @@ def _cmd_render(args) -> int:
     return 0
 
 
+def _roi(text: str):
+    try:
+        x, y, w, h = (float(v) for v in text.split(","))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected x,y,w,h (pixels), got {text!r}") from None
+    return x, y, w, h
+
+
+def _cmd_track(args) -> int:
+    from .capture import follow_color, follow_roi, read_video, reduce_keys
+    from .color import parse_color
+    from .fileio import write_atomic
+
+    if (args.roi is None) == (args.color is None):
+        raise InputError("give what to follow: either --roi x,y,w,h or --color HEX")
+    frames, fps = read_video(args.video)
+    times = np.arange(len(frames)) / fps
+    if args.color is not None:
+        try:
+            color = parse_color(args.color)
+        except InputError as e:
+            raise InputError(f"--color: {e.message}") from None
+        dense = follow_color(frames, color, args.color_tolerance)
+    else:
+        dense = follow_roi(frames, args.roi)
+    found = ~np.isnan(dense).any(axis=1)
+    tolerance = args.tolerance if args.tolerance is not None or args.keys is not None else 2.0
+    track, chosen, key_values = reduce_keys(times, dense, args.interp, tolerance, args.keys)
+    err = np.linalg.norm(track(times[found]) - dense[found], axis=1)
+    doc = {"interpolation": args.interp,
+           "keys": [{"t": round(float(times[i]), 6), "v": [round(float(x), 3) for x in v]} for i, v in zip(chosen, key_values)]}
+    write_atomic(args.output, json.dumps(doc, indent=1) + "\n")
+    print(f"followed the object in {int(found.sum())} of {len(frames)} frames ({fps:g} fps); {len(chosen)} keys ({args.interp}); "
+          f"reconstruction error max {err.max():.2f} px, mean {err.mean():.2f} px")
+    if args.plot:
+        from .render.trackplot import plot_tracking
+
+        plot_tracking(times[found], dense[found], track, times[chosen], key_values, args.plot,
+                      title=f"{Path(args.video).name}: {len(chosen)} {args.interp} keys, max error {err.max():.2f} px")
+    return 0
+
+
 def _cmd_schema(args) -> int:
     from .scene import schema
 
@@ -454,6 +496,21 @@ def build_parser() -> argparse.ArgumentParser:
 
     s = sub.add_parser("schema", help="print the scene-file JSON Schema", description="Print the scene-file JSON Schema.")
     s.set_defaults(func=_cmd_schema)
+
+    tk = sub.add_parser("track", help="keyframes from a video: follow an object, reduce to a few keys",
+                        description="Follow one object through VIDEO (OpenCV CamShift from the --roi box, or color segmentation with "
+                        "--color), reduce its dense track to few keys, and write them as a scene-file position track.")
+    tk.add_argument("video", metavar="VIDEO")
+    tk.add_argument("-o", "--output", required=True, help="JSON file for the track")
+    tk.add_argument("--roi", type=_roi, help="x,y,w,h: the object's box in the first frame (CamShift on its colors)")
+    tk.add_argument("--color", help="the object's color (#hex, rgb(), ...): follow the largest blob of it")
+    tk.add_argument("--color-tolerance", type=_positive, default=40.0, help="CIELAB distance counted as the color (default 40)")
+    tk.add_argument("--keys", type=_count, help="use at most N keys")
+    tk.add_argument("--tolerance", type=_positive, help="add keys until every frame is within PX pixels (default 2)")
+    tk.add_argument("--interp", choices=[m for m in MODES if m not in ("step", "bezier")], default="catmull-rom",
+                    help="interpolation of the keys (default catmull-rom)")
+    tk.add_argument("--plot", metavar="PNG", help="draw the dense track, the keys and the curve")
+    tk.set_defaults(func=_cmd_track)
 
     d = sub.add_parser("demo", help="the falling-leaves or petals film, or the curves demo",
                        description="leaves / petals: build the falling-leaves (or petals) scene, seeded, and render it to OUT "

@@ -1,0 +1,96 @@
+"""From a dense track to a few keyframes: add a key where the fitted curve strays most.
+
+Greedy refinement, measured in time against the chosen interpolator: start with keys at the first
+and last samples; give the keys the values that fit all the samples best (least squares — every
+interpolator here but ``monotone`` is linear in the key values, so its curve is B(t) @ values for
+a basis B got by interpolating unit keys); put the next key at the sample farthest from the curve;
+after each insertion, slide the new key and its neighbours to the sample times (within a few
+frames) that fit best; stop when every sample lies within the tolerance or the key budget is
+spent.  Fitting rather than copying the samples at the keys averages the tracker's jitter away.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..errors import InputError
+from ..track import Key, Track
+
+
+def _track(times, values, interpolation: str) -> Track:
+    return Track([Key(float(t), v) for t, v in zip(times, values)], interpolation=interpolation)
+
+
+def fit_values(times, values, key_times, interpolation: str) -> np.ndarray:
+    """Key values (K, D) at ``key_times`` whose interpolation best fits the samples (least squares)."""
+    K = len(key_times)
+    basis = _track(key_times, np.eye(K), interpolation)(times)  # (N, K): the curve of each unit key
+    fitted = np.linalg.lstsq(basis, values, rcond=None)[0]
+    check = _track(key_times, fitted, interpolation)(times)
+    if not np.allclose(check, basis @ fitted, atol=1e-6 * (1 + np.abs(values).max())):
+        # a nonlinear interpolator (monotone): the samples' own values at the keys
+        return values[np.searchsorted(times, key_times)]
+    return fitted
+
+
+def _cost(times, values, chosen, interpolation) -> float:
+    fitted = fit_values(times, values, times[chosen], interpolation)
+    return float(((_track(times[chosen], fitted, interpolation)(times) - values) ** 2).sum())
+
+
+def _slide(times, values, chosen, movable, interpolation, window: int = 6) -> np.ndarray:
+    """Move each of the ``movable`` interior keys to the sample, within ``window`` of where it is and
+    between its neighbours, that gives the least squared error."""
+    chosen = chosen.copy()
+    for j in movable:
+        if not 0 < j < len(chosen) - 1:
+            continue
+        lo, hi = max(chosen[j - 1] + 1, chosen[j] - window), min(chosen[j + 1] - 1, chosen[j] + window)
+        best, best_at = _cost(times, values, chosen, interpolation), chosen[j]
+        for c in range(lo, hi + 1):
+            if c == best_at:
+                continue
+            trial = chosen.copy()
+            trial[j] = c
+            cost = _cost(times, values, trial, interpolation)
+            if cost < best:
+                best, best_at = cost, c
+        chosen[j] = best_at
+    return chosen
+
+
+def reduce_keys(times, values, interpolation: str = "catmull-rom", tolerance: float | None = 1.0,
+                max_keys: int | None = None) -> tuple[Track, np.ndarray, np.ndarray]:
+    """The fitted track through a few of the sample times (times (N,), values (N, D); NaN rows are
+    skipped), the indices of the samples whose times became keys, and the keys' values (K, D)."""
+    times, values = np.asarray(times, dtype=float), np.asarray(values, dtype=float)
+    if values.ndim == 1:
+        values = values[:, None]
+    good = ~np.isnan(values).any(axis=1)
+    if good.sum() < 2:
+        raise InputError("the object was found in fewer than two frames; nothing to key")
+    if tolerance is None and max_keys is None:
+        raise InputError("give a tolerance or a number of keys")
+    times, values = times[good], values[good]
+    budget = len(times) if max_keys is None else max(2, int(max_keys))
+    chosen = np.array([0, len(times) - 1])
+    while True:
+        key_values = fit_values(times, values, times[chosen], interpolation)
+        track = _track(times[chosen], key_values, interpolation)
+        err = np.linalg.norm(track(times) - values, axis=1)
+        worst = int(np.argmax(err))
+        if (tolerance is not None and err[worst] <= tolerance) or len(chosen) >= min(budget, len(times)):
+            break
+        if worst in chosen:  # the fit strays at a key: split the worse interval beside it at its middle
+            k = int(np.searchsorted(chosen, worst))
+            sides = [(chosen[j], chosen[j + 1]) for j in (k - 1, k) if 0 <= j < len(chosen) - 1]
+            sides = [(a, b) for a, b in sides if b - a > 1] or [
+                (chosen[j], chosen[j + 1]) for j in range(len(chosen) - 1) if chosen[j + 1] - chosen[j] > 1]
+            if not sides:
+                break
+            a, b = max(sides, key=lambda ab: err[ab[0]:ab[1] + 1].sum())
+            worst = (a + b) // 2
+        chosen = np.sort(np.append(chosen, worst))
+        j = int(np.searchsorted(chosen, worst))
+        chosen = _slide(times, values, chosen, (j - 1, j, j + 1), interpolation)
+    return track, np.flatnonzero(good)[chosen], key_values
