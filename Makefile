@@ -42,6 +42,7 @@ bench: $(VENV)/.test
 	$(PY) bench/rotation.py
 	$(PY) bench/path.py
 	$(PY) bench/morph.py
+	$(PY) bench/render.py
 
 clean:
 	rm -rf $(VENV) $(BLENDER_VENV) out .pytest_cache .hypothesis

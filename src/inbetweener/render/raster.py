@@ -114,15 +114,40 @@ def _paint(value, opacity: float, shade: float = 1.0, **kw):
     return skia.Paint(Color4f=skia.Color4f(*_rgba(value, opacity, shade)), AntiAlias=True, **kw)
 
 
-def _background(canvas, spec, width: float, height: float) -> None:
-    """A color, or a list of colors: a vertical gradient from the top down."""
+_CACHE: dict = {}  # (id(key object), extra) -> (key object, value): the object is kept alive, so its id is not reused
+
+
+def _cached(key_object, extra, make):
+    key = (id(key_object), extra)
+    hit = _CACHE.get(key)
+    if hit is None or hit[0] is not key_object:
+        hit = _CACHE[key] = (key_object, make())
+    return hit[1]
+
+
+def static_path(shape: dict):
+    """shape_path of a shape without an animated outline, built once."""
+    return _cached(shape, None, lambda: shape_path(shape))
+
+
+def _background(canvas, spec, width: float, height: float, scale: float) -> None:
+    """A color, or a list of colors: a vertical gradient from the top down (drawn once per size)."""
     skia = _skia()
-    if isinstance(spec, list) and spec and not isinstance(spec[0], (int, float)):
-        colors = [skia.Color4f(*_rgba(c)).toColor() for c in spec]
-        shader = skia.GradientShader.MakeLinear([skia.Point(0, 0), skia.Point(0, height)], colors)
-        canvas.drawPaint(skia.Paint(Shader=shader))
-    else:
+    if not (isinstance(spec, list) and spec and not isinstance(spec[0], (int, float))):
         canvas.clear(skia.Color4f(*_rgba(spec)))
+        return
+
+    def make():
+        surface = skia.Surface(int(round(width * scale)), int(round(height * scale)))
+        colors = [skia.Color4f(*_rgba(c)).toColor() for c in spec]
+        shader = skia.GradientShader.MakeLinear([skia.Point(0, 0), skia.Point(0, height * scale)], colors)
+        surface.getCanvas().drawPaint(skia.Paint(Shader=shader))
+        return surface.makeImageSnapshot()
+
+    canvas.save()
+    canvas.resetMatrix()
+    canvas.drawImage(_cached(spec, scale, make), 0, 0)
+    canvas.restore()
 
 
 def _draw_image(canvas, obj, shape, t, opacity):
@@ -156,17 +181,26 @@ def _draw_text(canvas, shape, props, opacity):
 class _Frame:
     """The properties of every object at one time, and the camera if there is one."""
 
-    def __init__(self, scene, t: float):
-        tt = np.array([t])
+    def __init__(self, scene, t: float, props: dict, camera_values: dict | None):
         self.t = t
-        self.props = {o.id: {name: tr(tt)[0] for name, tr in o.tracks.items()} for o in scene.objects}
+        self.props = props
         self.camera = None
-        if scene.camera is not None:
-            value = {k: (v(tt)[0] if callable(v) else v) for k, v in scene.camera.items()}
-            eye = np.asarray(value["position"], dtype=float)
-            V = cam.view_matrix(eye, value["look_at"], value["up"])
-            K = cam.intrinsics(float(value["fov"]), scene.canvas["width"], scene.canvas["height"])
+        if camera_values is not None:
+            eye = np.asarray(camera_values["position"], dtype=float)
+            V = cam.view_matrix(eye, camera_values["look_at"], camera_values["up"])
+            K = cam.intrinsics(float(camera_values["fov"]), scene.canvas["width"], scene.canvas["height"])
             self.camera = (K, V, eye)
+
+    @staticmethod
+    def at(scene, times) -> list[_Frame]:
+        """Frames at many times, every track evaluated once over all of them (array in, array out)."""
+        tt = np.asarray(times, dtype=float)
+        values = {o.id: {name: tr(tt) for name, tr in o.tracks.items()} for o in scene.objects}
+        cams = None
+        if scene.camera is not None:
+            cams = {k: (v(tt) if callable(v) else np.broadcast_to(v, tt.shape + np.shape(v))) for k, v in scene.camera.items()}
+        return [_Frame(scene, float(t), {oid: {name: v[i] for name, v in d.items()} for oid, d in values.items()},
+                       None if cams is None else {k: v[i] for k, v in cams.items()}) for i, t in enumerate(tt)]
 
     def get(self, obj, name: str, default):
         props = self.props[obj.id]
@@ -213,7 +247,8 @@ def _draw_object(canvas, scene, frame: _Frame, obj, flat: bool = True) -> None:
     elif kind == "text":
         _draw_text(canvas, shape, frame.props[obj.id], own)
     elif kind != "group":
-        path = shape_path(shape, frame.props[obj.id].get("outline"))
+        outline = frame.props[obj.id].get("outline")
+        path = static_path(shape) if outline is None else shape_path(shape, outline)
         fill = shape.get("back", frame.get(obj, "fill", "#3366cc")) if back else frame.get(obj, "fill", "#3366cc")
         if fill is not None:
             canvas.drawPath(path, _paint(fill, own, shade, Style=skia.Paint.kFill_Style))
@@ -241,7 +276,8 @@ def _card_transform(frame: _Frame, obj):
     R = to_matrix(np.asarray(q, dtype=float))
     sc = np.broadcast_to(np.asarray(frame.get(obj, "scale", 1), dtype=float), (2,))
     H = cam.card_homography(K, V, eye, position, R, sc)
-    path = shape_path(obj.shape, frame.props[obj.id].get("outline"))
+    outline = frame.props[obj.id].get("outline")
+    path = static_path(obj.shape) if outline is None else shape_path(obj.shape, outline)
     r = path.getBounds() if path is not None else skia.Rect.MakeXYWH(-50, -50, 100, 100)
     corners = np.array([[r.left(), r.top(), 1], [r.right(), r.top(), 1], [r.left(), r.bottom(), 1], [r.right(), r.bottom(), 1]])
     if ((corners @ H.T)[:, 2] <= 1e-6 * K[0, 0]).any():  # some of the card is behind the camera
@@ -261,28 +297,39 @@ def _card_transform(frame: _Frame, obj):
 def draw_frame(scene, t: float, scale: float = 1.0, motion_blur: int = 1, shutter: float = 0.5) -> np.ndarray:
     """The frame at time t as an (H, W, 4) uint8 RGBA array (straight alpha).  With motion_blur = N > 1,
     the mean of N renders at sub-frame times spread over ``shutter`` frames centred on t."""
-    if motion_blur > 1:
-        offsets = ((np.arange(motion_blur) + 0.5) / motion_blur - 0.5) * shutter / scene.fps
+    return draw_frames(scene, [t], scale, motion_blur, shutter)[0]
+
+
+def draw_frames(scene, times, scale: float = 1.0, motion_blur: int = 1, shutter: float = 0.5) -> list[np.ndarray]:
+    """draw_frame at each of ``times``; the tracks are evaluated once for all of them."""
+    n = max(1, int(motion_blur))
+    offsets = ((np.arange(n) + 0.5) / n - 0.5) * shutter / scene.fps if n > 1 else np.zeros(1)
+    sub = (np.asarray(times, dtype=float)[:, None] + offsets).ravel()
+    frames = _Frame.at(scene, sub)
+    out = []
+    for k in range(len(times)):
+        if n == 1:
+            out.append(_draw(scene, frames[k], scale))
+            continue
         acc = None
-        for dt in offsets:
-            img = _draw(scene, t + float(dt), scale).astype(np.float64)
+        for frame in frames[k * n:(k + 1) * n]:
+            img = _draw(scene, frame, scale).astype(np.float64)
             img[..., :3] *= img[..., 3:] / 255.0  # average premultiplied colors
             acc = img if acc is None else acc + img
-        acc /= motion_blur
+        acc /= n
         alpha = acc[..., 3:]
         acc[..., :3] = np.where(alpha > 0, acc[..., :3] * 255.0 / np.maximum(alpha, 1e-9), 0)
-        return np.clip(np.round(acc), 0, 255).astype(np.uint8)
-    return _draw(scene, t, scale)
+        out.append(np.clip(np.round(acc), 0, 255).astype(np.uint8))
+    return out
 
 
-def _draw(scene, t: float, scale: float) -> np.ndarray:
+def _draw(scene, frame: _Frame, scale: float) -> np.ndarray:
     skia = _skia()
     width, height = int(round(scene.canvas["width"] * scale)), int(round(scene.canvas["height"] * scale))
     surface = skia.Surface(width, height)
     canvas = surface.getCanvas()
     canvas.scale(scale, scale)
-    _background(canvas, scene.canvas.get("background", "#ffffff"), scene.canvas["width"], scene.canvas["height"])
-    frame = _Frame(scene, t)
+    _background(canvas, scene.canvas.get("background", "#ffffff"), scene.canvas["width"], scene.canvas["height"], scale)
     top = [o for o in scene.children(None) if o.shape is not None]
     flat = [o for o in top if not is_card(o)]
     cards = [o for o in top if is_card(o)]

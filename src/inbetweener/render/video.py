@@ -23,18 +23,32 @@ from ..fileio import write_atomic
 _SCENE = None
 
 
-def _init(scene_source, scale, motion_blur=1):
+def _init(scene_source, scale, motion_blur=1, yuv=False):
     global _SCENE
     from ..scene import load_scene
 
-    _SCENE = (load_scene(scene_source), scale, motion_blur)
+    _SCENE = (load_scene(scene_source), scale, motion_blur, yuv)
 
 
-def _render(t):
-    from .raster import draw_frame
+def to_yuv420p(img: np.ndarray) -> np.ndarray:
+    """An RGB(A) uint8 frame (cropped to even size) as FFmpeg's yuv420p planes, (3H/2, W) uint8 —
+    FFmpeg's own conversion, so the video is the same wherever it runs; done by the render workers."""
+    import av
 
-    scene, scale, motion_blur = _SCENE
-    return draw_frame(scene, t, scale, motion_blur)
+    h, w = img.shape[0] // 2 * 2, img.shape[1] // 2 * 2
+    rgb = np.ascontiguousarray(img[:h, :w, :3])
+    return av.VideoFrame.from_ndarray(rgb, format="rgb24").reformat(format="yuv420p").to_ndarray()
+
+
+def _render(times):
+    from .raster import draw_frames
+
+    scene, scale, motion_blur, yuv = _SCENE
+    frames = draw_frames(scene, times, scale, motion_blur)
+    return [to_yuv420p(f) for f in frames] if yuv else frames
+
+
+_BATCH = 6  # frames per task: the tracks are evaluated once per batch, as arrays
 
 
 class Progress:
@@ -56,18 +70,44 @@ class Progress:
             self.stream.flush()
 
 
-def _frames(scene_source, times, workers: int, scale: float, motion_blur: int = 1):
-    """Frames in order, rendered by ``workers`` processes (1: in this process)."""
+def _frames(scene_source, times, workers: int, scale: float, motion_blur: int = 1, yuv: bool = False):
+    """Frames in order (RGBA, or yuv420p planes), rendered by ``workers`` processes (1: in this process)."""
+    batches = [times[i:i + _BATCH] for i in range(0, len(times), _BATCH)]
     if workers <= 1:
-        _init(scene_source, scale, motion_blur)
-        for t in times:
-            yield _render(t)
+        _init(scene_source, scale, motion_blur, yuv)
+        for batch in batches:
+            yield from _render(batch)
         return
     import multiprocessing as mp
 
     # spawn, not fork: forking a process that runs threads (BLAS, a browser driver) can deadlock
-    with mp.get_context("spawn").Pool(workers, initializer=_init, initargs=(scene_source if isinstance(scene_source, dict) else str(scene_source), scale, motion_blur)) as pool:
-        yield from pool.imap(_render, times, chunksize=2)
+    with mp.get_context("spawn").Pool(workers, initializer=_init, initargs=(scene_source if isinstance(scene_source, dict) else str(scene_source), scale, motion_blur, yuv)) as pool:
+        for frames in pool.imap(_render, batches):
+            yield from frames
+
+
+def _prefetch(stream, depth: int = 4):
+    """The items of ``stream``, produced by a background thread up to ``depth`` ahead: drawing (skia)
+    and encoding (libx264) both release the GIL, so the two overlap even in one process."""
+    import queue
+    import threading
+
+    q: queue.Queue = queue.Queue(depth)
+    done = object()
+
+    def produce():
+        try:
+            for item in stream:
+                q.put(item)
+            q.put(done)
+        except BaseException as e:  # handed to the consumer, raised there
+            q.put(e)
+
+    threading.Thread(target=produce, daemon=True).start()
+    while (item := q.get()) is not done:
+        if isinstance(item, BaseException):
+            raise item
+        yield item
 
 
 def render(scene, scene_source, output: str, workers: int = 1, frames: tuple[int, int] | None = None,
@@ -97,7 +137,8 @@ def render(scene, scene_source, output: str, workers: int = 1, frames: tuple[int
         raise InputError(f"unsupported output {out.suffix!r}: use .png, a folder or name_%04d.png, .gif, .mp4 or .webm")
     bar = Progress(len(indices)) if progress and indices else None
     times = [float(times_all[i]) for i in indices]
-    stream = _frames(scene_source, times, min(workers, max(len(times) // 4, 1)), scale, motion_blur)
+    yuv = suffix in (".mp4", ".webm") and pattern is None
+    stream = _frames(scene_source, times, min(workers, max(len(times) // 4, 1)), scale, motion_blur, yuv)
     if suffix == ".png" and pattern is None:
         write_atomic(out, png_bytes(next(stream)))
     elif pattern is not None:
@@ -113,7 +154,7 @@ def render(scene, scene_source, output: str, workers: int = 1, frames: tuple[int
                 bar.step()
         write_atomic(out, gif_bytes(images, scene.fps))
     else:
-        _video(out, stream, scene.fps, "libx264" if suffix == ".mp4" else "libvpx-vp9", bar)
+        _video(out, _prefetch(stream), scene.fps, "libx264" if suffix == ".mp4" else "libvpx-vp9", bar)
     return len(indices)
 
 
@@ -153,12 +194,17 @@ def _video(out: Path, stream, fps: float, codec: str, bar) -> None:
         with av.open(tmp, mode="w") as container:
             vs = None
             for img in stream:
+                planar = img.ndim == 2  # already yuv420p (3H/2, W)
                 if vs is None:
                     vs = container.add_stream(codec, rate=Fraction(fps).limit_denominator(1000))
-                    vs.width, vs.height = img.shape[1] // 2 * 2, img.shape[0] // 2 * 2
+                    vs.width = img.shape[1] // 2 * 2
+                    vs.height = img.shape[0] * 2 // 3 if planar else img.shape[0] // 2 * 2
                     vs.pix_fmt = "yuv420p"
-                rgb = np.ascontiguousarray(img[: vs.height, : vs.width, :3])
-                for packet in vs.encode(av.VideoFrame.from_ndarray(rgb, format="rgb24")):
+                if planar:
+                    frame = av.VideoFrame.from_ndarray(img, format="yuv420p")
+                else:
+                    frame = av.VideoFrame.from_ndarray(np.ascontiguousarray(img[: vs.height, : vs.width, :3]), format="rgb24")
+                for packet in vs.encode(frame):
                     container.mux(packet)
                 if bar:
                     bar.step()
