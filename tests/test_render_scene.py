@@ -180,3 +180,42 @@ def test_demo_video_decodes_to_the_frames_of_the_scene(tmp_path):
 def test_bad_scenes_name_the_path(doc, message):
     with pytest.raises(InputError, match=message):
         load_scene({"inbetweener": 1, "duration": 1, **doc})
+
+
+@pytest.mark.parametrize("t", [0.5, 1.5])
+def test_every_object_kind_matches_its_golden_frame(t):
+    ours = draw_frame(load_scene(ROOT / "examples" / "objects.json"), t).astype(float)
+    golden = np.asarray(Image.open(GOLDEN / f"objects-{t:g}.png"), dtype=float)
+    assert ours.shape == golden.shape == (270, 480, 4)
+    err = np.abs(ours - golden)
+    assert err.mean() < 0.5 and np.percentile(err, 99.9) < 64
+
+
+def test_an_animated_camera_moves_the_view():
+    card = {"id": "c", "shape": {"kind": "rect", "width": 20, "height": 20, "fill": "#ffffff", "position": [0, 0, 0]}}
+    pan = {"keys": [{"t": 0, "v": [0, 0, 100]}, {"t": 1, "v": [20, 0, 100]}]}
+    look = {"keys": [{"t": 0, "v": [0, 0, 0]}, {"t": 1, "v": [20, 0, 0]}]}
+    scene = _scene([card], camera={"position": pan, "look_at": look, "fov": 90})
+    for t, centre in ((0.0, 100), (0.5, 95), (1.0, 90)):  # f = 50 px at 100 units: 20 units of pan move it 10 px left
+        xs, _ = _where(draw_frame(scene, t), [255, 255, 255], tol=100)
+        assert abs((xs.min() + xs.max() + 1) / 2 - centre) <= 0.5
+
+
+def test_resume_after_an_interruption_gives_the_full_sequence(tmp_path):
+    full, cut = tmp_path / "full", tmp_path / "cut"
+    assert main(["render", str(CARDS), "-o", str(full), "--frames", "0:6", "--scale", "0.25", "--workers", "1"]) == 0
+    assert main(["render", str(CARDS), "-o", str(cut), "--frames", "0:2", "--scale", "0.25", "--workers", "1"]) == 0
+    (cut / "frame_0001.png").unlink()  # as if killed while writing it (a partial file never has the final name)
+    assert main(["render", str(CARDS), "-o", str(cut), "--frames", "0:6", "--scale", "0.25", "--resume", "--workers", "2"]) == 0
+    assert [p.read_bytes() for p in sorted(full.iterdir())] == [p.read_bytes() for p in sorted(cut.iterdir())]
+
+
+def test_broken_assets_and_morphs_are_reported_when_the_scene_loads(tmp_path):
+    (tmp_path / "bad.png").write_bytes(b"not a png")
+    doc = {"inbetweener": 1, "duration": 1, "objects": [{"id": "s", "shape": {"kind": "image", "src": "bad.png"}}]}
+    (tmp_path / "s.json").write_text(json.dumps(doc))
+    with pytest.raises(InputError, match="objects\\[0\\].shape.src: cannot read the image"):
+        load_scene(tmp_path / "s.json")
+    wrong = {"id": "r", "shape": {"kind": "rect"}, "tracks": {"morph": {"keys": [{"t": 0, "v": 0}, {"t": 1, "v": 1}]}}}
+    with pytest.raises(InputError, match="objects\\[0\\].tracks.morph: the 'morph' of a rect must be a 'shape' track"):
+        load_scene({"inbetweener": 1, "objects": [wrong]})

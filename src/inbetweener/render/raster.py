@@ -247,7 +247,7 @@ def _draw_object(canvas, scene, frame: _Frame, obj, flat: bool = True) -> None:
     elif kind == "text":
         _draw_text(canvas, shape, frame.props[obj.id], own)
     elif kind != "group":
-        outline = frame.props[obj.id].get("outline")
+        outline = _outline(frame.props[obj.id])
         path = static_path(shape) if outline is None else shape_path(shape, outline)
         fill = shape.get("back", frame.get(obj, "fill", "#3366cc")) if back else frame.get(obj, "fill", "#3366cc")
         if fill is not None:
@@ -263,6 +263,12 @@ def _draw_object(canvas, scene, frame: _Frame, obj, flat: bool = True) -> None:
     canvas.restore()
 
 
+def _outline(props: dict):
+    """The animated outline of a shape: its ``outline`` track, or ``morph`` (the same thing, by the morph's name)."""
+    value = props.get("outline", props.get("morph"))
+    return value if value is not None and np.ndim(value) == 2 else None
+
+
 def _card_transform(frame: _Frame, obj):
     """The card's homography (skia.Matrix) and depth, or None when any of it is behind the camera."""
     skia = _skia()
@@ -276,7 +282,7 @@ def _card_transform(frame: _Frame, obj):
     R = to_matrix(np.asarray(q, dtype=float))
     sc = np.broadcast_to(np.asarray(frame.get(obj, "scale", 1), dtype=float), (2,))
     H = cam.card_homography(K, V, eye, position, R, sc)
-    outline = frame.props[obj.id].get("outline")
+    outline = _outline(frame.props[obj.id])
     path = static_path(obj.shape) if outline is None else shape_path(obj.shape, outline)
     r = path.getBounds() if path is not None else skia.Rect.MakeXYWH(-50, -50, 100, 100)
     corners = np.array([[r.left(), r.top(), 1], [r.right(), r.top(), 1], [r.left(), r.bottom(), 1], [r.right(), r.bottom(), 1]])

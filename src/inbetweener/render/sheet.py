@@ -11,9 +11,7 @@ from ..fileio import write_atomic
 
 def contact_sheet(scene, path: str | Path, frames: int = 8, columns: int = 4, width: int = 320) -> None:
     """``frames`` frames from first to last, each ``width`` px wide, with their frame number and time."""
-    import skia
-
-    from .raster import _paint, draw_frame, typeface
+    from .raster import _paint, _skia, draw_frame, typeface
     from .video import png_bytes
 
     times = scene.frame_times()
@@ -21,6 +19,7 @@ def contact_sheet(scene, path: str | Path, frames: int = 8, columns: int = 4, wi
     scale = width / scene.canvas["width"]
     tiles = [draw_frame(scene, float(times[i]), scale) for i in picks]
     h, w = tiles[0].shape[:2]
+    skia = _skia()
     rows, gap, label = -(-len(tiles) // columns), 6, 18
     sheet = skia.Surface(columns * (w + gap) + gap, rows * (h + gap + label) + gap)
     canvas = sheet.getCanvas()

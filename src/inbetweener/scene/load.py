@@ -271,7 +271,20 @@ def _shape(raw, path: str, tracks: dict, base: Path) -> dict:
         if "src" not in shape and "morph" not in tracks:
             raise InputError("an image needs 'src' (or a 'morph' track)", _join(path, "src"))
         if "src" in shape:
+            from ..morph.imagetrack import load_image
+
             shape["src"] = _asset(shape["src"], _join(path, "src"), base)
+            try:
+                load_image(shape["src"])  # read now: a broken file is reported here, not in a render worker
+            except InputError as e:
+                raise InputError(e.message, _join(path, "src")) from None
+    if "morph" in tracks:
+        from ..morph.imagetrack import ImageMorphTrack
+        from ..morph.track import ShapeTrack
+
+        want, what = (ImageMorphTrack, "an 'image-morph' track") if kind == "image" else (ShapeTrack, "a 'shape' track of outlines")
+        if not isinstance(tracks["morph"], want):
+            raise InputError(f"the 'morph' of a {kind} must be {what}", path.rsplit(".", 1)[0] + ".tracks.morph")
     required = {"polygon": "points", "path": "svg", "text": "text"}
     if kind in required and required[kind] not in shape:
         raise InputError(f"a {kind} shape needs {required[kind]!r}", _join(path, required[kind]))
