@@ -80,8 +80,11 @@ def _frames(scene_source, times, workers: int, scale: float, motion_blur: int = 
         return
     import multiprocessing as mp
 
-    # spawn, not fork: forking a process that runs threads (BLAS, a browser driver) can deadlock
-    with mp.get_context("spawn").Pool(workers, initializer=_init, initargs=(scene_source if isinstance(scene_source, dict) else str(scene_source), scale, motion_blur, yuv)) as pool:
+    # forkserver, not fork: forking a process that runs threads (BLAS, a browser driver) can deadlock;
+    # the server is a fresh single-threaded process that imports the renderer once, then forks workers
+    ctx = mp.get_context("forkserver")
+    ctx.set_forkserver_preload(["inbetweener.render.raster", "inbetweener.render.video", "inbetweener.scene", "av"])
+    with ctx.Pool(workers, initializer=_init, initargs=(scene_source if isinstance(scene_source, dict) else str(scene_source), scale, motion_blur, yuv)) as pool:
         for frames in pool.imap(_render, batches):
             yield from frames
 
