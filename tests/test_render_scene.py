@@ -219,3 +219,36 @@ def test_broken_assets_and_morphs_are_reported_when_the_scene_loads(tmp_path):
     wrong = {"id": "r", "shape": {"kind": "rect"}, "tracks": {"morph": {"keys": [{"t": 0, "v": 0}, {"t": 1, "v": 1}]}}}
     with pytest.raises(InputError, match="objects\\[0\\].tracks.morph: the 'morph' of a rect must be a 'shape' track"):
         load_scene({"inbetweener": 1, "objects": [wrong]})
+
+
+def test_video_is_the_same_for_any_number_of_workers(tmp_path):
+    for w in (1, 2):
+        assert main(["render", str(CARDS), "-o", str(tmp_path / f"w{w}.mp4"), "--scale", "0.5", "--workers", str(w)]) == 0
+    decoded = []
+    for w in (1, 2):
+        with av.open(str(tmp_path / f"w{w}.mp4")) as c:
+            decoded.append([f.to_ndarray(format="yuv420p") for f in c.decode(c.streams.video[0])])
+    assert len(decoded[0]) == len(decoded[1]) == 61
+    assert all(np.array_equal(a, b) for a, b in zip(*decoded))
+
+
+def test_the_leaves_tumble_without_flips_or_jumps():
+    """Keyed as Euler angles, interpolated by squad: from frame to frame every leaf turns a little,
+    the quaternions never change hemisphere, and nothing jumps where naive Euler interpolation would."""
+    from inbetweener.rotation import angle_between
+    from inbetweener.scene.falling import falling_scene
+
+    scene = load_scene(falling_scene("leaves", count=30))
+    times = scene.frame_times()
+    worst = 0.0
+    for obj in scene.objects:
+        if "orientation" not in obj.tracks:
+            continue
+        q = obj.tracks["orientation"](times)
+        assert (np.sum(q[1:] * q[:-1], axis=1) > 0).all()  # one hemisphere: no flips
+        step = np.degrees(angle_between(q[1:], q[:-1]))
+        # the keys turn at most ~130° in 0.56 s or more: about 8° a frame at the keys' mean rate
+        worst = max(worst, step.max())
+        ratio = step.max() / max(np.median(step), 1e-9)
+        assert ratio < 8, obj.id  # smooth: no frame turns many times more than a typical one
+    assert worst < 20
