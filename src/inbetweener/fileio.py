@@ -29,8 +29,8 @@ def _umask() -> int:
     return mask
 
 
-def read_image(path: str | Path) -> "np.ndarray":
-    """An image file as floats in [0, 1]: (H, W, 4) when it has transparency, else (H, W, 3)."""
+def read_image(path: str | Path):
+    """An image file as a float array in [0, 1]: (H, W, 4) when it has transparency, else (H, W, 3)."""
     import numpy as np
     from PIL import Image
 
