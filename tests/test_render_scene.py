@@ -222,14 +222,23 @@ def test_broken_assets_and_morphs_are_reported_when_the_scene_loads(tmp_path):
 
 
 def test_video_is_the_same_for_any_number_of_workers(tmp_path):
+    """The encoder is fed the very same frames whatever the number of workers.  The encoded files are
+    compared within the codec's error only: libx264 through PyAV is not always bit-reproducible from
+    one run to the next in one process, even with one thread and identical frames (seen at 240x134,
+    and at 480x270 after other encodes), so byte equality would test the encoder, not us."""
+    from inbetweener.render.video import _frames
+
+    times = [float(t) for t in load_scene(CARDS).frame_times()]
+    serial, parallel = (list(_frames(str(CARDS), times, w, 0.5, 1, True)) for w in (1, 2))
+    assert len(serial) == len(parallel) == 61 and all(np.array_equal(a, b) for a, b in zip(serial, parallel))
     for w in (1, 2):
-        assert main(["render", str(CARDS), "-o", str(tmp_path / f"w{w}.mp4"), "--scale", "0.5", "--workers", str(w)]) == 0
+        assert main(["render", str(CARDS), "-o", str(tmp_path / f"w{w}.mp4"), "--workers", str(w)]) == 0
     decoded = []
     for w in (1, 2):
         with av.open(str(tmp_path / f"w{w}.mp4")) as c:
-            decoded.append([f.to_ndarray(format="yuv420p") for f in c.decode(c.streams.video[0])])
+            decoded.append([f.to_ndarray(format="rgb24").astype(float) for f in c.decode(c.streams.video[0])])
     assert len(decoded[0]) == len(decoded[1]) == 61
-    assert all(np.array_equal(a, b) for a, b in zip(*decoded))
+    assert max(np.abs(a - b).mean() for a, b in zip(*decoded)) < 1.0
 
 
 def test_the_leaves_tumble_without_flips_or_jumps():

@@ -219,8 +219,10 @@ def is_card(obj) -> bool:
     return len(obj.shape.get("position", [0, 0])) == 3
 
 
-def _draw_object(canvas, scene, frame: _Frame, obj, flat: bool = True) -> None:
-    """The object in its parent's coordinates, then its children (sorted by z) in its own."""
+def _draw_object(canvas, scene, frame: _Frame, obj, flat: bool = True, shade: float = 1.0, back: bool = False) -> None:
+    """The object in its parent's coordinates, then its children (sorted by z) in its own.  Cards are
+    drawn with flat=False (their placement is the projective transform), a shading factor, and
+    whether it is their back that faces the camera."""
     skia = _skia()
     shape = obj.shape
     opacity = float(np.clip(frame.get(obj, "opacity", 1), 0, 1))
@@ -241,7 +243,6 @@ def _draw_object(canvas, scene, frame: _Frame, obj, flat: bool = True) -> None:
         canvas.saveLayer(None, skia.Paint(Alphaf=opacity))
     own = 1.0 if layered else opacity
     kind = shape.get("kind", "rect")
-    shade, back = frame.props[obj.id].get("_shade", 1.0), frame.props[obj.id].get("_back", False)
     if kind == "image":
         _draw_image(canvas, obj, shape, frame.t, own)
     elif kind == "text":
@@ -270,7 +271,8 @@ def _outline(props: dict):
 
 
 def _card_transform(frame: _Frame, obj):
-    """The card's homography (skia.Matrix) and depth, or None when any of it is behind the camera."""
+    """The card's homography (skia.Matrix), depth, shading factor and whether its back faces the
+    camera; None when any of it is behind the camera."""
     skia = _skia()
     if frame.camera is None:
         raise InputError(f"object {obj.id!r} is a card in 3-D (a 3-D position or an orientation); the scene needs a 'camera'")
@@ -293,11 +295,9 @@ def _card_transform(frame: _Frame, obj):
     normal = cam.card_normal(R)
     facing = float(normal @ to_camera) / max(float(np.linalg.norm(to_camera)), 1e-12)
     strength = float(obj.shape.get("shade", 0))
-    frame.props[obj.id]["_shade"] = 1 - strength + strength * abs(facing)
-    frame.props[obj.id]["_back"] = facing < 0
     m = H / H[2, 2] if abs(H[2, 2]) > 1e-12 else H
     matrix = skia.Matrix.MakeAll(*(float(x) for x in m.ravel()))
-    return matrix, depth
+    return matrix, depth, 1 - strength + strength * abs(facing), facing < 0
 
 
 def draw_frame(scene, t: float, scale: float = 1.0, motion_blur: int = 1, shutter: float = 0.5) -> np.ndarray:
@@ -347,10 +347,10 @@ def _draw(scene, frame: _Frame, scale: float) -> np.ndarray:
         if obj is not None:
             _draw_object(canvas, scene, frame, obj)
             continue
-        for (matrix, _), card in placed:
+        for (matrix, _, shade, back), card in placed:
             canvas.save()
             canvas.concat(matrix)
-            _draw_object(canvas, scene, frame, card, flat=False)
+            _draw_object(canvas, scene, frame, card, flat=False, shade=shade, back=back)
             canvas.restore()
     image = surface.makeImageSnapshot()
     return image.toarray(colorType=skia.ColorType.kRGBA_8888_ColorType, alphaType=skia.AlphaType.kUnpremul_AlphaType)

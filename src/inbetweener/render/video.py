@@ -140,8 +140,9 @@ def render(scene, scene_source, output: str, workers: int = 1, frames: tuple[int
         raise InputError(f"unsupported output {out.suffix!r}: use .png, a folder or name_%04d.png, .gif, .mp4 or .webm")
     bar = Progress(len(indices)) if progress and indices else None
     times = [float(times_all[i]) for i in indices]
-    yuv = suffix in (".mp4", ".webm") and pattern is None
-    stream = _frames(scene_source, times, min(workers, max(len(times) // 4, 1)), scale, motion_blur, yuv)
+    workers = min(workers, max(len(times) // 4, 1))
+    yuv = suffix in (".mp4", ".webm") and pattern is None  # the drawing side converts, the encoder only encodes
+    stream = _frames(scene_source, times, workers, scale, motion_blur, yuv)
     if suffix == ".png" and pattern is None:
         write_atomic(out, png_bytes(next(stream)))
     elif pattern is not None:

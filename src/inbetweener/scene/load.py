@@ -9,6 +9,7 @@ from __future__ import annotations
 import json
 import math
 from dataclasses import dataclass, field
+from functools import cached_property
 from pathlib import Path
 from typing import Any, Mapping
 
@@ -73,7 +74,14 @@ class Scene:
 
     def children(self, parent: str | None) -> list[SceneObject]:
         """The objects whose parent is ``parent`` (None: the top level), in file order."""
-        return [o for o in self.objects if o.parent == parent]
+        return self._children.get(parent, [])
+
+    @cached_property
+    def _children(self) -> dict:
+        out: dict = {}
+        for o in self.objects:
+            out.setdefault(o.parent, []).append(o)
+        return out
 
     def frame_times(self, fps: float | None = None) -> np.ndarray:
         """Times of frames 0, 1/fps, ..., duration (the last frame included when it falls on one)."""
