@@ -56,7 +56,7 @@ def test_the_camshift_tracker_follows_the_leaf_from_its_box(leaf_video):
     x, y = truth[0]
     dense = follow_roi(frames, (x - 16, y - 16, 32, 32))
     err = np.linalg.norm(dense - truth, axis=1)
-    assert np.isnan(err).sum() == 0 and np.median(err) < 4 and err.max() < 12
+    assert np.isnan(err).sum() == 0 and np.median(err) < 1.0 and err.max() < 3.0  # measured: 0.51 and 1.81 px
 
 
 def test_key_reduction_meets_the_tolerance_with_few_keys():
