@@ -91,26 +91,46 @@ def _frames(scene_source, times, workers: int, scale: float, motion_blur: int = 
 
 def _prefetch(stream, depth: int = 4):
     """The items of ``stream``, produced by a background thread up to ``depth`` ahead: drawing (skia)
-    and encoding (libx264) both release the GIL, so the two overlap even in one process."""
+    and encoding (libx264) both release the GIL, so the two overlap even in one process.  If the
+    consumer stops early (an error while encoding), the producer stops too and closes ``stream``
+    (which shuts its worker pool down)."""
     import queue
     import threading
 
     q: queue.Queue = queue.Queue(depth)
-    done = object()
+    done, stop = object(), threading.Event()
+
+    def offer(item) -> bool:
+        while not stop.is_set():
+            try:
+                q.put(item, timeout=0.1)
+                return True
+            except queue.Full:
+                continue
+        return False
 
     def produce():
         try:
             for item in stream:
-                q.put(item)
-            q.put(done)
+                if not offer(item):
+                    break
+            else:
+                offer(done)
         except BaseException as e:  # handed to the consumer, raised there
-            q.put(e)
+            offer(e)
+        finally:
+            stream.close()
 
-    threading.Thread(target=produce, daemon=True).start()
-    while (item := q.get()) is not done:
-        if isinstance(item, BaseException):
-            raise item
-        yield item
+    producer = threading.Thread(target=produce, daemon=True)
+    producer.start()
+    try:
+        while (item := q.get()) is not done:
+            if isinstance(item, BaseException):
+                raise item
+            yield item
+    finally:
+        stop.set()
+        producer.join(timeout=30)
 
 
 def render(scene, scene_source, output: str, workers: int = 1, frames: tuple[int, int] | None = None,
