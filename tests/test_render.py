@@ -108,3 +108,30 @@ def test_missing_assets_are_errors_naming_the_path(tmp_path):
     scene.write_text(json.dumps(doc))
     with pytest.raises(InputError, match=r"objects\[0\].tracks.morph.images\[0\]: missing asset"):
         load_scene(scene)
+
+
+def test_the_prefetching_thread_stops_with_its_consumer():
+    import threading
+
+    from inbetweener.render.video import _prefetch
+
+    closed = []
+
+    def frames():
+        try:
+            yield from range(1000)
+        finally:
+            closed.append(True)
+
+    before = threading.active_count()
+    feed = _prefetch(frames())
+    assert [next(feed), next(feed)] == [0, 1]
+    feed.close()  # as when encoding fails: the producer stops and closes the stream
+    assert closed == [True] and threading.active_count() == before
+
+    def broken():
+        yield 1
+        raise InputError("bad frame")
+
+    with pytest.raises(InputError, match="bad frame"):
+        list(_prefetch(broken()))
