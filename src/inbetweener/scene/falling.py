@@ -1,7 +1,9 @@
 """The chapter's worked project: falling leaves and petals, as a generated scene document.
 
 Each leaf (or petal) is a card in 3-D.  Its position is a keyframed path, a centripetal
-Catmull-Rom through keys that swing left and right as it falls, travelled at constant speed; its
+Catmull-Rom through keys that swing left and right as it falls, travelled along by a speed curve
+(progress by arc length, a Hermite curve through the keys) that slows at the end of each swing as a
+pendulum does and hurries through the middle; its
 tumbling orientation is keyed as Euler angles (YXZ, degrees) at the same times and interpolated by
 a quaternion spline (squad), so there are no flips and no gimbal-lock jumps.  The artwork is drawn
 from outlines made here, nothing is downloaded, and everything comes from one seeded generator,
@@ -15,6 +17,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..path import Path
 from .load import SCENE_VERSION
 
 KINDS = ("leaves", "petals")
@@ -62,6 +65,16 @@ def petal_outline(size: float, n: int = 48) -> np.ndarray:
     r = 0.5 * (0.75 + 0.25 * np.cos(a)) * (1 - 0.3 * np.exp(-(np.angle(np.exp(1j * a)) / 0.18) ** 2))
     x, y = 0.8 * r * np.sin(a), -r * np.cos(a)
     return np.c_[x, y] * size
+
+
+def swing_speed(points: np.ndarray, times: np.ndarray, slow: float = 0.45) -> list[dict]:
+    """Speed-curve keys (progress 0 -> 1 by arc length) reaching each path key at its time, with the
+    speed there ``slow`` times the mean of the two segments beside it (monotone: 0 < slow < 3)."""
+    path = Path.catmull_rom(points, 0.5)
+    s = path.arc_length(np.arange(len(points), dtype=float)) / path.length
+    secant = np.gradient(s, times)  # central differences inside, one-sided at the ends
+    return [{"t": round(float(t), 4), "v": round(float(v), 6), "tangent": round(float(slow * m), 6)}
+            for t, v, m in zip(times, s, secant)]
 
 
 def _mix(hex_color: str, toward: float, amount: float) -> str:
@@ -120,7 +133,7 @@ def falling_scene(kind: str = "leaves", count: int | None = None, seed: int = 7,
             "shape": {"kind": "polygon", "points": _round(outline, 2), "fill": color, "back": _mix(color, 255, 0.35),
                       "shade": style["shade"]},
             "path": {"points": _round(points, 2), "curve": "catmull-rom", "alpha": 0.5, "progress": "normalized",
-                     "speed": {"keys": [{"t": 0, "v": 0}, {"t": float(times[-1]), "v": 1}]}},
+                     "speed": {"interpolation": "hermite", "keys": swing_speed(np.round(points, 2), times)}},
             "tracks": {"orientation": {"interpolation": "squad", "order": "YXZ", "keys": [
                 {"t": round(float(t), 4), "euler": _round([yw, pt, rl], 1)} for t, yw, pt, rl in zip(times, yaw, pitch, roll)]}},
             **({"children": children} if children else {}),
