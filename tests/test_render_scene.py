@@ -222,23 +222,30 @@ def test_broken_assets_and_morphs_are_reported_when_the_scene_loads(tmp_path):
 
 
 def test_video_is_the_same_for_any_number_of_workers(tmp_path):
-    """The encoder is fed the very same frames whatever the number of workers.  The encoded files are
-    compared within the codec's error only: libx264 through PyAV is not always bit-reproducible from
-    one run to the next in one process, even with one thread and identical frames (seen at 240x134,
-    and at 480x270 after other encodes), so byte equality would test the encoder, not us."""
-    from inbetweener.render.video import _frames
+    """Byte for byte, repeatedly.  At 240x134 this once failed about two runs in three, for two reasons:
+    PyAV's from_ndarray leaves the frames' row padding uninitialised and libx264 reads it
+    (render.video.yuv_frame), and x264's macroblock-tree is not reproducible when the picture ends
+    in a partial macroblock (off at such sizes)."""
+    files = []
+    for run, w in enumerate((1, 2, 1, 2)):
+        out = tmp_path / f"run{run}.mp4"
+        assert main(["render", str(CARDS), "-o", str(out), "--scale", "0.5", "--workers", str(w)]) == 0
+        files.append(out.read_bytes())
+    assert all(f == files[0] for f in files)
+    with av.open(str(tmp_path / "run0.mp4")) as c:
+        assert sum(1 for _ in c.decode(c.streams.video[0])) == 61
 
-    times = [float(t) for t in load_scene(CARDS).frame_times()]
-    serial, parallel = (list(_frames(str(CARDS), times, w, 0.5, 1, True)) for w in (1, 2))
-    assert len(serial) == len(parallel) == 61 and all(np.array_equal(a, b) for a, b in zip(serial, parallel))
-    for w in (1, 2):
-        assert main(["render", str(CARDS), "-o", str(tmp_path / f"w{w}.mp4"), "--workers", str(w)]) == 0
-    decoded = []
-    for w in (1, 2):
-        with av.open(str(tmp_path / f"w{w}.mp4")) as c:
-            decoded.append([f.to_ndarray(format="rgb24").astype(float) for f in c.decode(c.streams.video[0])])
-    assert len(decoded[0]) == len(decoded[1]) == 61
-    assert max(np.abs(a - b).mean() for a, b in zip(*decoded)) < 1.0
+
+def test_encoding_the_same_frames_twice_gives_the_same_bytes(tmp_path):
+    from inbetweener.render.video import write_video
+
+    base = np.random.default_rng(0).integers(0, 256, (134, 240, 3), dtype=np.uint8)
+    frames = [np.roll(base, 3 * k, axis=1) for k in range(15)]
+    outs = []
+    for k in range(6):
+        write_video(tmp_path / f"{k}.mp4", frames, 30)
+        outs.append((tmp_path / f"{k}.mp4").read_bytes())
+    assert all(o == outs[0] for o in outs)
 
 
 def test_the_leaves_tumble_without_flips_or_jumps():

@@ -40,6 +40,23 @@ def to_yuv420p(img: np.ndarray) -> np.ndarray:
     return av.VideoFrame.from_ndarray(rgb, format="rgb24").reformat(format="yuv420p").to_ndarray()
 
 
+def yuv_frame(planes: np.ndarray):
+    """A PyAV yuv420p frame from (3H/2, W) planes, with the rows' padding zeroed.  PyAV's
+    ``from_ndarray`` leaves that padding uninitialised and libx264 reads it, so the same frames gave
+    different videos from run to run; with the padding set, they give the same bytes."""
+    import av
+
+    h, w = planes.shape[0] * 2 // 3, planes.shape[1]
+    frame = av.VideoFrame(w, h, "yuv420p")
+    chroma = planes[h:].reshape(-1)
+    n = (h // 2) * (w // 2)
+    for plane, data in zip(frame.planes, (planes[:h], chroma[:n].reshape(h // 2, w // 2), chroma[n:].reshape(h // 2, w // 2))):
+        full = np.zeros((plane.buffer_size // plane.line_size, plane.line_size), np.uint8)
+        full[: data.shape[0], : data.shape[1]] = data
+        plane.update(full)
+    return frame
+
+
 def _render(times):
     from .raster import draw_frames
 
@@ -218,16 +235,16 @@ def _video(out: Path, stream, fps: float, codec: str, bar) -> None:
         with av.open(tmp, mode="w") as container:
             vs = None
             for img in stream:
-                planar = img.ndim == 2  # already yuv420p (3H/2, W)
+                planes = img if img.ndim == 2 else to_yuv420p(img)  # (3H/2, W) yuv420p
                 if vs is None:
-                    vs = container.add_stream(codec, rate=Fraction(fps).limit_denominator(1000))
-                    vs.width = img.shape[1] // 2 * 2
-                    vs.height = img.shape[0] * 2 // 3 if planar else img.shape[0] // 2 * 2
+                    w, h = planes.shape[1], planes.shape[0] * 2 // 3
+                    # x264's macroblock-tree rate control is not reproducible when the picture ends in a
+                    # partial 16-px macroblock (seen at 240x134, 480x270, 960x540; 1280x720 is): off there
+                    options = {"x264-params": "mbtree=0"} if codec == "libx264" and (w % 16 or h % 16) else {}
+                    vs = container.add_stream(codec, rate=Fraction(fps).limit_denominator(1000), options=options)
+                    vs.width, vs.height = w, h
                     vs.pix_fmt = "yuv420p"
-                if planar:
-                    frame = av.VideoFrame.from_ndarray(img, format="yuv420p")
-                else:
-                    frame = av.VideoFrame.from_ndarray(np.ascontiguousarray(img[: vs.height, : vs.width, :3]), format="rgb24")
+                frame = yuv_frame(planes)
                 for packet in vs.encode(frame):
                     container.mux(packet)
                 if bar:
