@@ -1,8 +1,8 @@
 """Rendering the falling-leaves film at 720p: frames per second for rendering alone and for rendering
 plus H.264 encoding, with 1 and 2 worker processes, against the ceiling: PyAV/libx264 encoding the
-same frames, already in memory and already converted to yuv420p (the workers convert their frames,
-so the encoder does nothing else), alone; encoding from RGB, conversion included, is printed too.  Target: rendering plus encoding at least 60% of the ceiling.
-Run: `.venv/bin/python bench/render.py` (about a minute on 2 cores).
+same frames, already in memory, encoded the plain way (from_ndarray, encode, mux): from the RGB
+frames, and (strict) from frames already converted to yuv420p, as our workers hand them over.  Target: rendering plus encoding at least 60% of the ceiling.
+Run: `.venv/bin/python bench/render.py` (about two minutes on 2 cores).
 """
 
 from __future__ import annotations
@@ -13,44 +13,59 @@ import tempfile
 import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "src"))
-from inbetweener.render.video import _frames, render, to_yuv420p, write_video  # noqa: E402
+from inbetweener.render.video import _frames, render, to_yuv420p  # noqa: E402
 from inbetweener.scene import load_scene  # noqa: E402
 from inbetweener.scene.falling import falling_scene  # noqa: E402
 
 SECONDS = 6.0
 
 
-def main() -> None:
+def plain_pyav(path, frames, fps, fmt):
+    """The peer: PyAV encoding ndarrays with libx264 the plain way (from_ndarray, encode, mux)."""
+    import av
+
+    with av.open(path, "w") as container:
+        stream = container.add_stream("libx264", rate=int(fps))
+        stream.width = frames[0].shape[1]
+        stream.height = frames[0].shape[0] if fmt == "rgb24" else frames[0].shape[0] * 2 // 3
+        stream.pix_fmt = "yuv420p"
+        for f in frames:
+            for packet in stream.encode(av.VideoFrame.from_ndarray(f, format=fmt)):
+                container.mux(packet)
+        for packet in stream.encode():
+            container.mux(packet)
+
+
+def main(rounds: int = 3) -> None:
     doc = falling_scene("leaves", duration=SECONDS)
     scene = load_scene(doc)
     times = [float(t) for t in scene.frame_times()]
     n = len(times)
-    print(f"falling leaves, {len(doc['objects'])} cards, 1280x720, {n} frames ({os.cpu_count()} cores)")
-    results = {}
+    print(f"falling leaves, {len(doc['objects'])} cards, 1280x720, {n} frames ({os.cpu_count()} cores), "
+          f"best of {rounds} rounds, the cases taken in turn")
+    frames = list(_frames(doc, times, 1, 1.0))
+    rgb = [f[..., :3].copy() for f in frames]
+    planes = [to_yuv420p(f) for f in frames]
     with tempfile.TemporaryDirectory() as tmp:
-        t0 = time.perf_counter()
-        frames = list(_frames(doc, times, 1, 1.0))
-        results["render, 1 worker"] = n / (time.perf_counter() - t0)
-        t0 = time.perf_counter()
-        for _ in _frames(doc, times, 2, 1.0):
-            pass
-        results["render, 2 workers"] = n / (time.perf_counter() - t0)
-        t0 = time.perf_counter()
-        write_video(os.path.join(tmp, "ceiling.mp4"), frames, scene.fps)
-        ceiling_rgb = n / (time.perf_counter() - t0)
-        planes = [to_yuv420p(f) for f in frames]
-        t0 = time.perf_counter()
-        write_video(os.path.join(tmp, "ceiling-yuv.mp4"), planes, scene.fps)
-        ceiling = n / (time.perf_counter() - t0)
-        for w in (1, 2):
-            t0 = time.perf_counter()
-            render(scene, doc, os.path.join(tmp, f"w{w}.mp4"), workers=w, progress=False)
-            results[f"render + encode, {w} worker{'s' if w > 1 else ''}"] = n / (time.perf_counter() - t0)
-    print(f"  {'encode only, from RGB frames':42s} {ceiling_rgb:6.1f} frames/s")
-    print(f"  {'encode only, from yuv420p (strict ceiling)':42s} {ceiling:6.1f} frames/s")
-    for name, fps in results.items():
-        extra = f"   {fps / ceiling_rgb:5.0%} of encoding from RGB, {fps / ceiling:5.0%} of the strict ceiling" if "encode" in name else ""
-        print(f"  {name:42s} {fps:6.1f} frames/s{extra}")
+        cases = {
+            "PyAV/libx264 alone, from RGB frames": lambda: plain_pyav(os.path.join(tmp, "a.mp4"), rgb, scene.fps, "rgb24"),
+            "PyAV/libx264 alone, from yuv420p (strict)": lambda: plain_pyav(os.path.join(tmp, "b.mp4"), planes, scene.fps, "yuv420p"),
+            "render, 1 worker": lambda: list(_frames(doc, times, 1, 1.0)),
+            "render, 2 workers": lambda: [None for _ in _frames(doc, times, 2, 1.0)],
+            "render + encode, 1 worker": lambda: render(scene, doc, os.path.join(tmp, "w1.mp4"), workers=1, progress=False),
+            "render + encode, 2 workers": lambda: render(scene, doc, os.path.join(tmp, "w2.mp4"), workers=2, progress=False),
+        }
+        best = dict.fromkeys(cases, float("inf"))
+        for _ in range(rounds):
+            for name, run in cases.items():
+                t0 = time.perf_counter()
+                run()
+                best[name] = min(best[name], time.perf_counter() - t0)
+    fps = {name: n / t for name, t in best.items()}
+    ceiling_rgb, ceiling = fps["PyAV/libx264 alone, from RGB frames"], fps["PyAV/libx264 alone, from yuv420p (strict)"]
+    for name, f in fps.items():
+        extra = f"   {f / ceiling_rgb:5.0%} of encoding from RGB, {f / ceiling:5.0%} of the strict ceiling" if "+" in name else ""
+        print(f"  {name:42s} {f:6.1f} frames/s{extra}")
 
 
 if __name__ == "__main__":

@@ -283,3 +283,12 @@ def test_a_leaf_reaches_each_path_key_on_time_and_slows_there():
         speed = lambda t: np.linalg.norm(obj.tracks["position"](t + dt) - obj.tracks["position"](t - dt), axis=-1) / (2 * dt)
         mids = (key_times[1:-1] + key_times[2:]) / 2
         assert (speed(key_times[1:-1]) < speed(mids)).mean() > 0.8  # slow at the swing's ends, fast between
+
+
+def test_a_transparent_canvas_keeps_straight_alpha():
+    scene = load_scene({"inbetweener": 1, "duration": 1, "canvas": {"width": 40, "height": 20, "background": [0, 0, 0, 0]},
+                        "objects": [{"id": "r", "shape": {"kind": "rect", "width": 20, "height": 20, "fill": "#ff8000",
+                                                           "opacity": 0.5, "position": [10, 10]}}]})
+    img = draw_frame(scene, 0).astype(int)
+    assert (img[:, 25:, 3] == 0).all()
+    assert abs(img[10, 10, 3] - 128) <= 1 and abs(img[10, 10, 0] - 255) <= 1 and abs(img[10, 10, 1] - 128) <= 2

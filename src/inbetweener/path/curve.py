@@ -80,6 +80,7 @@ class Path:
             self._arc_slot = np.full(self.n_segments, -1)
             self._arc_slot[idx] = np.arange(len(idx))
         self._arclength = None
+        self.arclength_tol = 1e-11  # relative to the length; see with_tolerance
 
     # ---------------------------------------------------------------- evaluation
     def _split(self, u) -> tuple[np.ndarray, np.ndarray, tuple]:
@@ -145,8 +146,17 @@ class Path:
         from .arclength import ArcLength
 
         if self._arclength is None:
-            self._arclength = ArcLength(self)
+            self._arclength = ArcLength(self, self.arclength_tol)
         return self._arclength
+
+    def with_tolerance(self, tol: float) -> Path:
+        """A copy of this path whose arc-length table is built to ``tol`` of the length (default 1e-11);
+        scenes use 1e-9, a millionth of a pixel on a 1000-px path, which builds about 3x faster."""
+        import copy
+
+        out = copy.copy(self)
+        out.arclength_tol, out._arclength = float(tol), None
+        return out
 
     @property
     def length(self) -> float:

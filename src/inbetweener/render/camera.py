@@ -47,13 +47,15 @@ def project(points, K, V, eye) -> tuple[np.ndarray, np.ndarray]:
 
 
 def card_homography(K, V, eye, position, R, scale=(1.0, 1.0)) -> np.ndarray:
-    """The 3x3 matrix taking a card's local (x, y, 1) to homogeneous canvas pixels."""
-    sx, sy = np.broadcast_to(np.asarray(scale, dtype=float), (2,))
-    VR = V @ R
-    M = np.stack([VR[:, 0] * sx, -VR[:, 1] * sy, V @ (np.asarray(position, dtype=float) - eye)], axis=1)
+    """The 3x3 matrix taking a card's local (x, y, 1) to homogeneous canvas pixels; with positions
+    (..., 3), rotations (..., 3, 3) and scales (..., 2) it gives (..., 3, 3), one per card."""
+    position, R = np.asarray(position, dtype=float), np.asarray(R, dtype=float)
+    scale = np.broadcast_to(np.asarray(scale, dtype=float), position.shape[:-1] + (2,))
+    VR = V @ R  # (..., 3, 3): the card's axes in camera coordinates
+    M = np.stack([VR[..., :, 0] * scale[..., :1], -VR[..., :, 1] * scale[..., 1:], (position - eye) @ V.T], axis=-1)
     return K @ M
 
 
 def card_normal(R) -> np.ndarray:
     """The card's front normal in world coordinates (toward its viewer when it is seen face-on)."""
-    return np.asarray(R)[:, 2]
+    return np.asarray(R)[..., :, 2]

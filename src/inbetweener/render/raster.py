@@ -102,11 +102,15 @@ def svg_path(d: str):
     return p
 
 
+@lru_cache(maxsize=1024)
+def _parsed(text: str) -> tuple[float, ...]:
+    return tuple(float(c) for c in parse_color(text))
+
+
 def _rgba(value, opacity: float = 1.0, shade: float = 1.0) -> tuple[float, float, float, float]:
-    rgba = np.clip(np.asarray(value if not isinstance(value, str) else parse_color(value), dtype=float), 0, 1)
-    if rgba.shape[-1] == 3:
-        rgba = np.append(rgba, 1.0)
-    return (float(rgba[0] * shade), float(rgba[1] * shade), float(rgba[2] * shade), float(rgba[3] * opacity))
+    c = _parsed(value) if isinstance(value, str) else [min(max(float(x), 0.0), 1.0) for x in np.ravel(value)]
+    a = c[3] if len(c) > 3 else 1.0
+    return (c[0] * shade, c[1] * shade, c[2] * shade, a * opacity)
 
 
 def _paint(value, opacity: float, shade: float = 1.0, **kw):
@@ -130,24 +134,27 @@ def static_path(shape: dict):
     return _cached(shape, None, lambda: shape_path(shape))
 
 
-def _background(canvas, spec, width: float, height: float, scale: float) -> None:
-    """A color, or a list of colors: a vertical gradient from the top down (drawn once per size)."""
+def _background(spec, width: float, height: float, scale: float) -> np.ndarray:
+    """The canvas before anything is drawn, (H, W, 4) premultiplied RGBA, made once per size: a color,
+    or for a list of colors a vertical gradient from the top down."""
     skia = _skia()
-    if not (isinstance(spec, list) and spec and not isinstance(spec[0], (int, float))):
-        canvas.clear(skia.Color4f(*_rgba(spec)))
-        return
 
     def make():
-        surface = skia.Surface(int(round(width * scale)), int(round(height * scale)))
-        colors = [skia.Color4f(*_rgba(c)).toColor() for c in spec]
-        shader = skia.GradientShader.MakeLinear([skia.Point(0, 0), skia.Point(0, height * scale)], colors)
-        surface.getCanvas().drawPaint(skia.Paint(Shader=shader))
-        return surface.makeImageSnapshot()
+        w, h = int(round(width * scale)), int(round(height * scale))
+        pixels = np.zeros((h, w, 4), np.uint8)
+        surface = skia.Surface(pixels, colorType=skia.ColorType.kRGBA_8888_ColorType, alphaType=skia.AlphaType.kPremul_AlphaType)
+        canvas = surface.getCanvas()
+        if isinstance(spec, list) and spec and not isinstance(spec[0], (int, float)):
+            colors = [skia.Color4f(*_rgba(c)).toColor() for c in spec]
+            shader = skia.GradientShader.MakeLinear([skia.Point(0, 0), skia.Point(0, h)], colors)
+            canvas.drawPaint(skia.Paint(Shader=shader))
+        else:
+            canvas.clear(skia.Color4f(*_rgba(spec)))
+        surface.flushAndSubmit()
+        pixels.setflags(write=False)
+        return pixels
 
-    canvas.save()
-    canvas.resetMatrix()
-    canvas.drawImage(_cached(spec, scale, make), 0, 0)
-    canvas.restore()
+    return _cached(spec, (width, height, scale), make)
 
 
 def _draw_image(canvas, obj, shape, t, opacity):
@@ -270,34 +277,56 @@ def _outline(props: dict):
     return value if value is not None and np.ndim(value) == 2 else None
 
 
-def _card_transform(frame: _Frame, obj):
-    """The card's homography (skia.Matrix), depth, shading factor and whether its back faces the
-    camera; None when any of it is behind the camera."""
+def _card_transforms(frame: _Frame, cards: list) -> list:
+    """For each card, all at once: its homography (skia.Matrix), depth, shading factor and whether its
+    back faces the camera; None for a card any of which is behind the camera."""
     skia = _skia()
+    if not cards:
+        return []
     if frame.camera is None:
-        raise InputError(f"object {obj.id!r} is a card in 3-D (a 3-D position or an orientation); the scene needs a 'camera'")
+        raise InputError(f"object {cards[0].id!r} is a card in 3-D (a 3-D position or an orientation); the scene needs a 'camera'")
     K, V, eye = frame.camera
-    position = np.asarray(frame.get(obj, "position", [0, 0, 0]), dtype=float)
-    if position.shape != (3,):
-        raise InputError(f"object {obj.id!r}: a card's position must be [x, y, z]")
-    q = frame.props[obj.id].get("orientation", obj.shape.get("orientation", [1.0, 0, 0, 0]))
-    R = to_matrix(np.asarray(q, dtype=float))
-    sc = np.broadcast_to(np.asarray(frame.get(obj, "scale", 1), dtype=float), (2,))
-    H = cam.card_homography(K, V, eye, position, R, sc)
+    positions = np.array([np.asarray(frame.get(o, "position", [0, 0, 0]), dtype=float) for o in cards], dtype=object)
+    bad = [o.id for o, p in zip(cards, positions) if np.shape(p) != (3,)]
+    if bad:
+        raise InputError(f"object {bad[0]!r}: a card's position must be [x, y, z]")
+    positions = np.stack(list(positions)).astype(float)
+    quats = np.array([frame.props[o.id].get("orientation", o.shape.get("orientation", [1.0, 0, 0, 0])) for o in cards], dtype=float)
+    R = to_matrix(quats)
+    scales = np.array([np.broadcast_to(np.asarray(frame.get(o, "scale", 1), dtype=float), (2,)) for o in cards])
+    H = cam.card_homography(K, V, eye, positions, R, scales)  # (C, 3, 3)
+    corners = np.array([_corners(o, frame) for o in cards])  # (C, 4, 3): the outline's bounding box
+    w = np.einsum("cij,ckj->cki", H, corners)[..., 2]
+    depth = (positions - eye) @ V[2]
+    to_camera = eye - positions
+    facing = np.einsum("ci,ci->c", cam.card_normal(R), to_camera) / np.maximum(np.linalg.norm(to_camera, axis=1), 1e-12)
+    strength = np.array([float(o.shape.get("shade", 0)) for o in cards])
+    shade = 1 - strength + strength * np.abs(facing)
+    out = []
+    for k in range(len(cards)):
+        if (w[k] <= 1e-6 * K[0, 0]).any():  # some of the card is behind the camera
+            out.append(None)
+            continue
+        m = H[k] / H[k, 2, 2] if abs(H[k, 2, 2]) > 1e-12 else H[k]
+        out.append((skia.Matrix.MakeAll(*m.ravel().tolist()), float(depth[k]), float(shade[k]), bool(facing[k] < 0)))
+    return out
+
+
+def _corners(obj, frame: _Frame) -> np.ndarray:
     outline = _outline(frame.props[obj.id])
-    path = static_path(obj.shape) if outline is None else shape_path(obj.shape, outline)
-    r = path.getBounds() if path is not None else skia.Rect.MakeXYWH(-50, -50, 100, 100)
-    corners = np.array([[r.left(), r.top(), 1], [r.right(), r.top(), 1], [r.left(), r.bottom(), 1], [r.right(), r.bottom(), 1]])
-    if ((corners @ H.T)[:, 2] <= 1e-6 * K[0, 0]).any():  # some of the card is behind the camera
-        return None
-    depth = float(V[2] @ (position - eye))
-    to_camera = eye - position
-    normal = cam.card_normal(R)
-    facing = float(normal @ to_camera) / max(float(np.linalg.norm(to_camera)), 1e-12)
-    strength = float(obj.shape.get("shade", 0))
-    m = H / H[2, 2] if abs(H[2, 2]) > 1e-12 else H
-    matrix = skia.Matrix.MakeAll(*(float(x) for x in m.ravel()))
-    return matrix, depth, 1 - strength + strength * abs(facing), facing < 0
+    if outline is None:
+        box = _cached(obj.shape, "bounds", lambda: _bounds(static_path(obj.shape)))
+    else:
+        box = _bounds(shape_path(obj.shape, outline))
+    l, t, r, b = box
+    return np.array([[l, t, 1.0], [r, t, 1.0], [l, b, 1.0], [r, b, 1.0]])
+
+
+def _bounds(path) -> tuple:
+    if path is None:
+        return (-50.0, -50.0, 50.0, 50.0)
+    r = path.getBounds()
+    return (r.left(), r.top(), r.right(), r.bottom())
 
 
 def draw_frame(scene, t: float, scale: float = 1.0, motion_blur: int = 1, shutter: float = 0.5) -> np.ndarray:
@@ -331,15 +360,15 @@ def draw_frames(scene, times, scale: float = 1.0, motion_blur: int = 1, shutter:
 
 def _draw(scene, frame: _Frame, scale: float) -> np.ndarray:
     skia = _skia()
-    width, height = int(round(scene.canvas["width"] * scale)), int(round(scene.canvas["height"] * scale))
-    surface = skia.Surface(width, height)
+    # skia draws straight into this array (premultiplied RGBA), which starts as the background
+    pixels = _background(scene.canvas.get("background", "#ffffff"), scene.canvas["width"], scene.canvas["height"], scale).copy()
+    surface = skia.Surface(pixels, colorType=skia.ColorType.kRGBA_8888_ColorType, alphaType=skia.AlphaType.kPremul_AlphaType)
     canvas = surface.getCanvas()
     canvas.scale(scale, scale)
-    _background(canvas, scene.canvas.get("background", "#ffffff"), scene.canvas["width"], scene.canvas["height"], scale)
     top = [o for o in scene.children(None) if o.shape is not None]
     flat = [o for o in top if not is_card(o)]
     cards = [o for o in top if is_card(o)]
-    placed = [(tf, o) for o in cards if (tf := _card_transform(frame, o)) is not None]
+    placed = [(tf, o) for tf, o in zip(_card_transforms(frame, cards), cards) if tf is not None]
     placed.sort(key=lambda item: -item[0][1])  # far to near
     layers = [(float(frame.get(o, "z", 0)), 0, i, o) for i, o in enumerate(flat)]
     layers.append((0.0, 1, 0, None))  # the cards' layer, above flat objects of z = 0
@@ -352,5 +381,11 @@ def _draw(scene, frame: _Frame, scale: float) -> np.ndarray:
             canvas.concat(matrix)
             _draw_object(canvas, scene, frame, card, flat=False, shade=shade, back=back)
             canvas.restore()
-    image = surface.makeImageSnapshot()
-    return image.toarray(colorType=skia.ColorType.kRGBA_8888_ColorType, alphaType=skia.AlphaType.kUnpremul_AlphaType)
+    surface.flushAndSubmit()
+    del canvas, surface
+    alpha = pixels[..., 3]
+    if (alpha < 255).any():  # a background that is not opaque: back to straight alpha where it shows
+        seen = (alpha > 0) & (alpha < 255)
+        a = alpha[seen].astype(np.float64)[:, None]
+        pixels[seen, :3] = np.clip(np.round(pixels[seen, :3] * 255.0 / a), 0, 255).astype(np.uint8)
+    return pixels

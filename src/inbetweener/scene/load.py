@@ -404,6 +404,7 @@ def build_path(spec: Any, path: str, duration: float = 1.0) -> dict:
             raise InputError("a path needs 'svg' (path data) or 'points'")
     except InputError as e:
         raise e.at(_join(path, "svg" if "svg" in spec else "points")) from None
+    curve = curve.with_tolerance(1e-9)  # far below a pixel, and every render worker builds the tables again
     progress = _string(spec.get("progress", "distance"), _join(path, "progress"), ("distance", "normalized", "parameter"))
     if "speed" in spec and "velocity" in spec:
         raise InputError("give either 'speed' or 'velocity', not both", _join(path, "velocity"))
