@@ -87,8 +87,10 @@ class Progress:
             self.stream.flush()
 
 
-def _frames(scene_source, times, workers: int, scale: float, motion_blur: int = 1, yuv: bool = False):
-    """Frames in order (RGBA, or yuv420p planes), rendered by ``workers`` processes (1: in this process)."""
+def _frames(scene_source, times, workers: int, scale: float, motion_blur: int = 1, yuv: bool = False,
+            frame_bytes: int = 0):
+    """Frames in order (RGBA, or yuv420p planes of ``frame_bytes`` each), rendered by ``workers``
+    processes (1: in this process); yuv420p frames come back through shared memory."""
     batches = [times[i:i + _BATCH] for i in range(0, len(times), _BATCH)]
     if workers <= 1:
         _init(scene_source, scale, motion_blur, yuv)
@@ -101,9 +103,64 @@ def _frames(scene_source, times, workers: int, scale: float, motion_blur: int = 
     # the server is a fresh single-threaded process that imports the renderer once, then forks workers
     ctx = mp.get_context("forkserver")
     ctx.set_forkserver_preload(["inbetweener.render.raster", "inbetweener.render.video", "inbetweener.scene", "av"])
-    with ctx.Pool(workers, initializer=_init, initargs=(scene_source if isinstance(scene_source, dict) else str(scene_source), scale, motion_blur, yuv)) as pool:
+    source = scene_source if isinstance(scene_source, dict) else str(scene_source)
+    with ctx.Pool(workers, initializer=_init, initargs=(source, scale, motion_blur, yuv)) as pool:
+        if yuv and frame_bytes:
+            yield from _through_shared_memory(pool, batches, 2 * workers, frame_bytes)
+            return
         for frames in pool.imap(_render, batches):
             yield from frames
+
+
+_ATTACHED: dict = {}  # a worker's handles on the shared-memory slots, by name
+
+
+def _render_into(task) -> list:
+    """A worker's task: a batch of yuv420p frames written into a shared-memory slot (the frames are
+    not pickled); returns their shapes."""
+    from multiprocessing import shared_memory
+
+    times, name = task
+    frames = _render(times)
+    if name not in _ATTACHED:
+        _ATTACHED[name] = shared_memory.SharedMemory(name=name)
+    buf = _ATTACHED[name].buf
+    offset = 0
+    for f in frames:
+        np.ndarray((f.size,), np.uint8, buffer=buf, offset=offset)[:] = f.ravel()
+        offset += f.size
+    return [f.shape for f in frames]
+
+
+def _through_shared_memory(pool, batches, slots: int, frame_bytes: int):
+    """The frames of ``batches`` in order, each batch rendered by the pool into one of ``slots``
+    shared-memory blocks; a block is handed out again once its frames have been copied out."""
+    from collections import deque
+    from multiprocessing import shared_memory
+
+    blocks = [shared_memory.SharedMemory(create=True, size=frame_bytes * _BATCH) for _ in range(min(slots, len(batches)))]
+    try:
+        pending: deque = deque()
+        free = deque(range(len(blocks)))
+        todo = iter(batches)
+        while True:
+            while free and (batch := next(todo, None)) is not None:
+                k = free.popleft()
+                pending.append((k, pool.apply_async(_render_into, ((batch, blocks[k].name),))))
+            if not pending:
+                return
+            k, result = pending.popleft()
+            frames, offset = [], 0
+            for shape in result.get():
+                n = int(np.prod(shape))
+                frames.append(np.frombuffer(blocks[k].buf, np.uint8, n, offset).reshape(shape).copy())
+                offset += n
+            free.append(k)
+            yield from frames
+    finally:
+        for block in blocks:
+            block.close()
+            block.unlink()
 
 
 def _prefetch(stream, depth: int = 4):
@@ -179,7 +236,8 @@ def render(scene, scene_source, output: str, workers: int = 1, frames: tuple[int
     times = [float(times_all[i]) for i in indices]
     workers = min(workers, max(len(times) // 4, 1))
     yuv = suffix in (".mp4", ".webm") and pattern is None  # the drawing side converts, the encoder only encodes
-    stream = _frames(scene_source, times, workers, scale, motion_blur, yuv)
+    w, h = (int(round(scene.canvas[k] * scale)) // 2 * 2 for k in ("width", "height"))
+    stream = _frames(scene_source, times, workers, scale, motion_blur, yuv, frame_bytes=w * h * 3 // 2)
     if suffix == ".png" and pattern is None:
         write_atomic(out, png_bytes(next(stream)))
     elif pattern is not None:
