@@ -73,6 +73,15 @@ def upsample(coarse: np.ndarray, step: int, h: int, w: int) -> np.ndarray:
     return fine[step:step + h, step:step + w]
 
 
+def _inside(pairs: np.ndarray, shape, what: str) -> None:
+    """Every point (..., 2) of the correspondences within the image, else an error naming the first pair out."""
+    h, w = shape[:2]
+    x, y = pairs[..., 0], pairs[..., 1]
+    outside = (x < 0) | (x > w - 1) | (y < 0) | (y > h - 1)
+    if outside.any():
+        raise InputError(f"{what} {int(np.argwhere(outside)[0][0])} has a point outside the {w}x{h} image")
+
+
 # --------------------------------------------------------------------------- Beier–Neely
 def check_lines(lines, shape) -> np.ndarray:
     lines = np.asarray(lines, dtype=float)
@@ -82,11 +91,7 @@ def check_lines(lines, shape) -> np.ndarray:
     if np.any(lengths == 0):
         k, side = np.argwhere(lengths == 0)[0]
         raise InputError(f"line pair {k}: the {'source' if side == 0 else 'target'} line has zero length")
-    h, w = shape[:2]
-    outside = (lines[..., 0] < 0) | (lines[..., 0] > w - 1) | (lines[..., 1] < 0) | (lines[..., 1] > h - 1)
-    if outside.any():
-        k = int(np.argwhere(outside)[0][0])
-        raise InputError(f"line pair {k} has a point outside the {w}x{h} image")
+    _inside(lines, shape, "line pair")
     return lines
 
 
@@ -129,10 +134,7 @@ def check_points(points, shape) -> np.ndarray:
     pts = np.asarray(points, dtype=float)
     if pts.ndim != 3 or pts.shape[1:] != (2, 2):
         raise InputError(f"points must be (source point, target point) pairs of [x, y], got shape {list(pts.shape)}")
-    h, w = shape[:2]
-    outside = (pts[..., 0] < 0) | (pts[..., 0] > w - 1) | (pts[..., 1] < 0) | (pts[..., 1] > h - 1)
-    if outside.any():
-        raise InputError(f"point pair {int(np.argwhere(outside)[0][0])} has a point outside the {w}x{h} image")
+    _inside(pts, shape, "point pair")
     return pts
 
 
@@ -148,16 +150,15 @@ def _affines(tri_pts: np.ndarray, from_pts: np.ndarray) -> np.ndarray:
     return np.linalg.solve(Xh, from_pts).transpose(0, 2, 1)
 
 
-def triangle_index(tri, h: int, w: int) -> np.ndarray:
-    """For every pixel centre, the Delaunay triangle that holds it (H, W): triangles rasterised by
-    OpenCV, then the few pixels whose barycentric coordinates disagree (along edges) re-located exactly."""
+def triangle_index(tri, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """For every pixel centre (x, y grids), the Delaunay triangle that holds it: triangles rasterised
+    by OpenCV, then the few pixels whose barycentric coordinates disagree (along edges) re-located exactly."""
     import cv2
 
-    index = np.full((h, w), -1, dtype=np.int32)
+    index = np.full(x.shape, -1, dtype=np.int32)
     for k, simplex in enumerate(tri.simplices):
         cv2.fillConvexPoly(index, np.round(tri.points[simplex] * 16).astype(np.int32), k, lineType=cv2.LINE_8, shift=4)
     k = np.maximum(index, 0)
-    x, y = _pixel_grid(h, w)
     T = tri.transform.reshape(len(tri.transform), 6)  # rows of the inverse 2x2, then the offset
     dx, dy = x - T[:, 4][k], y - T[:, 5][k]
     b0 = T[:, 0][k] * dx + T[:, 1][k] * dy
@@ -169,24 +170,17 @@ def triangle_index(tri, h: int, w: int) -> np.ndarray:
     return k
 
 
-def _pixel_grid(h: int, w: int):
-    y, x = np.mgrid[0:h, 0:w]
-    return x.astype(float), y.astype(float)
-
-
-def mesh_map(shape, tri, pts_from) -> np.ndarray:
+def mesh_maps(shape, tri, *pts_from) -> list[np.ndarray]:
     """Source coordinates (H, W, 2) of every pixel under the piecewise-affine warp taking each
-    triangle of the mesh ``tri`` (a Delaunay of the in-between points) to the same one of pts_from."""
-    h, w = shape[:2]
-    M = _affines(tri.points[tri.simplices], pts_from[tri.simplices]).reshape(-1, 6)
-    k = triangle_index(tri, h, w)
-    x, y = _pixel_grid(h, w)
-    return np.stack([M[:, 0][k] * x + M[:, 1][k] * y + M[:, 2][k], M[:, 3][k] * x + M[:, 4][k] * y + M[:, 5][k]], axis=-1)
-
-
-def mesh_warp(img, tri, pts_from) -> np.ndarray:
-    """Per-triangle affine warp of img (see mesh_map)."""
-    return remap(img, mesh_map(img.shape, tri, pts_from))
+    triangle of the mesh ``tri`` (a Delaunay of the in-between points) to the same one of each of
+    ``pts_from``; the pixels are located in the mesh once for all of them."""
+    y, x = np.mgrid[0:shape[0], 0:shape[1]].astype(float)
+    k = triangle_index(tri, x, y)
+    maps = []
+    for pts in pts_from:
+        M = _affines(tri.points[tri.simplices], pts[tri.simplices]).reshape(-1, 6)
+        maps.append(np.stack([M[:, 0][k] * x + M[:, 1][k] * y + M[:, 2][k], M[:, 3][k] * x + M[:, 4][k] * y + M[:, 5][k]], axis=-1))
+    return maps
 
 
 def warps(src, dst, t: float, method: str = "field", lines=None, points=None, a: float = 1.0, b: float = 2.0,
@@ -216,7 +210,7 @@ def warps(src, dst, t: float, method: str = "field", lines=None, points=None, a:
             flips = _folds(mid, P[:, side], tri.simplices)
             if flips.size:
                 raise InputError(f"triangles {flips.tolist()[:10]} fold over between the in-between mesh and the {name} image")
-        maps = [mesh_map(src.shape, tri, P[:, side]) for side in (0, 1)]
+        maps = mesh_maps(src.shape, tri, P[:, 0], P[:, 1])
     return remap(src, maps[0]), remap(dst, maps[1]), maps[0], maps[1]
 
 
