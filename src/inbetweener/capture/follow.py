@@ -32,19 +32,24 @@ def read_video(path: str) -> tuple[list[np.ndarray], float]:
     return frames, fps
 
 
+def _lab(rgb: np.ndarray) -> np.ndarray:
+    """uint8 RGB pixels as CIELAB (L in 0..100, a and b about 0), float32; OpenCV's 8-bit Lab rescaled."""
+    import cv2
+
+    lab = cv2.cvtColor(np.ascontiguousarray(rgb), cv2.COLOR_RGB2LAB).astype(np.float32)
+    lab[..., 0] *= 100 / 255
+    lab[..., 1:] -= 128
+    return lab
+
+
 def follow_color(frames, color, tolerance: float = 40.0, min_area: int = 4) -> np.ndarray:
     """Centres (N, 2) of the largest blob of pixels within ``tolerance`` (CIELAB ΔE) of ``color``."""
     import cv2
 
-    target = cv2.cvtColor(np.uint8([[np.round(np.asarray(color[:3]) * 255)]]), cv2.COLOR_RGB2LAB).astype(float)[0, 0]
-    target *= [100 / 255, 1, 1]
-    target[1:] -= 128
+    target = _lab(np.uint8([[np.round(np.asarray(color[:3]) * 255)]]))[0, 0]
     centres = np.full((len(frames), 2), np.nan)
     for i, frame in enumerate(frames):
-        lab = cv2.cvtColor(np.ascontiguousarray(frame), cv2.COLOR_RGB2LAB).astype(np.float32)
-        lab[..., 0] *= 100 / 255
-        lab[..., 1:] -= 128
-        mask = (np.linalg.norm(lab - target.astype(np.float32), axis=-1) <= tolerance).astype(np.uint8)
+        mask = (np.linalg.norm(_lab(frame) - target, axis=-1) <= tolerance).astype(np.uint8)
         n, labels, stats, _ = cv2.connectedComponentsWithStats(mask, connectivity=8)
         if n <= 1:
             continue

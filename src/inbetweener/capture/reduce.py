@@ -21,21 +21,22 @@ def _track(times, values, interpolation: str) -> Track:
     return Track([Key(float(t), v) for t, v in zip(times, values)], interpolation=interpolation)
 
 
-def fit_values(times, values, key_times, interpolation: str) -> np.ndarray:
-    """Key values (K, D) at ``key_times`` whose interpolation best fits the samples (least squares)."""
+def fit_values(times, values, key_times, interpolation: str) -> tuple[np.ndarray, np.ndarray]:
+    """Key values (K, D) at ``key_times`` whose interpolation best fits the samples (least squares),
+    and that curve at the sample times (N, D)."""
     K = len(key_times)
     basis = _track(key_times, np.eye(K), interpolation)(times)  # (N, K): the curve of each unit key
     fitted = np.linalg.lstsq(basis, values, rcond=None)[0]
-    check = _track(key_times, fitted, interpolation)(times)
-    if not np.allclose(check, basis @ fitted, atol=1e-6 * (1 + np.abs(values).max())):
+    curve = _track(key_times, fitted, interpolation)(times)
+    if not np.allclose(curve, basis @ fitted, atol=1e-6 * (1 + np.abs(values).max())):
         # a nonlinear interpolator (monotone): the samples' own values at the keys
-        return values[np.searchsorted(times, key_times)]
-    return fitted
+        fitted = values[np.searchsorted(times, key_times)]
+        curve = _track(key_times, fitted, interpolation)(times)
+    return fitted, curve
 
 
 def _cost(times, values, chosen, interpolation) -> float:
-    fitted = fit_values(times, values, times[chosen], interpolation)
-    return float(((_track(times[chosen], fitted, interpolation)(times) - values) ** 2).sum())
+    return float(((fit_values(times, values, times[chosen], interpolation)[1] - values) ** 2).sum())
 
 
 def _slide(times, values, chosen, movable, interpolation, window: int = 6) -> np.ndarray:
@@ -75,9 +76,8 @@ def reduce_keys(times, values, interpolation: str = "catmull-rom", tolerance: fl
     budget = len(times) if max_keys is None else max(2, int(max_keys))
     chosen = np.array([0, len(times) - 1])
     while True:
-        key_values = fit_values(times, values, times[chosen], interpolation)
-        track = _track(times[chosen], key_values, interpolation)
-        err = np.linalg.norm(track(times) - values, axis=1)
+        key_values, curve = fit_values(times, values, times[chosen], interpolation)
+        err = np.linalg.norm(curve - values, axis=1)
         worst = int(np.argmax(err))
         if (tolerance is not None and err[worst] <= tolerance) or len(chosen) >= min(budget, len(times)):
             break
@@ -93,4 +93,4 @@ def reduce_keys(times, values, interpolation: str = "catmull-rom", tolerance: fl
         chosen = np.sort(np.append(chosen, worst))
         j = int(np.searchsorted(chosen, worst))
         chosen = _slide(times, values, chosen, (j - 1, j, j + 1), interpolation)
-    return track, np.flatnonzero(good)[chosen], key_values
+    return _track(times[chosen], key_values, interpolation), np.flatnonzero(good)[chosen], key_values
