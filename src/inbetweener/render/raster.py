@@ -172,7 +172,7 @@ def _draw_image(canvas, obj, shape, t, opacity):
     canvas.drawImageRect(img, skia.Rect.MakeXYWH(-dw / 2, -dh / 2, dw, dh), skia.SamplingOptions(skia.FilterMode.kLinear), paint)
 
 
-def _draw_text(canvas, shape, props, opacity):
+def _draw_text(canvas, shape, fill, opacity):
     """One line of text in the bundled font, its baseline's middle (or end) at the origin, centred on x height."""
     skia = _skia()
     font = skia.Font(typeface(), float(shape.get("size", 24)))
@@ -182,7 +182,7 @@ def _draw_text(canvas, shape, props, opacity):
     x = {"left": 0.0, "center": -width / 2, "right": -width}[shape.get("align", "center")]
     metrics = font.getMetrics()
     y = -(metrics.fAscent + metrics.fDescent) / 2  # vertically centred on the glyphs' extent
-    canvas.drawString(text, x, y, font, _paint(props.get("fill", shape.get("fill", "#000000")), opacity))
+    canvas.drawString(text, x, y, font, _paint(fill, opacity))
 
 
 class _Frame:
@@ -191,6 +191,7 @@ class _Frame:
     def __init__(self, scene, t: float, props: dict, camera_values: dict | None):
         self.t = t
         self.props = props
+        self.paths: dict = {}  # skia paths by object id, see _path_of
         self.camera = None
         if camera_values is not None:
             eye = np.asarray(camera_values["position"], dtype=float)
@@ -253,10 +254,9 @@ def _draw_object(canvas, scene, frame: _Frame, obj, flat: bool = True, shade: fl
     if kind == "image":
         _draw_image(canvas, obj, shape, frame.t, own)
     elif kind == "text":
-        _draw_text(canvas, shape, frame.props[obj.id], own)
+        _draw_text(canvas, shape, frame.get(obj, "fill", "#000000"), own)
     elif kind != "group":
-        outline = _outline(frame.props[obj.id])
-        path = static_path(shape) if outline is None else shape_path(shape, outline)
+        path = _path_of(obj, frame)
         fill = shape.get("back", frame.get(obj, "fill", "#3366cc")) if back else frame.get(obj, "fill", "#3366cc")
         if fill is not None:
             canvas.drawPath(path, _paint(fill, own, shade, Style=skia.Paint.kFill_Style))
@@ -271,10 +271,15 @@ def _draw_object(canvas, scene, frame: _Frame, obj, flat: bool = True, shade: fl
     canvas.restore()
 
 
-def _outline(props: dict):
-    """The animated outline of a shape: its ``outline`` track, or ``morph`` (the same thing, by the morph's name)."""
-    value = props.get("outline", props.get("morph"))
-    return value if value is not None and np.ndim(value) == 2 else None
+def _path_of(obj, frame: _Frame):
+    """The object's skia.Path at this frame: from its animated outline (an ``outline`` track, or
+    ``morph``, the same thing by the morph's name), else its static shape, built once.  Paths are
+    kept for the frame too, since cards ask for their bounds before they are drawn."""
+    if obj.id not in frame.paths:
+        props = frame.props[obj.id]
+        value = props.get("outline", props.get("morph"))
+        frame.paths[obj.id] = shape_path(obj.shape, value) if value is not None and np.ndim(value) == 2 else static_path(obj.shape)
+    return frame.paths[obj.id]
 
 
 def _card_transforms(frame: _Frame, cards: list) -> list:
@@ -313,12 +318,7 @@ def _card_transforms(frame: _Frame, cards: list) -> list:
 
 
 def _corners(obj, frame: _Frame) -> np.ndarray:
-    outline = _outline(frame.props[obj.id])
-    if outline is None:
-        box = _cached(obj.shape, "bounds", lambda: _bounds(static_path(obj.shape)))
-    else:
-        box = _bounds(shape_path(obj.shape, outline))
-    l, t, r, b = box
+    l, t, r, b = _bounds(_path_of(obj, frame))
     return np.array([[l, t, 1.0], [r, t, 1.0], [l, b, 1.0], [r, b, 1.0]])
 
 
