@@ -358,6 +358,12 @@ def draw_frames(scene, times, scale: float = 1.0, motion_blur: int = 1, shutter:
     return out
 
 
+def _split_cards(scene) -> tuple[list, list]:
+    """The top-level objects to draw: the flat ones and the cards, each in file order."""
+    top = [o for o in scene.children(None) if o.shape is not None]
+    return [o for o in top if not is_card(o)], [o for o in top if is_card(o)]
+
+
 def _draw(scene, frame: _Frame, scale: float) -> np.ndarray:
     skia = _skia()
     # skia draws straight into this array (premultiplied RGBA), which starts as the background
@@ -365,9 +371,7 @@ def _draw(scene, frame: _Frame, scale: float) -> np.ndarray:
     surface = skia.Surface(pixels, colorType=skia.ColorType.kRGBA_8888_ColorType, alphaType=skia.AlphaType.kPremul_AlphaType)
     canvas = surface.getCanvas()
     canvas.scale(scale, scale)
-    top = [o for o in scene.children(None) if o.shape is not None]
-    flat = [o for o in top if not is_card(o)]
-    cards = [o for o in top if is_card(o)]
+    flat, cards = _cached(scene, "layers", lambda: _split_cards(scene))
     placed = [(tf, o) for tf, o in zip(_card_transforms(frame, cards), cards) if tf is not None]
     placed.sort(key=lambda item: -item[0][1])  # far to near
     layers = [(float(frame.get(o, "z", 0)), 0, i, o) for i, o in enumerate(flat)]
