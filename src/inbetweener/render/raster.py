@@ -11,6 +11,7 @@ among the top-level flat objects.  A group with opacity < 1 is composited as one
 
 from __future__ import annotations
 
+from collections import OrderedDict
 from functools import lru_cache
 from pathlib import Path
 
@@ -118,7 +119,8 @@ def _paint(value, opacity: float, shade: float = 1.0, **kw):
     return skia.Paint(Color4f=skia.Color4f(*_rgba(value, opacity, shade)), AntiAlias=True, **kw)
 
 
-_CACHE: dict = {}  # (id(key object), extra) -> (key object, value): the object is kept alive, so its id is not reused
+_CACHE: OrderedDict = OrderedDict()  # (id(key object), extra) -> (key object, value), least recently used first
+_CACHE_SIZE = 512  # the key objects are kept alive (so an id is never reused while cached), so the cache is bounded
 
 
 def _cached(key_object, extra, make):
@@ -126,6 +128,10 @@ def _cached(key_object, extra, make):
     hit = _CACHE.get(key)
     if hit is None or hit[0] is not key_object:
         hit = _CACHE[key] = (key_object, make())
+        if len(_CACHE) > _CACHE_SIZE:
+            _CACHE.popitem(last=False)
+    else:
+        _CACHE.move_to_end(key)
     return hit[1]
 
 
