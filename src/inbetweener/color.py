@@ -104,6 +104,11 @@ def is_color(value: Any) -> bool:
     return True
 
 
+def is_gradient(value: Any) -> bool:
+    """True if ``value`` is a list of two or more colors (strings or lists), not one color as numbers."""
+    return isinstance(value, list) and len(value) >= 2 and all(isinstance(x, (str, list)) for x in value)
+
+
 def to_hex(rgba: np.ndarray) -> str:
     """sRGB RGBA floats -> ``#rrggbb`` (``#rrggbbaa`` when alpha < 1)."""
     c = np.round(np.clip(rgba, 0, 1) * 255).astype(int)

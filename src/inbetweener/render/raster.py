@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..color import parse_color
+from ..color import is_gradient, parse_color
 from ..errors import InputError
 from ..rotation.convert import to_matrix
 from . import camera as cam
@@ -140,17 +140,23 @@ def static_path(shape: dict):
     return _cached(shape, None, lambda: shape_path(shape))
 
 
-def _background(spec, width: float, height: float, scale: float) -> np.ndarray:
+def frame_size(scene, scale: float = 1.0) -> tuple[int, int]:
+    """Width and height in pixels of the scene's frames at ``scale``."""
+    return int(round(scene.canvas["width"] * scale)), int(round(scene.canvas["height"] * scale))
+
+
+def _background(scene, scale: float) -> np.ndarray:
     """The canvas before anything is drawn, (H, W, 4) premultiplied RGBA, made once per size: a color,
     or for a list of colors a vertical gradient from the top down."""
     skia = _skia()
+    spec = scene.canvas.get("background", "#ffffff")
 
     def make():
-        w, h = int(round(width * scale)), int(round(height * scale))
+        w, h = frame_size(scene, scale)
         pixels = np.zeros((h, w, 4), np.uint8)
         surface = skia.Surface(pixels, colorType=skia.ColorType.kRGBA_8888_ColorType, alphaType=skia.AlphaType.kPremul_AlphaType)
         canvas = surface.getCanvas()
-        if isinstance(spec, list) and spec and not isinstance(spec[0], (int, float)):
+        if is_gradient(spec):
             colors = [skia.Color4f(*_rgba(c)).toColor() for c in spec]
             shader = skia.GradientShader.MakeLinear([skia.Point(0, 0), skia.Point(0, h)], colors)
             canvas.drawPaint(skia.Paint(Shader=shader))
@@ -160,7 +166,7 @@ def _background(spec, width: float, height: float, scale: float) -> np.ndarray:
         pixels.setflags(write=False)
         return pixels
 
-    return _cached(spec, (width, height, scale), make)
+    return _cached(spec, frame_size(scene, scale), make)
 
 
 def _draw_image(canvas, obj, shape, t, opacity):
@@ -373,7 +379,7 @@ def _split_cards(scene) -> tuple[list, list]:
 def _draw(scene, frame: _Frame, scale: float) -> np.ndarray:
     skia = _skia()
     # skia draws straight into this array (premultiplied RGBA), which starts as the background
-    pixels = _background(scene.canvas.get("background", "#ffffff"), scene.canvas["width"], scene.canvas["height"], scale).copy()
+    pixels = _background(scene, scale).copy()
     surface = skia.Surface(pixels, colorType=skia.ColorType.kRGBA_8888_ColorType, alphaType=skia.AlphaType.kPremul_AlphaType)
     canvas = surface.getCanvas()
     canvas.scale(scale, scale)

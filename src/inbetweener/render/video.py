@@ -236,7 +236,9 @@ def render(scene, scene_source, output: str, workers: int = 1, frames: tuple[int
     times = [float(times_all[i]) for i in indices]
     workers = min(workers, max(len(times) // 4, 1))
     yuv = suffix in (".mp4", ".webm") and pattern is None  # the drawing side converts, the encoder only encodes
-    w, h = (int(round(scene.canvas[k] * scale)) // 2 * 2 for k in ("width", "height"))
+    from .raster import frame_size
+
+    w, h = (n // 2 * 2 for n in frame_size(scene, scale))  # even, as to_yuv420p crops
     stream = _frames(scene_source, times, workers, scale, motion_blur, yuv, frame_bytes=w * h * 3 // 2)
     if suffix == ".png" and pattern is None:
         write_atomic(out, png_bytes(next(stream)))

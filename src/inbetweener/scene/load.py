@@ -16,7 +16,7 @@ from typing import Any, Mapping
 import numpy as np
 import yaml
 
-from ..color import ColorTrack, is_color, parse_color
+from ..color import ColorTrack, is_color, is_gradient, parse_color
 from ..errors import InputError
 from ..rotation.keys import KEY_FORMS, key_quaternion, keyed_turn
 from ..rotation.track import MODES as ORIENTATION_MODES
@@ -227,7 +227,7 @@ def _scene(doc: Any, name: str | None) -> Scene:
                 canvas[key] = _number(c[key], f"canvas.{key}", positive=True)
         if "background" in c:
             bg = c["background"]
-            gradient = isinstance(bg, list) and len(bg) >= 2 and all(isinstance(x, (str, list)) for x in bg)
+            gradient = is_gradient(bg)
             for k, color in enumerate(bg if gradient else [bg]):
                 try:
                     parse_color(color)
