@@ -184,6 +184,14 @@ def _string(x, path: str, choices=None) -> str:
     return x
 
 
+def _color(value: Any, path: str) -> None:
+    """A color the renderer can read, else an error at ``path``."""
+    try:
+        parse_color(value)
+    except InputError as e:
+        raise e.at(path) from None
+
+
 def _asset(path_text: Any, where: str, base: Path) -> str:
     """An asset path, relative to the scene file, that must exist."""
     p = base / _string(path_text, where)
@@ -229,10 +237,7 @@ def _scene(doc: Any, name: str | None) -> Scene:
             bg = c["background"]
             gradient = is_gradient(bg)
             for k, color in enumerate(bg if gradient else [bg]):
-                try:
-                    parse_color(color)
-                except InputError as e:
-                    raise e.at(f"canvas.background[{k}]" if gradient else "canvas.background") from None
+                _color(color, f"canvas.background[{k}]" if gradient else "canvas.background")
             canvas["background"] = bg
     camera = _camera(doc["camera"], base) if "camera" in doc else None
     return Scene(fps, duration, tuple(objects), source=name, raw=dict(doc), canvas=canvas, camera=camera)
@@ -307,10 +312,7 @@ def _shape(raw, path: str, tracks: dict, base: Path) -> dict:
         _string(shape["align"], _join(path, "align"), ("left", "center", "right"))
     for key in ("fill", "stroke", "back"):
         if shape.get(key) is not None:
-            try:
-                parse_color(shape[key])
-            except InputError as e:
-                raise e.at(_join(path, key)) from None
+            _color(shape[key], _join(path, key))
     return shape
 
 
