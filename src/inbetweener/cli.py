@@ -233,6 +233,10 @@ def _cmd_morph(args) -> int:
     from .morph import image
     from .scene import read_document
 
+    out = Path(args.output)
+    suffix = out.suffix.lower()
+    if suffix not in ("", ".gif", ".mp4", ".webm"):  # before any work is done
+        raise InputError(f"unsupported output {out.suffix!r}: a folder of PNG frames, .gif, .mp4 or .webm")
     src, dst = read_image(args.src), read_image(args.dst)
     if src.shape[-1] != dst.shape[-1]:
         keep = min(src.shape[-1], dst.shape[-1])
@@ -271,18 +275,14 @@ def _cmd_morph(args) -> int:
     from .render.video import gif_bytes, png_bytes, write_video
 
     images = [(f * 255).round().astype(np.uint8).squeeze() for f in frames]
-    out = Path(args.output)
-    suffix = out.suffix.lower()
     if suffix == ".gif":
         write_atomic(out, gif_bytes(images, args.fps))
     elif suffix in (".mp4", ".webm"):
         rgb = [np.asarray(Image.fromarray(im).convert("RGB")) for im in images]
         write_video(out, rgb, fps=args.fps, codec="libx264" if suffix == ".mp4" else "libvpx-vp9")
-    elif suffix == "":
+    else:
         for k, im in enumerate(images):
             write_atomic(out / f"frame_{k + 1:04d}.png", png_bytes(im))
-    else:
-        raise InputError(f"unsupported output {out.suffix!r}: a folder of PNG frames, .gif, .mp4 or .webm")
     print(f"wrote {len(images)} in-between(s) to {out}")
     return 0
 
