@@ -11,13 +11,13 @@ from ..fileio import write_atomic
 
 def contact_sheet(scene, path: str | Path, frames: int = 8, columns: int = 4, width: int = 320) -> None:
     """``frames`` frames from first to last, each ``width`` px wide, with their frame number and time."""
-    from .raster import _paint, _skia, draw_frame, typeface
+    from .raster import _paint, _skia, draw_frames, typeface
     from .video import png_bytes
 
     times = scene.frame_times()
     picks = np.unique(np.round(np.linspace(0, len(times) - 1, frames)).astype(int))
     scale = width / scene.canvas["width"]
-    tiles = [draw_frame(scene, float(times[i]), scale) for i in picks]
+    tiles = draw_frames(scene, times[picks], scale)
     h, w = tiles[0].shape[:2]
     skia = _skia()
     rows, gap, label = -(-len(tiles) // columns), 6, 18
