@@ -348,3 +348,26 @@ def test_report_flags(tmp_path, capsys):
     assert main(["morph-shapes", "star", "sword", "--report", "-o", str(tmp_path / "s.png")]) == 0
     out = capsys.readouterr().out
     assert "area ratio" in out and "self-intersections 0" in out
+
+
+@pytest.mark.parametrize("name, pairs, message", [
+    ("lines", [[[[10, 10], [10, 10]], [[20, 20], [30, 30]]]], "lines: line pair 0: the source line has zero length"),
+    ("lines", [[[[10, 10], [20, 10]], [[20, 20], [3000, 30]]]], "lines: line pair 0 has a point outside the 80x60 image"),
+    ("lines", [[[[10, 10], [20, 10]]]], "lines: lines must be \\(source line, target line\\) pairs"),
+    ("points", [[[10, 10], [20, 10], [30, 30]]], "points: points must be \\(source point, target point\\) pairs"),
+    ("points", [[[10, 10], [20, 10]], [[5000, 20], [30, 30]]], "points: point pair 1 has a point outside"),
+    ("lines", "oops", "lines: expected nested lists of numbers"),
+])
+def test_bad_correspondence_files_say_what_is_wrong(tmp_path, capsys, name, pairs, message):
+    import re
+
+    src, dst = _boxes()
+    for fname, arr in (("a.png", src), ("b.png", dst)):
+        Image.fromarray((arr * 255).astype(np.uint8)).save(tmp_path / fname)
+    (tmp_path / "c.json").write_text(json.dumps({name: pairs}))
+    method = "field" if name == "lines" else "mesh"
+    out = tmp_path / "m.gif"
+    assert main(["morph", str(tmp_path / "a.png"), str(tmp_path / "b.png"), "--method", method, f"--{name}",
+                 str(tmp_path / "c.json"), "-o", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert re.search(message, err) and "c.json" in err and not out.exists()

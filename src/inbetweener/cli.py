@@ -254,10 +254,11 @@ def _cmd_morph(args) -> int:
                 raise InputError(f"expected {{'{name}': [...]}}", file=flag)
             try:
                 value = np.asarray(doc[name], dtype=float)
-                (image.check_lines if name == "lines" else image.check_points)(value, src.shape)
             except (TypeError, ValueError):
                 raise InputError(f"{name}: expected nested lists of numbers", file=flag) from None
-            except InputError as e:
+            try:
+                (image.check_lines if name == "lines" else image.check_points)(value, src.shape)
+            except InputError as e:  # an InputError is a ValueError too: kept apart from the parse above
                 raise e.at(name, file=flag) from None
             lines, points = (value, points) if name == "lines" else (lines, value)
     if args.show_features:
