@@ -359,3 +359,8 @@ def test_per_key_modes_and_vector_shapes():
 def test_bad_input_names_the_path(make, match):
     with pytest.raises(InputError, match=match):
         make()
+
+
+def test_a_discrete_value_among_numbers_is_named():
+    with pytest.raises(InputError, match=r"keys\[0\].interpolation: .*keys\[1\].v is the string 'x'"):
+        Track([Key(0, [0.0, 0.0]), Key(1, "x")], interpolation="linear")

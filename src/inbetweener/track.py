@@ -104,6 +104,10 @@ def extrapolation_pair(extrapolation) -> tuple[str, str]:
     return pair
 
 
+def _discrete_repr(v) -> str:
+    return f"the string {v!r}" if isinstance(v, str) else f"the boolean {v!r}"
+
+
 def _as_value_array(values: Sequence[Any]) -> np.ndarray | None:
     """(n, D) float array of the key values, or None if they are discrete."""
     if any(isinstance(v, (str, bool, np.bool_)) for v in values):
@@ -190,7 +194,9 @@ class Track:
             self.discrete_values = np.array([k.v for k in keys], dtype=object)
             for i, m in enumerate(self.modes[:-1]):
                 if m != "step":
-                    raise InputError(f"discrete values (strings, booleans) can only use 'step', not {m!r}", f"keys[{i}].interpolation")
+                    j = next(j for j, k in enumerate(keys) if isinstance(k.v, (str, bool, np.bool_)))
+                    raise InputError(f"discrete values (strings, booleans) can only use 'step', not {m!r} "
+                                     f"(keys[{j}].v is {_discrete_repr(keys[j].v)}, which makes the track discrete)", f"keys[{i}].interpolation")
             self.value_shape: tuple[int, ...] = ()
             return
         self.value_shape = np.asarray(keys[0].v, dtype=float).shape
