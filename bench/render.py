@@ -43,17 +43,17 @@ def main(rounds: int = 3) -> None:
     n = len(times)
     print(f"falling leaves, {len(doc['objects'])} cards, 1280x720, {n} frames ({os.cpu_count()} cores), "
           f"best of {rounds} rounds, the cases taken in turn")
-    frames = list(_frames(doc, times, 1, 1.0))
+    frames = list(_frames(scene, times, 1, 1.0))
     rgb = [f[..., :3].copy() for f in frames]
     planes = [to_yuv420p(f) for f in frames]
     with tempfile.TemporaryDirectory() as tmp:
         cases = {
             "PyAV/libx264 alone, from RGB frames": lambda: plain_pyav(os.path.join(tmp, "a.mp4"), rgb, scene.fps, "rgb24"),
             "PyAV/libx264 alone, from yuv420p (strict)": lambda: plain_pyav(os.path.join(tmp, "b.mp4"), planes, scene.fps, "yuv420p"),
-            "render, 1 worker": lambda: list(_frames(doc, times, 1, 1.0)),
-            "render, 2 workers": lambda: [None for _ in _frames(doc, times, 2, 1.0)],
-            "render + encode, 1 worker": lambda: render(scene, doc, os.path.join(tmp, "w1.mp4"), workers=1, progress=False),
-            "render + encode, 2 workers": lambda: render(scene, doc, os.path.join(tmp, "w2.mp4"), workers=2, progress=False),
+            "render, 1 worker": lambda: list(_frames(scene, times, 1, 1.0)),
+            "render, 2 workers": lambda: [None for _ in _frames(scene, times, 2, 1.0)],
+            "render + encode, 1 worker": lambda: render(scene, os.path.join(tmp, "w1.mp4"), workers=1, progress=False),
+            "render + encode, 2 workers": lambda: render(scene, os.path.join(tmp, "w2.mp4"), workers=2, progress=False),
         }
         best = dict.fromkeys(cases, float("inf"))
         for _ in range(rounds):

@@ -84,7 +84,7 @@ def test_bad_render_input(tmp_path, capsys, change, args, message):
     with pytest.raises(InputError):
         from inbetweener.render.video import render
 
-        render(load_scene(SHAPES), str(SHAPES), str(tmp_path / "x.avi"))
+        render(load_scene(SHAPES), str(tmp_path / "x.avi"))
 
 
 def test_image_sprite_with_a_morph_track_dissolves_as_the_chapter():
@@ -135,3 +135,35 @@ def test_the_prefetching_thread_stops_with_its_consumer():
 
     with pytest.raises(InputError, match="bad frame"):
         list(_prefetch(broken()))
+
+
+def test_a_render_loads_the_scene_once_and_workers_get_it_by_pickle(tmp_path, monkeypatch):
+    """The file is read once, by the command; the workers are handed the loaded scene (a worker that
+    read the file again would fail here: it is gone before they start)."""
+    import inbetweener.scene.load as loader
+
+    src = tmp_path / "s.json"
+    src.write_text(SHAPES.read_text())
+    reads = []
+    real = loader.read_document
+    monkeypatch.setattr(loader, "read_document", lambda p: (reads.append(p), real(p))[1])
+    scene = load_scene(src)
+    src.unlink()
+    from inbetweener.render.video import render
+
+    assert render(scene, str(tmp_path / "seq"), workers=2, frames=(0, 8), progress=False) == 8
+    assert len(reads) == 1
+    ref = draw_frame(load_scene(SHAPES), 7 / scene.fps)
+    assert np.array_equal(np.asarray(Image.open(tmp_path / "seq" / "frame_0007.png")), ref)
+
+
+def test_every_example_scene_pickles_and_bakes_the_same():
+    import pickle
+
+    from inbetweener.scene import bake
+
+    for f in sorted((ROOT / "examples").glob("*.json")):
+        scene = load_scene(f)
+        again = pickle.loads(pickle.dumps(scene))
+        t = np.linspace(-0.5, scene.duration + 0.5, 37)
+        assert bake(again, t) == bake(scene, t), f.name

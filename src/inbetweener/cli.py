@@ -306,7 +306,7 @@ def _cmd_render(args) -> int:
     if not any(obj.shape for obj in scene.objects):
         raise InputError("the scene has no object with a 'shape' to draw", file=args.scene)
     workers = args.workers or os.cpu_count() or 1
-    n = render(scene, args.scene, args.output, workers=workers, frames=args.frames, frame=args.frame, scale=args.scale,
+    n = render(scene, args.output, workers=workers, frames=args.frames, frame=args.frame, scale=args.scale,
                resume=args.resume, motion_blur=args.motion_blur)
     print(f"wrote {n} frame(s) to {args.output}")
     return 0
@@ -387,7 +387,7 @@ def _cmd_demo(args) -> int:
         print(f"wrote the scene to {args.save_scene}")
     scene = load_scene(doc)
     output = args.output or f"{args.which}.mp4"
-    n = render(scene, doc, output, workers=args.workers or os.cpu_count() or 1, scale=args.scale, motion_blur=args.motion_blur)
+    n = render(scene, output, workers=args.workers or os.cpu_count() or 1, scale=args.scale, motion_blur=args.motion_blur)
     print(f"wrote {n} frame(s) to {output}")
     if args.contact_sheet:
         contact_sheet(scene, args.contact_sheet, frames=8)

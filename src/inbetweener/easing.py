@@ -255,9 +255,15 @@ _NUM = r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?"
 class CSSEasing:
     """A parsed CSS easing function: callable on arrays of input progress."""
 
-    def __init__(self, text: str, fn: Callable[[np.ndarray], np.ndarray]):
+    def __init__(self, text: str, fn: Callable[[np.ndarray], np.ndarray], params: "PennerParams | None" = None,
+                 duration: float = 1.0):
         self.text = text
         self._fn = fn
+        self._args = (params, duration)
+
+    def __reduce__(self):  # parsed functions are closures: a pickle carries the text and parses it again
+        params, duration = self._args
+        return (easing, (self.text, PennerParams() if params is None else params, duration))
 
     def __call__(self, x) -> np.ndarray:
         return self._fn(np.asarray(x, dtype=float))
@@ -463,5 +469,6 @@ def easing(spec: str, params: PennerParams = PennerParams(), duration: float = 1
         raise InputError(f"an easing must be a string, got {type(spec).__name__}")
     if is_penner(spec):
         name = spec.strip().lower()
-        return CSSEasing(spec, lambda u: penner(name, np.asarray(u, float) * duration, 0.0, 1.0, duration, params))
+        return CSSEasing(spec, lambda u: penner(name, np.asarray(u, float) * duration, 0.0, 1.0, duration, params),
+                         params, duration)
     return CSSEasing(spec, _parse_css(spec))

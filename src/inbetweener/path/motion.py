@@ -42,14 +42,9 @@ def path_channels(path, motion: PathMotion, orient: str | None, offset_angle: fl
         if orient != "tangent":
             raise InputError(f"a 2-D path orients by 'tangent' (its heading), not {orient!r}", "orient")
 
-        def rotation(t):
-            u = motion.parameter(t)
-            angle = frames.heading(path, u, offset_angle)
-            if bank_gain:
-                raise InputError("banking needs a 3-D path", "bank")
-            return angle
-
-        out["rotation"] = Channel(rotation, (), kind="angle")
+        if bank_gain:
+            raise InputError("banking needs a 3-D path", "bank")
+        out["rotation"] = Channel(Heading(path, motion, offset_angle), (), kind="angle")
         return out
     # 3-D: frames on a dense grid of the path parameter, then slerped at u(t)
     grid = np.linspace(*path.domain, 64 * path.n_segments + 1)
@@ -63,5 +58,28 @@ def path_channels(path, motion: PathMotion, orient: str | None, offset_angle: fl
     if bank_gain:
         q = frames.bank(q, frames.signed_curvature(path, grid, up), bank_gain)
     along = OrientationTrack(grid, q, "slerp")
-    out["orientation"] = Channel(lambda t: along(motion.parameter(t)), (4,), kind="orientation")
+    out["orientation"] = Channel(Along(along, motion), (4,), kind="orientation")
     return out
+
+
+@dataclass(frozen=True)
+class Heading:
+    """The 2-D heading (degrees) of an object moving along ``path`` under ``motion``."""
+
+    path: object
+    motion: PathMotion
+    offset_angle: float
+
+    def __call__(self, t):
+        return frames.heading(self.path, self.motion.parameter(t), self.offset_angle)
+
+
+@dataclass(frozen=True)
+class Along:
+    """An orientation track over the path parameter, followed at the parameter the motion reaches."""
+
+    frames: OrientationTrack
+    motion: PathMotion
+
+    def __call__(self, t):
+        return self.frames(self.motion.parameter(t))

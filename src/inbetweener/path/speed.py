@@ -8,6 +8,8 @@ runs backwards is allowed: the object reverses along the path.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from ..errors import InputError
@@ -35,12 +37,25 @@ def preset(name: str, duration: float, profile: str = "sine", accel: float = 0.2
         raise InputError(f"accel must be in (0, 0.5], got {accel}")
     k1 = accel if name in ("ease-in", "ease-in-out") else 0.0
     k2 = 1 - accel if name in ("ease-out", "ease-in-out") else 1.0
+    return Preset(name, float(duration), profile, k1, k2)
 
-    def progress(t):
-        x = np.clip(np.asarray(t, dtype=float) / duration, 0.0, 1.0)
+
+@dataclass(frozen=True)
+class Preset:
+    """A speed preset's normalized progress p(t) (see :func:`preset`); a value, so it pickles."""
+
+    name: str
+    duration: float
+    profile: str
+    k1: float  # the end of the acceleration, as a share of the duration
+    k2: float  # the start of the deceleration
+
+    def __call__(self, t):
+        name, k1, k2 = self.name, self.k1, self.k2
+        x = np.clip(np.asarray(t, dtype=float) / self.duration, 0.0, 1.0)
         if name == "linear":
             return x
-        if profile == "sine":
+        if self.profile == "sine":
             if name == "ease-in":
                 return 1 - np.cos(np.pi * x / 2)
             if name == "ease-out":
@@ -53,27 +68,44 @@ def preset(name: str, duration: float, profile: str = "sine", accel: float = 0.2
         dec = v0 * (k1 / 2 + (k2 - k1) + (x - k2) - (x - k2) ** 2 / (2 * (1 - k2))) if k2 < 1 else cruise
         return np.where(x < k1, acc, np.where(x <= k2, cruise, dec))
 
-    return progress
+
+@dataclass(frozen=True)
+class Scaled:
+    """``factor * progress(t)``: a normalized preset as a distance or a parameter."""
+
+    progress: object
+    factor: float
+
+    def __call__(self, t):
+        return self.progress(t) * self.factor
 
 
-def integrate_velocity(track, t0: float):
+def integrate_velocity(track, t0: float) -> "Integral":
     """s(t) = ∫_{t0}^{t} v, for a velocity track v(t) (10-point Gauss–Legendre per key interval)."""
     knots = np.unique(np.concatenate([[t0], track.times]))
+    cum = np.concatenate([[0.0], np.cumsum(_gauss_legendre(track, knots[:-1], knots[1:]))])
+    return Integral(track, knots, cum, float(cum[np.searchsorted(knots, t0)]))
 
-    def interval(a, b):
-        half = (b - a) / 2
-        x = (a + b)[..., None] / 2 + half[..., None] * _GL_X
-        return (np.asarray(track(x), float) @ _GL_W) * half
 
-    cum = np.concatenate([[0.0], np.cumsum(interval(knots[:-1], knots[1:]))])
-    base = cum[np.searchsorted(knots, t0)]
+def _gauss_legendre(track, a, b):
+    half = (b - a) / 2
+    x = (a + b)[..., None] / 2 + half[..., None] * _GL_X
+    return (np.asarray(track(x), float) @ _GL_W) * half
 
-    def s(t):
+
+@dataclass(frozen=True, eq=False)
+class Integral:
+    """The distance travelled under a velocity track: cumulative integrals at the knots plus the rest."""
+
+    track: object
+    knots: np.ndarray
+    cum: np.ndarray
+    base: float
+
+    def __call__(self, t):
         t = np.asarray(t, dtype=float)
-        k = np.clip(np.searchsorted(knots, t, side="right") - 1, 0, len(knots) - 1)
-        return cum[k] + interval(knots[k], t) - base
-
-    return s
+        k = np.clip(np.searchsorted(self.knots, t, side="right") - 1, 0, len(self.knots) - 1)
+        return self.cum[k] + _gauss_legendre(self.track, self.knots[k], t) - self.base
 
 
 class PathMotion:

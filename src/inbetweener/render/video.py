@@ -1,7 +1,7 @@
 """Rendering a scene to files: one PNG, a PNG sequence, a GIF, or an H.264 / VP9 video.
 
-Frames render in parallel worker processes (each loads the scene itself) and are written in
-order, so the output is identical whatever the number of workers.  Every file is written
+Frames render in parallel worker processes, which receive the loaded scene by pickle (the file
+is read once, by the caller), and are written in order, so the output is identical whatever the number of workers.  Every file is written
 under a temporary name and renamed when complete; an interrupted sequence resumes with
 ``resume=True``.
 """
@@ -23,11 +23,9 @@ from ..fileio import write_atomic
 _SCENE = None
 
 
-def _init(scene_source, scale, motion_blur=1, yuv=False):
+def _init(scene, scale, motion_blur=1, yuv=False):
     global _SCENE
-    from ..scene import load_scene
-
-    _SCENE = (load_scene(scene_source), scale, motion_blur, yuv)
+    _SCENE = (scene, scale, motion_blur, yuv)
 
 
 def to_yuv420p(img: np.ndarray) -> np.ndarray:
@@ -87,13 +85,13 @@ class Progress:
             self.stream.flush()
 
 
-def _frames(scene_source, times, workers: int, scale: float, motion_blur: int = 1, yuv: bool = False,
+def _frames(scene, times, workers: int, scale: float, motion_blur: int = 1, yuv: bool = False,
             frame_bytes: int = 0):
     """Frames in order (RGBA, or yuv420p planes of ``frame_bytes`` each), rendered by ``workers``
     processes (1: in this process); yuv420p frames come back through shared memory."""
     batches = [times[i:i + _BATCH] for i in range(0, len(times), _BATCH)]
     if workers <= 1:
-        _init(scene_source, scale, motion_blur, yuv)
+        _init(scene, scale, motion_blur, yuv)
         for batch in batches:
             yield from _render(batch)
         return
@@ -103,8 +101,7 @@ def _frames(scene_source, times, workers: int, scale: float, motion_blur: int = 
     # the server is a fresh single-threaded process that imports the renderer once, then forks workers
     ctx = mp.get_context("forkserver")
     ctx.set_forkserver_preload(["inbetweener.render.raster", "inbetweener.render.video", "inbetweener.scene", "av"])
-    source = scene_source if isinstance(scene_source, dict) else str(scene_source)
-    with ctx.Pool(workers, initializer=_init, initargs=(source, scale, motion_blur, yuv)) as pool:
+    with ctx.Pool(workers, initializer=_init, initargs=(scene, scale, motion_blur, yuv)) as pool:
         if yuv and frame_bytes:
             yield from _through_shared_memory(pool, batches, 2 * workers, frame_bytes)
             return
@@ -207,10 +204,10 @@ def _prefetch(stream, depth: int = 4):
         producer.join(timeout=30)
 
 
-def render(scene, scene_source, output: str, workers: int = 1, frames: tuple[int, int] | None = None,
+def render(scene, output: str, workers: int = 1, frames: tuple[int, int] | None = None,
            frame: int | None = None, scale: float = 1.0, resume: bool = False, progress: bool = True,
            motion_blur: int = 1) -> int:
-    """Render ``scene`` (loaded from ``scene_source``) to ``output``; returns the number of frames."""
+    """Render a loaded ``scene`` to ``output``; returns the number of frames."""
     times_all = scene.frame_times()
     out = Path(output)
     suffix = out.suffix.lower()
@@ -239,7 +236,7 @@ def render(scene, scene_source, output: str, workers: int = 1, frames: tuple[int
     from .raster import frame_size
 
     w, h = (n // 2 * 2 for n in frame_size(scene, scale))  # even, as to_yuv420p crops
-    stream = _frames(scene_source, times, workers, scale, motion_blur, yuv, frame_bytes=w * h * 3 // 2)
+    stream = _frames(scene, times, workers, scale, motion_blur, yuv, frame_bytes=w * h * 3 // 2)
     if suffix == ".png" and pattern is None:
         write_atomic(out, png_bytes(next(stream)))
     elif pattern is not None:

@@ -385,7 +385,7 @@ def build_path(spec: Any, path: str, duration: float = 1.0) -> dict:
     """
     from ..path import Path
     from ..path.motion import path_channels
-    from ..path.speed import PathMotion, integrate_velocity, preset
+    from ..path.speed import PathMotion, Scaled, integrate_velocity, preset
 
     spec = _record(spec, path, "a path object with 'svg' or 'points'", _PATH_FIELDS)
     try:
@@ -426,7 +426,7 @@ def build_path(spec: Any, path: str, duration: float = 1.0) -> dict:
             except InputError as e:
                 raise e.at(_join(path, "speed")) from None
             total = curve.length if progress == "distance" else (curve.domain[1] if progress == "parameter" else 1.0)
-            speed = (lambda t, p=prog, k=total: p(t) * k)
+            speed = Scaled(prog, total)
         else:
             speed = build_track(sp, _join(path, "speed"))
     motion = PathMotion(curve, speed, progress, _string(spec.get("outside", "clamp"), _join(path, "outside"), ("clamp", "error")))
