@@ -396,7 +396,9 @@ def _cmd_demo(args) -> int:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    from .track import MODES
+    from .channels import registry
+
+    MODES = registry.names()
 
     p = _Parser(prog="inbetweener", description="Keyframes in, in-between frames out.")
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)

@@ -17,33 +17,19 @@ Conventions
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any, Mapping, Sequence
 
 import numpy as np
 
 from . import easing as _easing
-from .curves import bezier, bspline, piecewise, spline, tangents
+from .channels import registry
+from .curves import bezier, piecewise
 from .errors import InputError
 
-MODES = (
-    "step",
-    "linear",
-    "bezier",
-    "hermite",
-    "catmull-rom",
-    "cardinal",
-    "kochanek-bartels",
-    "natural",
-    "clamped",
-    "bspline",
-    "monotone",
-    "quadratic-bezier",
-)
 EXTRAPOLATIONS = ("constant", "linear", "cycle", "cycle-offset", "ping-pong")
 CYCLIC = ("cycle", "cycle-offset", "ping-pong")
 SMOOTHINGS = ("none", "continuous-acceleration")  # Blender's F-curve auto-handle smoothing
-SMOOTH_MODES = tuple(m for m in MODES if m != "step")
 
 
 @dataclass(frozen=True)
@@ -84,6 +70,14 @@ class Key:
     back: float | None = None
     amplitude: float | None = None
     period: float | None = None
+    params: Mapping[str, Any] = field(default_factory=dict)  # the fields of registered modes not named above
+
+    def get(self, name: str):
+        """A per-key field by name (None where the key does not set it)."""
+        return getattr(self, name) if name in _KEY_ATTRIBUTES else self.params.get(name)
+
+
+_KEY_ATTRIBUTES = frozenset(("tension", "continuity", "bias", "tangent", "in_tangent", "out_tangent", "control"))
 
 
 def extrapolation_pair(extrapolation) -> tuple[str, str]:
@@ -155,6 +149,7 @@ class Track:
         back: float = 1.70158,
         amplitude: float = 0.8,
         period: float = 4.1,
+        params: Mapping[str, Any] | None = None,
     ):
         keys = [k if isinstance(k, Key) else Key(*k) for k in keys]
         if not keys:
@@ -165,8 +160,7 @@ class Track:
         self.ease = ease
         self.alpha = alpha
         self.angle = angle
-        if interpolation not in MODES:
-            raise InputError(f"unknown interpolation {interpolation!r}; expected one of {', '.join(MODES)}", "interpolation")
+        registry.get(interpolation)
         if smoothing not in SMOOTHINGS:
             raise InputError(f"unknown auto smoothing {smoothing!r}; expected one of {', '.join(SMOOTHINGS)}", "smoothing")
         self.smoothing = smoothing
@@ -185,8 +179,7 @@ class Track:
         self.times = t
         self.modes = [k.interpolation or interpolation for k in keys]
         for i, m in enumerate(self.modes):
-            if m not in MODES:
-                raise InputError(f"unknown interpolation {m!r}; expected one of {', '.join(MODES)}", f"keys[{i}].interpolation")
+            registry.get(m, path=f"keys[{i}].interpolation")
 
         values = _as_value_array([k.v for k in keys])
         self.discrete = values is None
@@ -208,7 +201,8 @@ class Track:
             step = full / 2 - np.mod(full / 2 - step, full)  # each turn in (-half, half]
             values = values[:1] + np.concatenate([np.zeros_like(values[:1]), np.cumsum(step, axis=0)])
         self.values = values
-        self._params = dict(alpha=alpha, tension=tension, continuity=continuity, bias=bias, slopes=slopes, fit=bspline_fit)
+        self._params = {**(params or {}), "alpha": alpha, "tension": tension, "continuity": continuity, "bias": bias,
+                        "slopes": slopes, "bspline": bspline_fit}
         self._penner_defaults = _easing.PennerParams(back, amplitude, period)
         self._build()
 
@@ -221,14 +215,16 @@ class Track:
             raise InputError("must be finite (no NaN or inf)", path)
         return float(x)
 
-    def _key_vector(self, i: int, name: str, value) -> np.ndarray:
+    def key_vector(self, i: int | None, name: str, value) -> np.ndarray:
+        """``value`` (a key's field ``name``, or a track's where i is None) broadcast to the value shape."""
+        where = name if i is None else f"keys[{i}].{name}"
         try:
             a = np.asarray(value, dtype=float)
             a = np.broadcast_to(a, self.value_shape).reshape(-1)
         except (TypeError, ValueError):
-            raise InputError(f"expected a value of shape {list(self.value_shape)}, got {value!r}", f"keys[{i}].{name}") from None
+            raise InputError(f"expected a value of shape {list(self.value_shape)}, got {value!r}", where) from None
         if not np.all(np.isfinite(a)):
-            raise InputError("must be finite (no NaN or inf)", f"keys[{i}].{name}")
+            raise InputError("must be finite (no NaN or inf)", where)
         return a
 
     def _build(self) -> None:
@@ -243,7 +239,7 @@ class Track:
             if mode == "bezier":
                 continue
             sel = seg_modes == mode
-            coeffs[:, sel] = self._mode_coeffs(mode)[:, sel]
+            coeffs[:, sel] = registry.get(mode).segments(self)[:, sel]
         self.coeffs = coeffs
         self._all_linear = bool(np.all(seg_modes == "linear"))
         self._bezier_sel = seg_modes == "bezier"
@@ -269,66 +265,15 @@ class Track:
             if dim == 1:
                 self._end_derivative = self._end_derivative[0]
 
-    def _mode_coeffs(self, mode: str) -> np.ndarray:
-        t, p, prm = self.times, self.values, self._params
-        n = len(t)
-        if mode == "step":
-            return tangents.step(t, p)
-        if mode == "linear":
-            return tangents.linear(t, p)
-        if mode == "catmull-rom":
-            return tangents.catmull_rom(t, p, prm["alpha"])
-        if mode == "cardinal":
-            return tangents.cardinal(t, p, self._per_key("tension"))
-        if mode == "kochanek-bartels":
-            return tangents.kochanek_bartels(t, p, *(self._per_key(name) for name in ("tension", "continuity", "bias")))
-        if mode == "natural":
-            return spline.natural(t, p)
-        if mode == "clamped":
-            s0 = self._slope_value(prm["slopes"][0], "slopes[0]")
-            s1 = self._slope_value(prm["slopes"][1], "slopes[1]")
-            return spline.clamped(t, p, s0, s1)
-        if mode == "bspline":
-            return (bspline.interpolating if prm["fit"] == "interpolating" else bspline.approximating)(t, p)
-        if mode == "monotone":
-            return tangents.monotone(t, p)
-        if mode == "hermite":
-            out_t = np.zeros_like(p)
-            in_t = np.zeros_like(p)
-            for i, k in enumerate(self.keys):
-                leaving = i < n - 1 and self.modes[i] == "hermite"
-                arriving = i > 0 and self.modes[i - 1] == "hermite"
-                o = k.out_tangent if k.out_tangent is not None else k.tangent
-                a = k.in_tangent if k.in_tangent is not None else k.tangent
-                if leaving:
-                    if o is None:
-                        raise InputError("a hermite key needs 'tangent' or 'out_tangent' (dv/dt leaving the key)", f"keys[{i}]")
-                    out_t[i] = self._key_vector(i, "out_tangent", o)
-                if arriving:
-                    if a is None:
-                        raise InputError("the key ending a hermite segment needs 'tangent' or 'in_tangent' (dv/dt)", f"keys[{i}]")
-                    in_t[i] = self._key_vector(i, "in_tangent", a)
-            return tangents.hermite(t, p, out_t, in_t)
-        if mode == "quadratic-bezier":
-            ctrl = np.zeros_like(p)
-            for i, k in enumerate(self.keys[:-1]):
-                if self.modes[i] == "quadratic-bezier":
-                    if k.control is None:
-                        raise InputError("a quadratic-bezier key needs 'control', the middle control point", f"keys[{i}]")
-                    ctrl[i] = self._key_vector(i, "control", k.control)
-            return tangents.quadratic_bezier(t, p, ctrl)
-        raise AssertionError(mode)
+    def param(self, name: str):
+        """A track-level field of the interpolation modes (``alpha``, ``slopes``, a registered mode's own)."""
+        if name in self._params:
+            return self._params[name]
+        return registry.fields("track")[name][1]
 
-    def _per_key(self, name: str) -> np.ndarray:
-        """A per-key parameter (n,): the key's own value, else the track's."""
-        return np.array([self._params[name] if getattr(k, name) is None else getattr(k, name) for k in self.keys], dtype=float)
-
-    def _slope_value(self, s, path) -> np.ndarray:
-        try:
-            a = np.broadcast_to(np.asarray(s, dtype=float), self.value_shape).reshape(-1)
-        except (TypeError, ValueError):
-            raise InputError(f"expected an end slope of shape {list(self.value_shape)}, got {s!r}", path) from None
-        return a
+    def per_key(self, name: str) -> np.ndarray:
+        """A per-key number (n,): the key's own value, else the track's."""
+        return np.array([self.param(name) if k.get(name) is None else k.get(name) for k in self.keys], dtype=float)
 
     def _check_handles(self) -> None:
         for i, k in enumerate(self.keys):
@@ -349,7 +294,7 @@ class Track:
                         f"a {side} handle's dt must be {'<= 0' if side == 'left' else '>= 0'}, got {h.dt:g}",
                         f"keys[{i}].handles.{side}.dt",
                     )
-                self._key_vector(i, f"handles.{side}.dv", h.dv)
+                self.key_vector(i, f"handles.{side}.dv", h.dv)
 
     def _build_bezier(self) -> None:
         t, p = self.times, self.values
@@ -380,7 +325,7 @@ class Track:
                 types.append(h.type)
                 if h.dt is not None:
                     arr[i, 0] = h.dt
-                    arr[i, 1] = self._key_vector(i, f"handles.{side}.dv", h.dv)
+                    arr[i, 1] = self.key_vector(i, f"handles.{side}.dv", h.dv)
         before, after = self.extrapolation
         # Blender treats a curve as cyclic for its handles only when both sides repeat and
         # both end keys have two auto handles

@@ -16,12 +16,13 @@ from typing import Any, Mapping
 import numpy as np
 import yaml
 
+from ..channels import registry
 from ..color import ColorTrack, is_color, is_gradient, parse_color
 from ..errors import InputError
 from ..rotation.keys import KEY_FORMS, key_quaternion, keyed_turn
 from ..rotation.track import MODES as ORIENTATION_MODES
 from ..rotation.track import OrientationTrack
-from ..track import MODES, SMOOTHINGS, Handle, Key, Track, extrapolation_pair
+from ..track import SMOOTHINGS, Handle, Key, Track, extrapolation_pair
 
 SCENE_VERSION = 1
 
@@ -351,7 +352,7 @@ def _key(k: Any, path: str, track_mode: str) -> Key:
     t = _number(k["t"], _join(path, "t"))
     mode = k.get("interpolation")
     if mode is not None:
-        _string(mode, _join(path, "interpolation"), MODES)
+        _string(mode, _join(path, "interpolation"), registry.names())
     ease = k.get("ease")
     if ease is not None:
         _string(ease, _join(path, "ease"))
@@ -553,7 +554,7 @@ def build_track(spec: Any, path: str = "", base: Path | None = None):
     keys_raw = spec.get("keys")
     if not isinstance(keys_raw, list) or not keys_raw:
         raise InputError("expected a non-empty list of keys", _join(path, "keys"))
-    mode = _string(spec.get("interpolation", "linear"), _join(path, "interpolation"), MODES)
+    mode = _string(spec.get("interpolation", "linear"), _join(path, "interpolation"), registry.names())
     keys = [_key(k, f"{_join(path, 'keys')}[{i}]", mode) for i, k in enumerate(keys_raw)]
     kwargs: dict[str, Any] = {"interpolation": mode}
     if "extrapolation" in spec:

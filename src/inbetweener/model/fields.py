@@ -1,0 +1,166 @@
+"""The value types of scene files, each checked once: numbers, values, colors, easings.
+
+Each type validates and returns the input *unchanged* (an int stays an int, a color string stays
+the string), so a model dumps back exactly what the user wrote; the checks raise
+:class:`~inbetweener.errors.InputError` with a path relative to the field, which the loader
+places under the field's own JSON path.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Annotated, Any
+
+from pydantic import PlainValidator, WithJsonSchema
+
+from ..errors import InputError
+
+MAX_STRING = 10_000  # characters in any string of a scene file (SVG data included)
+MAX_ITEMS = 1_000_000  # numbers in one value (a vertex array)
+
+
+def kind_of(x: Any) -> str:
+    """How a JSON value is named in an error: 'a string', 'a list', ..."""
+    return {dict: "an object", list: "a list", str: "a string", bool: "a boolean", type(None): "null",
+            int: "a number", float: "a number"}.get(type(x), type(x).__name__)
+
+
+def check_number(x: Any) -> int | float:
+    if isinstance(x, bool) or not isinstance(x, (int, float)):
+        raise InputError(f"expected a number, got {kind_of(x)}")
+    if not math.isfinite(x):
+        raise InputError("expected a finite number")
+    return x
+
+
+def _positive(x: Any) -> int | float:
+    if check_number(x) <= 0:
+        raise InputError(f"expected a positive number, got {x:g}")
+    return x
+
+
+def _unit(x: Any) -> int | float:
+    if not 0 <= check_number(x) <= 1:
+        raise InputError(f"expected a number in [0, 1], got {x:g}")
+    return x
+
+
+def check_string(x: Any) -> str:
+    if not isinstance(x, str):
+        raise InputError(f"expected a string, got {kind_of(x)}")
+    if len(x) > MAX_STRING:
+        raise InputError(f"a string of {len(x)} characters is longer than the limit of {MAX_STRING}")
+    return x
+
+
+def _whole(x: Any) -> int:
+    if isinstance(x, bool) or not isinstance(x, int):
+        if isinstance(x, float) and x.is_integer():
+            return x
+        raise InputError(f"expected a whole number, got {kind_of(x) if not isinstance(x, float) else x}")
+    return x
+
+
+def check_value(x: Any) -> Any:
+    """A key value: a number, a string, a boolean, or a rectangular nested list of numbers."""
+    if isinstance(x, (bool, str)):
+        return check_string(x) if isinstance(x, str) else x
+    if isinstance(x, (int, float)):
+        return check_number(x)
+    if isinstance(x, list):
+        _array(x, 0, [0])
+        return x
+    raise InputError(f"expected a number, a list of numbers, a string or a boolean, got {kind_of(x)}")
+
+
+def _array(x: list, depth: int, count: list) -> tuple:
+    """The shape of a nested list of numbers (every number finite), else a located error."""
+    if depth > 8:
+        raise InputError("lists nested more than 8 deep")
+    if not x:
+        raise InputError("expected a non-empty list")
+    shapes = set()
+    for i, item in enumerate(x):
+        try:
+            if isinstance(item, list):
+                shapes.add(_array(item, depth + 1, count))
+            else:
+                check_number(item)
+                count[0] += 1
+                shapes.add(())
+        except InputError as e:
+            raise e.at(f"[{i}]") from None
+        if len(shapes) > 1:
+            raise InputError("the lists are not all the same shape", f"[{i}]")
+    if count[0] > MAX_ITEMS:
+        raise InputError(f"more than {MAX_ITEMS} numbers in one value")
+    return (len(x),) + shapes.pop()
+
+
+def check_color(x: Any) -> Any:
+    from ..color import parse_color
+
+    if isinstance(x, list):
+        if not 3 <= len(x) <= 4:
+            raise InputError(f"expected a color as 3 or 4 numbers, got {len(x)}")
+        for i, c in enumerate(x):
+            try:
+                check_number(c)
+            except InputError as e:
+                raise e.at(f"[{i}]") from None
+        return x
+    parse_color(check_string(x))
+    return x
+
+
+def check_background(x: Any) -> Any:
+    """One color, or a list of two or more colors (a vertical gradient, top to bottom)."""
+    from ..color import is_gradient
+
+    if is_gradient(x):
+        for i, c in enumerate(x):
+            try:
+                check_color(c)
+            except InputError as e:
+                raise e.at(f"[{i}]") from None
+        return x
+    return check_color(x)
+
+
+def check_easing(x: Any) -> str:
+    from ..easing import easing
+
+    easing(check_string(x))  # parses CSS easing strings and Penner names; raises a one-line error
+    return x
+
+
+def check_svg(x: Any) -> str:
+    from ..path.svg import parse_svg
+
+    parse_svg(check_string(x))
+    return x
+
+
+_NUMBER = {"type": "number"}
+_VALUE_ARRAY = {"type": "array", "minItems": 1, "items": {"anyOf": [_NUMBER, {"$ref": "#/$defs/NumberArray"}]}}
+_COLOR = {"anyOf": [{"type": "string"}, {"type": "array", "items": _NUMBER, "minItems": 3, "maxItems": 4}]}
+
+Number = Annotated[float, PlainValidator(check_number), WithJsonSchema(_NUMBER)]
+PositiveNumber = Annotated[float, PlainValidator(_positive), WithJsonSchema({"type": "number", "exclusiveMinimum": 0})]
+UnitNumber = Annotated[float, PlainValidator(_unit), WithJsonSchema({"type": "number", "minimum": 0, "maximum": 1})]
+WholeNumber = Annotated[int, PlainValidator(_whole), WithJsonSchema({"type": "integer"})]
+Text = Annotated[str, PlainValidator(check_string), WithJsonSchema({"type": "string", "maxLength": MAX_STRING})]
+Value = Annotated[Any, PlainValidator(check_value), WithJsonSchema(
+    {"anyOf": [_NUMBER, {"type": "string"}, {"type": "boolean"}, {"$ref": "#/$defs/NumberArray"}]})]
+NumberArray = Annotated[Any, PlainValidator(lambda x: check_value(x) if isinstance(x, list) else _not_list(x)),
+                        WithJsonSchema({"$ref": "#/$defs/NumberArray"})]
+Color = Annotated[Any, PlainValidator(check_color), WithJsonSchema(_COLOR)]
+Background = Annotated[Any, PlainValidator(check_background), WithJsonSchema(
+    {"anyOf": [_COLOR, {"type": "array", "items": _COLOR, "minItems": 2}]})]
+Easing = Annotated[str, PlainValidator(check_easing), WithJsonSchema({"type": "string"})]
+SvgData = Annotated[str, PlainValidator(check_svg), WithJsonSchema({"type": "string", "maxLength": MAX_STRING})]
+NUMBER_ARRAY_SCHEMA = _VALUE_ARRAY  # the $defs entry every NumberArray reference points to
+
+
+def _not_list(x):
+    raise InputError(f"expected a list of numbers, got {kind_of(x)}")
