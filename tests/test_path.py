@@ -191,7 +191,7 @@ def test_objects_on_paths_in_scenes():
     np.testing.assert_allclose(pos[[0, -1]], [[0, 0, 0], [3, 1, 1]], atol=1e-9)
     q = ch["orientation"](t)
     assert np.abs(np.linalg.norm(q, axis=1) - 1).max() < 1e-12
-    with pytest.raises(InputError, match=r"objects\[0\].path.points: point 1 is not finite"):
+    with pytest.raises(InputError, match=r"objects\[0\].path.points\[1\]\[0\]: expected a finite number"):
         load_scene({"inbetweener": 1, "objects": [{"id": "a", "path": {"points": [[0, 0], [float("nan"), 0]]}}]})
     with pytest.raises(InputError, match=r"objects\[0\].path.svg: malformed SVG path data at character 7"):
         load_scene({"inbetweener": 1, "objects": [{"id": "a", "path": {"svg": "M 0 0 Q"}}]})

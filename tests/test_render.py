@@ -140,7 +140,7 @@ def test_the_prefetching_thread_stops_with_its_consumer():
 def test_a_render_loads_the_scene_once_and_workers_get_it_by_pickle(tmp_path, monkeypatch):
     """The file is read once, by the command; the workers are handed the loaded scene (a worker that
     read the file again would fail here: it is gone before they start)."""
-    import inbetweener.scene.load as loader
+    import inbetweener.scene.io as loader
 
     src = tmp_path / "s.json"
     src.write_text(SHAPES.read_text())

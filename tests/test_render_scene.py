@@ -171,7 +171,7 @@ def test_demo_video_decodes_to_the_frames_of_the_scene(tmp_path):
         ({"fps": -3}, "fps: expected a positive number"),
         ({"canvas": {"fps": 24}, "fps": 30}, "canvas.fps: the canvas says fps 24"),
         ({"camera": {"fov": "wide"}}, "camera.fov: expected a number"),
-        ({"camera": {"position": [0, 1]}}, "camera.position: expected \\[x, y, z\\]"),
+        ({"camera": {"position": [0, 1]}}, "camera.position: expected at least 3 items, got 2"),
         ({"objects": [{"id": "g", "children": [{"id": "g"}]}]}, "objects\\[0\\].children\\[0\\].id: duplicate object id"),
         ({"objects": [{"id": "t", "shape": {"kind": "text"}}]}, "objects\\[0\\].shape.text: a text shape needs 'text'"),
         ({"canvas": {"background": ["#fff", "#zz"]}}, "canvas.background\\[1\\]: malformed color"),

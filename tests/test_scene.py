@@ -70,7 +70,7 @@ BAD_DOCS = [
     ({"inbetweener": 1, "objects": [{"id": "a", "tracks": {"x": {"keys": [{"t": 0}]}}}]},
      "objects[0].tracks.x.keys[0].v: missing field 'v'"),
     ({"inbetweener": 1, "objects": [{"id": "a", "tracks": {"x": {"keys": [{"t": 0, "v": 1}], "interpolation": "smooth"}}}]},
-     "objects[0].tracks.x.interpolation: unknown value 'smooth'"),
+     "objects[0].tracks.x.interpolation: unknown interpolation 'smooth'"),
     ({"inbetweener": 1, "objects": [{"id": "a"}, {"id": "a"}]}, "objects[1].id: duplicate object id"),
     ({"inbetweener": 1, "fps": -3, "objects": []}, "fps: expected a positive number"),
 ]
@@ -127,7 +127,7 @@ def test_keyed_turns_do_not_vanish():
         ([{"t": 0, "axis": [0, 0, 1]}], "keys[0].axis: an axis key needs 'angle'"),
         ([{"t": 0, "euler": [0, 0, 0], "quat": [1, 0, 0, 0]}], "exactly one of"),
         ([{"t": 0, "euler": [0, 0, 0]}, {"t": 0, "euler": [1, 0, 0]}], "keys[1].t: key times must increase"),
-        ([{"t": 0, "euler": [0, 0]}], "keys[0].euler: Euler angles need 3 values"),
+        ([{"t": 0, "euler": [0, 0]}], "keys[0].euler: expected a list of 3 numbers, got 2"),
     ],
 )
 def test_bad_orientation_keys(keys, message):
@@ -146,3 +146,22 @@ def test_orientation_bakes_as_quaternions():
     np.testing.assert_allclose(q[1], [0, 0, 0, 1], atol=1e-12)  # 180° about z after one second of 720°/4 s
     header = to_csv(baked, scene).splitlines()[0].split(",")
     assert header[1:5] == ["leaf.orientation.w", "leaf.orientation.x", "leaf.orientation.y", "leaf.orientation.z"]
+
+
+def test_blender_handles_on_every_key_are_accepted_and_inert_off_bezier():
+    """Blender writes both handles on every key, whatever its interpolation: a right handle on a key
+    whose segment is linear changes nothing; on a key after a Bézier segment its left handle acts."""
+    keys = [{"t": 0, "v": 0, "interpolation": "linear", "handles": {"left": {"type": "free", "dt": -0.3, "dv": 1},
+                                                                     "right": {"type": "free", "dt": 0.3, "dv": 4}}},
+            {"t": 1, "v": 2}, {"t": 2, "v": 1}]
+    plain = [{"t": 0, "v": 0, "interpolation": "linear"}, {"t": 1, "v": 2}, {"t": 2, "v": 1}]
+
+    def scene(k):
+        return {"inbetweener": 1, "objects": [{"id": "a", "tracks": {"x": {"keys": k}}}]}
+
+    t = np.linspace(-0.5, 2.5, 31)
+    np.testing.assert_array_equal(bake(load_scene(scene(keys)), t)["objects"]["a"]["x"],
+                                  bake(load_scene(scene(plain)), t)["objects"]["a"]["x"])
+    # on a Bézier segment the same handle bends the curve
+    keys[0]["interpolation"] = plain[0]["interpolation"] = "bezier"
+    assert bake(load_scene(scene(keys)), t)["objects"]["a"]["x"] != bake(load_scene(scene(plain)), t)["objects"]["a"]["x"]

@@ -348,7 +348,6 @@ def test_per_key_modes_and_vector_shapes():
         (lambda: Track(_keys([0, 1], [0, 1]), "cubic"), r"interpolation: unknown interpolation 'cubic'"),
         (lambda: Track([Key(0, 0, ease="ease-inn"), Key(1, 1)]), r"keys\[0\].ease: unknown easing"),
         (lambda: Track([Key(0, 0, ease="cubic-bezier(2,0,1,1)"), Key(1, 1)]), r"keys\[0\].ease: cubic-bezier x1 = 2"),
-        (lambda: Track([Key(0, 0, right=Handle("free", 1, 1)), Key(1, 1)], "linear"), r"keys\[0\].handles: handles only apply"),
         (lambda: Track([Key(0, 0, left=Handle("free", 0.5, 1)), Key(1, 1)], "bezier"), r"handles.left.dt: a left handle's dt must be <= 0"),
         (lambda: Handle("free", 0.5), r"needs both dt and dv"),
         (lambda: Handle("auto", 0.5, 1.0), r"computed"),

@@ -21,6 +21,7 @@ from typing import Any, Sequence
 
 import numpy as np
 
+from .channels.protocol import check_order
 from .errors import InputError
 from .track import Key, Track
 
@@ -285,7 +286,10 @@ class ColorTrack:
         self.value_shape = (4,)
         self.discrete = False
 
-    def __call__(self, times) -> np.ndarray:
+    kind = "color"
+
+    def __call__(self, times, order: int = 0) -> np.ndarray:
+        check_order(self, order)
         raw = np.asarray(self.track(times), dtype=float)
         shape = raw.shape
         raw = raw.reshape(-1, 4)

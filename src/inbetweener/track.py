@@ -24,6 +24,7 @@ import numpy as np
 
 from . import easing as _easing
 from .channels import registry
+from .channels.protocol import check_order
 from .curves import bezier, piecewise
 from .errors import InputError
 
@@ -277,14 +278,9 @@ class Track:
 
     def _check_handles(self) -> None:
         for i, k in enumerate(self.keys):
+            # Blender stores both handles on every key; they act only on a neighbouring Bézier segment
             if k.left is None and k.right is None:
                 continue
-            near_bezier = self.modes[i] == "bezier" or (i > 0 and self.modes[i - 1] == "bezier")
-            if not near_bezier:
-                raise InputError(
-                    f"handles only apply to bezier segments, but this key's interpolation is {self.modes[i]!r}",
-                    f"keys[{i}].handles",
-                )
             for side, h in (("left", k.left), ("right", k.right)):
                 if h is None or h.dt is None:
                     continue
@@ -362,9 +358,13 @@ class Track:
             (spec, prm, direct, np.array(segs)) for (spec, prm, direct), segs in groups.items()
         ]
 
+    kind = "value"
+
     # ------------------------------------------------------------------ evaluation
-    def __call__(self, times) -> np.ndarray:
-        return self._evaluate(times, derivative=False)
+    def __call__(self, times, order: int = 0) -> np.ndarray:
+        """Values at ``times`` (any shape) -> ``times.shape + value_shape``; ``order=1``: dv/dt."""
+        check_order(self, order, 0 if self.discrete else 1)
+        return self._evaluate(times, derivative=order == 1)
 
     def derivative(self, times) -> np.ndarray:
         """First derivative dv/dt; step segments have derivative 0."""

@@ -1,0 +1,14 @@
+"""The scene model: frozen, picklable pydantic types for everything a scene file says.
+
+``Scene.model_validate(doc)`` checks a document; ``scene.dump()`` writes it back as given;
+:func:`json_schema` is the scene file's JSON Schema, generated from these types.
+"""
+
+from .base import Model
+from .scene import SCENE_VERSION, Camera, Canvas, PathSpec, Scene, SceneObject, SpeedPreset
+from .shapes import SHAPE_KINDS, AnyShape, Shape
+from .tracks import Handle, Handles, ImageMorphTrack, Key, OrientationKey, OrientationTrack, ShapeKey, ShapeTrack, Track, ValueTrack
+
+__all__ = ["Model", "SCENE_VERSION", "Camera", "Canvas", "PathSpec", "Scene", "SceneObject", "SpeedPreset",
+           "SHAPE_KINDS", "AnyShape", "Shape", "Handle", "Handles", "ImageMorphTrack", "Key", "OrientationKey",
+           "OrientationTrack", "ShapeKey", "ShapeTrack", "Track", "ValueTrack"]

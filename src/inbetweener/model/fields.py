@@ -142,7 +142,10 @@ def check_svg(x: Any) -> str:
 
 
 _NUMBER = {"type": "number"}
-_VALUE_ARRAY = {"type": "array", "minItems": 1, "items": {"anyOf": [_NUMBER, {"$ref": "#/$defs/NumberArray"}]}}
+# a nested list of numbers refers to itself; pydantic cannot hold such a reference in a field's
+# schema, so fields carry this marker and the schema generator swaps it for the reference
+ARRAY_MARK = {"x-inbetweener": "NumberArray"}
+_VALUE_ARRAY = {"type": "array", "minItems": 1, "items": {"anyOf": [_NUMBER, ARRAY_MARK]}}
 _COLOR = {"anyOf": [{"type": "string"}, {"type": "array", "items": _NUMBER, "minItems": 3, "maxItems": 4}]}
 
 Number = Annotated[float, PlainValidator(check_number), WithJsonSchema(_NUMBER)]
@@ -151,9 +154,9 @@ UnitNumber = Annotated[float, PlainValidator(_unit), WithJsonSchema({"type": "nu
 WholeNumber = Annotated[int, PlainValidator(_whole), WithJsonSchema({"type": "integer"})]
 Text = Annotated[str, PlainValidator(check_string), WithJsonSchema({"type": "string", "maxLength": MAX_STRING})]
 Value = Annotated[Any, PlainValidator(check_value), WithJsonSchema(
-    {"anyOf": [_NUMBER, {"type": "string"}, {"type": "boolean"}, {"$ref": "#/$defs/NumberArray"}]})]
+    {"anyOf": [_NUMBER, {"type": "string"}, {"type": "boolean"}, ARRAY_MARK]})]
 NumberArray = Annotated[Any, PlainValidator(lambda x: check_value(x) if isinstance(x, list) else _not_list(x)),
-                        WithJsonSchema({"$ref": "#/$defs/NumberArray"})]
+                        WithJsonSchema(ARRAY_MARK)]
 Color = Annotated[Any, PlainValidator(check_color), WithJsonSchema(_COLOR)]
 Background = Annotated[Any, PlainValidator(check_background), WithJsonSchema(
     {"anyOf": [_COLOR, {"type": "array", "items": _COLOR, "minItems": 2}]})]

@@ -34,8 +34,11 @@ class ImageMorphTrack:
         self.value_shape = ()
         self.discrete = False
 
-    def __call__(self, t):
-        return self.value(t)
+    kind = "image"
+
+    def __call__(self, t, order: int = 0):
+        """The morph's progress v(t) (image k at v = k); :meth:`frame` gives the pixels."""
+        return self.value(t, order)
 
     def frame(self, t: float) -> np.ndarray:
         """The blended image at time t, (H, W, 4) floats."""

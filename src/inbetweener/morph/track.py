@@ -7,6 +7,7 @@ from typing import Sequence
 import numpy as np
 
 from ..easing import easing as _easing
+from ..channels.protocol import check_order
 from ..errors import InputError
 from . import shape as sh
 
@@ -38,7 +39,10 @@ class ShapeTrack:
         self._eases = [None if e in (None, "linear") else _easing(e, duration=float(t[i + 1] - t[i])) for i, e in enumerate(eases or [])]
         self._arap = {}
 
-    def __call__(self, times) -> np.ndarray:
+    kind = "shape"
+
+    def __call__(self, times, order: int = 0) -> np.ndarray:
+        check_order(self, order)
         t = np.asarray(times, dtype=float)
         shape = t.shape
         t = t.reshape(-1)

@@ -7,6 +7,7 @@ from typing import Callable
 
 import numpy as np
 
+from ..channels.protocol import check_order
 from ..errors import InputError
 from ..rotation.track import OrientationTrack
 from . import frames
@@ -21,19 +22,26 @@ class Channel:
 
     fn: Callable
     value_shape: tuple
-    kind: str = "vector"  # "vector", "angle" or "orientation"
+    kind: str = "value"  # "value" (a position or a heading in degrees) or "orientation"
     path: object = None  # the Path it moves along
+    path_motion: PathMotion | None = None
     discrete: bool = False
     sampled: bool = True
 
-    def __call__(self, t):
+    @property
+    def times(self) -> np.ndarray:
+        """The times of the speed curve's keys (none for a preset: its start)."""
+        return np.asarray(getattr(self.path_motion.speed, "times", [0.0]), dtype=float) if self.path_motion else np.zeros(1)
+
+    def __call__(self, t, order: int = 0):
+        check_order(self, order)
         return self.fn(np.asarray(t, dtype=float))
 
 
 def path_channels(path, motion: PathMotion, orient: str | None, offset_angle: float = 0.0,
                   up=(0.0, 0.0, 1.0), bank_gain: float = 0.0) -> dict[str, Channel]:
     """``position`` and, with ``orient``, ``rotation`` (2-D, degrees) or ``orientation`` (3-D, quaternions)."""
-    out = {"position": Channel(motion.position, (path.dim,), path=path)}
+    out = {"position": Channel(motion.position, (path.dim,), path=path, path_motion=motion)}
     if orient is None:
         return out
     if orient not in ORIENTS:
@@ -44,7 +52,7 @@ def path_channels(path, motion: PathMotion, orient: str | None, offset_angle: fl
 
         if bank_gain:
             raise InputError("banking needs a 3-D path", "bank")
-        out["rotation"] = Channel(Heading(path, motion, offset_angle), (), kind="angle")
+        out["rotation"] = Channel(Heading(path, motion, offset_angle), (), path=path, path_motion=motion)
         return out
     # 3-D: frames on a dense grid of the path parameter, then slerped at u(t)
     grid = np.linspace(*path.domain, 64 * path.n_segments + 1)
@@ -58,7 +66,7 @@ def path_channels(path, motion: PathMotion, orient: str | None, offset_angle: fl
     if bank_gain:
         q = frames.bank(q, frames.signed_curvature(path, grid, up), bank_gain)
     along = OrientationTrack(grid, q, "slerp")
-    out["orientation"] = Channel(Along(along, motion), (4,), kind="orientation")
+    out["orientation"] = Channel(Along(along, motion), (4,), kind="orientation", path=path, path_motion=motion)
     return out
 
 

@@ -9,7 +9,7 @@ import numpy as np
 from ..color import ColorTrack
 from ..morph.track import ShapeTrack
 from ..rotation.track import OrientationTrack
-from ..scene.load import Scene
+from ..scene.compile import Scene
 from .figure import pyplot, save_png
 
 

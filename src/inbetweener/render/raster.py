@@ -20,6 +20,7 @@ import numpy as np
 from ..color import is_gradient, parse_color
 from ..errors import InputError
 from ..rotation.convert import to_matrix
+from ..scene.compile import is_card
 from . import camera as cam
 
 FONT = Path(__file__).parent / "fonts" / "DejaVuSans.ttf"
@@ -41,34 +42,34 @@ def _points(skia, pts):
     return [skia.Point(float(x), float(y)) for x, y in np.asarray(pts, dtype=float)]
 
 
-def shape_path(shape: dict, outline: np.ndarray | None = None):
-    """The skia.Path of a shape description in its local coordinates (None for text and groups)."""
+def shape_path(shape, outline: np.ndarray | None = None):
+    """The skia.Path of a shape (a :mod:`inbetweener.model.shapes` model) in its local coordinates
+    (None for text, images and groups)."""
     skia = _skia()
     p = skia.Path()
     if outline is not None:
         p.addPoly(_points(skia, outline), True)
         return p
-    kind = shape.get("kind", "rect")
+    kind = shape.kind
     if kind == "rect":
-        w, h = float(shape.get("width", 100)), float(shape.get("height", 100))
-        r = float(shape.get("radius", 0))
+        w, h, r = float(shape.width), float(shape.height), float(shape.radius)
         rect = skia.Rect.MakeXYWH(-w / 2, -h / 2, w, h)
         p.addRRect(skia.RRect.MakeRectXY(rect, r, r)) if r else p.addRect(rect)
     elif kind == "ellipse":
-        w, h = float(shape.get("width", 100)), float(shape.get("height", shape.get("width", 100)))
+        w = float(shape.width)
+        h = w if shape.height is None else float(shape.height)
         p.addOval(skia.Rect.MakeXYWH(-w / 2, -h / 2, w, h))
     elif kind in ("regular", "star"):
-        n = int(shape.get("sides", 5))
-        r = float(shape.get("radius", 50))
-        inner = float(shape.get("inner", r / 2)) if kind == "star" else r
+        n, r = int(shape.sides), float(shape.radius)
+        inner = (r / 2 if shape.inner is None else float(shape.inner)) if kind == "star" else r
         count = 2 * n if kind == "star" else n
         a = -np.pi / 2 + np.arange(count) * 2 * np.pi / count
         rad = np.where(np.arange(count) % 2 == 0, r, inner) if kind == "star" else np.full(count, r)
         p.addPoly(_points(skia, np.c_[rad * np.cos(a), rad * np.sin(a)]), True)
     elif kind == "polygon":
-        p.addPoly(_points(skia, shape["points"]), True)
+        p.addPoly(_points(skia, shape.points), True)
     elif kind == "path":
-        p = svg_path(shape["svg"])
+        p = svg_path(shape.svg)
     elif kind in ("text", "group", "image"):
         return None
     else:
@@ -135,21 +136,21 @@ def _cached(key_object, extra, make):
     return hit[1]
 
 
-def static_path(shape: dict):
+def static_path(shape):
     """shape_path of a shape without an animated outline, built once."""
     return _cached(shape, None, lambda: shape_path(shape))
 
 
 def frame_size(scene, scale: float = 1.0) -> tuple[int, int]:
     """Width and height in pixels of the scene's frames at ``scale``."""
-    return int(round(scene.canvas["width"] * scale)), int(round(scene.canvas["height"] * scale))
+    return int(round(scene.canvas.width * scale)), int(round(scene.canvas.height * scale))
 
 
 def _background(scene, scale: float) -> np.ndarray:
     """The canvas before anything is drawn, (H, W, 4) premultiplied RGBA, made once per size: a color,
     or for a list of colors a vertical gradient from the top down."""
     skia = _skia()
-    spec = scene.canvas.get("background", "#ffffff")
+    spec = scene.canvas.background
 
     def make():
         w, h = frame_size(scene, scale)
@@ -175,11 +176,12 @@ def _draw_image(canvas, obj, shape, t, opacity):
     from ..morph.imagetrack import load_image
 
     morph = obj.tracks.get("morph")
-    pixels = morph.frame(t) if morph is not None and hasattr(morph, "frame") else load_image(shape["src"])
+    pixels = morph.frame(t) if morph is not None and morph.kind == "image" else load_image(shape.src)
     rgba = np.ascontiguousarray((np.clip(pixels, 0, 1) * 255).round().astype(np.uint8))
     h, w = rgba.shape[:2]
     img = skia.Image.fromarray(rgba, colorType=skia.ColorType.kRGBA_8888_ColorType, alphaType=skia.AlphaType.kUnpremul_AlphaType)
-    dw, dh = float(shape.get("width", w)), float(shape.get("height", shape.get("width", w) * h / w))
+    dw = float(w if shape.width is None else shape.width)
+    dh = float(dw * h / w if shape.height is None else shape.height)
     paint = skia.Paint(AntiAlias=True, Alphaf=opacity)
     canvas.drawImageRect(img, skia.Rect.MakeXYWH(-dw / 2, -dh / 2, dw, dh), skia.SamplingOptions(skia.FilterMode.kLinear), paint)
 
@@ -187,11 +189,11 @@ def _draw_image(canvas, obj, shape, t, opacity):
 def _draw_text(canvas, shape, fill, opacity):
     """One line of text in the bundled font, its baseline's middle (or end) at the origin, centred on x height."""
     skia = _skia()
-    font = skia.Font(typeface(), float(shape.get("size", 24)))
+    font = skia.Font(typeface(), float(shape.size))
     font.setEdging(skia.Font.Edging.kAntiAlias)
-    text = str(shape["text"])
+    text = shape.text
     width = font.measureText(text)
-    x = {"left": 0.0, "center": -width / 2, "right": -width}[shape.get("align", "center")]
+    x = {"left": 0.0, "center": -width / 2, "right": -width}[shape.align]
     metrics = font.getMetrics()
     y = -(metrics.fAscent + metrics.fDescent) / 2  # vertically centred on the glyphs' extent
     canvas.drawString(text, x, y, font, _paint(fill, opacity))
@@ -208,7 +210,7 @@ class _Frame:
         if camera_values is not None:
             eye = np.asarray(camera_values["position"], dtype=float)
             V = cam.view_matrix(eye, camera_values["look_at"], camera_values["up"])
-            K = cam.intrinsics(float(camera_values["fov"]), scene.canvas["width"], scene.canvas["height"])
+            K = cam.intrinsics(float(camera_values["fov"]), scene.canvas.width, scene.canvas.height)
             self.camera = (K, V, eye)
 
     @staticmethod
@@ -222,21 +224,10 @@ class _Frame:
         return [_Frame(scene, float(t), {oid: {name: v[i] for name, v in d.items()} for oid, d in values.items()},
                        None if cams is None else {k: v[i] for k, v in cams.items()}) for i, t in enumerate(tt)]
 
-    def get(self, obj, name: str, default):
+    def get(self, obj, name: str):
+        """The property at this frame: its track's value, else the shape's static value."""
         props = self.props[obj.id]
-        return props[name] if name in props else obj.shape.get(name, default)
-
-
-def is_card(obj) -> bool:
-    """Planar objects in 3-D: a 3-D position (track or constant) or an orientation."""
-    if obj.shape is None:
-        return False
-    if "orientation" in obj.tracks or "orientation" in obj.shape:
-        return True
-    position = obj.tracks.get("position")
-    if position is not None:
-        return tuple(getattr(position, "value_shape", ())) == (3,)
-    return len(obj.shape.get("position", [0, 0])) == 3
+        return props[name] if name in props else getattr(obj.shape, name)
 
 
 def _draw_object(canvas, scene, frame: _Frame, obj, flat: bool = True, shade: float = 1.0, back: bool = False) -> None:
@@ -245,13 +236,13 @@ def _draw_object(canvas, scene, frame: _Frame, obj, flat: bool = True, shade: fl
     whether it is their back that faces the camera."""
     skia = _skia()
     shape = obj.shape
-    opacity = float(np.clip(frame.get(obj, "opacity", 1), 0, 1))
-    rotation = float(frame.get(obj, "rotation", 0))
-    sc = np.broadcast_to(np.asarray(frame.get(obj, "scale", 1), dtype=float), (2,))
-    anchor = np.asarray(frame.get(obj, "anchor", [0, 0]), dtype=float)
+    opacity = float(np.clip(frame.get(obj, "opacity"), 0, 1))
+    rotation = float(frame.get(obj, "rotation"))
+    sc = np.broadcast_to(np.asarray(frame.get(obj, "scale"), dtype=float), (2,))
+    anchor = np.asarray(frame.get(obj, "anchor"), dtype=float)
     canvas.save()
     if flat:
-        position = np.asarray(frame.get(obj, "position", [0, 0]), dtype=float)
+        position = np.asarray(frame.get(obj, "position"), dtype=float)
         canvas.translate(float(position[0]), float(position[1]))
     canvas.rotate(rotation)
     if flat:
@@ -262,21 +253,23 @@ def _draw_object(canvas, scene, frame: _Frame, obj, flat: bool = True, shade: fl
     if layered:  # the group fades as a whole: children composited together, then faded
         canvas.saveLayer(None, skia.Paint(Alphaf=opacity))
     own = 1.0 if layered else opacity
-    kind = shape.get("kind", "rect")
+    kind = shape.kind
     if kind == "image":
         _draw_image(canvas, obj, shape, frame.t, own)
     elif kind == "text":
-        _draw_text(canvas, shape, frame.get(obj, "fill", "#000000"), own)
+        _draw_text(canvas, shape, frame.get(obj, "fill"), own)
     elif kind != "group":
         path = _path_of(obj, frame)
-        fill = shape.get("back", frame.get(obj, "fill", "#3366cc")) if back else frame.get(obj, "fill", "#3366cc")
+        fill = frame.get(obj, "fill")
+        if back and shape.back is not None:
+            fill = shape.back
         if fill is not None:
             canvas.drawPath(path, _paint(fill, own, shade, Style=skia.Paint.kFill_Style))
-        stroke = frame.get(obj, "stroke", None)
-        width = float(frame.get(obj, "stroke_width", 0))
+        stroke = frame.get(obj, "stroke")
+        width = float(frame.get(obj, "stroke_width"))
         if stroke is not None and width > 0:
             canvas.drawPath(path, _paint(stroke, own, shade, Style=skia.Paint.kStroke_Style, StrokeWidth=width))
-    for child in sorted(children, key=lambda c: float(frame.get(c, "z", 0))):
+    for child in sorted(children, key=lambda c: float(frame.get(c, "z"))):
         _draw_object(canvas, scene, frame, child)
     if layered:
         canvas.restore()
@@ -303,21 +296,21 @@ def _card_transforms(frame: _Frame, cards: list) -> list:
     if frame.camera is None:
         raise InputError(f"object {cards[0].id!r} is a card in 3-D (a 3-D position or an orientation); the scene needs a 'camera'")
     K, V, eye = frame.camera
-    positions = np.array([np.asarray(frame.get(o, "position", [0, 0, 0]), dtype=float) for o in cards], dtype=object)
+    positions = np.array([np.asarray(_card_position(o, frame), dtype=float) for o in cards], dtype=object)
     bad = [o.id for o, p in zip(cards, positions) if np.shape(p) != (3,)]
     if bad:
         raise InputError(f"object {bad[0]!r}: a card's position must be [x, y, z]")
     positions = np.stack(list(positions)).astype(float)
-    quats = np.array([frame.props[o.id].get("orientation", o.shape.get("orientation", [1.0, 0, 0, 0])) for o in cards], dtype=float)
+    quats = np.array([[1.0, 0, 0, 0] if q is None else q for q in (frame.get(o, "orientation") for o in cards)], dtype=float)
     R = to_matrix(quats)
-    scales = np.array([np.broadcast_to(np.asarray(frame.get(o, "scale", 1), dtype=float), (2,)) for o in cards])
+    scales = np.array([np.broadcast_to(np.asarray(frame.get(o, "scale"), dtype=float), (2,)) for o in cards])
     H = cam.card_homography(K, V, eye, positions, R, scales)  # (C, 3, 3)
     corners = np.array([_corners(o, frame) for o in cards])  # (C, 4, 3): the outline's bounding box
     w = np.einsum("cij,ckj->cki", H, corners)[..., 2]
     depth = (positions - eye) @ V[2]
     to_camera = eye - positions
     facing = np.einsum("ci,ci->c", cam.card_normal(R), to_camera) / np.maximum(np.linalg.norm(to_camera, axis=1), 1e-12)
-    strength = np.array([float(o.shape.get("shade", 0)) for o in cards])
+    strength = np.array([float(o.shape.shade) for o in cards])
     shade = 1 - strength + strength * np.abs(facing)
     out = []
     for k in range(len(cards)):
@@ -327,6 +320,13 @@ def _card_transforms(frame: _Frame, cards: list) -> list:
         m = H[k] / H[k, 2, 2] if abs(H[k, 2, 2]) > 1e-12 else H[k]
         out.append((skia.Matrix.MakeAll(*m.ravel().tolist()), float(depth[k]), float(shade[k]), bool(facing[k] < 0)))
     return out
+
+
+def _card_position(obj, frame: _Frame):
+    """A card's position: its track's or its shape's; the origin of the world where neither gives one."""
+    if "position" in frame.props[obj.id] or "position" in obj.shape.model_fields_set:
+        return frame.get(obj, "position")
+    return (0.0, 0.0, 0.0)
 
 
 def _corners(obj, frame: _Frame) -> np.ndarray:
@@ -386,7 +386,7 @@ def _draw(scene, frame: _Frame, scale: float) -> np.ndarray:
     flat, cards = _cached(scene, "layers", lambda: _split_cards(scene))
     placed = [(tf, o) for tf, o in zip(_card_transforms(frame, cards), cards) if tf is not None]
     placed.sort(key=lambda item: -item[0][1])  # far to near
-    layers = [(float(frame.get(o, "z", 0)), 0, i, o) for i, o in enumerate(flat)]
+    layers = [(float(frame.get(o, "z")), 0, i, o) for i, o in enumerate(flat)]
     layers.append((0.0, 1, 0, None))  # the cards' layer, above flat objects of z = 0
     for z, _, _, obj in sorted(layers, key=lambda item: item[:3]):
         if obj is not None:

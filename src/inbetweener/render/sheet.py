@@ -16,7 +16,7 @@ def contact_sheet(scene, path: str | Path, frames: int = 8, columns: int = 4, wi
 
     times = scene.frame_times()
     picks = np.unique(np.round(np.linspace(0, len(times) - 1, frames)).astype(int))
-    scale = width / scene.canvas["width"]
+    scale = width / scene.canvas.width
     tiles = draw_frames(scene, times[picks], scale)
     h, w = tiles[0].shape[:2]
     skia = _skia()

@@ -13,6 +13,7 @@ from typing import Sequence
 import numpy as np
 
 from ..easing import easing as _easing
+from ..channels.protocol import check_order
 from ..errors import InputError
 from ..track import CYCLIC, Key, Track, extrapolation_pair, map_cyclic_time
 from . import convert
@@ -129,7 +130,13 @@ class OrientationTrack:
         if "linear" in self.extrapolation:
             self._end_omega = tuple(self._omega_inside(np.array([end]))[0] for end in (t[0], t[-1]))
 
-    def __call__(self, times) -> np.ndarray:
+    kind = "orientation"
+
+    def __call__(self, times, order: int = 0) -> np.ndarray:
+        """Unit quaternions (w, x, y, z) at ``times``, (..., 4); ``order=1``: the angular velocity, (..., 3)."""
+        check_order(self, order, 1)
+        if order == 1:
+            return self.angular_velocity(times)
         t = np.asarray(times, dtype=float)
         shape = t.shape
         t = t.reshape(-1)

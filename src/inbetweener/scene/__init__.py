@@ -1,7 +1,9 @@
-"""Scene files: objects with named tracks, loaded from JSON or YAML and baked to data."""
+"""Scene files: read into the scene model, compiled into channels, baked to data, written back."""
 
-from .bake import bake, to_csv, to_json
-from .load import Scene, SceneObject, build_track, load_scene, read_document
+from .bake import bake, bake_batch, to_csv, to_json
+from .compile import Scene, SceneObject, build_track, compile_scene
+from .io import dump, dumps, load_scene, parse_scene, read_document, save_scene
 from .schema import schema
 
-__all__ = ["Scene", "SceneObject", "bake", "build_track", "load_scene", "read_document", "schema", "to_csv", "to_json"]
+__all__ = ["Scene", "SceneObject", "bake", "bake_batch", "build_track", "compile_scene", "dump", "dumps", "load_scene",
+           "parse_scene", "read_document", "save_scene", "schema", "to_csv", "to_json"]

@@ -8,20 +8,23 @@ import json
 
 import numpy as np
 
-from ..color import ColorTrack
-from ..rotation.track import OrientationTrack
-from .load import Scene
+from .compile import Scene
 
 _COLOR_CHANNELS = ("r", "g", "b", "a")
+
+
+def bake_batch(scene: Scene, times) -> dict[str, dict[str, np.ndarray]]:
+    """Every channel of every object at ``times``: ``{id: {property: array (len(times), *value_shape)}}``,
+    each channel evaluated once for all the times."""
+    times = np.asarray(times, dtype=float).reshape(-1)
+    return {obj.id: {name: np.asarray(tr(times)) for name, tr in obj.tracks.items()} for obj in scene.objects}
 
 
 def bake(scene: Scene, times: np.ndarray) -> dict:
     """``{"times": [...], "objects": {id: {track: values}}}`` with values as nested lists."""
     times = np.asarray(times, dtype=float)
-    objects = {}
-    for obj in scene.objects:
-        objects[obj.id] = {name: np.asarray(tr(times)).tolist() for name, tr in obj.tracks.items()}
-    return {"times": times.tolist(), "objects": objects}
+    batch = bake_batch(scene, times)
+    return {"times": times.tolist(), "objects": {oid: {k: v.tolist() for k, v in d.items()} for oid, d in batch.items()}}
 
 
 def to_json(baked: dict) -> str:
@@ -40,8 +43,8 @@ def to_csv(baked: dict, scene: Scene) -> str:
                 columns.append((label, data))
                 continue
             flat = np.asarray(data, dtype=float).reshape(len(data), -1)
-            orientation = isinstance(track, OrientationTrack) or getattr(track, "kind", None) == "orientation"
-            names = _COLOR_CHANNELS if isinstance(track, ColorTrack) else "wxyz" if orientation else None
+            kind = getattr(track, "kind", None)
+            names = _COLOR_CHANNELS if kind == "color" else "wxyz" if kind == "orientation" else None
             for j in range(flat.shape[1]):
                 suffix = names[j] if names else str(j)
                 columns.append((f"{label}.{suffix}", flat[:, j].tolist()))

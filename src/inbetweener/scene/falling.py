@@ -18,7 +18,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..path import Path
-from .load import SCENE_VERSION
+from ..model import SCENE_VERSION
 
 KINDS = ("leaves", "petals")
 CAMERA_Z, FOV = 1000.0, 40.0

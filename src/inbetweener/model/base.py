@@ -1,0 +1,52 @@
+"""The base of every scene-model type: frozen, strict, unknown fields refused by name."""
+
+from __future__ import annotations
+
+from typing import Any, ClassVar
+
+from pydantic import BaseModel, ConfigDict, model_validator
+
+from ..errors import InputError
+from .fields import kind_of
+
+
+class Model(BaseModel):
+    """A frozen pydantic model whose fields are checked by the types of :mod:`.fields`.
+
+    Unknown fields are errors (they are usually typos) that list the valid ones; ``what``
+    describes the JSON object in the error for a value that is not an object.  Fields that a
+    subclass accepts beyond its own (a registered mode's) are named by :meth:`extra_fields`.
+    """
+
+    model_config = ConfigDict(frozen=True, extra="forbid", populate_by_name=True, validate_default=False,
+                              arbitrary_types_allowed=False, defer_build=True)
+    what: ClassVar[str] = "an object"
+
+    @classmethod
+    def field_names(cls) -> set[str]:
+        return {f.alias or name for name, f in cls.model_fields.items()} | set(cls.extra_fields())
+
+    @classmethod
+    def extra_fields(cls) -> dict:
+        return {}
+
+    @model_validator(mode="before")
+    @classmethod
+    def _known_fields(cls, data: Any) -> Any:
+        if isinstance(data, BaseModel):
+            return data
+        if not isinstance(data, dict):
+            raise InputError(f"expected {cls.what}, got {kind_of(data)}")
+        allowed = cls.field_names()
+        for k in data:
+            if k not in allowed:
+                raise InputError(f"unknown field {str(k)[:60]!r}; expected one of {', '.join(sorted(allowed))}", _key(k))
+        return data
+
+    def dump(self) -> dict:
+        """The fields as given (defaults left out), as JSON values: what the scene file says."""
+        return self.model_dump(mode="json", by_alias=True, exclude_unset=True)
+
+
+def _key(k) -> str:
+    return str(k)

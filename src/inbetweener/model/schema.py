@@ -1,0 +1,38 @@
+"""The scene file's JSON Schema (draft 2020-12), generated from the model: it cannot drift from
+the loader, since both are the same types."""
+
+from __future__ import annotations
+
+import json
+
+from .fields import ARRAY_MARK, NUMBER_ARRAY_SCHEMA
+
+
+def json_schema() -> dict:
+    """The schema as a dict; registered interpolation modes and their fields are included."""
+    from .scene import Scene
+
+    schema = Scene.model_json_schema(by_alias=True, ref_template="#/$defs/{model}")
+    schema.setdefault("$defs", {})["NumberArray"] = NUMBER_ARRAY_SCHEMA
+    schema = _resolve(schema)
+    return {
+        "$schema": "https://json-schema.org/draft/2020-12/schema",
+        "$id": "https://inbetweener.dev/scene-1.schema.json",
+        "title": "inbetweener scene (version 1)",
+        **{k: v for k, v in schema.items() if k != "title"},
+    }
+
+
+def schema_text() -> str:
+    """The schema as the shipped file holds it (sorted keys, two-space indent, a final newline)."""
+    return json.dumps(json_schema(), indent=2, sort_keys=True, ensure_ascii=False) + "\n"
+
+
+def _resolve(node):
+    if node == ARRAY_MARK:
+        return {"$ref": "#/$defs/NumberArray"}
+    if isinstance(node, dict):
+        return {k: _resolve(v) for k, v in node.items()}
+    if isinstance(node, list):
+        return [_resolve(v) for v in node]
+    return node

@@ -1,0 +1,342 @@
+"""Compiling a scene model into channels: every track becomes an object that evaluates arrays.
+
+:func:`compile_scene` takes a validated :class:`inbetweener.model.Scene` and returns a
+:class:`Scene` whose objects map property names to channels (:class:`~inbetweener.track.Track`,
+:class:`~inbetweener.color.ColorTrack`, :class:`~inbetweener.rotation.track.OrientationTrack`,
+shape and image morphs, path motion).  What the model's types cannot check (key times that
+must increase, an ease on a key no segment leaves, a card without a camera, a sprite that does
+not decode) is checked here, so that everything that can fail fails at load.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from functools import cached_property
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .. import model as m
+from ..errors import InputError
+
+
+@dataclass(frozen=True)
+class SceneObject:
+    """An animated object: an id, its channels by property name, and (to be drawn) a shape."""
+
+    id: str
+    tracks: dict[str, Any]
+    shape: m.Shape | None = None
+    parent: str | None = None  # the id of the group it moves with (its transform is relative to the parent's)
+
+
+@dataclass(frozen=True, eq=False)
+class Scene:
+    """A compiled scene: frame rate, duration, canvas, camera and objects with their channels.
+
+    ``model`` is the scene model it was compiled from (what :func:`inbetweener.dump` writes);
+    ``base`` the folder its asset paths are relative to.
+    """
+
+    fps: float
+    duration: float
+    objects: tuple[SceneObject, ...]
+    canvas: m.Canvas
+    camera: dict | None = None  # position, look_at, fov: constants or channels; up: a constant
+    model: m.Scene | None = field(default=None, repr=False)
+    source: str | None = None
+    base: str = "."
+
+    def children(self, parent: str | None) -> list[SceneObject]:
+        """The objects whose parent is ``parent`` (None: the top level), in file order."""
+        return self._children.get(parent, [])
+
+    @cached_property
+    def _children(self) -> dict:
+        out: dict = {}
+        for o in self.objects:
+            out.setdefault(o.parent, []).append(o)
+        return out
+
+    def frame_times(self, fps: float | None = None) -> np.ndarray:
+        """Times of frames 0, 1/fps, ..., duration (the last frame included when it falls on one)."""
+        fps = self.fps if fps is None else fps
+        n = int(math.floor(self.duration * fps + 1e-9)) + 1
+        return np.arange(n) / fps
+
+
+def _at(e: InputError, path: str) -> InputError:
+    return e if e.path.startswith(path) else e.at(path)
+
+
+def compile_scene(model: m.Scene, base: str | Path = ".", source: str | None = None) -> Scene:
+    """The channels of every object of ``model`` (asset paths relative to ``base``)."""
+    base = Path(base)
+    fps = model.frame_rate
+    duration = model.duration or (model.canvas.duration if model.canvas else None)
+    objects: list[SceneObject] = []
+    last_key = [0.0]
+    for i, o in enumerate(model.objects):
+        _object(o, f"objects[{i}]", None, base, float(duration or 1.0), objects, last_key)
+    if duration is None:
+        duration = max(last_key[0], 1.0 / fps)
+    canvas = model.canvas or m.Canvas()
+    camera = _camera(model.camera, base) if model.camera is not None else None
+    scene = Scene(float(fps), float(duration), tuple(objects), canvas, camera, model, source, str(base))
+    if camera is None:
+        for i, o in enumerate(model.objects):
+            obj = next(c for c in objects if c.id == o.id)
+            if is_card(obj):
+                raise InputError(f"object {o.id!r} is a card in 3-D (a 3-D position or an orientation); "
+                                 "the scene needs a 'camera'", f"objects[{i}]")
+    return scene
+
+
+def is_card(obj: SceneObject) -> bool:
+    """A planar object in 3-D (drawn through the camera): a 3-D position (track or constant) or an orientation."""
+    if obj.shape is None:
+        return False
+    if "orientation" in obj.tracks or obj.shape.orientation is not None:
+        return True
+    position = obj.tracks.get("position")
+    if position is not None:
+        return tuple(position.value_shape) == (3,)
+    return len(obj.shape.position) == 3
+
+
+def _object(o: m.SceneObject, path: str, parent: str | None, base: Path, scene_duration: float,
+            objects: list, last_key: list) -> None:
+    """Compile one object (and, depth first, its children) and append it to ``objects``."""
+    tracks = {}
+    for tname, spec in o.tracks.items():
+        tpath = f"{path}.tracks.{tname}"
+        try:
+            tracks[tname] = build_track(spec, base)
+        except InputError as e:
+            raise _at(e, tpath) from None
+        last_key[0] = max(last_key[0], float(tracks[tname].times[-1]))
+    if o.path is not None:
+        ppath = f"{path}.path"
+        try:
+            channels = build_path(o.path, scene_duration)
+        except InputError as e:
+            raise _at(e, ppath) from None
+        for cname in channels:
+            if cname in tracks:
+                raise InputError(f"the path makes '{cname}'; the object also has a '{cname}' track", f"{path}.tracks.{cname}")
+        tracks.update(channels)
+    shape = o.shape
+    if shape is None and o.children:
+        shape = m.shapes.Group(kind="group")
+    if shape is not None:
+        shape = _shape(shape, f"{path}.shape", tracks, base)
+    objects.append(SceneObject(o.id, tracks, shape, parent))
+    for j, child in enumerate(o.children):
+        _object(child, f"{path}.children[{j}]", o.id, base, scene_duration, objects, last_key)
+
+
+def _asset(name: str, where: str, base: Path) -> str:
+    """An asset path, relative to the scene file, that must exist."""
+    p = base / name
+    if not p.exists():
+        raise InputError(f"missing asset {str(p)!r}", where)
+    return str(p)
+
+
+def _shape(shape: m.Shape, path: str, tracks: dict, base: Path) -> m.Shape:
+    if shape.kind == "image":
+        if shape.src is None and "morph" not in tracks:
+            raise InputError("an image needs 'src' (or a 'morph' track)", f"{path}.src")
+        if shape.src is not None:
+            from ..morph.imagetrack import load_image
+
+            src = _asset(shape.src, f"{path}.src", base)
+            try:
+                load_image(src)  # read now: a broken file is reported here, not while drawing
+            except InputError as e:
+                raise InputError(e.message, f"{path}.src") from None
+            shape = shape.model_copy(update={"src": src})
+    if "morph" in tracks:
+        from ..morph.imagetrack import ImageMorphTrack
+        from ..morph.track import ShapeTrack
+
+        want, what = (ImageMorphTrack, "an 'image-morph' track") if shape.kind == "image" else (ShapeTrack, "a 'shape' track of outlines")
+        if not isinstance(tracks["morph"], want):
+            raise InputError(f"the 'morph' of a {shape.kind} must be {what}", path.rsplit(".", 1)[0] + ".tracks.morph")
+    return shape
+
+
+def _camera(c: m.Camera, base: Path) -> dict:
+    """The perspective camera: constants as arrays, animated fields as channels."""
+    out = {}
+    for key in ("position", "look_at", "fov", "up"):
+        v = getattr(c, key)
+        if isinstance(v, m.Model):
+            try:
+                out[key] = build_track(v, base)
+            except InputError as e:
+                raise _at(e, f"camera.{key}") from None
+        else:
+            out[key] = float(v) if key == "fov" else np.array(v, dtype=float)
+    return out
+
+
+# --------------------------------------------------------------------------- tracks
+def build_track(spec: m.Model, base: Path | None = None):
+    """One channel from a track model (``base``: the folder asset paths are relative to)."""
+    if isinstance(spec, m.ShapeTrack):
+        return build_shape_track(spec)
+    if isinstance(spec, m.ImageMorphTrack):
+        return build_image_morph_track(spec, base or Path("."))
+    if isinstance(spec, m.OrientationTrack):
+        return build_orientation_track(spec)
+    return build_value_track(spec)
+
+
+def _handle(h: m.Handle | None, path: str):
+    from ..track import Handle
+
+    if h is None:
+        return None
+    try:
+        return Handle(h.type, h.dt, h.dv)
+    except InputError as e:
+        raise e.at(path) from None
+
+
+def _key(k: m.Key, path: str, registered: dict):
+    from ..track import Key
+
+    left = right = None
+    if k.handles is not None:
+        left = _handle(k.handles.left, f"{path}.handles.left")
+        right = _handle(k.handles.right, f"{path}.handles.right")
+    builtin = {"tension", "continuity", "bias", "tangent", "in_tangent", "out_tangent", "control"}
+    given = k.__pydantic_extra__ or {}
+    extra = {n: given[n] for n in registered if n in given and n in builtin}
+    params = {n: given[n] for n in registered if n in given and n not in builtin}
+    return Key(k.t, k.v, interpolation=k.interpolation, ease=k.ease, left=left, right=right,
+               back=k.back, amplitude=k.amplitude, period=k.period, params=params, **extra)
+
+
+def build_value_track(spec: m.ValueTrack):
+    """A Track (numbers, vectors, angles) or a ColorTrack (when the keys are colors or a space is given)."""
+    from ..channels import registry
+    from ..color import ColorTrack, is_color
+    from ..track import Track
+
+    key_fields = registry.fields("key")
+    keys = [_key(k, f"keys[{i}]", key_fields) for i, k in enumerate(spec.keys)]
+    given = spec.__pydantic_extra__ or {}
+    named = {"alpha": "alpha", "tension": "tension", "continuity": "continuity", "bias": "bias",
+             "slopes": "slopes", "bspline": "bspline_fit", "smoothing": "smoothing"}
+    kwargs: dict[str, Any] = {named[n]: (tuple(v) if n == "slopes" else v) for n, v in given.items() if n in named}
+    params = {n: v for n, v in given.items() if n not in named}
+    ext = spec.extrapolation
+    kwargs.update(interpolation=spec.interpolation, ease=spec.ease, back=spec.back, amplitude=spec.amplitude,
+                  period=spec.period, params=params, wrap=spec.wrap, angle=spec.angle,
+                  extrapolation=ext if isinstance(ext, str) else (ext.before, ext.after))
+    if spec.space is not None or spec.hue is not None or is_color(spec.keys[0].v):
+        return ColorTrack(keys, space=spec.space or "srgb", hue=spec.hue or "shorter", **kwargs)
+    return Track(keys, **kwargs)
+
+
+def build_orientation_track(spec: m.OrientationTrack):
+    """An orientation track: keys as Euler angles, quaternions, matrices or axis–angle."""
+    from ..rotation.keys import key_quaternion, keyed_turn
+    from ..rotation.track import OrientationTrack
+
+    times, quats, turns = [], [], []
+    for i, k in enumerate(spec.keys):
+        times.append(float(k.t))
+        q, turn = key_quaternion(k.dump(), spec.order, spec.degrees, f"keys[{i}]")
+        quats.append(q)
+        turns.append(turn)
+    spins = np.full((max(len(times) - 1, 0), 3), np.nan)
+    for i in range(len(times) - 1):
+        v = keyed_turn(turns[i], turns[i + 1])
+        if v is not None:
+            spins[i] = v
+    eases = [k.ease if k.ease is not None else spec.ease for k in spec.keys]
+    ext = spec.extrapolation
+    given = spec.__pydantic_extra__ or {}
+    return OrientationTrack(
+        times, np.array(quats), spec.interpolation, eases=eases[:-1],
+        extrapolation=ext if isinstance(ext, str) else (ext.before, ext.after), spins=spins,
+        bspline_fit=given.get("bspline", "approximating"), euler_order=spec.order,
+        **{name: float(given[name]) for name in ("tension", "continuity", "bias") if name in given},
+    )
+
+
+def build_shape_track(spec: m.ShapeTrack):
+    """A shape track: keys are outlines (points or SVG path data), blended by ``method``."""
+    from ..morph.track import ShapeTrack
+    from ..path import Path as Curve
+
+    outlines = []
+    for i, k in enumerate(spec.keys):
+        try:
+            outlines.append(Curve.from_svg(k.svg).unit_speed(k.samples + 1)[:-1] if k.svg is not None else k.points)
+        except InputError as e:
+            raise e.at(f"keys[{i}].svg") from None
+    eases = [k.ease if k.ease is not None else spec.ease for k in spec.keys]
+    return ShapeTrack([k.t for k in spec.keys], outlines, spec.method, spec.match, eases[:-1])
+
+
+def build_image_morph_track(spec: m.ImageMorphTrack, base: Path):
+    """An image morph: ``images`` (files), ``method``, and a value track 0 -> n-1 as ``keys``."""
+    from ..morph.imagetrack import ImageMorphTrack
+
+    files = [_asset(p, f"images[{i}]", base) for i, p in enumerate(spec.images)]
+    value = build_value_track(m.ValueTrack(keys=spec.keys, interpolation=spec.interpolation, ease=spec.ease,
+                                           extrapolation=spec.extrapolation))
+    return ImageMorphTrack(value, files, spec.method, spec.lines, spec.points)
+
+
+def build_path(spec: m.PathSpec, duration: float = 1.0) -> dict:
+    """The channels (position, rotation or orientation) of an object moving along a path.
+
+    Without a speed curve the object travels the whole path at constant speed over ``duration``
+    (the scene's); a preset without its own duration uses it too.
+    """
+    from ..path import Path as Curve
+    from ..path.motion import path_channels
+    from ..path.speed import PathMotion, Scaled, integrate_velocity, preset
+
+    try:
+        if spec.svg is not None:
+            curve = Curve.from_svg(spec.svg)
+        elif spec.curve == "polyline":
+            curve = Curve.polyline(spec.points)
+        elif spec.curve == "catmull-rom":
+            curve = Curve.catmull_rom(spec.points, spec.alpha)
+        elif spec.curve == "bspline":
+            curve = Curve.bspline(spec.points)
+        else:
+            curve = Curve.bezier(spec.points, 3 if spec.curve == "bezier" else 2)
+    except InputError as e:
+        raise e.at("svg" if spec.svg is not None else "points") from None
+    curve = curve.with_tolerance(1e-9)  # far below a pixel
+    if spec.velocity is not None:
+        try:
+            vtrack = build_value_track(spec.velocity)
+        except InputError as e:
+            raise _at(e, "velocity") from None
+        speed = integrate_velocity(vtrack, float(vtrack.times[0]))
+    elif spec.speed is None or isinstance(spec.speed, m.SpeedPreset):
+        sp = spec.speed or m.SpeedPreset(preset="linear")
+        try:
+            prog = preset(sp.preset, sp.duration or duration, sp.profile, float(sp.accel))
+        except InputError as e:
+            raise e.at("speed") from None
+        total = curve.length if spec.progress == "distance" else (curve.domain[1] if spec.progress == "parameter" else 1.0)
+        speed = Scaled(prog, total)
+    else:
+        try:
+            speed = build_value_track(spec.speed)
+        except InputError as e:
+            raise _at(e, "speed") from None
+    motion = PathMotion(curve, speed, spec.progress, spec.outside)
+    return path_channels(curve, motion, spec.orient, float(spec.offset_angle), tuple(spec.up), float(spec.bank))

@@ -1,0 +1,104 @@
+"""The scene file's I/O: JSON or YAML in, a compiled scene out; a scene model back to a file.
+
+Reading is parse -> model (every type and field checked, errors located as
+``scene.json: objects[0].tracks.y.keys[1].ease: <what was expected>``) -> channels.  Writing is the
+mirror: ``dump(scene)`` is the document as the user wrote it (defaults left out, values in their
+own form), and ``save_scene`` writes it atomically as JSON or YAML by the file's suffix.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any, Mapping
+
+from ..errors import InputError
+from .compile import Scene, compile_scene
+
+YAML_SUFFIXES = (".yaml", ".yml")
+
+
+def read_document(path: str | Path) -> Any:
+    """Parse a JSON or YAML file; syntax errors become one-line InputErrors with line and column."""
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise InputError("no such file", file=str(path)) from None
+    except (OSError, UnicodeDecodeError) as e:
+        raise InputError(f"cannot read the file: {e}", file=str(path)) from None
+    if p.suffix.lower() in YAML_SUFFIXES:
+        import yaml
+
+        try:
+            return yaml.load(text, Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))
+        except yaml.YAMLError as e:
+            mark = getattr(e, "problem_mark", None)
+            where = f"line {mark.line + 1} column {mark.column + 1}: " if mark else ""
+            problem = getattr(e, "problem", None) or str(e).splitlines()[0]
+            raise InputError(f"{where}YAML syntax error: {problem}", file=str(path)) from None
+    try:
+        return json.loads(text, parse_constant=_reject_constant)
+    except json.JSONDecodeError as e:
+        raise InputError(f"line {e.lineno} column {e.colno}: JSON syntax error: {e.msg}", file=str(path)) from None
+    except InputError as e:
+        raise e.at(file=str(path)) from None
+
+
+def _reject_constant(name: str):
+    raise InputError(f"{name} is not a valid number (values must be finite)")
+
+
+def parse_scene(doc: Any, file: str | None = None):
+    """A document (a parsed scene file) as a :class:`inbetweener.model.Scene`, or a located error."""
+    from ..model import Scene as SceneModel
+    from ..model.errors import first_error
+
+    try:
+        return SceneModel.model_validate(doc)
+    except InputError as e:
+        raise e.at(file=file) from None
+    except ValueError as e:  # pydantic's ValidationError
+        raise first_error(e, file) from None
+
+
+def load_scene(source: str | Path | Mapping | Any) -> Scene:
+    """Load a scene from a file path, an already-parsed mapping or a scene model."""
+    from ..model import Scene as SceneModel
+
+    if isinstance(source, SceneModel):
+        model, name, base = source, None, "."
+    elif isinstance(source, Mapping):
+        model, name, base = parse_scene(dict(source)), None, "."
+    else:
+        name = str(source)
+        model, base = parse_scene(read_document(source), name), str(Path(name).parent)
+    try:
+        return compile_scene(model, base, name)
+    except InputError as e:
+        raise e.at(file=name) from None
+
+
+def dump(scene) -> dict:
+    """The scene file's document of a scene (a model or a compiled scene): values as written."""
+    model = getattr(scene, "model", scene)
+    if model is None:
+        raise InputError("this scene was not compiled from a model, so it has no document to write")
+    return model.dump()
+
+
+def dumps(scene, fmt: str = "json") -> str:
+    """The text of the scene file: JSON with two-space indents, or YAML, ending in a newline."""
+    doc = dump(scene)
+    if fmt == "yaml":
+        import yaml
+
+        return yaml.safe_dump(doc, sort_keys=False, allow_unicode=True, width=120)
+    return json.dumps(doc, indent=2, ensure_ascii=False) + "\n"
+
+
+def save_scene(scene, path: str | Path) -> None:
+    """Write ``scene`` to ``path`` atomically, as YAML for ``.yaml``/``.yml`` and JSON otherwise."""
+    from ..fileio import write_atomic
+
+    write_atomic(path, dumps(scene, "yaml" if Path(path).suffix.lower() in YAML_SUFFIXES else "json"))
