@@ -8,12 +8,26 @@ array([2.5, 5. ])
 from .errors import InputError
 from .track import Handle, Key, Track, inbetweens
 
-__all__ = ["InputError", "Handle", "Key", "Track", "inbetweens", "load_scene"]
+__all__ = ["InputError", "Handle", "Key", "Track", "inbetweens", "load_scene", "dump", "save_scene"]
 __version__ = "0.1.0"
 
 
-def load_scene(source, **kwargs):
-    """Load a scene file (see :func:`inbetweener.scene.load_scene`)."""
+def load_scene(source, base=None):
+    """Load a scene: a file path (JSON or YAML), a parsed mapping or a scene model (see :mod:`inbetweener.scene`)."""
     from .scene import load_scene as _load
 
-    return _load(source, **kwargs)
+    return _load(source, base)
+
+
+def dump(scene) -> dict:
+    """The scene file's document of a scene (a model or a loaded scene), values as written."""
+    from .scene import dump as _dump
+
+    return _dump(scene)
+
+
+def save_scene(scene, path) -> None:
+    """Write a scene to ``path`` atomically, JSON or YAML by the suffix."""
+    from .scene import save_scene as _save
+
+    _save(scene, path)

@@ -355,9 +355,9 @@ def _cmd_track(args) -> int:
 
 
 def _cmd_schema(args) -> int:
-    from .scene import schema
+    from .model.schema import schema_text
 
-    print(json.dumps(schema(), indent=2))
+    sys.stdout.write(schema_text())
     return 0
 
 

@@ -22,6 +22,7 @@ from typing import Any, Sequence
 import numpy as np
 
 from .channels.protocol import check_order
+from .colornames import NAMED_COLORS
 from .errors import InputError
 from .track import Key, Track
 
@@ -55,6 +56,8 @@ def parse_color(value: Any) -> np.ndarray:
     """One color -> sRGB RGBA floats (4,), not clipped (CSS allows out-of-range rgb())."""
     if isinstance(value, str):
         text = value.strip().lower()
+        if text in NAMED_COLORS:
+            text = "#" + NAMED_COLORS[text]
         if text.startswith("#"):
             h = text[1:]
             if not re.fullmatch(r"[0-9a-f]+", h) or len(h) not in (3, 4, 6, 8):
@@ -65,7 +68,7 @@ def parse_color(value: Any) -> np.ndarray:
             return np.array(rgba + [1.0] * (4 - len(rgba)))
         m = re.fullmatch(r"(rgba?|hsla?)\((.*)\)", text)
         if not m:
-            raise InputError(f"malformed color {value!r}: expected #hex, rgb(), hsl() or a list of 3 or 4 numbers")
+            raise InputError(f"malformed color {value!r}: expected #hex, rgb(), hsl(), a CSS color name or a list of 3 or 4 numbers")
         fn, body = m.group(1), m.group(2).strip()
         if "/" in body:
             main, alpha_tok = (s.strip() for s in body.split("/", 1))

@@ -270,7 +270,8 @@ class Track:
         """A track-level field of the interpolation modes (``alpha``, ``slopes``, a registered mode's own)."""
         if name in self._params:
             return self._params[name]
-        return registry.fields("track")[name][1]
+        fields = {**registry.fields("key"), **registry.fields("track")}  # a per-key field's default stands for the track's
+        return fields[name][1]
 
     def per_key(self, name: str) -> np.ndarray:
         """A per-key number (n,): the key's own value, else the track's."""

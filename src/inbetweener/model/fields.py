@@ -11,7 +11,7 @@ from __future__ import annotations
 import math
 from typing import Annotated, Any
 
-from pydantic import PlainValidator, WithJsonSchema
+from pydantic import PlainSerializer, PlainValidator, WithJsonSchema
 
 from ..errors import InputError
 
@@ -142,16 +142,17 @@ def check_svg(x: Any) -> str:
 
 
 _NUMBER = {"type": "number"}
+_AS_GIVEN = PlainSerializer(lambda x: x)  # written back as read: an int stays an int
 # a nested list of numbers refers to itself; pydantic cannot hold such a reference in a field's
 # schema, so fields carry this marker and the schema generator swaps it for the reference
 ARRAY_MARK = {"x-inbetweener": "NumberArray"}
 _VALUE_ARRAY = {"type": "array", "minItems": 1, "items": {"anyOf": [_NUMBER, ARRAY_MARK]}}
 _COLOR = {"anyOf": [{"type": "string"}, {"type": "array", "items": _NUMBER, "minItems": 3, "maxItems": 4}]}
 
-Number = Annotated[float, PlainValidator(check_number), WithJsonSchema(_NUMBER)]
-PositiveNumber = Annotated[float, PlainValidator(_positive), WithJsonSchema({"type": "number", "exclusiveMinimum": 0})]
-UnitNumber = Annotated[float, PlainValidator(_unit), WithJsonSchema({"type": "number", "minimum": 0, "maximum": 1})]
-WholeNumber = Annotated[int, PlainValidator(_whole), WithJsonSchema({"type": "integer"})]
+Number = Annotated[float, PlainValidator(check_number), _AS_GIVEN, WithJsonSchema(_NUMBER)]
+PositiveNumber = Annotated[float, PlainValidator(_positive), _AS_GIVEN, WithJsonSchema({"type": "number", "exclusiveMinimum": 0})]
+UnitNumber = Annotated[float, PlainValidator(_unit), _AS_GIVEN, WithJsonSchema({"type": "number", "minimum": 0, "maximum": 1})]
+WholeNumber = Annotated[int, PlainValidator(_whole), _AS_GIVEN, WithJsonSchema({"type": "integer"})]
 Text = Annotated[str, PlainValidator(check_string), WithJsonSchema({"type": "string", "maxLength": MAX_STRING})]
 Value = Annotated[Any, PlainValidator(check_value), WithJsonSchema(
     {"anyOf": [_NUMBER, {"type": "string"}, {"type": "boolean"}, ARRAY_MARK]})]

@@ -27,6 +27,7 @@ FIXED_LENGTHS = {"euler": 3, "axis": 3, "quat": 4, "orientation": 4, "up": 3, "l
 # the properties a drawn object has, by kind: these are the track names the renderer reads
 PLACEMENT = ("position", "rotation", "scale", "anchor", "opacity", "z", "orientation")
 PAINT = ("fill", "stroke", "stroke_width")
+PAINT_COLORS = ("fill", "stroke")
 OUTLINE = ("outline", "morph")
 
 
@@ -35,6 +36,7 @@ class Shape(Model):
 
     what: ClassVar[str] = "a shape object with 'kind'"
     properties: ClassVar[tuple[str, ...]] = PLACEMENT + PAINT + OUTLINE
+    kind: str = "rect"  # each kind narrows it (here first, so that files write it first)
     fill: Color | None = "#3366cc"
     stroke: Color | None = None
     stroke_width: Number = 0

@@ -186,6 +186,8 @@ EulerAngles = Annotated[list[Number], Field(min_length=3, max_length=3)]
 class OrientationKey(Model):
     """One orientation key: exactly one of Euler angles, a quaternion (w, x, y, z), a matrix, or axis + angle."""
 
+    model_config = {**Model.model_config, "json_schema_extra": {
+        "oneOf": [{"required": [f]} for f in ORIENTATION_FORMS], "dependentRequired": {"axis": ["angle"]}}}
     what: ClassVar[str] = "a key object with 't' and one of euler, quat, matrix, axis"
     t: Number
     euler: EulerAngles | None = None

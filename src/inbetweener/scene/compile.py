@@ -113,7 +113,7 @@ def _object(o: m.SceneObject, path: str, parent: str | None, base: Path, scene_d
     for tname, spec in o.tracks.items():
         tpath = f"{path}.tracks.{tname}"
         try:
-            tracks[tname] = build_track(spec, base)
+            tracks[tname] = build_track(spec, base, color=o.shape is not None and tname in m.shapes.PAINT_COLORS)
         except InputError as e:
             raise _at(e, tpath) from None
         last_key[0] = max(last_key[0], float(tracks[tname].times[-1]))
@@ -184,15 +184,16 @@ def _camera(c: m.Camera, base: Path) -> dict:
 
 
 # --------------------------------------------------------------------------- tracks
-def build_track(spec: m.Model, base: Path | None = None):
-    """One channel from a track model (``base``: the folder asset paths are relative to)."""
+def build_track(spec: m.Model, base: Path | None = None, color: bool = False):
+    """One channel from a track model (``base``: the folder asset paths are relative to; ``color``:
+    the property is a color, whatever form its keys take)."""
     if isinstance(spec, m.ShapeTrack):
         return build_shape_track(spec)
     if isinstance(spec, m.ImageMorphTrack):
         return build_image_morph_track(spec, base or Path("."))
     if isinstance(spec, m.OrientationTrack):
         return build_orientation_track(spec)
-    return build_value_track(spec)
+    return build_value_track(spec, color)
 
 
 def _handle(h: m.Handle | None, path: str):
@@ -221,8 +222,9 @@ def _key(k: m.Key, path: str, registered: dict):
                back=k.back, amplitude=k.amplitude, period=k.period, params=params, **extra)
 
 
-def build_value_track(spec: m.ValueTrack):
-    """A Track (numbers, vectors, angles) or a ColorTrack (when the keys are colors or a space is given)."""
+def build_value_track(spec: m.ValueTrack, color: bool = False):
+    """A Track (numbers, vectors, angles) or a ColorTrack (for a color property, or when a key is a
+    color string or a color space is given)."""
     from ..channels import registry
     from ..color import ColorTrack, is_color
     from ..track import Track
@@ -238,7 +240,7 @@ def build_value_track(spec: m.ValueTrack):
     kwargs.update(interpolation=spec.interpolation, ease=spec.ease, back=spec.back, amplitude=spec.amplitude,
                   period=spec.period, params=params, wrap=spec.wrap, angle=spec.angle,
                   extrapolation=ext if isinstance(ext, str) else (ext.before, ext.after))
-    if spec.space is not None or spec.hue is not None or is_color(spec.keys[0].v):
+    if color or spec.space is not None or spec.hue is not None or any(is_color(k.v) for k in spec.keys):
         return ColorTrack(keys, space=spec.space or "srgb", hue=spec.hue or "shorter", **kwargs)
     return Track(keys, **kwargs)
 

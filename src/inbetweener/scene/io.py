@@ -62,14 +62,15 @@ def parse_scene(doc: Any, file: str | None = None):
         raise first_error(e, file) from None
 
 
-def load_scene(source: str | Path | Mapping | Any) -> Scene:
-    """Load a scene from a file path, an already-parsed mapping or a scene model."""
+def load_scene(source: str | Path | Mapping | Any, base: str | Path | None = None) -> Scene:
+    """Load a scene from a file path, an already-parsed mapping or a scene model; asset paths are
+    relative to ``base`` (default: the file's folder, or the working folder for a mapping or model)."""
     from ..model import Scene as SceneModel
 
     if isinstance(source, SceneModel):
-        model, name, base = source, None, "."
+        model, name, base = source, None, base or "."
     elif isinstance(source, Mapping):
-        model, name, base = parse_scene(dict(source)), None, "."
+        model, name, base = parse_scene(dict(source)), None, base or "."
     else:
         name = str(source)
         model, base = parse_scene(read_document(source), name), str(Path(name).parent)

@@ -1,13 +1,20 @@
-"""The JSON Schema of scene files, shipped as package data."""
+"""The scene file's JSON Schema: generated from the model (:mod:`inbetweener.model.schema`) and
+shipped as ``scene.schema.json`` for editors and other tools (a test keeps the two the same)."""
 
 from __future__ import annotations
 
-import json
-from functools import cache
 from importlib import resources
 
+SHIPPED = "scene.schema.json"
 
-@cache
+
 def schema() -> dict:
-    """The scene-file JSON Schema (draft 2020-12) as a dict."""
-    return json.loads(resources.files(__package__).joinpath("scene.schema.json").read_text(encoding="utf-8"))
+    """The scene-file JSON Schema (draft 2020-12), with every registered interpolation mode."""
+    from ..model.schema import json_schema
+
+    return json_schema()
+
+
+def shipped_schema_text() -> str:
+    """The text of the schema file shipped in the package."""
+    return resources.files(__package__).joinpath(SHIPPED).read_text(encoding="utf-8")
