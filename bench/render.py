@@ -41,7 +41,7 @@ def main(rounds: int = 3) -> None:
     scene = load_scene(doc)
     times = [float(t) for t in scene.frame_times()]
     n = len(times)
-    print(f"falling leaves, {len(doc['objects'])} cards, 1280x720, {n} frames ({os.cpu_count()} cores), "
+    print(f"falling leaves, {len(doc.objects)} cards, 1280x720, {n} frames ({os.cpu_count()} cores), "
           f"best of {rounds} rounds, the cases taken in turn")
     frames = list(_frames(scene, times, 1, 1.0))
     rgb = [f[..., :3].copy() for f in frames]

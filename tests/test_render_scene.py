@@ -273,11 +273,11 @@ def test_the_leaves_tumble_without_flips_or_jumps():
 def test_a_leaf_reaches_each_path_key_on_time_and_slows_there():
     from inbetweener.scene.falling import falling_scene
 
-    doc = falling_scene("leaves", count=5)
-    scene = load_scene(doc)
-    for raw, obj in zip(doc["objects"], scene.objects[::2]):  # every leaf is followed by its vein
-        points = np.array(raw["path"]["points"])
-        key_times = np.array([k["t"] for k in raw["path"]["speed"]["keys"]])
+    model = falling_scene("leaves", count=5)
+    scene = load_scene(model)
+    for leaf, obj in zip(model.objects, scene.objects[::2]):  # every leaf is followed by its vein
+        points = np.array(leaf.path.points)
+        key_times = np.array([k.t for k in leaf.path.speed.keys])
         np.testing.assert_allclose(obj.tracks["position"](key_times), points, atol=0.01)  # keys are rounded in the file
         dt = 1e-3
         speed = lambda t: np.linalg.norm(obj.tracks["position"](t + dt) - obj.tracks["position"](t - dt), axis=-1) / (2 * dt)

@@ -378,14 +378,14 @@ def _cmd_demo(args) -> int:
         return 0
     from .render.sheet import contact_sheet
     from .render.video import render
-    from .scene import load_scene
+    from .scene import load_scene, save_scene
     from .scene.falling import falling_scene
 
-    doc = falling_scene(args.which, count=args.count, seed=args.seed, duration=args.duration)
+    model = falling_scene(args.which, count=args.count, seed=args.seed, duration=args.duration)
     if args.save_scene:
-        write_atomic(args.save_scene, json.dumps(doc, indent=1) + "\n")
+        save_scene(model, args.save_scene)
         print(f"wrote the scene to {args.save_scene}")
-    scene = load_scene(doc)
+    scene = load_scene(model)
     output = args.output or f"{args.which}.mp4"
     n = render(scene, output, workers=args.workers or os.cpu_count() or 1, scale=args.scale, motion_blur=args.motion_blur)
     print(f"wrote {n} frame(s) to {output}")

@@ -200,34 +200,36 @@ def _draw_text(canvas, shape, fill, opacity):
 
 
 class _Frame:
-    """The properties of every object at one time, and the camera if there is one."""
+    """Frame ``i`` of a batch: the baked arrays of every property (see
+    :func:`inbetweener.scene.bake_batch`), read at row i, and the camera if there is one."""
 
-    def __init__(self, scene, t: float, props: dict, camera_values: dict | None):
-        self.t = t
-        self.props = props
+    def __init__(self, scene, t: float, batch: dict, i: int, camera: dict | None):
+        self.t, self.batch, self.i = t, batch, i
         self.paths: dict = {}  # skia paths by object id, see _path_of
         self.camera = None
-        if camera_values is not None:
-            eye = np.asarray(camera_values["position"], dtype=float)
-            V = cam.view_matrix(eye, camera_values["look_at"], camera_values["up"])
-            K = cam.intrinsics(float(camera_values["fov"]), scene.canvas.width, scene.canvas.height)
+        if camera is not None:
+            eye = camera["position"][i]
+            V = cam.view_matrix(eye, camera["look_at"][i], camera["up"][i])
+            K = cam.intrinsics(float(camera["fov"][i]), scene.canvas.width, scene.canvas.height)
             self.camera = (K, V, eye)
 
     @staticmethod
     def at(scene, times) -> list[_Frame]:
-        """Frames at many times, every track evaluated once over all of them (array in, array out)."""
+        """Frames at many times, every channel evaluated once over all of them (array in, array out)."""
+        from ..scene.bake import bake_batch, bake_camera
+
         tt = np.asarray(times, dtype=float)
-        values = {o.id: {name: tr(tt) for name, tr in o.tracks.items()} for o in scene.objects}
-        cams = None
-        if scene.camera is not None:
-            cams = {k: (v(tt) if callable(v) else np.broadcast_to(v, tt.shape + np.shape(v))) for k, v in scene.camera.items()}
-        return [_Frame(scene, float(t), {oid: {name: v[i] for name, v in d.items()} for oid, d in values.items()},
-                       None if cams is None else {k: v[i] for k, v in cams.items()}) for i, t in enumerate(tt)]
+        batch = bake_batch(scene, tt)
+        camera = bake_camera(scene, tt)
+        return [_Frame(scene, float(t), batch, i, camera) for i, t in enumerate(tt)]
+
+    def has(self, obj, name: str) -> bool:
+        return name in self.batch[obj.id]
 
     def get(self, obj, name: str):
-        """The property at this frame: its track's value, else the shape's static value."""
-        props = self.props[obj.id]
-        return props[name] if name in props else getattr(obj.shape, name)
+        """The property at this frame: its channel's value, else the shape's static value."""
+        values = self.batch[obj.id].get(name)
+        return values[self.i] if values is not None else getattr(obj.shape, name)
 
 
 def _draw_object(canvas, scene, frame: _Frame, obj, flat: bool = True, shade: float = 1.0, back: bool = False) -> None:
@@ -281,8 +283,8 @@ def _path_of(obj, frame: _Frame):
     ``morph``, the same thing by the morph's name), else its static shape, built once.  Paths are
     kept for the frame too, since cards ask for their bounds before they are drawn."""
     if obj.id not in frame.paths:
-        props = frame.props[obj.id]
-        value = props.get("outline", props.get("morph"))
+        name = "outline" if frame.has(obj, "outline") else "morph"
+        value = frame.get(obj, name) if frame.has(obj, name) else None
         frame.paths[obj.id] = shape_path(obj.shape, value) if value is not None and np.ndim(value) == 2 else static_path(obj.shape)
     return frame.paths[obj.id]
 
@@ -324,7 +326,7 @@ def _card_transforms(frame: _Frame, cards: list) -> list:
 
 def _card_position(obj, frame: _Frame):
     """A card's position: its track's or its shape's; the origin of the world where neither gives one."""
-    if "position" in frame.props[obj.id] or "position" in obj.shape.model_fields_set:
+    if frame.has(obj, "position") or "position" in obj.shape.model_fields_set:
         return frame.get(obj, "position")
     return (0.0, 0.0, 0.0)
 

@@ -20,6 +20,15 @@ def bake_batch(scene: Scene, times) -> dict[str, dict[str, np.ndarray]]:
     return {obj.id: {name: np.asarray(tr(times)) for name, tr in obj.tracks.items()} for obj in scene.objects}
 
 
+def bake_camera(scene: Scene, times) -> dict[str, np.ndarray] | None:
+    """The camera's position, look_at, up and fov at ``times`` as arrays (len(times), ...), or None."""
+    if scene.camera is None:
+        return None
+    times = np.asarray(times, dtype=float).reshape(-1)
+    return {k: np.asarray(v(times)) if callable(v) else np.broadcast_to(v, times.shape + np.shape(v))
+            for k, v in scene.camera.items()}
+
+
 def bake(scene: Scene, times: np.ndarray) -> dict:
     """``{"times": [...], "objects": {id: {track: values}}}`` with values as nested lists."""
     times = np.asarray(times, dtype=float)

@@ -1,4 +1,4 @@
-"""The chapter's worked project: falling leaves and petals, as a generated scene document.
+"""The chapter's worked project: falling leaves and petals, as a generated scene model.
 
 Each leaf (or petal) is a card in 3-D.  Its position is a keyframed path, a centripetal
 Catmull-Rom through keys that swing left and right as it falls, travelled along by a speed curve
@@ -17,8 +17,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..path import Path
+from .. import model as m
 from ..model import SCENE_VERSION
+from ..path import Path
 
 KINDS = ("leaves", "petals")
 CAMERA_Z, FOV = 1000.0, 40.0
@@ -67,14 +68,14 @@ def petal_outline(size: float, n: int = 48) -> np.ndarray:
     return np.c_[x, y] * size
 
 
-def swing_speed(points: np.ndarray, times: np.ndarray, slow: float = 0.45) -> list[dict]:
+def swing_speed(points: np.ndarray, times: np.ndarray, slow: float = 0.45) -> list[m.Key]:
     """Speed-curve keys (progress 0 -> 1 by arc length) reaching each path key at its time, with the
     speed there ``slow`` times the mean of the two segments beside it (monotone: 0 < slow < 3)."""
     path = Path.catmull_rom(points, 0.5)
     s = path.arc_length(np.arange(len(points), dtype=float)) / path.length
     secant = np.gradient(s, times)  # central differences inside, one-sided at the ends
-    return [{"t": round(float(t), 4), "v": round(float(v), 6), "tangent": round(float(slow * m), 6)}
-            for t, v, m in zip(times, s, secant)]
+    return [m.Key(t=round(float(t), 4), v=round(float(v), 6), tangent=round(float(slow * d), 6))
+            for t, v, d in zip(times, s, secant)]
 
 
 def _mix(hex_color: str, toward: float, amount: float) -> str:
@@ -86,8 +87,8 @@ def _mix(hex_color: str, toward: float, amount: float) -> str:
 
 # --------------------------------------------------------------------------- the scene
 def falling_scene(kind: str = "leaves", count: int | None = None, seed: int = 7, width: int = 1280, height: int = 720,
-                  fps: float = 30.0, duration: float = 6.0) -> dict:
-    """A scene document (the scene-file format) of ``count`` leaves or petals drifting down."""
+                  fps: float = 30.0, duration: float = 6.0) -> m.Scene:
+    """A scene of ``count`` leaves or petals drifting down (``inbetweener.dump`` gives its file)."""
     if kind not in KINDS:
         raise ValueError(f"unknown demo {kind!r}; expected one of {', '.join(KINDS)}")
     style = _STYLE[kind]
@@ -121,29 +122,28 @@ def falling_scene(kind: str = "leaves", count: int | None = None, seed: int = 7,
         color = style["colors"][int(rng.integers(len(style["colors"])))]
         if kind == "leaves":
             outline = leaf_outline(int(rng.integers(4)), size)
-            vein = {"id": f"vein{i}", "shape": {"kind": "path", "svg": f"M0,{0.5 * size:.2f} L0,{-0.42 * size:.2f}",
-                                                "fill": None, "stroke": _mix(color, 0, 0.45),
-                                                "stroke_width": max(1.0, size / 40)}}
+            vein = m.SceneObject(id=f"vein{i}", shape=m.shapes.PathShape(
+                kind="path", svg=f"M0,{0.5 * size:.2f} L0,{-0.42 * size:.2f}", fill=None, stroke=_mix(color, 0, 0.45),
+                stroke_width=max(1.0, size / 40)))
             children = [vein]
         else:
             outline = petal_outline(size)
             children = []
-        objects.append({
-            "id": f"{kind[:-1] if kind == 'petals' else 'leaf'}{i}",
-            "shape": {"kind": "polygon", "points": _round(outline, 2), "fill": color, "back": _mix(color, 255, 0.35),
-                      "shade": style["shade"]},
-            "path": {"points": _round(points, 2), "curve": "catmull-rom", "alpha": 0.5, "progress": "normalized",
-                     "speed": {"interpolation": "hermite", "keys": swing_speed(np.round(points, 2), times)}},
-            "tracks": {"orientation": {"interpolation": "squad", "order": "YXZ", "keys": [
-                {"t": round(float(t), 4), "euler": _round([yw, pt, rl], 1)} for t, yw, pt, rl in zip(times, yaw, pitch, roll)]}},
+        objects.append(m.SceneObject(
+            id=f"{kind[:-1] if kind == 'petals' else 'leaf'}{i}",
+            shape=m.shapes.Polygon(kind="polygon", points=_round(outline, 2), fill=color, back=_mix(color, 255, 0.35),
+                                   shade=style["shade"]),
+            path=m.PathSpec(points=_round(points, 2), curve="catmull-rom", alpha=0.5, progress="normalized",
+                            speed=m.ValueTrack(interpolation="hermite", keys=swing_speed(np.round(points, 2), times))),
+            tracks={"orientation": m.OrientationTrack(interpolation="squad", order="YXZ", keys=[
+                m.OrientationKey(t=round(float(t), 4), euler=_round([yw, pt, rl], 1))
+                for t, yw, pt, rl in zip(times, yaw, pitch, roll)])},
             **({"children": children} if children else {}),
-        })
-    return {
-        "inbetweener": SCENE_VERSION,
-        "name": f"falling {kind} (seed {seed})",
-        "canvas": {"width": width, "height": height, "background": style["background"]},
-        "fps": fps,
-        "duration": duration,
-        "camera": {"position": [0, 0, CAMERA_Z], "look_at": [0, 0, 0], "fov": FOV},
-        "objects": objects,
-    }
+        ))
+    return m.Scene(
+        inbetweener=SCENE_VERSION, name=f"falling {kind} (seed {seed})",
+        canvas=m.Canvas(width=width, height=height, background=style["background"]),
+        fps=fps, duration=duration,
+        camera=m.Camera(position=[0, 0, CAMERA_Z], look_at=[0, 0, 0], fov=FOV),
+        objects=objects,
+    )

@@ -95,7 +95,31 @@ def dumps(scene, fmt: str = "json") -> str:
         import yaml
 
         return yaml.safe_dump(doc, sort_keys=False, allow_unicode=True, width=120)
-    return json.dumps(doc, indent=2, ensure_ascii=False) + "\n"
+    return _json(doc, "") + "\n"
+
+
+def _json(node, indent: str) -> str:
+    """JSON with two-space indents, where a list of numbers (a key value, a point, a whole outline's
+    points) and a small key object stay on one line, as people write them."""
+    inner = indent + "  "
+    if isinstance(node, dict) and node:
+        if _flat(node) and len(node) <= 6:
+            return json.dumps(node, ensure_ascii=False, separators=(", ", ": "))
+        return "{\n" + ",\n".join(f"{inner}{json.dumps(k, ensure_ascii=False)}: {_json(v, inner)}" for k, v in node.items()) + f"\n{indent}}}"
+    if isinstance(node, list) and node:
+        if all(_flat(v) and not isinstance(v, dict) for v in node):
+            return json.dumps(node, ensure_ascii=False, separators=(", ", ": "))
+        return "[\n" + ",\n".join(inner + _json(v, inner) for v in node) + f"\n{indent}]"
+    return json.dumps(node, ensure_ascii=False)
+
+
+def _flat(node) -> bool:
+    """A scalar, or a list / object of scalars and lists of numbers."""
+    if isinstance(node, dict):
+        return all(not isinstance(v, dict) and _flat(v) for v in node.values())
+    if isinstance(node, list):
+        return all(not isinstance(v, (dict, list)) or (isinstance(v, list) and _flat(v)) for v in node)
+    return True
 
 
 def save_scene(scene, path: str | Path) -> None:
