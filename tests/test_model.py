@@ -57,7 +57,7 @@ def test_values_keep_the_users_form(tmp_path):
     out = tmp_path / "a.json"
     save_scene(load_scene(doc), out)
     text = out.read_text()
-    assert '"#ff8800"' in text and '"fps": 24,' in text and '"v": 1\n' in text and "0.30000000000000004" in text
+    assert '"#ff8800"' in text and '"fps": 24,' in text and '"v": 1}' in text and "0.30000000000000004" in text
     assert json.loads(text) == doc
     save_scene(load_scene(doc), tmp_path / "a.yaml")
     assert load_scene(tmp_path / "a.yaml").model == load_scene(doc).model

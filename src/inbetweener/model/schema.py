@@ -29,8 +29,9 @@ def schema_text() -> str:
 
 
 def _resolve(node):
-    if node == ARRAY_MARK:
-        return {"$ref": "#/$defs/NumberArray"}
+    (mark, name), = ARRAY_MARK.items()
+    if isinstance(node, dict) and node.get(mark) == name:  # pydantic may have added a title beside it
+        return {**{k: v for k, v in node.items() if k != mark}, "$ref": f"#/$defs/{name}"}
     if isinstance(node, dict):
         return {k: _resolve(v) for k, v in node.items()}
     if isinstance(node, list):
