@@ -363,3 +363,34 @@ def test_bad_input_names_the_path(make, match):
 def test_a_discrete_value_among_numbers_is_named():
     with pytest.raises(InputError, match=r"keys\[0\].interpolation: .*keys\[1\].v is the string 'x'"):
         Track([Key(0, [0.0, 0.0]), Key(1, "x")], interpolation="linear")
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.integers(1, 600), st.integers(0, 2**32 - 1))
+def test_the_tridiagonal_solver_agrees_with_lapack(n, seed):
+    """Small diagonally dominant systems are solved in numpy (no scipy at start-up): same answers."""
+    from scipy.linalg import solve_banded as lapack
+
+    from inbetweener.curves.banded import solve_banded
+
+    rng = np.random.default_rng(seed)
+    ab = rng.normal(size=(3, n))
+    ab[1] = np.sign(ab[1]) * (np.abs(ab[0]) + np.abs(ab[2]) + 0.1 + np.abs(ab[1]))
+    rhs = rng.normal(size=(n, 2))
+    np.testing.assert_allclose(solve_banded((1, 1), ab, rhs), lapack((1, 1), ab, rhs), rtol=1e-10, atol=1e-12)
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.integers(2, 40), st.integers(0, 2**32 - 1))
+def test_small_and_large_evaluations_use_kernels_that_agree(n, seed):
+    """Below COMPILED_FROM samples numpy evaluates the piecewise polynomial, above it scipy's PPoly."""
+    from inbetweener.curves import piecewise
+
+    rng = np.random.default_rng(seed)
+    t = np.cumsum(rng.uniform(0.1, 1, n))
+    tr = Track([Key(float(a), float(b)) for a, b in zip(t, rng.normal(size=n))], "natural", "linear")
+    x = np.linspace(t[0] - 1, t[-1] + 1, piecewise.COMPILED_FROM + 1)
+    big = tr(x)
+    small = np.concatenate([tr(chunk) for chunk in np.array_split(x, 8)])
+    np.testing.assert_allclose(small, big, rtol=1e-12, atol=1e-12)
+    np.testing.assert_allclose(np.concatenate([tr(c, 1) for c in np.array_split(x, 8)]), tr(x, 1), rtol=1e-11, atol=1e-11)

@@ -8,8 +8,8 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
-from importlib import resources
 from pathlib import Path
 
 import numpy as np
@@ -56,7 +56,7 @@ def _count(text: str) -> int:
 
 def demo_scene_path() -> Path:
     """The scene embedded in the package, rendered by ``inbetweener demo``."""
-    return Path(str(resources.files("inbetweener").joinpath("examples/demo.json")))
+    return Path(__file__).parent / "examples" / "demo.json"
 
 
 def _cmd_bake(args) -> int:
@@ -297,8 +297,6 @@ def _frame_range(text: str):
 
 
 def _cmd_render(args) -> int:
-    import os
-
     from .render.video import render
     from .scene import load_scene
 
@@ -362,8 +360,6 @@ def _cmd_schema(args) -> int:
 
 
 def _cmd_demo(args) -> int:
-    import os
-
     from .fileio import write_atomic
 
     if args.which == "curves":
@@ -533,6 +529,9 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
+    # this process uses no pydantic plugins: skip their discovery (a scan of every installed
+    # package's metadata, ~15 ms of each command's start-up)
+    os.environ.setdefault("PYDANTIC_DISABLE_PLUGINS", "__all__")
     parser = build_parser()
     args = parser.parse_args(argv)
     try:

@@ -19,8 +19,8 @@ Blender F-curve semantics (``BKE_nurb_handle_calc`` with auto-smoothing "None",
 from __future__ import annotations
 
 import numpy as np
-from scipy.interpolate import PPoly
 
+from .piecewise import Piecewise
 from .smoothing import smooth_auto_handles
 
 HANDLE_TYPES = ("free", "aligned", "vector", "auto", "auto-clamped")
@@ -254,7 +254,7 @@ class BezierSegments:
         c = c.reshape(4, -1)
         keep = np.concatenate([np.diff(breaks) > 0, [True]])[:-1]  # drop empty sub-intervals
         bk = np.concatenate([breaks[:-1][keep], breaks[-1:]])
-        self._guess = PPoly(np.ascontiguousarray(c[:, keep]), bk, extrapolate=True)
+        self._guess = Piecewise(c[:, keep], bk)
         self.table_x = bk
         self.table_s = np.concatenate([ss[:, :-1].ravel()[keep], [float(nseg)]])
         self.nseg = nseg

@@ -9,8 +9,8 @@ first and last control point with zero second derivative.
 from __future__ import annotations
 
 import numpy as np
-from scipy.linalg import solve_banded
 
+from .banded import solve_banded
 from .piecewise import BSPLINE_POWER
 from .tangents import reflect_ends
 

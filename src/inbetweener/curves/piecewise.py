@@ -7,14 +7,18 @@ Segment i spans key times ``[x[i], x[i+1]]`` and is a cubic in the local paramet
 
 Step, linear, Hermite, Catmull-Rom, cardinal, Kochanek-Bartels, natural, clamped,
 monotone, B-spline and quadratic Bézier segments all reduce to this form, so a track
-built from them evaluates in one pass of one kernel: scipy's compiled ``PPoly``, with
-two extra segments outside the keys that carry the constant or linear extrapolation.
+built from them evaluates in one pass of one kernel, :class:`Piecewise` (scipy's compiled
+``PPoly`` layout), with two extra segments outside the keys that carry the constant or linear
+extrapolation.
 """
 
 from __future__ import annotations
 
 import numpy as np
-from scipy.interpolate import PPoly
+
+# from this many samples on, scipy's compiled PPoly kernel evaluates (importing scipy.interpolate
+# costs ~0.3 s once; below it, numpy's searchsorted + Horner is as fast and a small bake starts at once)
+COMPILED_FROM = 20_000
 
 # Hermite basis in the power basis, rows u^0..u^3, columns (p0, p1, m0, m1):
 # the transpose-reversed form of the chapter's matrix [[2,-2,1,1],[-3,3,-2,-1],[0,0,1,0],[1,0,0,0]].
@@ -79,11 +83,62 @@ def horner_du(c: np.ndarray, i: np.ndarray, u: np.ndarray) -> np.ndarray:
     return v
 
 
-def to_ppoly(x: np.ndarray, c: np.ndarray, before: tuple, after: tuple) -> PPoly:
-    """A ``PPoly`` in time from u-coefficients c (4, n, D), with extrapolation segments.
+class Piecewise:
+    """A piecewise polynomial in scipy's ``PPoly`` layout: ``c`` (k, m, ...) highest power first,
+    ``x`` (m + 1,) breakpoints; piece i holds sum_j c[j, i] (t - x[i])^(k-1-j), and the end pieces
+    continue beyond the breakpoints (``PPoly(..., extrapolate=True)``).
+
+    ``p(t, nu=0)``: values (``t.shape + c.shape[2:]``) or the nu-th derivative.  Large arrays are
+    evaluated by scipy's compiled kernel, small ones by numpy (the same numbers to rounding).
+    """
+
+    def __init__(self, c: np.ndarray, x: np.ndarray):
+        self.c = np.ascontiguousarray(c, dtype=float)
+        self.x = np.ascontiguousarray(x, dtype=float)
+        self._compiled = None
+        self._derivatives: dict[int, np.ndarray] = {0: self.c}
+
+    def __getstate__(self):
+        return {"c": self.c, "x": self.x}
+
+    def __setstate__(self, state):
+        self.__init__(state["c"], state["x"])
+
+    def _coefficients(self, nu: int) -> np.ndarray:
+        if nu not in self._derivatives:
+            c = self.c
+            k = c.shape[0]
+            powers = np.arange(k - 1, -1, -1, dtype=float)  # the power of each row
+            for _ in range(nu):
+                c = (c * powers[: len(c), None].reshape((-1,) + (1,) * (c.ndim - 1)))[:-1] if len(c) > 1 else c * 0
+                powers = powers[1:] if len(powers) > 1 else powers
+            self._derivatives[nu] = c if len(c) else np.zeros((1,) + self.c.shape[1:])
+        return self._derivatives[nu]
+
+    def __call__(self, t, nu: int = 0) -> np.ndarray:
+        t = np.asarray(t, dtype=float)
+        if t.size >= COMPILED_FROM:
+            if self._compiled is None:
+                from scipy.interpolate import PPoly
+
+                self._compiled = PPoly(self.c, self.x, extrapolate=True)
+            return self._compiled(t, nu)
+        shape = t.shape
+        t = t.reshape(-1)
+        c = self._coefficients(nu)
+        i = np.clip(np.searchsorted(self.x, t, side="right") - 1, 0, len(self.x) - 2)
+        dt = (t - self.x[i]).reshape((-1,) + (1,) * (c.ndim - 2))
+        v = c[0].take(i, axis=0)
+        for row in c[1:]:
+            v = v * dt + row.take(i, axis=0)
+        return v.reshape(shape + c.shape[2:])
+
+
+def to_ppoly(x: np.ndarray, c: np.ndarray, before: tuple, after: tuple) -> Piecewise:
+    """A piecewise polynomial in time from u-coefficients c (4, n, D), with extrapolation segments.
 
     ``before``/``after`` are (value, slope) lines continued beyond the first/last key;
-    a segment of unit length on each side holds them, and PPoly's own extrapolation
+    a segment of unit length on each side holds them, and the end pieces' own continuation
     extends those lines (exactly: they are polynomials of degree <= 1).
     """
     h = np.diff(x)
@@ -100,4 +155,4 @@ def to_ppoly(x: np.ndarray, c: np.ndarray, before: tuple, after: tuple) -> PPoly
     out = out[nonzero[0] :] if nonzero.size else out[3:]  # step -> degree 0, linear -> 1: less work per sample
     if dim == 1:
         out = out[..., 0]
-    return PPoly(np.ascontiguousarray(out), breaks, extrapolate=True)
+    return Piecewise(out, breaks)

@@ -17,7 +17,8 @@ run solved again, and a locked slope whose own equation pulls it back inside is 
 from __future__ import annotations
 
 import numpy as np
-from scipy.linalg import solve_banded
+
+from .banded import solve_banded
 
 
 def smooth_auto_handles(t, p, lx, ly, rx, ry, free, locked, clamped, left_type, right_type):

@@ -8,8 +8,8 @@ solver; evaluation is the shared piecewise-cubic kernel.
 from __future__ import annotations
 
 import numpy as np
-from scipy.linalg import solve_banded
 
+from .banded import solve_banded
 from .tangents import hermite
 
 

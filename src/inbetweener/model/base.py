@@ -1,7 +1,5 @@
 """The base of every scene-model type: frozen, strict, unknown fields refused by name."""
 
-from __future__ import annotations
-
 from typing import Any, ClassVar
 
 from pydantic import BaseModel, ConfigDict, model_validator

@@ -6,12 +6,9 @@ the string), so a model dumps back exactly what the user wrote; the checks raise
 places under the field's own JSON path.
 """
 
-from __future__ import annotations
-
 import math
 from typing import Annotated, Any
 
-from pydantic import PlainSerializer, PlainValidator, WithJsonSchema
 
 from ..errors import InputError
 
@@ -142,27 +139,47 @@ def check_svg(x: Any) -> str:
 
 
 _NUMBER = {"type": "number"}
-_AS_GIVEN = PlainSerializer(lambda x: x)  # written back as read: an int stays an int
 # a nested list of numbers refers to itself; pydantic cannot hold such a reference in a field's
 # schema, so fields carry this marker and the schema generator swaps it for the reference
 ARRAY_MARK = {"x-inbetweener": "NumberArray"}
 _VALUE_ARRAY = {"type": "array", "minItems": 1, "items": {"anyOf": [_NUMBER, ARRAY_MARK]}}
 _COLOR = {"anyOf": [{"type": "string"}, {"type": "array", "items": _NUMBER, "minItems": 3, "maxItems": 4}]}
 
-Number = Annotated[float, PlainValidator(check_number), _AS_GIVEN, WithJsonSchema(_NUMBER)]
-PositiveNumber = Annotated[float, PlainValidator(_positive), _AS_GIVEN, WithJsonSchema({"type": "number", "exclusiveMinimum": 0})]
-UnitNumber = Annotated[float, PlainValidator(_unit), _AS_GIVEN, WithJsonSchema({"type": "number", "minimum": 0, "maximum": 1})]
-WholeNumber = Annotated[int, PlainValidator(_whole), _AS_GIVEN, WithJsonSchema({"type": "integer"})]
-Text = Annotated[str, PlainValidator(check_string), WithJsonSchema({"type": "string", "maxLength": MAX_STRING})]
-Value = Annotated[Any, PlainValidator(check_value), WithJsonSchema(
-    {"anyOf": [_NUMBER, {"type": "string"}, {"type": "boolean"}, ARRAY_MARK]})]
-NumberArray = Annotated[Any, PlainValidator(lambda x: check_value(x) if isinstance(x, list) else _not_list(x)),
-                        WithJsonSchema(ARRAY_MARK)]
-Color = Annotated[Any, PlainValidator(check_color), WithJsonSchema(_COLOR)]
-Background = Annotated[Any, PlainValidator(check_background), WithJsonSchema(
-    {"anyOf": [_COLOR, {"type": "array", "items": _COLOR, "minItems": 2}]})]
-Easing = Annotated[str, PlainValidator(check_easing), WithJsonSchema({"type": "string"})]
-SvgData = Annotated[str, PlainValidator(check_svg), WithJsonSchema({"type": "string", "maxLength": MAX_STRING})]
+
+def _same(x):
+    return x
+
+
+def _field_type(name: str, check, json_schema: dict, python_type=Any):
+    """A field type checked by ``check`` and written back as read (an int stays an int), with its
+    JSON Schema; its pydantic core schema is built once and shared by every field of the type."""
+    from pydantic_core import core_schema
+
+    compiled = core_schema.no_info_plain_validator_function(
+        check, serialization=core_schema.plain_serializer_function_ser_schema(_same))
+
+    def core(cls, source, handler):
+        return compiled
+
+    def schema(cls, cs, handler):
+        return dict(json_schema)
+
+    marker = type(name, (), {"__get_pydantic_core_schema__": classmethod(core),
+                             "__get_pydantic_json_schema__": classmethod(schema), "__doc__": check.__doc__})
+    return Annotated[python_type, marker]
+
+
+Number = _field_type("Number", check_number, _NUMBER, float)
+PositiveNumber = _field_type("PositiveNumber", _positive, {"type": "number", "exclusiveMinimum": 0}, float)
+UnitNumber = _field_type("UnitNumber", _unit, {"type": "number", "minimum": 0, "maximum": 1}, float)
+WholeNumber = _field_type("WholeNumber", _whole, {"type": "integer"}, int)
+Text = _field_type("Text", check_string, {"type": "string", "maxLength": MAX_STRING}, str)
+Value = _field_type("Value", check_value, {"anyOf": [_NUMBER, {"type": "string"}, {"type": "boolean"}, ARRAY_MARK]})
+NumberArray = _field_type("NumberArray", lambda x: check_value(x) if isinstance(x, list) else _not_list(x), ARRAY_MARK)
+Color = _field_type("Color", check_color, _COLOR)
+Background = _field_type("Background", check_background, {"anyOf": [_COLOR, {"type": "array", "items": _COLOR, "minItems": 2}]})
+Easing = _field_type("Easing", check_easing, {"type": "string"}, str)
+SvgData = _field_type("SvgData", check_svg, {"type": "string", "maxLength": MAX_STRING}, str)
 NUMBER_ARRAY_SCHEMA = _VALUE_ARRAY  # the $defs entry every NumberArray reference points to
 
 

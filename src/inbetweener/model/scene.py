@@ -6,8 +6,6 @@ unknown field, every easing string and SVG path) and keeps the values as written
 channels and reads and writes files.
 """
 
-from __future__ import annotations
-
 from typing import Annotated, Any, ClassVar, Literal, Union
 
 from pydantic import Discriminator, Field, Tag, model_validator

@@ -5,8 +5,6 @@ on the object's origin.  The placement and paint fields (``position``, ``rotatio
 are the static values of properties that tracks of the same name animate.
 """
 
-from __future__ import annotations
-
 from typing import Annotated, Any, ClassVar, Literal, Union
 
 from pydantic import Discriminator, Field, Tag, model_validator

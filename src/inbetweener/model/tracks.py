@@ -7,8 +7,6 @@ morph.  Fields that belong to one interpolation mode (``alpha``, ``tension``, a 
 fields are accepted, checked and described in the schema like the built-in ones.
 """
 
-from __future__ import annotations
-
 from typing import Annotated, Any, ClassVar, Literal, Union
 
 from pydantic import Discriminator, Field, StrictBool, Tag, TypeAdapter, model_validator
@@ -17,7 +15,7 @@ from pydantic_core import core_schema
 from ..channels import registry
 from ..errors import InputError
 from .base import Model
-from .fields import Easing, Number, NumberArray, PositiveNumber, Text, Value, WholeNumber, kind_of
+from .fields import Easing, Number, NumberArray, Text, Value, WholeNumber, kind_of
 
 EXTRAPOLATIONS = ("constant", "linear", "cycle", "cycle-offset", "ping-pong")
 COLOR_SPACES = ("srgb", "linear-srgb", "oklab", "oklch", "hsl")

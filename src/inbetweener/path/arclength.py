@@ -13,8 +13,8 @@
 from __future__ import annotations
 
 import numpy as np
-from scipy.interpolate import PPoly
 
+from ..curves.piecewise import Piecewise
 from ..errors import InputError
 
 _GL_X, _GL_W = np.polynomial.legendre.leggauss(10)
@@ -113,7 +113,7 @@ class ArcLength:
         breaks = np.concatenate([s0, [length]])
         coeffs = c.copy()
         coeffs[3] = seg + v0  # the global parameter u = segment + v
-        self._inverse = PPoly(np.ascontiguousarray(coeffs), breaks, extrapolate=True)
+        self._inverse = Piecewise(coeffs, breaks)
 
     # ------------------------------------------------------------------ queries
     def u_of_s(self, s, exact: bool = False) -> np.ndarray:

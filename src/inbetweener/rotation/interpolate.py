@@ -6,8 +6,8 @@ matrix interpolation.  All take arrays and broadcast.
 from __future__ import annotations
 
 import numpy as np
-from scipy.linalg import solve_banded
 
+from ..curves.banded import solve_banded
 from ..errors import InputError
 from . import quaternion as qt
 
