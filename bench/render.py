@@ -13,7 +13,9 @@ import tempfile
 import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "src"))
-from inbetweener.render.video import _frames, render, to_yuv420p  # noqa: E402
+from inbetweener.outputs.pool import _frames  # noqa: E402
+from inbetweener.outputs.render import render  # noqa: E402
+from inbetweener.outputs.encode import to_yuv420p  # noqa: E402
 from inbetweener.scene import load_scene  # noqa: E402
 from inbetweener.scene.falling import falling_scene  # noqa: E402
 

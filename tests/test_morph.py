@@ -119,7 +119,8 @@ def test_morph_commands(tmp_path, capsys):
     Image.fromarray((dst[:50] * 255).astype(np.uint8)).save(tmp_path / "small.png")
     capsys.readouterr()
     assert main(["morph", str(tmp_path / "a.png"), str(tmp_path / "small.png"), "-o", str(tmp_path / "x.gif")]) == 2
-    assert "--fit resizes the target" in capsys.readouterr().err and not (tmp_path / "x.gif").exists()
+    err = capsys.readouterr().err
+    assert "--fit: the images differ in size" in err and "resized to the source" in err and not (tmp_path / "x.gif").exists()
     assert main(["morph", str(tmp_path / "a.png"), str(tmp_path / "small.png"), "--fit", "-o", str(tmp_path / "y.gif")]) == 0
     (tmp_path / "broken.png").write_bytes(b"not a png")
     capsys.readouterr()
@@ -371,3 +372,16 @@ def test_bad_correspondence_files_say_what_is_wrong(tmp_path, capsys, name, pair
                  str(tmp_path / "c.json"), "-o", str(out)]) == 2
     err = capsys.readouterr().err
     assert re.search(message, err) and "c.json" in err and not out.exists()
+
+
+def test_point_in_polygon_agrees_with_matplotlib():
+    from matplotlib.path import Path as MplPath
+
+    from inbetweener.morph.shape import EXAMPLES, inside
+
+    rng = np.random.default_rng(3)
+    for name in ("star", "sword"):
+        poly = np.asarray(EXAMPLES[name](), dtype=float)
+        lo, hi = poly.min(axis=0), poly.max(axis=0)
+        pts = rng.uniform(lo - 5, hi + 5, (4000, 2))
+        np.testing.assert_array_equal(inside(poly, pts), MplPath(poly).contains_points(pts))

@@ -10,7 +10,7 @@ from PIL import Image
 
 from inbetweener import load_scene
 from inbetweener.cli import demo_scene_path
-from inbetweener.render.plot import plot_scene
+from inbetweener.figures.curves import plot_scene
 
 ROOT = Path(__file__).resolve().parents[1]
 FIGURES = {
@@ -49,7 +49,7 @@ def test_plot_draws_the_curve_where_the_track_is(tmp_path):
 
 
 def test_rotations_figure_matches_the_code(tmp_path):
-    from inbetweener.render.rotations import plot_rotations
+    from inbetweener.figures.rotations import plot_rotations
 
     tr = load_scene(ROOT / "examples" / "orientation.json").objects[0].tracks["orientation"]
     out = tmp_path / "rotations.png"
@@ -60,7 +60,7 @@ def test_rotations_figure_matches_the_code(tmp_path):
 
 
 def test_path_figure_matches_the_code(tmp_path):
-    from inbetweener.render.pathplot import plot_path
+    from inbetweener.figures.path import plot_path
 
     ch = load_scene(ROOT / "examples" / "peach.json").objects[0].tracks["position"]
     out = tmp_path / "path.png"

@@ -82,7 +82,7 @@ def test_bad_render_input(tmp_path, capsys, change, args, message):
     err = capsys.readouterr().err
     assert code == 2 and message in err and len(err.strip().splitlines()) == 1 and not out.exists()
     with pytest.raises(InputError):
-        from inbetweener.render.video import render
+        from inbetweener.outputs.render import render
 
         render(load_scene(SHAPES), str(tmp_path / "x.avi"))
 
@@ -113,7 +113,7 @@ def test_missing_assets_are_errors_naming_the_path(tmp_path):
 def test_the_prefetching_thread_stops_with_its_consumer():
     import threading
 
-    from inbetweener.render.video import _prefetch
+    from inbetweener.outputs.pool import _prefetch
 
     closed = []
 
@@ -149,7 +149,7 @@ def test_a_render_loads_the_scene_once_and_workers_get_it_by_pickle(tmp_path, mo
     monkeypatch.setattr(loader, "read_document", lambda p: (reads.append(p), real(p))[1])
     scene = load_scene(src)
     src.unlink()
-    from inbetweener.render.video import render
+    from inbetweener.outputs.render import render
 
     assert render(scene, str(tmp_path / "seq"), workers=2, frames=(0, 8), progress=False) == 8
     assert len(reads) == 1

@@ -224,7 +224,7 @@ def test_broken_assets_and_morphs_are_reported_when_the_scene_loads(tmp_path):
 def test_video_is_the_same_for_any_number_of_workers(tmp_path):
     """Byte for byte, repeatedly.  At 240x134 this once failed about two runs in three, for two reasons:
     PyAV's from_ndarray leaves the frames' row padding uninitialised and libx264 reads it
-    (render.video.yuv_frame), and x264's macroblock-tree is not reproducible when the picture ends
+    (outputs.encode.yuv_frame), and x264's macroblock-tree is not reproducible when the picture ends
     in a partial macroblock (off at such sizes)."""
     files = []
     for run, w in enumerate((1, 2, 1, 2)):
@@ -237,7 +237,7 @@ def test_video_is_the_same_for_any_number_of_workers(tmp_path):
 
 
 def test_encoding_the_same_frames_twice_gives_the_same_bytes(tmp_path):
-    from inbetweener.render.video import write_video
+    from inbetweener.outputs.encode import write_video
 
     base = np.random.default_rng(0).integers(0, 256, (134, 240, 3), dtype=np.uint8)
     frames = [np.roll(base, 3 * k, axis=1) for k in range(15)]

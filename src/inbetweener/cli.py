@@ -76,7 +76,7 @@ def _cmd_bake(args) -> int:
 
 
 def _cmd_plot(args) -> int:
-    from .render.plot import plot_scene
+    from .figures.curves import plot_scene
     from .scene import load_scene
 
     plot_scene(load_scene(args.scene), args.output)
@@ -98,31 +98,19 @@ def _parse_value(text: str):
 
 
 def _cmd_inbetween(args) -> int:
-    from .color import ColorTrack, to_hex
-    from .track import Key, Track
-
-    from .easing import easing
+    from .color import to_hex
+    from .track import inbetweens
 
     if args.n < 0:
         raise InputError(f"-n must be >= 0, got {args.n}")
-    if args.ease is not None:
-        try:
-            easing(args.ease)
-        except InputError as e:
-            raise e.at("--ease") from None
     a, a_color = _parse_value(args.a)
     b, b_color = _parse_value(args.b)
     if a_color != b_color:
         raise InputError("A and B must both be colors or both be numbers")
     if a.shape != b.shape:
         raise InputError(f"A has {a.size} components but B has {b.size}")
+    vals = inbetweens(args.a if a_color else a, args.b if b_color else b, args.n, args.interp, args.ease, args.space)
     t = np.arange(1, args.n + 1) / (args.n + 1)
-    keys = [Key(0.0, args.a if a_color else a, ease=args.ease), Key(1.0, args.b if b_color else b)]
-    if a_color:
-        tr = ColorTrack(keys, space=args.space, interpolation=args.interp)
-    else:
-        tr = Track(keys, interpolation=args.interp)
-    vals = tr(t)
     for ti, v in zip(t, vals):
         v = np.atleast_1d(v)
         text = ", ".join(f"{x:.6g}" for x in v)
@@ -156,7 +144,7 @@ def _orientation_keys(args):
 
 
 def _cmd_rotations(args) -> int:
-    from .render.rotations import plot_rotations
+    from .figures.rotations import plot_rotations
 
     times, quats, order, label = _orientation_keys(args)
     if len(times) < 2:
@@ -169,7 +157,7 @@ def _cmd_rotations(args) -> int:
 
 
 def _cmd_path(args) -> int:
-    from .render.pathplot import plot_path
+    from .figures.path import plot_path
     from .scene import load_scene
 
     scene = load_scene(args.scene)
@@ -205,7 +193,7 @@ def _read_outline(text: str):
 
 def _cmd_morph_shapes(args) -> int:
     from .morph.shape import METHODS
-    from .render.morphplot import plot_strip
+    from .figures.morph import plot_strip
 
     methods = [m.strip() for m in args.method.split(",") if m.strip()]
     for m in methods:
@@ -227,42 +215,20 @@ def _cmd_morph_shapes(args) -> int:
 
 
 def _cmd_morph(args) -> int:
-    from PIL import Image
-
-    from .fileio import read_image, write_atomic
-    from .morph import image
-    from .scene import read_document
+    from .fileio import read_image
+    from .morph.sequence import inbetween_images, matched_pair, read_correspondences
+    from .outputs.encode import write_frames
 
     out = Path(args.output)
-    suffix = out.suffix.lower()
-    if suffix not in ("", ".gif", ".mp4", ".webm"):  # before any work is done
+    if out.suffix.lower() not in ("", ".gif", ".mp4", ".webm"):  # before any work is done
         raise InputError(f"unsupported output {out.suffix!r}: a folder of PNG frames, .gif, .mp4 or .webm")
-    src, dst = read_image(args.src), read_image(args.dst)
-    if src.shape[-1] != dst.shape[-1]:
-        keep = min(src.shape[-1], dst.shape[-1])
-        src, dst = src[..., :keep], dst[..., :keep]
-    if src.shape != dst.shape:
-        if not args.fit:
-            raise InputError(f"the images differ in size ({src.shape[1]}x{src.shape[0]} and {dst.shape[1]}x{dst.shape[0]}); --fit resizes the target", file=args.dst)
-        im = Image.fromarray((dst * 255).round().astype(np.uint8)).resize((src.shape[1], src.shape[0]), Image.LANCZOS)
-        dst = np.asarray(im, dtype=float) / 255.0
-    lines = points = None
-    for name, flag in (("lines", args.lines), ("points", args.points)):
-        if flag:
-            doc = read_document(flag)
-            if not isinstance(doc, dict) or name not in doc:
-                raise InputError(f"expected {{'{name}': [...]}}", file=flag)
-            try:
-                value = np.asarray(doc[name], dtype=float)
-            except (TypeError, ValueError):
-                raise InputError(f"{name}: expected nested lists of numbers", file=flag) from None
-            try:
-                (image.check_lines if name == "lines" else image.check_points)(value, src.shape)
-            except InputError as e:  # an InputError is a ValueError too: kept apart from the parse above
-                raise e.at(name, file=flag) from None
-            lines, points = (value, points) if name == "lines" else (lines, value)
+    if args.n < 1:
+        raise InputError(f"-n must be at least 1, got {args.n}")
+    src, dst = matched_pair(read_image(args.src), read_image(args.dst), args.fit, args.dst)
+    lines = read_correspondences(args.lines, "lines", src.shape) if args.lines else None
+    points = read_correspondences(args.points, "points", src.shape) if args.points else None
     if args.show_features:
-        from .render.morphplot import show_features
+        from .figures.morph import show_features
 
         show_features(src, dst, args.show_features, lines=lines, points=points)
     if args.report:
@@ -271,19 +237,8 @@ def _cmd_morph(args) -> int:
         r = image_report(src, dst, args.method, 0.5, lines=lines, points=points)
         print(f"at t = 0.5: edges within 1 px of the other warp's edges {r['edge_agreement']:.1%} (ghosting: 100% is none), "
               f"warp folds over on {r['fold_fraction']:.2%} of pixels")
-    t = np.arange(1, args.n + 1) / (args.n + 1)
-    frames = [image.morph(src, dst, x, args.method, lines=lines, points=points, linear_light=args.linear_light) for x in t]
-    from .render.video import gif_bytes, png_bytes, write_video
-
-    images = [(f * 255).round().astype(np.uint8).squeeze() for f in frames]
-    if suffix == ".gif":
-        write_atomic(out, gif_bytes(images, args.fps))
-    elif suffix in (".mp4", ".webm"):
-        rgb = [np.asarray(Image.fromarray(im).convert("RGB")) for im in images]
-        write_video(out, rgb, fps=args.fps, codec="libx264" if suffix == ".mp4" else "libvpx-vp9")
-    else:
-        for k, im in enumerate(images):
-            write_atomic(out / f"frame_{k + 1:04d}.png", png_bytes(im))
+    images = inbetween_images(src, dst, args.n, args.method, lines, points, args.linear_light)
+    write_frames(out, images, args.fps)
     print(f"wrote {len(images)} in-between(s) to {out}")
     return 0
 
@@ -297,7 +252,7 @@ def _frame_range(text: str):
 
 
 def _cmd_render(args) -> int:
-    from .render.video import render
+    from .outputs.render import render
     from .scene import load_scene
 
     scene = load_scene(args.scene)
@@ -345,7 +300,7 @@ def _cmd_track(args) -> int:
     print(f"followed the object in {int(found.sum())} of {len(frames)} frames ({fps:g} fps); {len(chosen)} keys ({args.interp}); "
           f"reconstruction error max {err.max():.2f} px, mean {err.mean():.2f} px")
     if args.plot:
-        from .render.trackplot import plot_tracking
+        from .figures.track import plot_tracking
 
         plot_tracking(times[found], dense[found], track, times[chosen], key_values, args.plot,
                       title=f"{Path(args.video).name}: {len(chosen)} {args.interp} keys, max error {err.max():.2f} px")
@@ -363,7 +318,7 @@ def _cmd_demo(args) -> int:
     from .fileio import write_atomic
 
     if args.which == "curves":
-        from .render.plot import plot_scene
+        from .figures.curves import plot_scene
         from .scene import bake, load_scene, to_csv
 
         scene = load_scene(demo_scene_path())
@@ -372,8 +327,8 @@ def _cmd_demo(args) -> int:
         plot_scene(scene, out / "demo.png")
         print(f"wrote {out / 'demo.csv'} and {out / 'demo.png'}")
         return 0
-    from .render.sheet import contact_sheet
-    from .render.video import render
+    from .outputs.sheet import contact_sheet
+    from .outputs.render import render
     from .scene import load_scene, save_scene
     from .scene.falling import falling_scene
 
@@ -528,6 +483,17 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
+# the library names what was wrong by its parameter; the command line by the flag that set it
+_FLAGS = {"frame": "--frame", "frames": "--frames", "lines": "--lines", "points": "--points", "roi": "--roi",
+          "ease": "--ease", "method": "--method", "scale": "--scale", "workers": "--workers", "fit": "--fit", "n": "-n"}
+
+
+def _as_flags(e: InputError) -> InputError:
+    if e.path in _FLAGS:
+        return InputError(e.message, _FLAGS[e.path], e.file)
+    return e
+
+
 def main(argv: list[str] | None = None) -> int:
     # this process uses no pydantic plugins: skip their discovery (a scan of every installed
     # package's metadata, ~15 ms of each command's start-up)
@@ -537,7 +503,7 @@ def main(argv: list[str] | None = None) -> int:
     try:
         return args.func(args)
     except InputError as e:
-        print(f"inbetweener: error: {e}", file=sys.stderr)
+        print(f"inbetweener: error: {_as_flags(e)}", file=sys.stderr)
         return EXIT_BAD_INPUT
     except BrokenPipeError:
         return 0

@@ -1,20 +1,62 @@
-"""Writing outputs safely: a temporary file beside the target, renamed when complete."""
+"""Files at the edges: JSON / YAML documents and images in; outputs written safely (a temporary
+file beside the target, flushed to disk, renamed when complete)."""
 
 from __future__ import annotations
 
+import json
 import os
 import tempfile
 from pathlib import Path
+from typing import Any
+
+from .errors import InputError
+
+YAML_SUFFIXES = (".yaml", ".yml")
 
 
-def write_atomic(path: str | Path, data: str | bytes) -> None:
-    """Write ``data`` to ``path`` so that no half-written file is ever left behind."""
+def read_document(path: str | Path) -> Any:
+    """Parse a JSON or YAML file; syntax errors become one-line InputErrors with line and column."""
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise InputError("no such file", file=str(path)) from None
+    except (OSError, UnicodeDecodeError) as e:
+        raise InputError(f"cannot read the file: {e}", file=str(path)) from None
+    if p.suffix.lower() in YAML_SUFFIXES:
+        import yaml
+
+        try:
+            return yaml.load(text, Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))
+        except yaml.YAMLError as e:
+            mark = getattr(e, "problem_mark", None)
+            where = f"line {mark.line + 1} column {mark.column + 1}: " if mark else ""
+            problem = getattr(e, "problem", None) or str(e).splitlines()[0]
+            raise InputError(f"{where}YAML syntax error: {problem}", file=str(path)) from None
+    try:
+        return json.loads(text, parse_constant=_reject_constant)
+    except json.JSONDecodeError as e:
+        raise InputError(f"line {e.lineno} column {e.colno}: JSON syntax error: {e.msg}", file=str(path)) from None
+    except InputError as e:
+        raise e.at(file=str(path)) from None
+
+
+def _reject_constant(name: str):
+    raise InputError(f"{name} is not a valid number (values must be finite)")
+
+
+def write_atomic(path: str | Path, data: str | bytes, durable: bool = False) -> None:
+    """Write ``data`` to ``path`` so that no half-written file is ever left behind; ``durable``: the
+    bytes reach the disk before the name does (a saved document survives a crash)."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
     try:
         with os.fdopen(fd, "wb") as f:
             f.write(data.encode("utf-8") if isinstance(data, str) else data)
+            if durable:
+                f.flush()
+                os.fsync(f.fileno())
         os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes 0600 files; outputs get the usual mode
         os.replace(tmp, path)
     except BaseException:
@@ -33,8 +75,6 @@ def read_image(path: str | Path):
     """An image file as a float array in [0, 1]: (H, W, 4) when it has transparency, else (H, W, 3)."""
     import numpy as np
     from PIL import Image
-
-    from .errors import InputError
 
     try:
         with Image.open(path) as im:

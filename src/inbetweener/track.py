@@ -555,13 +555,33 @@ def map_cyclic_time(t: np.ndarray, t0: float, t1: float, extrapolation: tuple[st
     return tm, cycles, sign
 
 
-def inbetweens(p0, p1, n: int) -> np.ndarray:
-    """The chapter's n in-betweens P(t) = (1-t) P0 + t P1 at t = i/(n+1), i = 1..n -> (n, ...)."""
+def inbetweens(p0, p1, n: int, interpolation: str = "linear", ease: str | None = None,
+               space: str = "srgb") -> np.ndarray:
+    """The chapter's n in-betweens of two keys at t = i/(n+1), i = 1..n -> (n, ...).
+
+    With the defaults, P(t) = (1-t) P0 + t P1.  ``ease`` warps t; colors (strings such as
+    ``"#ff0000"``) are interpolated in ``space`` and come back as sRGB RGBA.
+    """
     if not isinstance(n, (int, np.integer)) or n < 0:
         raise InputError(f"the number of in-betweens must be a whole number >= 0, got {n!r}")
-    a, b = np.asarray(p0, dtype=float), np.asarray(p1, dtype=float)
-    if a.shape != b.shape:
-        raise InputError(f"P0 has shape {list(a.shape)} but P1 has shape {list(b.shape)}")
-    t = np.arange(1, n + 1) / (n + 1)
-    t = t.reshape((n,) + (1,) * a.ndim)
-    return (1 - t) * a + t * b
+    from .color import ColorTrack, is_color
+
+    if ease is not None:
+        try:
+            _easing.easing(ease)
+        except InputError as e:
+            raise e.at("ease") from None
+    colors = is_color(p0), is_color(p1)
+    if colors[0] != colors[1]:
+        raise InputError("P0 and P1 must both be colors or both be numbers")
+    if not colors[0]:
+        a, b = np.asarray(p0, dtype=float), np.asarray(p1, dtype=float)
+        if a.shape != b.shape:
+            raise InputError(f"P0 has shape {list(a.shape)} but P1 has shape {list(b.shape)}")
+        if interpolation == "linear" and ease is None:
+            t = (np.arange(1, n + 1) / (n + 1)).reshape((n,) + (1,) * a.ndim)
+            return (1 - t) * a + t * b
+        p0, p1 = a, b
+    keys = [Key(0.0, p0, ease=ease), Key(1.0, p1)]
+    track = ColorTrack(keys, space=space, interpolation=interpolation) if colors[0] else Track(keys, interpolation=interpolation)
+    return track(np.arange(1, n + 1) / (n + 1))

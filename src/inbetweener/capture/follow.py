@@ -70,7 +70,7 @@ def follow_roi(frames, roi) -> np.ndarray:
     x, y, w, h = (int(round(v)) for v in roi)
     height, width = frames[0].shape[:2]
     if w <= 0 or h <= 0 or x < 0 or y < 0 or x + w > width or y + h > height:
-        raise InputError(f"--roi {x},{y},{w},{h} is not a box inside the {width}x{height} video")
+        raise InputError(f"{x},{y},{w},{h} is not a box inside the {width}x{height} video", "roi")
     hsv0 = cv2.cvtColor(frames[0], cv2.COLOR_RGB2HSV)
     # the object's colors, against the whole frame's: what is common everywhere (the background) weighs little
     obj = cv2.calcHist([hsv0[y:y + h, x:x + w]], [0, 1], None, [30, 32], [0, 180, 0, 256])

@@ -194,13 +194,13 @@ def warps(src, dst, t: float, method: str = "field", lines=None, points=None, a:
         return src, dst, None, None
     if method == "field":
         if lines is None:
-            raise InputError("field morphing needs line pairs (--lines)")
+            raise InputError("field morphing needs line pairs", "lines")
         L = check_lines(lines, src.shape)
         mid = (1 - t) * L[:, 0] + t * L[:, 1]
         maps = [field_map(src.shape, mid, L[:, side], a, b, p, step) for side in (0, 1)]
     else:
         if points is None:
-            raise InputError("mesh morphing needs point pairs (--points)")
+            raise InputError("mesh morphing needs point pairs", "points")
         from scipy.spatial import Delaunay
 
         P = _with_corners(check_points(points, src.shape), src.shape)

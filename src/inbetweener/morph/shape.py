@@ -210,13 +210,10 @@ class ARAP:
 
 def triangulate(p: np.ndarray) -> np.ndarray:
     """Triangles of the polygon p: Delaunay of its vertices, kept where inside the outline."""
-    from matplotlib.path import Path as MplPath
     from scipy.spatial import Delaunay
 
     tri = Delaunay(p).simplices
-    centers = p[tri].mean(axis=1)
-    inside = MplPath(p).contains_points(centers)
-    tri = tri[inside]
+    tri = tri[inside(p, p[tri].mean(axis=1))]
     if len(tri) == 0:
         raise InputError("the outline could not be triangulated")
     # orient counter-clockwise
@@ -224,6 +221,18 @@ def triangulate(p: np.ndarray) -> np.ndarray:
     cross = (b - a)[:, 0] * (c - a)[:, 1] - (b - a)[:, 1] * (c - a)[:, 0]
     tri[cross < 0] = tri[cross < 0][:, [0, 2, 1]]
     return tri
+
+
+def inside(polygon: np.ndarray, points: np.ndarray) -> np.ndarray:
+    """Which points lie inside the closed polygon (even–odd rule: a ray to +x crosses its edges an odd
+    number of times), all points against all edges at once."""
+    a = np.asarray(polygon, dtype=float)
+    b = np.roll(a, -1, axis=0)
+    x, y = (np.asarray(points, dtype=float)[:, None, k] for k in (0, 1))
+    straddles = (a[:, 1] > y) != (b[:, 1] > y)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        cross_x = a[:, 0] + (y - a[:, 1]) * (b[:, 0] - a[:, 0]) / (b[:, 1] - a[:, 1])
+    return (straddles & (x < cross_x)).sum(axis=1) % 2 == 1
 
 
 # --------------------------------------------------------------------------- measures

@@ -13,40 +13,8 @@ from pathlib import Path
 from typing import Any, Mapping
 
 from ..errors import InputError
+from ..fileio import YAML_SUFFIXES, read_document
 from .compile import Scene, compile_scene
-
-YAML_SUFFIXES = (".yaml", ".yml")
-
-
-def read_document(path: str | Path) -> Any:
-    """Parse a JSON or YAML file; syntax errors become one-line InputErrors with line and column."""
-    p = Path(path)
-    try:
-        text = p.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise InputError("no such file", file=str(path)) from None
-    except (OSError, UnicodeDecodeError) as e:
-        raise InputError(f"cannot read the file: {e}", file=str(path)) from None
-    if p.suffix.lower() in YAML_SUFFIXES:
-        import yaml
-
-        try:
-            return yaml.load(text, Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))
-        except yaml.YAMLError as e:
-            mark = getattr(e, "problem_mark", None)
-            where = f"line {mark.line + 1} column {mark.column + 1}: " if mark else ""
-            problem = getattr(e, "problem", None) or str(e).splitlines()[0]
-            raise InputError(f"{where}YAML syntax error: {problem}", file=str(path)) from None
-    try:
-        return json.loads(text, parse_constant=_reject_constant)
-    except json.JSONDecodeError as e:
-        raise InputError(f"line {e.lineno} column {e.colno}: JSON syntax error: {e.msg}", file=str(path)) from None
-    except InputError as e:
-        raise e.at(file=str(path)) from None
-
-
-def _reject_constant(name: str):
-    raise InputError(f"{name} is not a valid number (values must be finite)")
 
 
 def parse_scene(doc: Any, file: str | None = None):
@@ -126,4 +94,4 @@ def save_scene(scene, path: str | Path) -> None:
     """Write ``scene`` to ``path`` atomically, as YAML for ``.yaml``/``.yml`` and JSON otherwise."""
     from ..fileio import write_atomic
 
-    write_atomic(path, dumps(scene, "yaml" if Path(path).suffix.lower() in YAML_SUFFIXES else "json"))
+    write_atomic(path, dumps(scene, "yaml" if Path(path).suffix.lower() in YAML_SUFFIXES else "json"), durable=True)

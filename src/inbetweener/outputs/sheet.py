@@ -11,8 +11,8 @@ from ..fileio import write_atomic
 
 def contact_sheet(scene, path: str | Path, frames: int = 8, columns: int = 4, width: int = 320) -> None:
     """``frames`` frames from first to last, each ``width`` px wide, with their frame number and time."""
-    from .raster import _paint, _skia, draw_frames, typeface
-    from .video import png_bytes
+    from ..render.raster import _paint, _skia, draw_frames, typeface
+    from .encode import png_bytes
 
     times = scene.frame_times()
     picks = np.unique(np.round(np.linspace(0, len(times) - 1, frames)).astype(int))

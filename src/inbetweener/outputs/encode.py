@@ -1,0 +1,117 @@
+"""Encoding frames into files: PNG bytes, an animated GIF, H.264 / VP9 video through PyAV.
+
+Every file is written under a temporary name and renamed when complete.
+"""
+
+from __future__ import annotations
+
+import io
+import os
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+
+def to_yuv420p(img: np.ndarray) -> np.ndarray:
+    """An RGB(A) uint8 frame (cropped to even size) as FFmpeg's yuv420p planes, (3H/2, W) uint8 —
+    FFmpeg's own conversion, so the video is the same wherever it runs; done by the render workers."""
+    import av
+
+    h, w = img.shape[0] // 2 * 2, img.shape[1] // 2 * 2
+    rgb = np.ascontiguousarray(img[:h, :w, :3])
+    return av.VideoFrame.from_ndarray(rgb, format="rgb24").reformat(format="yuv420p").to_ndarray()
+
+
+def yuv_frame(planes: np.ndarray):
+    """A PyAV yuv420p frame from (3H/2, W) planes, with the rows' padding zeroed.  PyAV's
+    ``from_ndarray`` leaves that padding uninitialised and libx264 reads it, so the same frames gave
+    different videos from run to run; with the padding set, they give the same bytes."""
+    import av
+
+    h, w = planes.shape[0] * 2 // 3, planes.shape[1]
+    frame = av.VideoFrame(w, h, "yuv420p")
+    chroma = planes[h:].reshape(-1)
+    n = (h // 2) * (w // 2)
+    for plane, data in zip(frame.planes, (planes[:h], chroma[:n].reshape(h // 2, w // 2), chroma[n:].reshape(h // 2, w // 2))):
+        full = np.zeros((plane.buffer_size // plane.line_size, plane.line_size), np.uint8)
+        full[: data.shape[0], : data.shape[1]] = data
+        plane.update(full)
+    return frame
+
+
+def png_bytes(img: np.ndarray) -> bytes:
+    """One uint8 frame as PNG file bytes."""
+    from PIL import Image
+
+    buf = io.BytesIO()
+    Image.fromarray(img).save(buf, format="PNG")
+    return buf.getvalue()
+
+
+def gif_bytes(frames, fps: float) -> bytes:
+    """uint8 frames as an animated, looping GIF's bytes."""
+    from PIL import Image
+
+    images = [Image.fromarray(f).convert("RGB") for f in frames]
+    buf = io.BytesIO()
+    images[0].save(buf, format="GIF", save_all=True, append_images=images[1:], duration=int(1000 / fps), loop=0)
+    return buf.getvalue()
+
+
+def write_frames(out: str | Path, images: list[np.ndarray], fps: float) -> None:
+    """uint8 images to ``out`` by its suffix: a folder of PNGs (frame_0001.png ...), .gif, .mp4 or .webm."""
+    from ..fileio import write_atomic
+
+    out = Path(out)
+    suffix = out.suffix.lower()
+    if suffix == ".gif":
+        write_atomic(out, gif_bytes(images, fps))
+    elif suffix in (".mp4", ".webm"):
+        rgb = [im[..., :3] if im.ndim == 3 else np.repeat(im[..., None], 3, axis=-1) for im in images]
+        write_video(out, rgb, fps=fps, codec="libx264" if suffix == ".mp4" else "libvpx-vp9")
+    else:
+        for k, im in enumerate(images):
+            write_atomic(out / f"frame_{k + 1:04d}.png", png_bytes(im))
+
+
+def write_video(out, frames, fps: float, codec: str = "libx264") -> None:
+    """Encode a sequence of (H, W, 3 or 4) uint8 frames to ``out`` (atomically)."""
+    _video(Path(out), iter(frames), fps, codec, None)
+
+
+def _video(out: Path, stream, fps: float, codec: str, bar) -> None:
+    """Encode frames with PyAV (yuv420p, plays in browsers) into a temp file, then rename."""
+    import av
+    from fractions import Fraction
+
+    out.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{out.name}.", suffix=out.suffix, dir=out.parent)
+    os.close(fd)
+    try:
+        with av.open(tmp, mode="w") as container:
+            vs = None
+            for img in stream:
+                planes = img if img.ndim == 2 else to_yuv420p(img)  # (3H/2, W) yuv420p
+                if vs is None:
+                    w, h = planes.shape[1], planes.shape[0] * 2 // 3
+                    # x264's macroblock-tree rate control is not reproducible when the picture ends in a
+                    # partial 16-px macroblock (seen at 240x134, 480x270, 960x540; 1280x720 is): off there
+                    options = {"x264-params": "mbtree=0"} if codec == "libx264" and (w % 16 or h % 16) else {}
+                    vs = container.add_stream(codec, rate=Fraction(fps).limit_denominator(1000), options=options)
+                    vs.width, vs.height = w, h
+                    vs.pix_fmt = "yuv420p"
+                frame = yuv_frame(planes)
+                for packet in vs.encode(frame):
+                    container.mux(packet)
+                if bar:
+                    bar.step()
+            if vs is not None:
+                for packet in vs.encode():
+                    container.mux(packet)
+        os.chmod(tmp, 0o644)
+        os.replace(tmp, out)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise

@@ -1,0 +1,147 @@
+"""The worker pool that draws frames: worker processes receive the loaded scene by pickle (the
+file is read once, by the caller) and draw batches of frames, handed back in order — yuv420p
+frames through shared memory — so that the output is the same for any number of workers.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .encode import to_yuv420p
+
+_SCENE = None
+
+
+def _init(scene, scale, motion_blur=1, yuv=False):
+    global _SCENE
+    _SCENE = (scene, scale, motion_blur, yuv)
+
+
+def _render(times):
+    from ..render.raster import draw_frames
+
+    scene, scale, motion_blur, yuv = _SCENE
+    frames = draw_frames(scene, times, scale, motion_blur)
+    return [to_yuv420p(f) for f in frames] if yuv else frames
+
+
+_BATCH = 6  # frames per task: the tracks are evaluated once per batch, as arrays
+
+
+def _frames(scene, times, workers: int, scale: float, motion_blur: int = 1, yuv: bool = False,
+            frame_bytes: int = 0):
+    """Frames in order (RGBA, or yuv420p planes of ``frame_bytes`` each), rendered by ``workers``
+    processes (1: in this process); yuv420p frames come back through shared memory."""
+    batches = [times[i:i + _BATCH] for i in range(0, len(times), _BATCH)]
+    if workers <= 1:
+        _init(scene, scale, motion_blur, yuv)
+        for batch in batches:
+            yield from _render(batch)
+        return
+    import multiprocessing as mp
+
+    # forkserver, not fork: forking a process that runs threads (BLAS, a browser driver) can deadlock;
+    # the server is a fresh single-threaded process that imports the renderer once, then forks workers
+    ctx = mp.get_context("forkserver")
+    ctx.set_forkserver_preload(["inbetweener.render.raster", "inbetweener.outputs.pool", "inbetweener.scene", "av"])
+    with ctx.Pool(workers, initializer=_init, initargs=(scene, scale, motion_blur, yuv)) as pool:
+        if yuv and frame_bytes:
+            yield from _through_shared_memory(pool, batches, 2 * workers, frame_bytes)
+            return
+        for frames in pool.imap(_render, batches):
+            yield from frames
+
+
+_ATTACHED: dict = {}  # a worker's handles on the shared-memory slots, by name
+
+
+def _render_into(task) -> list:
+    """A worker's task: a batch of yuv420p frames written into a shared-memory slot (the frames are
+    not pickled); returns their shapes."""
+    from multiprocessing import shared_memory
+
+    times, name = task
+    frames = _render(times)
+    if name not in _ATTACHED:
+        _ATTACHED[name] = shared_memory.SharedMemory(name=name)
+    buf = _ATTACHED[name].buf
+    offset = 0
+    for f in frames:
+        np.ndarray((f.size,), np.uint8, buffer=buf, offset=offset)[:] = f.ravel()
+        offset += f.size
+    return [f.shape for f in frames]
+
+
+def _through_shared_memory(pool, batches, slots: int, frame_bytes: int):
+    """The frames of ``batches`` in order, each batch rendered by the pool into one of ``slots``
+    shared-memory blocks; a block is handed out again once its frames have been copied out."""
+    from collections import deque
+    from multiprocessing import shared_memory
+
+    blocks = [shared_memory.SharedMemory(create=True, size=frame_bytes * _BATCH) for _ in range(min(slots, len(batches)))]
+    try:
+        pending: deque = deque()
+        free = deque(range(len(blocks)))
+        todo = iter(batches)
+        while True:
+            while free and (batch := next(todo, None)) is not None:
+                k = free.popleft()
+                pending.append((k, pool.apply_async(_render_into, ((batch, blocks[k].name),))))
+            if not pending:
+                return
+            k, result = pending.popleft()
+            frames, offset = [], 0
+            for shape in result.get():
+                n = int(np.prod(shape))
+                frames.append(np.frombuffer(blocks[k].buf, np.uint8, n, offset).reshape(shape).copy())
+                offset += n
+            free.append(k)
+            yield from frames
+    finally:
+        for block in blocks:
+            block.close()
+            block.unlink()
+
+
+def _prefetch(stream, depth: int = 4):
+    """The items of ``stream``, produced by a background thread up to ``depth`` ahead: drawing (skia)
+    and encoding (libx264) both release the GIL, so the two overlap even in one process.  If the
+    consumer stops early (an error while encoding), the producer stops too and closes ``stream``
+    (which shuts its worker pool down)."""
+    import queue
+    import threading
+
+    q: queue.Queue = queue.Queue(depth)
+    done, stop = object(), threading.Event()
+
+    def offer(item) -> bool:
+        while not stop.is_set():
+            try:
+                q.put(item, timeout=0.1)
+                return True
+            except queue.Full:
+                continue
+        return False
+
+    def produce():
+        try:
+            for item in stream:
+                if not offer(item):
+                    break
+            else:
+                offer(done)
+        except BaseException as e:  # handed to the consumer, raised there
+            offer(e)
+        finally:
+            stream.close()
+
+    producer = threading.Thread(target=produce, daemon=True)
+    producer.start()
+    try:
+        while (item := q.get()) is not done:
+            if isinstance(item, BaseException):
+                raise item
+            yield item
+    finally:
+        stop.set()
+        producer.join(timeout=30)
