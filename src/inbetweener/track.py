@@ -25,6 +25,7 @@ import numpy as np
 from . import easing as _easing
 from .channels import registry
 from .channels.protocol import check_order
+from .channels.segments import SegmentEasing, segment_coordinates
 from .curves import bezier, piecewise
 from .errors import InputError
 
@@ -336,28 +337,25 @@ class Track:
         return bezier.fcurve_handles(t, p, lt, rt, left, right, flat_ends=flat_ends, cyclic=cyclic, smoothing=self.smoothing)
 
     def _build_easing(self) -> None:
-        """Group the segments by their easing; each group is applied with one array call."""
-        groups: dict[tuple, list[int]] = {}
-        self._css_cache: dict[str, Any] = {}
+        """The segments' easings: on a linear segment a Penner ease is Blender's easing formula on the
+        values (``_direct``); every other ease warps the local parameter (``_easing``)."""
+        specs, params, paths, direct = [], [], [], {}
         for i, k in enumerate(self.keys[:-1]):
             spec = k.ease if k.ease is not None else self.ease
-            if spec is None or spec == "linear":
-                continue
             prm = _easing.PennerParams(
                 k.back if k.back is not None else self._penner_defaults.back,
                 k.amplitude if k.amplitude is not None else self._penner_defaults.amplitude,
                 k.period if k.period is not None else self._penner_defaults.period,
             )
-            try:
-                fn = None if _easing.is_penner(spec) else _easing.easing(spec)
-            except InputError as e:
-                raise e.at(f"keys[{i}].ease" if k.ease is not None else "ease") from None
-            key = (spec, prm, self.modes[i] == "linear" and fn is None)
-            groups.setdefault(key, []).append(i)
-            self._css_cache[spec] = fn
-        self._ease_groups = [
-            (spec, prm, direct, np.array(segs)) for (spec, prm, direct), segs in groups.items()
-        ]
+            if spec not in (None, "linear") and self.modes[i] == "linear" and _easing.is_penner(spec):
+                direct.setdefault((spec, prm), []).append(i)
+                spec = None
+            specs.append(spec)
+            params.append(prm)
+            paths.append(f"keys[{i}].ease" if k.ease is not None else "ease")
+        self._easing = SegmentEasing(specs, np.diff(self.times), params, paths)
+        self._direct = [(spec, prm, np.array(segs)) for (spec, prm), segs in direct.items()]
+        self._ease_groups = bool(self._easing) or bool(self._direct)
 
     kind = "value"
 
@@ -455,29 +453,10 @@ class Track:
                 bi, bu = seg.solve(tm)
                 v[:, d] = seg.slope(bi, bu) if derivative else seg.value(bi, bu)
             return v
-        i, u = piecewise.segment_coordinates(x, tm)
+        i, u = segment_coordinates(x, tm)
         h = np.diff(x)
-        du = None  # d(eased u)/du where eased
-        direct: list[tuple[np.ndarray, str, Any]] = []
-        if self._ease_groups:
-            u = u.copy()
-            du = np.ones_like(u)
-            for spec, prm, is_direct, segs in self._ease_groups:
-                m = np.isin(i, segs)
-                if not m.any():
-                    continue
-                if is_direct:
-                    direct.append((m, spec, prm))
-                    continue
-                hm = h[i[m]]
-                fn = self._ease_fn(spec, prm)
-                um = u[m]
-                u[m] = fn(um, hm)
-                if derivative:
-                    eps = 1e-6
-                    du[m] = (fn(np.minimum(um + eps, 1), hm) - fn(np.maximum(um - eps, 0), hm)) / (
-                        np.minimum(um + eps, 1) - np.maximum(um - eps, 0)
-                    )
+        u, du = self._easing.eased(i, u, derivative) if self._easing else (u, None)  # du: d(eased u)/du
+        direct = [(np.isin(i, segs), spec, prm) for spec, prm, segs in self._direct]
         end = tm >= x[-1]  # exactly on the last key: its value, also after a step or a jump
         if derivative:
             v = piecewise.horner_du(self.coeffs, i, u) / h[i][:, None]
@@ -496,6 +475,8 @@ class Track:
                     else:
                         v[m, d] = seg.value(bi, bu)
         for m, spec, prm in direct:  # linear + Penner: Blender's easing formula on the values
+            if not m.any():
+                continue
             seg = i[m]
             t_local = tm[m] - x[seg]
             begin, change = self.values[seg], self.values[seg + 1] - self.values[seg]
@@ -511,11 +492,6 @@ class Track:
             v[end] = self.values[-1]
         return v
 
-    def _ease_fn(self, spec: str, prm):
-        css = self._css_cache.get(spec)
-        if css is not None:
-            return lambda u, h: css(u)
-        return lambda u, h: _easing.penner(spec, u * h, 0.0, 1.0, h, prm)
 
     def __repr__(self) -> str:
         return f"Track({len(self.keys)} keys, interpolation={self.interpolation!r}, extrapolation={self.extrapolation!r})"

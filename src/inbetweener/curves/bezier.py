@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .piecewise import Piecewise
+from .piecewise import Piecewise, bernstein_to_power
 from .smoothing import smooth_auto_handles
 
 HANDLE_TYPES = ("free", "aligned", "vector", "auto", "auto-clamped")
@@ -212,11 +212,6 @@ def correct_segments(x: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarr
     return x, y
 
 
-def _power(c: np.ndarray) -> np.ndarray:
-    """Bernstein control values (4, ...) -> power coefficients (4, ...) in u."""
-    return np.stack([c[0], 3 * (c[1] - c[0]), 3 * (c[0] - 2 * c[1] + c[2]), c[3] - c[0] + 3 * (c[1] - c[2])])
-
-
 class BezierSegments:
     """Cubic Bézier segments y(x) of one value component, evaluated by solving x(u) = t.
 
@@ -231,8 +226,8 @@ class BezierSegments:
 
     def __init__(self, x: np.ndarray, y: np.ndarray):
         """x, y: (4, nseg) Bernstein control coordinates, x monotone per segment."""
-        self.px = _power(x)
-        self.py = _power(y)
+        self.px = bernstein_to_power(x)
+        self.py = bernstein_to_power(y)
         nseg = x.shape[1]
         k = self.SUBSTEPS
         u = np.arange(k + 1) / k

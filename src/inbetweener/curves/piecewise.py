@@ -42,6 +42,26 @@ BSPLINE_POWER = np.array(
 ) / 6.0
 
 
+def bernstein_to_power(ctrl: np.ndarray) -> np.ndarray:
+    """Bézier control points (k+1, ...), degree k <= 3 -> cubic power coefficients (4, ...) in u."""
+    ctrl = np.asarray(ctrl, dtype=float)
+    k, zero = len(ctrl) - 1, np.zeros_like(ctrl[0])
+    if k == 1:
+        p0, p1 = ctrl
+        return np.stack([p0, p1 - p0, zero, zero])
+    if k == 2:
+        p0, p1, p2 = ctrl
+        return np.stack([p0, 2 * (p1 - p0), p0 - 2 * p1 + p2, zero])
+    p0, p1, p2, p3 = ctrl
+    return np.stack([p0, 3 * (p1 - p0), 3 * (p0 - 2 * p1 + p2), p3 - p0 + 3 * (p1 - p2)])
+
+
+def power_to_bernstein(c: np.ndarray) -> np.ndarray:
+    """Cubic power coefficients (4, ...) -> the four Bézier control points (4, ...)."""
+    c0, c1, c2, c3 = np.asarray(c, dtype=float)
+    return np.stack([c0, c0 + c1 / 3, c0 + 2 * c1 / 3 + c2 / 3, c0 + c1 + c2 + c3])
+
+
 def hermite_coeffs(p0: np.ndarray, p1: np.ndarray, m0: np.ndarray, m1: np.ndarray) -> np.ndarray:
     """Power coefficients (4, n, D) of Hermite segments with end tangents m in local-u units."""
     basis = np.stack([p0, p1, m0, m1])  # (4, n, D)

@@ -100,28 +100,26 @@ def check_color(x: Any) -> Any:
     if isinstance(x, list):
         if not 3 <= len(x) <= 4:
             raise InputError(f"expected a color as 3 or 4 numbers, got {len(x)}")
-        for i, c in enumerate(x):
-            try:
-                check_number(c)
-            except InputError as e:
-                raise e.at(f"[{i}]") from None
-        return x
+        return _each(x, check_number)
     parse_color(check_string(x))
     return x
+
+
+def _each(items: list, check) -> list:
+    """``check`` every item; an error is placed at the item's index."""
+    for i, item in enumerate(items):
+        try:
+            check(item)
+        except InputError as e:
+            raise e.at(f"[{i}]") from None
+    return items
 
 
 def check_background(x: Any) -> Any:
     """One color, or a list of two or more colors (a vertical gradient, top to bottom)."""
     from ..color import is_gradient
 
-    if is_gradient(x):
-        for i, c in enumerate(x):
-            try:
-                check_color(c)
-            except InputError as e:
-                raise e.at(f"[{i}]") from None
-        return x
-    return check_color(x)
+    return _each(x, check_color) if is_gradient(x) else check_color(x)
 
 
 def check_easing(x: Any) -> str:

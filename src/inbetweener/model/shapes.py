@@ -93,16 +93,9 @@ class Regular(Shape):
         return self
 
 
-class Star(Shape):
+class Star(Regular):
     kind: Literal["star"]
-    sides: WholeNumber = 5
-    radius: PositiveNumber = 50
     inner: PositiveNumber | None = None  # default: half the radius
-
-    @model_validator(mode="after")
-    def _check(self):
-        _sides(self.sides)
-        return self
 
 
 class PathShape(Shape):

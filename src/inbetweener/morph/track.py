@@ -6,8 +6,8 @@ from typing import Sequence
 
 import numpy as np
 
-from ..easing import easing as _easing
 from ..channels.protocol import check_order
+from ..channels.segments import SegmentEasing, segment_coordinates
 from ..errors import InputError
 from . import shape as sh
 
@@ -36,7 +36,7 @@ class ShapeTrack:
         self.times, self.keys, self.method = t, np.array(keys), method
         self.value_shape = self.keys.shape[1:]
         self.discrete = False
-        self._eases = [None if e in (None, "linear") else _easing(e, duration=float(t[i + 1] - t[i])) for i, e in enumerate(eases or [])]
+        self._easing = SegmentEasing(list(eases or []), np.diff(t), paths=[f"keys[{i}].ease" for i in range(len(t) - 1)])
         self._arap = {}
 
     kind = "shape"
@@ -49,13 +49,12 @@ class ShapeTrack:
         x = self.times
         if len(x) == 1:
             return np.broadcast_to(self.keys[0], shape + self.value_shape).copy()
-        s = np.interp(t, x, np.arange(len(x), dtype=float))
-        i = np.minimum(s.astype(np.intp), len(x) - 2)
-        u = s - i
+        i, u = segment_coordinates(x, t)
+        u = self._easing.eased(i, u)[0]
         out = np.empty((len(t),) + self.value_shape)
         for k in np.unique(i):  # one blend per segment, vectorized over its samples
             m = i == k
-            uk = u[m] if k >= len(self._eases) or self._eases[k] is None else self._eases[k](u[m])
+            uk = u[m]
             a, b = self.keys[k], self.keys[k + 1]
             if self.method == "arap":
                 if k not in self._arap:

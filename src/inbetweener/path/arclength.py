@@ -15,9 +15,9 @@ from __future__ import annotations
 import numpy as np
 
 from ..curves.piecewise import Piecewise
+from ..curves.quadrature import ORDER, gauss_legendre
 from ..errors import InputError
 
-_GL_X, _GL_W = np.polynomial.legendre.leggauss(10)
 
 
 class ArcLength:
@@ -61,10 +61,8 @@ class ArcLength:
         """Σ_j w_j |p'(v_j)| (b - a)/2 over 10 Gauss–Legendre nodes, for many intervals at once."""
         if len(seg) == 0:
             return np.zeros(0)
-        half = (b - a) / 2
-        v = (a + b)[:, None] / 2 + half[:, None] * _GL_X
-        sp = np.linalg.norm(self.path.evaluate_segment(np.repeat(seg, len(_GL_X)), v.ravel(), 1), axis=-1)
-        return (sp.reshape(v.shape) @ _GL_W) * half
+        nodes = np.repeat(seg, ORDER)
+        return gauss_legendre(lambda v: self._speed(nodes, v.ravel()).reshape(v.shape), a, b)
 
     def _speed(self, seg, v) -> np.ndarray:
         return np.linalg.norm(self.path.evaluate_segment(seg, v, 1), axis=-1)

@@ -19,7 +19,7 @@ import numpy as np
 
 from ..curves import bspline as _bspline
 from ..curves import tangents as _tangents
-from ..curves.piecewise import hermite_coeffs
+from ..curves.piecewise import bernstein_to_power, hermite_coeffs
 from ..errors import InputError
 
 
@@ -32,19 +32,6 @@ class Arc:
     b: np.ndarray
     theta0: float
     sweep: float
-
-
-def _bezier_power(ctrl: np.ndarray) -> np.ndarray:
-    """Bernstein control points (k+1, dim), k <= 3 -> cubic power coefficients (4, dim)."""
-    k = len(ctrl) - 1
-    if k == 1:
-        p0, p1 = ctrl
-        return np.stack([p0, p1 - p0, 0 * p0, 0 * p0])
-    if k == 2:
-        p0, p1, p2 = ctrl
-        return np.stack([p0, 2 * (p1 - p0), p0 - 2 * p1 + p2, 0 * p0])
-    p0, p1, p2, p3 = ctrl
-    return np.stack([p0, 3 * (p1 - p0), 3 * (p0 - 2 * p1 + p2), p3 - p0 + 3 * (p1 - p2)])
 
 
 class Path:
@@ -216,7 +203,7 @@ class Path:
     @classmethod
     def polyline(cls, points) -> "Path":
         p = cls._points(points)
-        return cls([_bezier_power(p[i : i + 2]) for i in range(len(p) - 1)], p.shape[1])
+        return cls([bernstein_to_power(p[i : i + 2]) for i in range(len(p) - 1)], p.shape[1])
 
     @classmethod
     def bezier(cls, ctrl, degree: int = 3) -> "Path":
@@ -224,7 +211,7 @@ class Path:
         p = cls._points(ctrl, degree + 1)
         if (len(p) - 1) % degree:
             raise InputError(f"a degree-{degree} Bézier chain needs {degree}k+1 control points, got {len(p)}")
-        return cls([_bezier_power(p[i : i + degree + 1]) for i in range(0, len(p) - 1, degree)], p.shape[1])
+        return cls([bernstein_to_power(p[i : i + degree + 1]) for i in range(0, len(p) - 1, degree)], p.shape[1])
 
     @classmethod
     def catmull_rom(cls, points, alpha: float = 0.5) -> "Path":

@@ -12,12 +12,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..curves.quadrature import gauss_legendre
 from ..errors import InputError
 
 PROGRESS = ("distance", "normalized", "parameter")
 PRESETS = ("linear", "ease-in", "ease-out", "ease-in-out")
 PROFILES = ("sine", "parabolic")
-_GL_X, _GL_W = np.polynomial.legendre.leggauss(10)
 
 
 def preset(name: str, duration: float, profile: str = "sine", accel: float = 0.25):
@@ -83,14 +83,8 @@ class Scaled:
 def integrate_velocity(track, t0: float) -> "Integral":
     """s(t) = ∫_{t0}^{t} v, for a velocity track v(t) (10-point Gauss–Legendre per key interval)."""
     knots = np.unique(np.concatenate([[t0], track.times]))
-    cum = np.concatenate([[0.0], np.cumsum(_gauss_legendre(track, knots[:-1], knots[1:]))])
+    cum = np.concatenate([[0.0], np.cumsum(gauss_legendre(track, knots[:-1], knots[1:]))])
     return Integral(track, knots, cum, float(cum[np.searchsorted(knots, t0)]))
-
-
-def _gauss_legendre(track, a, b):
-    half = (b - a) / 2
-    x = (a + b)[..., None] / 2 + half[..., None] * _GL_X
-    return (np.asarray(track(x), float) @ _GL_W) * half
 
 
 @dataclass(frozen=True, eq=False)
@@ -105,7 +99,7 @@ class Integral:
     def __call__(self, t):
         t = np.asarray(t, dtype=float)
         k = np.clip(np.searchsorted(self.knots, t, side="right") - 1, 0, len(self.knots) - 1)
-        return self.cum[k] + _gauss_legendre(self.track, self.knots[k], t) - self.base
+        return self.cum[k] + gauss_legendre(self.track, self.knots[k], t) - self.base
 
 
 class PathMotion:

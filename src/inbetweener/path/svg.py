@@ -7,8 +7,9 @@ import re
 
 import numpy as np
 
+from ..curves.piecewise import bernstein_to_power
 from ..errors import InputError
-from .curve import Arc, _bezier_power
+from .curve import Arc
 
 _TOKEN = re.compile(r"\s*,?\s*(?:([MmLlHhVvCcSsQqTtAaZz])|([+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?))")
 _ARGS = {"m": 2, "l": 2, "h": 1, "v": 1, "c": 6, "s": 4, "q": 4, "t": 2, "a": 7, "z": 0}
@@ -48,7 +49,7 @@ def parse_svg(d: str) -> tuple[list, list[int]]:
         ctrl = np.asarray(seg_ctrl, dtype=float)
         if np.allclose(ctrl, ctrl[0], atol=0, rtol=0):
             return  # zero-length: skipped, never divided by
-        segments.append(_bezier_power(ctrl))
+        segments.append(bernstein_to_power(ctrl))
 
     while k < len(toks):
         letter, _, at = toks[k]

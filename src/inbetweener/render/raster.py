@@ -20,6 +20,7 @@ import numpy as np
 from ..color import is_gradient, parse_color
 from ..errors import InputError
 from ..rotation.convert import to_matrix
+from ..curves.piecewise import power_to_bernstein
 from ..scene.compile import is_card
 from . import camera as cam
 
@@ -92,8 +93,7 @@ def svg_path(d: str):
             th = seg.theta0 + seg.sweep * np.linspace(0, 1, n + 1)
             pts = seg.center + np.outer(np.cos(th), seg.a) + np.outer(np.sin(th), seg.b)
         else:
-            c0, c1, c2, c3 = np.asarray(seg, dtype=float)  # power basis -> Bernstein control points
-            pts = np.array([c0, c0 + c1 / 3, c0 + 2 * c1 / 3 + c2 / 3, c0 + c1 + c2 + c3])
+            pts = power_to_bernstein(seg)
         if k in starts:
             p.moveTo(*map(float, pts[0]))
         if isinstance(seg, Arc):

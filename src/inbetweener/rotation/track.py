@@ -12,8 +12,8 @@ from typing import Sequence
 
 import numpy as np
 
-from ..easing import easing as _easing
 from ..channels.protocol import check_order
+from ..channels.segments import SegmentEasing, segment_coordinates
 from ..errors import InputError
 from ..track import CYCLIC, Key, Track, extrapolation_pair, map_cyclic_time
 from . import convert
@@ -91,7 +91,7 @@ class OrientationTrack:
         n = t.size
         if eases is not None and len(eases) != max(n - 1, 0):
             raise InputError(f"expected one ease per segment ({n - 1}), got {len(eases)}", "eases")
-        self._eases = [None if e in (None, "linear") else _easing(e, duration=float(t[i + 1] - t[i])) for i, e in enumerate(eases or [])]
+        self._easing = SegmentEasing(list(eases or []), np.diff(t), paths=[f"keys[{i}].ease" for i in range(max(n - 1, 0))])
         self._cyclic = False
         if n == 1:
             return
@@ -156,10 +156,8 @@ class OrientationTrack:
 
     def _segments(self, t: np.ndarray):
         """Segment index and (eased) local parameter of each time inside the keys."""
-        x = self.times
-        s = np.interp(t, x, np.arange(x.size, dtype=float))
-        i = np.minimum(s.astype(np.intp), x.size - 2)
-        return i, self._eased(i, s - i)[0]
+        i, u = segment_coordinates(self.times, t)
+        return i, self._easing.eased(i, u)[0]
 
     def _evaluate(self, t: np.ndarray) -> np.ndarray:
         if self.times.size == 1:
@@ -229,9 +227,8 @@ class OrientationTrack:
     def _omega_inside(self, t: np.ndarray) -> np.ndarray:
         """Angular velocity inside the key range, differentiated exactly (see the scheme list)."""
         x = self.times
-        s = np.interp(t, x, np.arange(x.size, dtype=float))
-        i = np.minimum(s.astype(np.intp), x.size - 2)
-        u, du = self._eased(i, s - i)
+        i, u = segment_coordinates(x, t)
+        u, du = self._easing.eased(i, u, slope=True)
         rate = (du / np.diff(x)[i])[:, None]  # d(eased u)/dt
         q, mode = self.keys, self.interpolation
         if mode == "slerp":  # constant turn per segment
@@ -269,22 +266,6 @@ class OrientationTrack:
         qs = [np.where((qt.dot(a, q0) < 0)[..., None], -a, a) for a in qs]
         dq = (qs[0] - 8 * qs[1] + 8 * qs[2] - qs[3]) / (12 * hh[:, None])
         return 2 * qt.mul(dq, qt.conjugate(q0))[..., 1:]
-
-    def _eased(self, i: np.ndarray, u: np.ndarray):
-        """Eased parameter and its slope d(eased u)/du (central differences of the easing)."""
-        du = np.ones_like(u)
-        if not self._eases or all(e is None for e in self._eases):
-            return u, du
-        u = u.copy()
-        for k, e in enumerate(self._eases):
-            if e is None:
-                continue
-            m = i == k
-            um = u[m]
-            lo, hi = np.maximum(um - 1e-6, 0), np.minimum(um + 1e-6, 1)
-            du[m] = (e(hi) - e(lo)) / (hi - lo)
-            u[m] = e(um)
-        return u, du
 
     def _generic(self, i: np.ndarray, u: np.ndarray) -> np.ndarray:
         """The segment schemes built from slerps, on possibly complex u (for complex steps)."""

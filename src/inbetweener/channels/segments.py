@@ -1,0 +1,65 @@
+"""What every keyed channel does between two keys: find the segment of each time, and ease its
+local parameter u (CSS easing functions or Penner's, as Blender evaluates them)."""
+
+from __future__ import annotations
+
+from typing import Sequence
+
+import numpy as np
+
+from .. import easing as _easing
+from ..curves.piecewise import segment_coordinates
+from ..errors import InputError
+
+__all__ = ["SegmentEasing", "segment_coordinates"]
+
+_STEP = 1e-6  # of u, for the slope of an easing by central differences
+
+
+class SegmentEasing:
+    """Per-segment easings of the local parameter: ``eased(i, u) -> (u', du'/du)``.
+
+    ``specs[i]`` is segment i's easing string (or None: not eased), ``params[i]`` its Penner
+    parameters, ``durations[i]`` its length in time (Penner easings such as ``elastic`` depend on
+    it).  Segments with the same easing are eased by one array call.
+    """
+
+    def __init__(self, specs: Sequence[str | None], durations, params=None, paths: Sequence[str] | None = None):
+        self.durations = np.asarray(durations, dtype=float)
+        groups: dict[tuple, list[int]] = {}
+        self._css: dict[str, object] = {}
+        for i, spec in enumerate(specs):
+            if spec is None or spec == "linear":
+                continue
+            prm = params[i] if params is not None else _easing.PennerParams()
+            if not _easing.is_penner(spec) and spec not in self._css:
+                try:
+                    self._css[spec] = _easing.easing(spec)
+                except InputError as e:
+                    raise e.at(paths[i] if paths else "") from None
+            groups.setdefault((spec, prm), []).append(i)
+        self.groups = [(spec, prm, np.array(segs)) for (spec, prm), segs in groups.items()]
+
+    def __bool__(self) -> bool:
+        return bool(self.groups)
+
+    def _fn(self, spec: str, prm, u: np.ndarray, h: np.ndarray) -> np.ndarray:
+        css = self._css.get(spec)
+        return css(u) if css is not None else _easing.penner(spec, u * h, 0.0, 1.0, h, prm)
+
+    def eased(self, i: np.ndarray, u: np.ndarray, slope: bool = False):
+        """The eased parameters, and (with ``slope``) d(eased u)/du, else None."""
+        if not self.groups:
+            return u, (np.ones_like(u) if slope else None)
+        u = np.array(u, dtype=float, copy=True)
+        du = np.ones_like(u) if slope else None
+        for spec, prm, segs in self.groups:
+            m = np.isin(i, segs)
+            if not m.any():
+                continue
+            um, hm = u[m], self.durations[i[m]]
+            u[m] = self._fn(spec, prm, um, hm)
+            if slope:
+                lo, hi = np.maximum(um - _STEP, 0), np.minimum(um + _STEP, 1)
+                du[m] = (self._fn(spec, prm, hi, hm) - self._fn(spec, prm, lo, hm)) / (hi - lo)
+        return u, du
