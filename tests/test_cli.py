@@ -189,3 +189,28 @@ def test_path_figure_and_ratios(tmp_path, capsys):
     assert ratios[0] > 1.9 and ratios[1] == pytest.approx(1.0, abs=1e-4)
     code, _, err = run(["path", BALL, "-o", str(tmp_path / "x.png")], capsys)
     assert code == 2 and "no object with a path" in err
+
+
+def test_plot_draws_every_kind_of_channel_and_refuses_an_empty_scene(tmp_path, capsys):
+    root = Path(__file__).resolve().parents[1]
+    out = tmp_path / "fp.png"
+    assert main(["plot", str(root / "examples" / "frog-prince.json"), "-o", str(out)]) == 0  # an image morph
+    assert out.stat().st_size > 1000
+    empty = tmp_path / "empty.json"
+    empty.write_text('{"inbetweener": 1, "objects": [{"id": "a"}]}')
+    code = main(["plot", str(empty), "-o", str(tmp_path / "e.png")])
+    err = capsys.readouterr().err
+    assert code == 2 and "the scene has no tracks to plot" in err and len(err.strip().splitlines()) == 1
+    assert not (tmp_path / "e.png").exists()
+
+
+def test_csv_columns_name_components(tmp_path):
+    doc = {"inbetweener": 1, "objects": [{"id": "o", "tracks": {
+        "p": {"keys": [{"t": 0, "v": [0, 1, 2]}]}, "c": {"keys": [{"t": 0, "v": "#ff0000"}]},
+        "q": {"type": "orientation", "keys": [{"t": 0, "euler": [0, 0, 0]}]}, "m": {"keys": [{"t": 0, "v": [1, 2, 3, 4, 5]}]}}}]}
+    scene = tmp_path / "s.json"
+    scene.write_text(json.dumps(doc))
+    assert main(["bake", str(scene), "-o", str(tmp_path / "b.csv"), "--times", "0"]) == 0
+    header = (tmp_path / "b.csv").read_text().splitlines()[0].split(",")
+    assert header == ["time", "o.p.x", "o.p.y", "o.p.z", "o.c.r", "o.c.g", "o.c.b", "o.c.a", "o.q.w", "o.q.x", "o.q.y", "o.q.z",
+                      "o.m.0", "o.m.1", "o.m.2", "o.m.3", "o.m.4"]

@@ -58,7 +58,7 @@ def test_csv_columns():
     text = to_csv(bake(scene, [0.0, 0.5]), scene)
     header = text.splitlines()[0].split(",")
     assert header[:5] == ["time", "frog.color.r", "frog.color.g", "frog.color.b", "frog.color.a"]
-    assert "curve.control_points.7" in header and "peach.position.1" in header
+    assert "curve.control_points.7" in header and "peach.position.y" in header
 
 
 BAD_DOCS = [

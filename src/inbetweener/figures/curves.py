@@ -7,7 +7,8 @@ from pathlib import Path
 import numpy as np
 
 from ..color import ColorTrack
-from ..morph.track import ShapeTrack
+from ..errors import InputError
+from ..path.motion import Channel
 from ..rotation.track import OrientationTrack
 from ..scene.compile import Scene
 from .figure import pyplot, save_png
@@ -19,29 +20,33 @@ def plot_scene(scene: Scene, path: str | Path, samples: int = 600, dpi: int = 10
 
     panels = [(obj.id, name, tr) for obj in scene.objects for name, tr in obj.tracks.items()]
     if not panels:
-        raise ValueError("the scene has no tracks to plot")
+        raise InputError("the scene has no tracks to plot")
     t = np.linspace(0.0, scene.duration, samples)
     fig, axes = plt.subplots(len(panels), 1, figsize=(8, 2.3 * len(panels)), squeeze=False, layout="constrained")
     for ax, (oid, name, tr) in zip(axes[:, 0], panels):
         ax.set_title(f"{oid}.{name}", loc="left", fontsize=10)
         ax.grid(alpha=0.3)
-        if isinstance(tr, ColorTrack):
-            _color_panel(ax, tr, t)
-        elif isinstance(tr, OrientationTrack):
-            _orientation_panel(ax, tr, t)
-        elif isinstance(tr, ShapeTrack):
+        if tr.kind == "shape":
             _shape_panel(ax, tr, t)
             continue
-        elif getattr(tr, "sampled", False):
-            _sampled_panel(ax, tr, t)
-        elif tr.discrete:
-            _discrete_panel(ax, tr, t)
-        else:
-            _value_panel(ax, tr, t)
+        _panel(tr)(ax, tr, t)
         ax.set_xlim(t[0], t[-1])
-    if not isinstance(panels[-1][2], ShapeTrack):
+    if panels[-1][2].kind != "shape":
         axes[-1, 0].set_xlabel("time")
     save_png(fig, path, dpi=dpi)
+
+
+def _panel(tr):
+    """How a channel is drawn, by its kind (see inbetweener.channels.protocol)."""
+    if tr.kind == "value":
+        return _sampled_panel if isinstance(tr, Channel) else _discrete_panel if tr.discrete else _value_panel
+    return {"color": _color_panel, "orientation": _orientation_panel, "image": _image_panel}[tr.kind]
+
+
+def _image_panel(ax, tr, t):
+    """An image morph: its progress v(t), image k at v = k."""
+    _value_panel(ax, tr.value, t)
+    ax.set_ylabel("image", fontsize=8)
 
 
 def _value_panel(ax, tr, t):

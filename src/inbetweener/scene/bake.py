@@ -10,7 +10,15 @@ import numpy as np
 
 from .compile import Scene
 
-_COLOR_CHANNELS = ("r", "g", "b", "a")
+def _component_names(channel) -> str | None:
+    """r,g,b,a for colors, w,x,y,z for quaternions, x,y(,z) for points; None: numbered."""
+    if channel.kind == "color":
+        return "rgba"
+    if channel.kind == "orientation":
+        return "wxyz"
+    if channel.kind == "value" and tuple(channel.value_shape) in ((2,), (3,)):
+        return "xyz"
+    return None
 
 
 def bake_batch(scene: Scene, times) -> dict[str, dict[str, np.ndarray]]:
@@ -47,16 +55,13 @@ def to_csv(baked: dict, scene: Scene) -> str:
         for name, track in obj.tracks.items():
             data = baked["objects"][obj.id][name]
             label = f"{obj.id}.{name}"
-            shape = getattr(track, "value_shape", ())
-            if not shape:
+            if not track.value_shape:
                 columns.append((label, data))
                 continue
             flat = np.asarray(data, dtype=float).reshape(len(data), -1)
-            kind = getattr(track, "kind", None)
-            names = _COLOR_CHANNELS if kind == "color" else "wxyz" if kind == "orientation" else None
+            names = _component_names(track)
             for j in range(flat.shape[1]):
-                suffix = names[j] if names else str(j)
-                columns.append((f"{label}.{suffix}", flat[:, j].tolist()))
+                columns.append((f"{label}.{names[j] if names else j}", flat[:, j].tolist()))
     buf = io.StringIO()
     w = csv.writer(buf, lineterminator="\n")
     w.writerow([c[0] for c in columns])
