@@ -18,6 +18,7 @@ objects:
               left: {type: auto-clamped}
               right: {type: free, dt: 0.3, dv: 2}
           - {t: 1, v: 5, ease: "cubic-bezier(0.42, 0, 0.58, 1)"}
+          - {t: 2, v: 0}
       tint:
         space: oklch
         hue: shorter

@@ -44,7 +44,7 @@ def leaf_video(tmp_path_factory):
 def test_color_tracking_follows_the_leaf_within_a_pixel(leaf_video):
     video, truth = leaf_video
     frames, fps = read_video(video)
-    assert fps == 30 and len(frames) == len(truth) == 76
+    assert fps == 30 and len(frames) == len(truth) == 75  # 2.5 s at 30 fps: frames i/30, i < 75
     dense = follow_color(frames, np.array([0xD2, 0x57, 0x1B]) / 255)
     err = np.linalg.norm(dense - truth, axis=1)
     assert not np.isnan(err).any() and err.max() < 1.0 and err.mean() < 0.35
@@ -83,11 +83,11 @@ def test_track_command_writes_keys_that_reconstruct_the_path(leaf_video, tmp_pat
     out = tmp_path / "keys.json"
     assert main(["track", str(video), "-o", str(out), "--color", LEAF, "--interp", "natural", "--tolerance", "1.5", "--plot", str(tmp_path / "t.png")]) == 0
     printed = capsys.readouterr().out
-    assert "followed the object in 76 of 76 frames" in printed and "reconstruction error max" in printed
+    assert "followed the object in 75 of 75 frames" in printed and "reconstruction error max" in printed
     doc = json.loads(out.read_text())
     assert doc["interpolation"] == "natural"
     scene = load_scene({"inbetweener": 1, "objects": [{"id": "leaf", "tracks": {"position": doc}}]})
-    times = np.arange(76) / 30
+    times = np.arange(75) / 30
     rebuilt = scene.objects[0].tracks["position"](times)
     err = np.linalg.norm(rebuilt - truth, axis=1)
     assert len(doc["keys"]) <= 14 and err.max() < 2.0 and err.mean() < 0.6  # tracking and reduction together

@@ -39,7 +39,7 @@ def test_bake_csv_file_with_fps(tmp_path, capsys):
     assert code == 0
     rows = list(csv.reader(io.StringIO(out.read_text())))
     assert rows[0][:3] == ["time", "ball.x", "ball.y"]
-    assert len(rows) == 1 + 21  # 0 .. 2 s at 10 fps
+    assert len(rows) == 1 + 20  # 2 s at 10 fps: frames i/10, i < 20
     assert [p.name for p in tmp_path.iterdir()] == ["ball.csv"]  # no temp file left
 
 
@@ -214,3 +214,40 @@ def test_csv_columns_name_components(tmp_path):
     header = (tmp_path / "b.csv").read_text().splitlines()[0].split(",")
     assert header == ["time", "o.p.x", "o.p.y", "o.p.z", "o.c.r", "o.c.g", "o.c.b", "o.c.a", "o.q.w", "o.q.x", "o.q.y", "o.q.z",
                       "o.m.0", "o.m.1", "o.m.2", "o.m.3", "o.m.4"]
+
+
+def test_frames_are_counted_as_editors_do(tmp_path, capsys):
+    """A 2 s scene at 30 fps is 60 frames at i/30, exactly 2 s long; --include-end adds t = 2."""
+    scene = tmp_path / "s.json"
+    scene.write_text(json.dumps({"inbetweener": 1, "fps": 30, "duration": 2, "objects": [
+        {"id": "a", "tracks": {"x": {"keys": [{"t": 0, "v": 0}, {"t": 2, "v": 60}]}}}]}))
+    assert main(["bake", str(scene), "-o", str(tmp_path / "b.json")]) == 0
+    baked = json.loads((tmp_path / "b.json").read_text())
+    assert len(baked["times"]) == 60 and baked["times"][-1] == 59 / 30
+    assert main(["bake", str(scene), "--include-end", "-o", str(tmp_path / "e.json")]) == 0
+    assert json.loads((tmp_path / "e.json").read_text())["times"][-1] == 2.0
+
+
+@pytest.mark.parametrize("track, message", [
+    ({"keys": [{"t": 0, "v": 0}, {"t": 1, "v": 5, "ease": "bogus"}]}, "keys[1].ease: unknown easing 'bogus'"),
+    ({"keys": [{"t": 0, "v": 0}, {"t": 1, "v": 5, "ease": "ease-in"}]},
+     "keys[1].ease: keys[1] is the last key: a key's ease shapes the segment leaving it, and no segment leaves this one; put it on keys[0]"),
+    ({"keys": [{"t": 0, "v": 0}, {"t": 1, "v": 5, "interpolation": "bezier"}]}, "keys[1].interpolation: keys[1] is the last key"),
+    ({"type": "orientation", "keys": [{"t": 0, "euler": [0, 0, 0]}, {"t": 1, "euler": [0, 90, 0], "ease": "ease-in"}]},
+     "keys[1].ease: keys[1] is the last key"),
+])
+def test_an_ease_no_segment_leaves_is_refused(tmp_path, capsys, track, message):
+    scene = tmp_path / "s.json"
+    scene.write_text(json.dumps({"inbetweener": 1, "objects": [{"id": "a", "tracks": {"x": track}}]}))
+    assert main(["bake", str(scene)]) == 2
+    err = capsys.readouterr().err
+    assert f"objects[0].tracks.x.{message}" in err and len(err.strip().splitlines()) == 1
+
+
+def test_the_last_keys_interpolation_acts_with_linear_extrapolation():
+    """In Blender the end key's mode picks the linear extrapolation (step: flat), so it is kept there."""
+    from inbetweener import load_scene
+
+    doc = {"inbetweener": 1, "objects": [{"id": "a", "tracks": {"x": {"extrapolation": "linear", "keys": [
+        {"t": 0, "v": 0}, {"t": 1, "v": 1, "interpolation": "step"}]}}}]}
+    assert load_scene(doc).objects[0].tracks["x"](2.0) == 1.0

@@ -139,7 +139,7 @@ def test_the_leaves_film_and_its_saved_scene_give_the_same_frames(tmp_path):
     assert main(["demo", "leaves", "-o", str(tmp_path / "a"), "--save-scene", str(tmp_path / "leaves.json"), *args[:-2]]) == 0
     assert main(["render", str(tmp_path / "leaves.json"), "-o", str(tmp_path / "b"), "--scale", "0.25", "--workers", "2"]) == 0
     a, b = sorted((tmp_path / "a").iterdir()), sorted((tmp_path / "b").iterdir())
-    assert len(a) == 10 and [p.name for p in a] == [p.name for p in b]
+    assert len(a) == 9 and [p.name for p in a] == [p.name for p in b]
     assert all(x.read_bytes() == y.read_bytes() for x, y in zip(a, b))
     doc = json.loads((tmp_path / "leaves.json").read_text())
     assert len(doc["objects"]) == 12 and doc["camera"]["fov"] == 40
@@ -155,7 +155,7 @@ def test_demo_video_decodes_to_the_frames_of_the_scene(tmp_path):
         s = c.streams.video[0]
         frames = [f.to_ndarray(format="rgb24") for f in c.decode(s)]
         assert s.average_rate == 30 and s.codec_context.pix_fmt == "yuv420p"
-    assert len(frames) == 31 and frames[0].shape == (360, 640, 3)
+    assert len(frames) == 30 and frames[0].shape == (360, 640, 3)
     from inbetweener.scene.falling import falling_scene
 
     png = draw_frame(load_scene(falling_scene("petals", count=30, duration=1)), 10 / 30, 0.5)[..., :3].astype(float)
@@ -233,7 +233,7 @@ def test_video_is_the_same_for_any_number_of_workers(tmp_path):
         files.append(out.read_bytes())
     assert all(f == files[0] for f in files)
     with av.open(str(tmp_path / "run0.mp4")) as c:
-        assert sum(1 for _ in c.decode(c.streams.video[0])) == 61
+        assert sum(1 for _ in c.decode(c.streams.video[0])) == 60  # 2 s at 30 fps: frames at i/30, i < 60
 
 
 def test_encoding_the_same_frames_twice_gives_the_same_bytes(tmp_path):

@@ -21,7 +21,7 @@ EXAMPLES = sorted((ROOT / "examples").glob("*.json")) + [demo_scene_path()]
 def test_examples_load_bake_and_validate(path):
     scene = load_scene(path)
     baked = bake(scene, scene.frame_times())
-    assert len(baked["times"]) == round(scene.duration * scene.fps) + 1
+    assert len(baked["times"]) == max(1, round(scene.duration * scene.fps))  # frames at i/fps: the duration exactly
     doc = json.loads(path.read_text())
     jsonschema.Draft202012Validator(schema()).validate(doc)
     for obj in scene.objects:
@@ -47,7 +47,8 @@ def test_issue_example_values():
 
 def test_chapter_scene_frames():
     scene = load_scene(ROOT / "examples" / "chapter.json")
-    t = scene.frame_times()  # fps 4: t = 0, 0.25, 0.5, 0.75, 1
+    np.testing.assert_allclose(scene.frame_times(), [0, 0.25, 0.5, 0.75])  # fps 4, 1 s: 4 frames
+    t = scene.frame_times(include_end=True)
     np.testing.assert_allclose(t, [0, 0.25, 0.5, 0.75, 1])
     rot = scene.objects[1].tracks["rotation"](t)
     np.testing.assert_allclose(rot, 315 * t)

@@ -64,7 +64,7 @@ def _cmd_bake(args) -> int:
     from .scene import bake, load_scene, to_csv, to_json
 
     scene = load_scene(args.scene)
-    times = args.times if args.times is not None else scene.frame_times(args.fps)
+    times = args.times if args.times is not None else scene.frame_times(args.fps, include_end=args.include_end)
     fmt = args.format or ("csv" if args.output and args.output.lower().endswith(".csv") else "json")
     baked = bake(scene, times)
     text = to_csv(baked, scene) if fmt == "csv" else to_json(baked)
@@ -357,8 +357,9 @@ def build_parser() -> argparse.ArgumentParser:
     b = sub.add_parser("bake", help="evaluate every track of a scene", description="Evaluate every track of a scene at frame times or given times.")
     b.add_argument("scene", help="scene file (.json, .yaml)")
     g = b.add_mutually_exclusive_group()
-    g.add_argument("--fps", type=_positive, help="sample at this frame rate over [0, duration] (default: the scene's fps)")
+    g.add_argument("--fps", type=_positive, help="sample frames i/fps, i < round(duration·fps) (default: the scene's fps)")
     g.add_argument("--times", type=_times, help="comma-separated times, e.g. 0,0.5,1")
+    b.add_argument("--include-end", action="store_true", help="add the time 'duration' itself (the last key's value)")
     b.add_argument("--format", choices=("json", "csv"), help="output format (default: from -o's extension, else json)")
     b.add_argument("-o", "--output", help="output file (default: standard output)")
     b.set_defaults(func=_cmd_bake)

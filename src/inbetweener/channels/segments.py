@@ -16,6 +16,17 @@ __all__ = ["SegmentEasing", "segment_coordinates"]
 _STEP = 1e-6  # of u, for the slope of an easing by central differences
 
 
+def check_leaving(n: int, ease, interpolation) -> None:
+    """A key's ease and interpolation shape the segment *leaving* it; the last key has none (in a
+    cycle too: it meets the next cycle's first key), so either one there is a mistake (pass None
+    for what the caller knows to act otherwise)."""
+    for name, value in (("ease", ease), ("interpolation", interpolation)):
+        if value is not None:
+            where = f"put it on keys[{n - 2}]" if n > 1 else "a track of one key holds its value"
+            raise InputError(f"keys[{n - 1}] is the last key: a key's {name} shapes the segment leaving it, and no "
+                             f"segment leaves this one; {where}", f"keys[{n - 1}].{name}")
+
+
 class SegmentEasing:
     """Per-segment easings of the local parameter: ``eased(i, u) -> (u', du'/du)``.
 

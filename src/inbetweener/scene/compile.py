@@ -19,6 +19,7 @@ from typing import Any
 import numpy as np
 
 from .. import model as m
+from ..channels.segments import check_leaving
 from ..errors import InputError
 
 
@@ -60,11 +61,16 @@ class Scene:
             out.setdefault(o.parent, []).append(o)
         return out
 
-    def frame_times(self, fps: float | None = None) -> np.ndarray:
-        """Times of frames 0, 1/fps, ..., duration (the last frame included when it falls on one)."""
+    def frame_count(self, fps: float | None = None) -> int:
+        """round(duration · fps) frames (at least one): a 2 s film at 30 fps is 60 frames, as editors count."""
+        return max(1, int(round(self.duration * (self.fps if fps is None else fps))))
+
+    def frame_times(self, fps: float | None = None, include_end: bool = False) -> np.ndarray:
+        """Frame i at i/fps, i = 0 .. frame_count - 1 (the film lasts exactly the duration; a loop does
+        not repeat a frame); ``include_end`` adds the time ``duration`` itself, the last key's value."""
         fps = self.fps if fps is None else fps
-        n = int(math.floor(self.duration * fps + 1e-9)) + 1
-        return np.arange(n) / fps
+        t = np.arange(self.frame_count(fps)) / fps
+        return np.append(t, self.duration) if include_end and not math.isclose(t[-1], self.duration) else t
 
 
 def _at(e: InputError, path: str) -> InputError:
@@ -231,6 +237,9 @@ def build_value_track(spec: m.ValueTrack, color: bool = False):
 
     key_fields = registry.fields("key")
     keys = [_key(k, f"keys[{i}]", key_fields) for i, k in enumerate(spec.keys)]
+    after = spec.extrapolation if isinstance(spec.extrapolation, str) else spec.extrapolation.after
+    # the last key's interpolation picks Blender's rule for linear extrapolation; otherwise it is inert
+    check_leaving(len(keys), keys[-1].ease, keys[-1].interpolation if after != "linear" else None)
     given = spec.__pydantic_extra__ or {}
     named = {"alpha": "alpha", "tension": "tension", "continuity": "continuity", "bias": "bias",
              "slopes": "slopes", "bspline": "bspline_fit", "smoothing": "smoothing"}
@@ -261,6 +270,7 @@ def build_orientation_track(spec: m.OrientationTrack):
         v = keyed_turn(turns[i], turns[i + 1])
         if v is not None:
             spins[i] = v
+    check_leaving(len(spec.keys), spec.keys[-1].ease, None)
     eases = [k.ease if k.ease is not None else spec.ease for k in spec.keys]
     ext = spec.extrapolation
     given = spec.__pydantic_extra__ or {}
@@ -283,6 +293,7 @@ def build_shape_track(spec: m.ShapeTrack):
             outlines.append(Curve.from_svg(k.svg).unit_speed(k.samples + 1)[:-1] if k.svg is not None else k.points)
         except InputError as e:
             raise e.at(f"keys[{i}].svg") from None
+    check_leaving(len(spec.keys), spec.keys[-1].ease, None)
     eases = [k.ease if k.ease is not None else spec.ease for k in spec.keys]
     return ShapeTrack([k.t for k in spec.keys], outlines, spec.method, spec.match, eases[:-1])
 
