@@ -85,7 +85,8 @@ def _with_key(key, index=1, **track):
 BAD = [
     ("dup.json", _with_key({"t": 0}), "objects[0].tracks.x.keys[1].t: key times must increase strictly"),
     ("back.json", _with_key({"t": -1}), "objects[0].tracks.x.keys[1].t: key times must increase strictly"),
-    ("nan.json", _with_key({"v": "NaN"}).replace('"NaN"', "NaN"), "NaN is not a valid number"),
+    ("nan.json", _with_key({"v": "NaN"}).replace('"NaN"', "NaN"), "objects[0].tracks.x.keys[1].v: expected a finite number"),
+    ("inf.json", _with_key({"t": "I"}).replace('"I"', "-Infinity"), "objects[0].tracks.x.keys[1].t: expected a finite number"),
     ("inf.yaml", "inbetweener: 1\nobjects: [{id: a, tracks: {x: {keys: [{t: 0, v: 0}, {t: 1, v: .inf}]}}}]\n",
      "objects[0].tracks.x.keys[1].v: expected a finite number"),
     ("shape.json", _with_key({"v": [1, 2]}), "objects[0].tracks.x.keys[1].v: value has shape [2] but key 0 has shape []"),

@@ -105,3 +105,14 @@ def test_bad_color_track_input_names_the_key():
         ColorTrack([Key(0.0, "#ff0000"), Key(1.0, "#12")])
     with pytest.raises(InputError, match="hue method only applies"):
         ColorTrack([Key(0.0, "#ff0000"), Key(1.0, "#00ff00")], space="oklab", hue="longer")
+
+
+def test_a_color_on_a_key_bakes_exactly_in_every_space():
+    from inbetweener.color import ColorTrack
+    from inbetweener.track import Key
+
+    for space in ("srgb", "linear-srgb", "oklab", "oklch", "hsl"):
+        tr = ColorTrack([Key(0, "#ff0000"), Key(1, "#ff8800"), Key(2, "rebeccapurple")], space=space)
+        out = tr(np.array([-1.0, 0.0, 1.0, 2.0, 5.0]))
+        np.testing.assert_array_equal(out[[0, 1, 4]], [[1, 0, 0, 1], [1, 0, 0, 1], [0.4, 0.2, 0.6, 1]])
+        np.testing.assert_array_equal(out[2], [1, 0x88 / 255, 0, 1])

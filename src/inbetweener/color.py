@@ -282,6 +282,7 @@ class ColorTrack:
             pre = np.ones(3, bool)
         coords[:, pre] *= alpha  # premultiply all but the hue
         self.space, self.hue, self._pre = space, hue, pre
+        self._key_rgba = np.clip(rgba, 0.0, 1.0)  # a key's own color, returned exactly where the track holds it
         values = np.concatenate([coords, alpha], axis=1)
         self.track = Track([replace(k, v=v) for k, v in zip(keys, values)], **track_kwargs)
         self.keys = self.track.keys
@@ -301,7 +302,14 @@ class ColorTrack:
         safe = np.where(alpha > 0, alpha, 1.0)
         coords[:, self._pre] /= safe
         rgb = to_srgb(coords, self.space)
-        return np.clip(np.concatenate([rgb, alpha], axis=1), 0.0, 1.0).reshape(shape)
+        out = np.clip(np.concatenate([rgb, alpha], axis=1), 0.0, 1.0)
+        if self.space != "srgb":  # the round trip through another space is inexact: where the track is on a key, the key
+            t = np.asarray(times, dtype=float).reshape(-1)
+            after = np.clip(np.searchsorted(self.track.times, t), 0, len(self.track.times) - 1)
+            for k in (after, np.maximum(after - 1, 0)):
+                on = (raw == self.track.values[k]).all(axis=1)
+                out[on] = self._key_rgba[k[on]]
+        return out.reshape(shape)
 
     def __repr__(self) -> str:
         return f"ColorTrack({len(self.keys)} keys, space={self.space!r}, hue={self.hue!r})"

@@ -34,15 +34,10 @@ def read_document(path: str | Path) -> Any:
             problem = getattr(e, "problem", None) or str(e).splitlines()[0]
             raise InputError(f"{where}YAML syntax error: {problem}", file=str(path)) from None
     try:
-        return json.loads(text, parse_constant=_reject_constant)
+        # NaN and Infinity are read as numbers, so that the scene's checks name where they stand
+        return json.loads(text)
     except json.JSONDecodeError as e:
         raise InputError(f"line {e.lineno} column {e.colno}: JSON syntax error: {e.msg}", file=str(path)) from None
-    except InputError as e:
-        raise e.at(file=str(path)) from None
-
-
-def _reject_constant(name: str):
-    raise InputError(f"{name} is not a valid number (values must be finite)")
 
 
 def write_atomic(path: str | Path, data: str | bytes, durable: bool = False) -> None:

@@ -262,8 +262,8 @@ class ImageMorphTrack(Model):
     type: Literal["image-morph"]
     images: list[Text] = Field(min_length=2)
     method: Literal["dissolve", "field", "mesh"] = "dissolve"
-    lines: Any = None
-    points: Any = None
+    lines: NumberArray | None = None  # line pairs for the field morph, [[[x, y], [x, y]] (source), [...] (target)], ...
+    points: NumberArray | None = None  # point pairs for the mesh morph
     keys: list[Key] = Field(min_length=1)
     interpolation: ModeName = "linear"
     ease: Easing | None = None

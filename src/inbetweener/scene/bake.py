@@ -8,6 +8,7 @@ import json
 
 import numpy as np
 
+from ..errors import InputError
 from .compile import Scene
 
 def _component_names(channel) -> str | None:
@@ -41,11 +42,18 @@ def bake(scene: Scene, times: np.ndarray) -> dict:
     """``{"times": [...], "objects": {id: {track: values}}}`` with values as nested lists."""
     times = np.asarray(times, dtype=float)
     batch = bake_batch(scene, times)
+    for oid, channels in batch.items():  # JSON has no NaN: a value that is not finite is an error, not a token
+        for name, v in channels.items():
+            if v.dtype.kind == "f" and not np.isfinite(v).all():
+                bad = int(np.flatnonzero(~np.isfinite(v.reshape(len(times), -1)).all(axis=1))[0])
+                raise InputError(f"the value at t = {times.reshape(-1)[bad]:.6g} is not finite "
+                                 "(keys too close together, or values too large to interpolate)",
+                                 f"objects.{oid}.tracks.{name}")
     return {"times": times.tolist(), "objects": {oid: {k: v.tolist() for k, v in d.items()} for oid, d in batch.items()}}
 
 
 def to_json(baked: dict) -> str:
-    return json.dumps(baked, separators=(",", ":")) + "\n"
+    return json.dumps(baked, separators=(",", ":"), allow_nan=False) + "\n"
 
 
 def to_csv(baked: dict, scene: Scene) -> str:
