@@ -23,6 +23,8 @@ def _value(shape):
         return numbers
     if shape == "color":
         return st.sampled_from(COLORS)
+    if shape == "color-string":  # a data track is a color track when its keys are color strings
+        return st.sampled_from([c for c in COLORS if isinstance(c, str)])
     return st.lists(numbers, min_size=shape, max_size=shape)
 
 
@@ -38,15 +40,15 @@ def value_track(draw, shape="scalar"):
             ease = draw(st.sampled_from(EASES))
             if ease is not None:
                 k["ease"] = ease
-        if not last and shape != "color" and draw(st.booleans()):
+        if not last and "color" not in str(shape) and draw(st.booleans()):
             k["interpolation"] = draw(st.sampled_from(MODES))
         keys.append(k)
     track = {"keys": keys}
     if draw(st.booleans()):
-        track["interpolation"] = draw(st.sampled_from(MODES if shape != "color" else ["linear", "step", "natural"]))
+        track["interpolation"] = draw(st.sampled_from(MODES if "color" not in str(shape) else ["linear", "step", "natural"]))
     if draw(st.booleans()):
         track["extrapolation"] = draw(st.sampled_from(EXTRAPOLATIONS))
-    if shape == "color" and draw(st.booleans()):
+    if shape in ("color", "color-string") and draw(st.booleans()):
         track["space"] = draw(st.sampled_from(["srgb", "oklab", "oklch", "linear-srgb"]))
     return track
 
@@ -107,7 +109,7 @@ def scene(draw):
                     tracks[name] = draw(value_track(kind))
         else:  # data: any names and kinds
             for name in draw(st.sets(st.sampled_from(["x", "y", "tint", "spin", "v3"]), max_size=3)):
-                kind = {"tint": "color", "v3": 3}.get(name, "scalar")
+                kind = {"tint": "color-string", "v3": 3}.get(name, "scalar")
                 tracks[name] = draw(orientation_track()) if name == "spin" else draw(value_track(kind))
         if tracks or draw(st.booleans()):
             o["tracks"] = tracks
