@@ -252,3 +252,50 @@ def test_the_last_keys_interpolation_acts_with_linear_extrapolation():
     doc = {"inbetweener": 1, "objects": [{"id": "a", "tracks": {"x": {"extrapolation": "linear", "keys": [
         {"t": 0, "v": 0}, {"t": 1, "v": 1, "interpolation": "step"}]}}}]}
     assert load_scene(doc).objects[0].tracks["x"](2.0) == 1.0
+
+
+def test_no_command_prints_the_help_and_version_is_known(capsys):
+    assert main([]) == 0
+    assert "bake" in capsys.readouterr().out
+    assert main(["--version"]) == 0 and capsys.readouterr().out.startswith("inbetweener ")
+
+
+@pytest.mark.parametrize("suffix", [".svg", ".pdf", ".jpg"])
+def test_plot_writes_the_format_its_name_asks_for(tmp_path, suffix):
+    out = tmp_path / f"a{suffix}"
+    assert main(["plot", str(BALL), "-o", str(out)]) == 0
+    head = out.read_bytes()[:8]
+    assert {".svg": b"<?xml", ".pdf": b"%PDF", ".jpg": b"\xff\xd8"}[suffix] in head
+
+
+def test_plot_refuses_a_format_it_cannot_write(tmp_path, capsys):
+    assert main(["plot", str(BALL), "-o", str(tmp_path / "a.gif")]) == 2
+    err = capsys.readouterr().err
+    assert "-o: unsupported figure format '.gif'" in err and not (tmp_path / "a.gif").exists()
+
+
+SHAPES = Path(__file__).resolve().parents[1] / "examples" / "shapes.json"
+
+
+@pytest.mark.parametrize("args, message", [
+    (["-o", "{tmp}/shot.%04d.exr"], "-o: unsupported image format '.exr': frame sequences are .png"),
+    (["-o", "{tmp}/r/shot_%d_%d.png"], "-o: 'shot_%d_%d.png' is not a frame-number pattern"),
+    (["-o", "{tmp}/seq", "--frames", "10:5"], "--frames: 10:5 is not a range of the scene's 60 frames"),
+    (["-o", "{tmp}/seq", "--frames", "50:70"], "--frames: 50:70 is not a range"),
+    (["-o", "{tmp}/x.png", "--frames", "0:5"], "--frames: a .png holds one frame, not 5"),
+    (["-o", "{tmp}/seq", "--workers", "0"], "--workers: expected a whole number of at least 1"),
+])
+def test_render_outputs_and_ranges_are_checked(tmp_path, capsys, args, message):
+    code = main(["render", str(SHAPES), *[a.format(tmp=tmp_path) for a in args]])
+    err = capsys.readouterr().err
+    assert code == 2 and message in err and len(err.strip().splitlines()) == 1, err
+    assert not any(tmp_path.iterdir())
+
+
+def test_render_to_a_png_draws_one_frame_and_says_which(tmp_path, capsys):
+    assert main(["render", str(SHAPES), "-o", str(tmp_path / "x.png")]) == 0
+    assert "wrote frame 0 (t = 0 s)" in capsys.readouterr().out and (tmp_path / "x.png").exists()
+    assert main(["render", str(SHAPES), "-o", str(tmp_path / "100%.png"), "--frame", "30"]) == 0
+    assert "wrote frame 30 (t = 1 s)" in capsys.readouterr().out and (tmp_path / "100%.png").exists()
+    assert main(["render", str(SHAPES), "-o", str(tmp_path / "tail"), "--frames", "57:"]) == 0
+    assert sorted(p.name for p in (tmp_path / "tail").iterdir()) == ["frame_0057.png", "frame_0058.png", "frame_0059.png"]

@@ -244,11 +244,12 @@ def _cmd_morph(args) -> int:
 
 
 def _frame_range(text: str):
+    """A:B (B excluded), A: (to the end) or :B (from the first)."""
     try:
-        a, b = (int(x) for x in text.split(":"))
+        a, b = text.split(":")
+        return int(a) if a.strip() else 0, int(b) if b.strip() else None
     except ValueError:
-        raise argparse.ArgumentTypeError(f"expected A:B (frame numbers), got {text!r}") from None
-    return a, b
+        raise argparse.ArgumentTypeError(f"expected A:B, A: or :B (frame numbers), got {text!r}") from None
 
 
 def _cmd_render(args) -> int:
@@ -258,10 +259,16 @@ def _cmd_render(args) -> int:
     scene = load_scene(args.scene)
     if not any(obj.shape for obj in scene.objects):
         raise InputError("the scene has no object with a 'shape' to draw", file=args.scene)
+    from .outputs.render import frame_indices, output_kind
+
     workers = args.workers or os.cpu_count() or 1
     n = render(scene, args.output, workers=workers, frames=args.frames, frame=args.frame, scale=args.scale,
                resume=args.resume, motion_blur=args.motion_blur)
-    print(f"wrote {n} frame(s) to {args.output}")
+    if output_kind(Path(args.output))[0] == "png":
+        k = frame_indices(scene.frame_count(), args.frame, args.frames, single=True)[0]
+        print(f"wrote frame {k} (t = {k / scene.fps:.6g} s) to {args.output}")
+    else:
+        print(f"wrote {n} frame(s) to {args.output}")
     return 0
 
 
@@ -351,7 +358,10 @@ def build_parser() -> argparse.ArgumentParser:
 
     MODES = registry.names()
 
+    from . import __version__
+
     p = _Parser(prog="inbetweener", description="Keyframes in, in-between frames out.")
+    p.add_argument("--version", action="version", version=f"inbetweener {__version__}")
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
     b = sub.add_parser("bake", help="evaluate every track of a scene", description="Evaluate every track of a scene at frame times or given times.")
@@ -441,9 +451,9 @@ def build_parser() -> argparse.ArgumentParser:
                         description="Render a scene's shapes: .png (with --frame), a folder or name_%%04d.png, .gif, .mp4 or .webm.")
     rd.add_argument("scene")
     rd.add_argument("-o", "--output", required=True)
-    rd.add_argument("--workers", type=int, default=None, help="worker processes (default: the cores)")
-    rd.add_argument("--frames", type=_frame_range, help="A:B, the frames to render (B excluded)")
-    rd.add_argument("--frame", type=int, help="render only frame K (output .png)")
+    rd.add_argument("--workers", type=_count, default=None, help="worker processes (default: the cores)")
+    rd.add_argument("--frames", type=_frame_range, help="A:B, the frames to render (B excluded; A: to the end)")
+    rd.add_argument("--frame", type=int, help="render only frame K (a .png output without it is frame 0)")
     rd.add_argument("--scale", type=_positive, default=1.0, help="resolution scale (default 1)")
     rd.add_argument("--resume", action="store_true", help="skip frames a sequence already has")
     rd.add_argument("--motion-blur", type=_count, default=1, metavar="N", help="average N sub-frame renders per frame (default 1: none)")
@@ -486,7 +496,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 # the library names what was wrong by its parameter; the command line by the flag that set it
 _FLAGS = {"frame": "--frame", "frames": "--frames", "lines": "--lines", "points": "--points", "roi": "--roi",
-          "ease": "--ease", "method": "--method", "scale": "--scale", "workers": "--workers", "fit": "--fit", "n": "-n"}
+          "ease": "--ease", "method": "--method", "scale": "--scale", "workers": "--workers", "fit": "--fit", "n": "-n", "output": "-o"}
 
 
 def _as_flags(e: InputError) -> InputError:
@@ -500,7 +510,14 @@ def main(argv: list[str] | None = None) -> int:
     # package's metadata, ~15 ms of each command's start-up)
     os.environ.setdefault("PYDANTIC_DISABLE_PLUGINS", "__all__")
     parser = build_parser()
-    args = parser.parse_args(argv)
+    argv = sys.argv[1:] if argv is None else argv
+    if not argv:  # no command: say what there is
+        parser.print_help()
+        return 0
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as e:  # a bad argument (one line already printed), --help or --version
+        return int(e.code or 0)
     try:
         return args.func(args)
     except InputError as e:

@@ -11,7 +11,7 @@ from ..errors import InputError
 from ..path.motion import Channel
 from ..rotation.track import OrientationTrack
 from ..scene.compile import Scene
-from .figure import pyplot, save_png
+from .figure import pyplot, save_figure
 
 
 def plot_scene(scene: Scene, path: str | Path, samples: int = 600, dpi: int = 100) -> None:
@@ -33,7 +33,7 @@ def plot_scene(scene: Scene, path: str | Path, samples: int = 600, dpi: int = 10
         ax.set_xlim(t[0], t[-1])
     if panels[-1][2].kind != "shape":
         axes[-1, 0].set_xlabel("time")
-    save_png(fig, path, dpi=dpi)
+    save_figure(fig, path, dpi=dpi)
 
 
 def _panel(tr):

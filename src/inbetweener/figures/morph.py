@@ -8,7 +8,7 @@ import numpy as np
 
 from ..morph import shape as sh
 from ..morph.quality import strip_measures
-from .figure import pyplot, save_png
+from .figure import pyplot, save_figure
 
 
 def plot_strip(a, b, n: int, methods, path: str | Path, match=None) -> dict[str, dict]:
@@ -33,7 +33,7 @@ def plot_strip(a, b, n: int, methods, path: str | Path, match=None) -> dict[str,
                 ax.set_ylabel(m, fontsize=10)
         axes[r, -1].set_title(f"area {report[m]['area_change']:.1%}" + ("  crossing!" if report[m]["self_intersects"] else ""),
                               fontsize=8)
-    save_png(fig, path)
+    save_figure(fig, path)
     return report
 
 
@@ -57,4 +57,4 @@ def show_features(src, dst, path, lines=None, points=None) -> None:
                 x, y = pair[side]
                 ax.plot(x, y, "o", color=f"C{k % 10}", ms=5, mec="white")
                 ax.text(x + 2, y - 2, str(k), color=f"C{k % 10}", fontsize=8, weight="bold")
-    save_png(fig, path)
+    save_figure(fig, path)

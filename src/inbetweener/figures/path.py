@@ -6,7 +6,7 @@ from pathlib import Path as FilePath
 
 import numpy as np
 
-from .figure import pyplot, save_png
+from .figure import pyplot, save_figure
 
 
 def speed_ratios(path, n: int = 2000) -> dict[str, float]:
@@ -38,5 +38,5 @@ def plot_path(path, out: str | FilePath, n: int = 24, title: str = "") -> dict[s
             ax.set_aspect("equal")
             ax.invert_yaxis()  # scene coordinates, y down as in SVG
             ax.grid(alpha=0.3)
-    save_png(fig, out, title)
+    save_figure(fig, out, title)
     return ratios

@@ -9,7 +9,7 @@ import numpy as np
 
 from ..rotation import quaternion as qt
 from ..rotation.track import OrientationTrack
-from .figure import pyplot, save_png
+from .figure import pyplot, save_figure
 
 METHODS = ("euler", "matrix", "slerp", "squad", "bspline")
 
@@ -58,5 +58,5 @@ def plot_rotations(times, keys, path: str | Path, euler_order: str = "YXZ", axis
     ax1.grid(alpha=0.3)
     ax2.set_title(f"path of the body axis {tuple(axis)} on the unit sphere", fontsize=10)
     ax2.set_box_aspect((1, 1, 1))
-    save_png(fig, path, title)
+    save_figure(fig, path, title)
     return ratios

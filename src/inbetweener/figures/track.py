@@ -6,7 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .figure import pyplot, save_png
+from .figure import pyplot, save_figure
 
 
 def plot_tracking(times, dense, track, key_times, key_values, path: str | Path, title: str = "") -> None:
@@ -32,4 +32,4 @@ def plot_tracking(times, dense, track, key_times, key_values, path: str | Path, 
     bx.set_ylabel("pixels")
     bx.legend(fontsize=8)
     bx.grid(alpha=0.3)
-    save_png(fig, path, title)
+    save_figure(fig, path, title)

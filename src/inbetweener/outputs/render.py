@@ -7,6 +7,7 @@ sequence resumes with ``resume=True``.
 from __future__ import annotations
 
 import os
+import re
 import sys
 import time
 from pathlib import Path
@@ -42,34 +43,20 @@ def render(scene, output: str, workers: int = 1, frames: tuple[int, int] | None 
     """Render a loaded ``scene`` to ``output``; returns the number of frames."""
     times_all = scene.frame_times()
     out = Path(output)
+    kind, pattern = output_kind(out)
+    indices = frame_indices(len(times_all), frame, frames, single=kind == "png")
     suffix = out.suffix.lower()
-    if frame is not None:
-        if suffix != ".png":
-            raise InputError("one frame is rendered to a .png file", "frame")
-        if not 0 <= frame < len(times_all):
-            raise InputError(f"{frame} is outside the scene's {len(times_all)} frames (0..{len(times_all) - 1})", "frame")
-        indices = [frame]
-    else:
-        a, b = frames if frames is not None else (0, len(times_all))
-        if not 0 <= a < b <= len(times_all):
-            raise InputError(f"{a}:{b} is outside the scene's {len(times_all)} frames", "frames")
-        indices = list(range(a, b))
-    pattern = None
-    if suffix == "" or "%" in out.name:
-        pattern = str(out / "frame_%04d.png") if "%" not in out.name else str(out)
-        if resume:
-            indices = [i for i in indices if not os.path.exists(pattern % i)]
-    elif suffix not in (".png", ".gif", ".mp4", ".webm"):
-        raise InputError(f"unsupported output {out.suffix!r}: use .png, a folder or name_%04d.png, .gif, .mp4 or .webm")
+    if kind == "sequence" and resume:
+        indices = [i for i in indices if not os.path.exists(pattern % i)]
     bar = Progress(len(indices)) if progress and indices else None
     times = [float(times_all[i]) for i in indices]
     workers = min(workers, max(len(times) // 4, 1))
-    yuv = suffix in (".mp4", ".webm") and pattern is None  # the drawing side converts, the encoder only encodes
+    yuv = kind in ("mp4", "webm")  # the drawing side converts, the encoder only encodes
     from ..render.raster import frame_size
 
     w, h = (n // 2 * 2 for n in frame_size(scene, scale))  # even, as to_yuv420p crops
     stream = _frames(scene, times, workers, scale, motion_blur, yuv, frame_bytes=w * h * 3 // 2)
-    if suffix == ".png" and pattern is None:
+    if kind == "png":
         write_atomic(out, png_bytes(next(stream)))
     elif pattern is not None:
         for i, img in zip(indices, stream):
@@ -86,3 +73,44 @@ def render(scene, output: str, workers: int = 1, frames: tuple[int, int] | None 
     else:
         _video(out, _prefetch(stream), scene.fps, "libx264" if suffix == ".mp4" else "libvpx-vp9", bar)
     return len(indices)
+
+
+_FIELD = re.compile(r"%%|%0?\d*d|%")
+VIDEO_SUFFIXES = {".png": "png", ".gif": "gif", ".mp4": "mp4", ".webm": "webm"}
+
+
+def output_kind(out: Path) -> tuple[str, str | None]:
+    """What ``out`` asks for: ``png`` (one frame), ``sequence`` (a folder, or a name with one ``%d`` /
+    ``%04d`` field, ``%%`` for a percent sign), ``gif``, ``mp4`` or ``webm``; and the sequence's pattern."""
+    fields = [f for f in _FIELD.findall(out.name) if f != "%%"]
+    suffix = out.suffix.lower()
+    if fields and fields != ["%"] * len(fields):
+        if len(fields) != 1 or "%" in fields:
+            raise InputError(f"{out.name!r} is not a frame-number pattern: it needs exactly one %d or %04d field "
+                             "(write %% for a percent sign)", "output")
+        if suffix != ".png":
+            raise InputError(f"unsupported image format {out.suffix or '(none)'!r}: frame sequences are .png", "output")
+        return "sequence", str(out)
+    if suffix == "":
+        return "sequence", str(out / "frame_%04d.png")
+    if suffix not in VIDEO_SUFFIXES:
+        raise InputError(f"unsupported output {out.suffix!r}: use .png, a folder or name_%04d.png, .gif, .mp4 or .webm", "output")
+    return VIDEO_SUFFIXES[suffix], None
+
+
+def frame_indices(count: int, frame: int | None, frames: tuple | None, single: bool) -> list[int]:
+    """The frames to draw: ``frame`` K, or ``frames`` (A, B) with B excluded (None: to the end), else all;
+    a single-frame output gets frame K, or frame A, or frame 0."""
+    if frame is not None:
+        if frames is not None:
+            raise InputError("give one frame or a range of frames, not both", "frame")
+        if not 0 <= frame < count:
+            raise InputError(f"{frame} is outside the scene's {count} frames (0..{count - 1})", "frame")
+        return [frame]
+    a, b = frames if frames is not None else (0, None)
+    b = count if b is None else b
+    if not 0 <= a < b <= count:
+        raise InputError(f"{a}:{b} is not a range of the scene's {count} frames (0:{count}; A < B, B excluded)", "frames")
+    if single and frames is not None and b - a > 1:
+        raise InputError(f"a .png holds one frame, not {b - a}: write to a folder or name_%04d.png", "frames")
+    return [a] if single else list(range(a, b))
