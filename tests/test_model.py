@@ -110,7 +110,7 @@ def test_a_mode_registered_in_a_test_is_usable_in_scene_files_and_the_schema():
             {"t": 0, "v": 0, "wobble": 0.5}, {"t": 1, "v": 10}, {"t": 2, "v": 0}]}}}]}
         s = schema()
         assert "toy" in s["$defs"]["ValueTrack"]["properties"]["interpolation"]["enum"]
-        assert s["$defs"]["Key"]["properties"]["wobble"] == {"type": "number", "default": 1.0}
+        assert s["$defs"]["Key"]["properties"]["wobble"] == {"type": "number", "minimum": -1e12, "maximum": 1e12, "default": 1.0}
         jsonschema.Draft202012Validator(s).validate(doc)
         x = load_scene(doc).objects[0].tracks["x"]
         np.testing.assert_allclose(x([0.5, 1.5]), [2.5, 5.0])

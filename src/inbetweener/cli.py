@@ -44,14 +44,23 @@ def _positive(text: str) -> float:
     return v
 
 
-def _count(text: str) -> int:
+def _count(text: str, most: int | None = None) -> int:
     try:
         n = int(text)
     except ValueError:
         n = 0
     if n < 1:
-        raise argparse.ArgumentTypeError(f"expected a whole number of at least 1, got {text!r}")
+        raise argparse.ArgumentTypeError(f"expected a whole number of at least 1, got {text[:40]!r}")
+    if most is not None and n > most:
+        raise argparse.ArgumentTypeError(f"expected at most {most}, got {n}")
     return n
+
+
+MAX_MOTION_BLUR = 64  # sub-frames per frame
+
+
+def _samples(text: str) -> int:
+    return _count(text, MAX_MOTION_BLUR)
 
 
 def demo_scene_path() -> Path:
@@ -456,7 +465,7 @@ def build_parser() -> argparse.ArgumentParser:
     rd.add_argument("--frame", type=int, help="render only frame K (a .png output without it is frame 0)")
     rd.add_argument("--scale", type=_positive, default=1.0, help="resolution scale (default 1)")
     rd.add_argument("--resume", action="store_true", help="skip frames a sequence already has")
-    rd.add_argument("--motion-blur", type=_count, default=1, metavar="N", help="average N sub-frame renders per frame (default 1: none)")
+    rd.add_argument("--motion-blur", type=_samples, default=1, metavar="N", help="average N sub-frame renders per frame (default 1: none)")
     rd.set_defaults(func=_cmd_render)
 
     s = sub.add_parser("schema", help="print the scene-file JSON Schema", description="Print the scene-file JSON Schema.")
@@ -489,7 +498,7 @@ def build_parser() -> argparse.ArgumentParser:
     d.add_argument("--duration", type=_positive, default=6.0, help="seconds (default 6)")
     d.add_argument("--workers", type=int, default=None, help="worker processes (default: the cores)")
     d.add_argument("--scale", type=_positive, default=1.0, help="resolution scale of the 1280x720 film (default 1)")
-    d.add_argument("--motion-blur", type=_count, default=1, metavar="N", help="sub-frame samples per frame (default 1)")
+    d.add_argument("--motion-blur", type=_samples, default=1, metavar="N", help="sub-frame samples per frame (default 1)")
     d.set_defaults(func=_cmd_demo)
     return p
 

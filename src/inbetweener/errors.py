@@ -2,13 +2,20 @@
 
 from __future__ import annotations
 
+MAX_MESSAGE = 240  # characters of a message or a path: a long value quoted in it is elided, never echoed whole
+
+
+def _elide(text: str) -> str:
+    """The text, or its start and its end (where messages say what was expected) around an ellipsis."""
+    return text if len(text) <= MAX_MESSAGE else text[:150] + " … " + text[-(MAX_MESSAGE - 153):]
+
 
 class InputError(ValueError):
     """Bad user input.  ``str(err)`` is one line: ``file: path: message``."""
 
     def __init__(self, message: str, path: str = "", file: str | None = None):
-        self.message = message
-        self.path = path
+        self.message = _elide(str(message))
+        self.path = _elide(path)
         self.file = file
         super().__init__(self._render())
 

@@ -23,21 +23,101 @@ def read_document(path: str | Path) -> Any:
         raise InputError("no such file", file=str(path)) from None
     except (OSError, UnicodeDecodeError) as e:
         raise InputError(f"cannot read the file: {e}", file=str(path)) from None
-    if p.suffix.lower() in YAML_SUFFIXES:
-        import yaml
-
-        try:
-            return yaml.load(text, Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))
-        except yaml.YAMLError as e:
-            mark = getattr(e, "problem_mark", None)
-            where = f"line {mark.line + 1} column {mark.column + 1}: " if mark else ""
-            problem = getattr(e, "problem", None) or str(e).splitlines()[0]
-            raise InputError(f"{where}YAML syntax error: {problem}", file=str(path)) from None
     try:
-        # NaN and Infinity are read as numbers, so that the scene's checks name where they stand
-        return json.loads(text)
+        if p.suffix.lower() in YAML_SUFFIXES:
+            doc = _yaml(text)
+        else:
+            # NaN and Infinity are read as numbers, so that the scene's checks name where they stand
+            doc = json.loads(text, object_pairs_hook=_no_duplicates)
+        _within_limits(doc)
+        return doc
     except json.JSONDecodeError as e:
         raise InputError(f"line {e.lineno} column {e.colno}: JSON syntax error: {e.msg}", file=str(path)) from None
+    except RecursionError:
+        raise InputError(f"the document is nested more than {MAX_DEPTH} levels deep", file=str(path)) from None
+    except InputError as e:
+        raise e.at(file=str(path)) from None
+
+
+MAX_DEPTH = 64  # levels of nesting in a document
+MAX_VALUES = 2_000_000  # values in a document, counted as expanded (YAML aliases count each time they are used)
+
+
+def _no_duplicates(pairs: list) -> dict:
+    out = {}
+    for k, v in pairs:
+        if k in out:
+            raise InputError(f"the field {str(k)[:60]!r} appears twice in one object")
+        out[k] = v
+    return out
+
+
+def _within_limits(doc: Any) -> None:
+    """Refuse documents nested too deep or too large once expanded (a YAML 'billion laughs')."""
+    stack, count = [(doc, 0)], 0
+    while stack:
+        node, depth = stack.pop()
+        count += 1
+        if count > MAX_VALUES:
+            raise InputError(f"the document holds more than {MAX_VALUES:,} values (once YAML aliases are expanded)")
+        if depth > MAX_DEPTH:
+            raise InputError(f"the document is nested more than {MAX_DEPTH} levels deep")
+        if isinstance(node, dict):
+            stack.extend((v, depth + 1) for v in node.values())
+        elif isinstance(node, list):
+            stack.extend((v, depth + 1) for v in node)
+
+
+def _yaml(text: str) -> Any:
+    """YAML with the 1.2 core schema (``on``/``yes`` are strings, ``1:30`` is not 90), duplicate keys
+    refused, parsed by libyaml where it is installed."""
+    import yaml
+
+    try:
+        return yaml.load(text, Loader=_yaml_loader())
+    except yaml.YAMLError as e:
+        mark = getattr(e, "problem_mark", None)
+        where = f"line {mark.line + 1} column {mark.column + 1}: " if mark else ""
+        problem = getattr(e, "problem", None) or str(e).splitlines()[0]
+        raise InputError(f"{where}YAML syntax error: {problem}") from None
+
+
+_LOADER = []
+
+
+def _yaml_loader():
+    if _LOADER:
+        return _LOADER[0]
+    import re
+
+    import yaml
+
+    base = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
+    class Loader(base):
+        def construct_mapping(self, node, deep=False):
+            keys = set()
+            for key_node, _ in node.value:
+                key = self.construct_object(key_node, deep=deep)
+                if key in keys:
+                    raise InputError(f"line {key_node.start_mark.line + 1}: the field {str(key)[:60]!r} appears twice in one mapping")
+                keys.add(key)
+            return super().construct_mapping(node, deep)
+
+    # the YAML 1.2 core schema's implicit types, in place of YAML 1.1's
+    Loader.yaml_implicit_resolvers = {}
+    for tag, pattern, first in (
+        ("bool", r"^(?:true|True|TRUE|false|False|FALSE)$", "tTfF"),
+        ("int", r"^(?:[-+]?[0-9]+|0o[0-7]+|0x[0-9a-fA-F]+)$", "-+0123456789"),
+        ("float", r"^(?:[-+]?(?:\.[0-9]+|[0-9]+(?:\.[0-9]*)?)(?:[eE][-+]?[0-9]+)?|[-+]?\.(?:inf|Inf|INF)|\.(?:nan|NaN|NAN))$",
+         "-+.0123456789"),
+        ("null", r"^(?:~|null|Null|NULL|)$", ["~", "n", "N", ""]),
+    ):
+        Loader.add_implicit_resolver(f"tag:yaml.org,2002:{tag}", re.compile(pattern), list(first))
+    Loader.add_constructor("tag:yaml.org,2002:int", lambda loader, node: int(loader.construct_scalar(node), 0)
+                           if loader.construct_scalar(node).startswith(("0o", "0x")) else int(loader.construct_scalar(node)))
+    _LOADER.append(Loader)
+    return Loader
 
 
 def write_atomic(path: str | Path, data: str | bytes, durable: bool = False) -> None:

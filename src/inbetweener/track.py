@@ -25,12 +25,13 @@ import numpy as np
 from . import easing as _easing
 from .channels import registry
 from .channels.protocol import check_order
-from .channels.segments import SegmentEasing, segment_coordinates
+from .channels.segments import SegmentEasing, finite_times, segment_coordinates, with_nan
 from .curves import bezier, piecewise
 from .errors import InputError
 
 EXTRAPOLATIONS = ("constant", "linear", "cycle", "cycle-offset", "ping-pong")
 CYCLIC = ("cycle", "cycle-offset", "ping-pong")
+MIN_KEY_GAP = 1e-9  # the least time between two keys, relative to their magnitude (at least 1)
 SMOOTHINGS = ("none", "continuous-acceleration")  # Blender's F-curve auto-handle smoothing
 
 
@@ -178,6 +179,11 @@ class Track:
         if bad.size:
             i = bad[0] + 1
             raise InputError(f"key times must increase strictly, but {t[i]:g} follows {t[i - 1]:g}", f"keys[{i}].t")
+        close = np.flatnonzero(np.diff(t) < MIN_KEY_GAP * np.maximum(1.0, np.abs(t[1:])))
+        if close.size:  # closer keys make segments whose slopes overflow
+            i = close[0] + 1
+            raise InputError(f"keys {t[i - 1]:.17g} and {t[i]:.17g} are closer than {MIN_KEY_GAP:g} "
+                             "(relative to their time)", f"keys[{i}].t")
         self.times = t
         self.modes = [k.interpolation or interpolation for k in keys]
         for i, m in enumerate(self.modes):
@@ -363,7 +369,8 @@ class Track:
     def __call__(self, times, order: int = 0) -> np.ndarray:
         """Values at ``times`` (any shape) -> ``times.shape + value_shape``; ``order=1``: dv/dt."""
         check_order(self, order, 0 if self.discrete else 1)
-        return self._evaluate(times, derivative=order == 1)
+        t, bad = finite_times(times, self.times[0], self.times[-1], self.extrapolation)
+        return with_nan(self._evaluate(t, derivative=order == 1), bad)
 
     def derivative(self, times) -> np.ndarray:
         """First derivative dv/dt; step segments have derivative 0."""

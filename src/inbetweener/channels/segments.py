@@ -27,6 +27,28 @@ def check_leaving(n: int, ease, interpolation) -> None:
                              f"segment leaves this one; {where}", f"keys[{n - 1}].{name}")
 
 
+def finite_times(t, t0: float, t1: float, extrapolation=("constant", "constant")):
+    """(safe times, which gave no value): a NaN time has no value, nor has ±inf unless that side
+    holds its end value (``constant``); the safe times put those at the first key, so that every
+    kernel sees finite times, and the caller writes NaN there."""
+    t = np.asarray(t, dtype=float)
+    bad = np.isnan(t)
+    inf = np.isinf(t)
+    if inf.any():
+        bad |= (t < 0) & inf & (extrapolation[0] != "constant")
+        bad |= (t > 0) & inf & (extrapolation[1] != "constant")
+        t = np.where(inf, np.where(t < 0, t0, t1), t)
+    return (np.where(bad, t0, t) if bad.any() else t), bad
+
+
+def with_nan(values: np.ndarray, bad: np.ndarray) -> np.ndarray:
+    """``values`` with NaN (None for discrete values) where ``bad`` (the time's shape) is set."""
+    if bad.any():
+        values = np.array(values, dtype=float if values.dtype.kind != "O" else object, copy=True)
+        values[bad] = None if values.dtype.kind == "O" else np.nan
+    return values
+
+
 class SegmentEasing:
     """Per-segment easings of the local parameter: ``eased(i, u) -> (u', du'/du)``.
 

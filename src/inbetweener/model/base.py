@@ -19,6 +19,7 @@ class Model(BaseModel):
     model_config = ConfigDict(frozen=True, extra="forbid", populate_by_name=True, validate_default=False,
                               arbitrary_types_allowed=False, defer_build=True)
     what: ClassVar[str] = "an object"
+    nullable: ClassVar[frozenset] = frozenset()  # fields where null means something (no fill); elsewhere leave a field out
 
     @classmethod
     def field_names(cls) -> set[str]:
@@ -36,10 +37,25 @@ class Model(BaseModel):
         if not isinstance(data, dict):
             raise InputError(f"expected {cls.what}, got {kind_of(data)}")
         allowed = cls.field_names()
-        for k in data:
+        for k, v in data.items():
             if k not in allowed:
                 raise InputError(f"unknown field {str(k)[:60]!r}; expected one of {', '.join(sorted(allowed))}", _key(k))
+            if v is None and k not in cls.nullable:
+                raise InputError(f"null is not a value of {str(k)!r}: leave the field out for its default", _key(k))
         return data
+
+    @classmethod
+    def __get_pydantic_json_schema__(cls, core_schema, handler):
+        schema = handler(core_schema)
+        target = handler.resolve_ref_schema(schema)
+        for name, prop in target.get("properties", {}).items():  # as the loader: null only where it means something
+            options = prop.get("anyOf")
+            if name in cls.nullable or not options or {"type": "null"} not in options:
+                continue
+            rest = [o for o in options if o != {"type": "null"}]
+            extra = {k: v for k, v in prop.items() if k not in ("anyOf", "default") or (k == "default" and v is not None)}
+            target["properties"][name] = {**rest[0], **extra} if len(rest) == 1 else {"anyOf": rest, **extra}
+        return schema
 
     def dump(self) -> dict:
         """The fields as given (defaults left out), as JSON values: what the scene file says."""

@@ -12,7 +12,8 @@ from typing import Annotated, Any
 
 from ..errors import InputError
 
-MAX_STRING = 10_000  # characters in any string of a scene file (SVG data included)
+MAX_STRING = 100_000  # characters in any string of a scene file (SVG data included)
+MAX_MAGNITUDE = 1e12  # of any number in a scene file: beyond it, cubic coefficients and pixels overflow
 MAX_ITEMS = 1_000_000  # numbers in one value (a vertex array)
 
 
@@ -27,6 +28,8 @@ def check_number(x: Any) -> int | float:
         raise InputError(f"expected a number, got {kind_of(x)}")
     if not math.isfinite(x):
         raise InputError("expected a finite number")
+    if abs(x) > MAX_MAGNITUDE:
+        raise InputError(f"{x:.3g} is beyond the largest number a scene may hold (±{MAX_MAGNITUDE:.0e})")
     return x
 
 
@@ -136,7 +139,7 @@ def check_svg(x: Any) -> str:
     return x
 
 
-_NUMBER = {"type": "number"}
+_NUMBER = {"type": "number", "minimum": -MAX_MAGNITUDE, "maximum": MAX_MAGNITUDE}
 # a nested list of numbers refers to itself; pydantic cannot hold such a reference in a field's
 # schema, so fields carry this marker and the schema generator swaps it for the reference
 ARRAY_MARK = {"x-inbetweener": "NumberArray"}
@@ -168,9 +171,9 @@ def _field_type(name: str, check, json_schema: dict, python_type=Any):
 
 
 Number = _field_type("Number", check_number, _NUMBER, float)
-PositiveNumber = _field_type("PositiveNumber", _positive, {"type": "number", "exclusiveMinimum": 0}, float)
+PositiveNumber = _field_type("PositiveNumber", _positive, {"type": "number", "exclusiveMinimum": 0, "maximum": MAX_MAGNITUDE}, float)
 UnitNumber = _field_type("UnitNumber", _unit, {"type": "number", "minimum": 0, "maximum": 1}, float)
-WholeNumber = _field_type("WholeNumber", _whole, {"type": "integer"}, int)
+WholeNumber = _field_type("WholeNumber", _whole, {"type": "integer", "minimum": -MAX_MAGNITUDE, "maximum": MAX_MAGNITUDE}, int)
 Text = _field_type("Text", check_string, {"type": "string", "maxLength": MAX_STRING}, str)
 Value = _field_type("Value", check_value, {"anyOf": [_NUMBER, {"type": "string"}, {"type": "boolean"}, ARRAY_MARK]})
 NumberArray = _field_type("NumberArray", lambda x: check_value(x) if isinstance(x, list) else _not_list(x), ARRAY_MARK)

@@ -33,6 +33,7 @@ class Shape(Model):
     """The fields every kind shares: placement, paint and, for cards in 3-D, back and shading."""
 
     what: ClassVar[str] = "a shape object with 'kind'"
+    nullable: ClassVar[frozenset] = frozenset(("fill", "stroke", "back"))
     properties: ClassVar[tuple[str, ...]] = PLACEMENT + PAINT + OUTLINE
     kind: str = "rect"  # each kind narrows it (here first, so that files write it first)
     fill: Color | None = "#3366cc"

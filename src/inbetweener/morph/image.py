@@ -205,7 +205,10 @@ def warps(src, dst, t: float, method: str = "field", lines=None, points=None, a:
 
         P = _with_corners(check_points(points, src.shape), src.shape)
         mid = (1 - t) * P[:, 0] + t * P[:, 1]
-        tri = Delaunay(mid)
+        try:
+            tri = Delaunay(mid)
+        except Exception as e:  # scipy's QhullError: repeated or collinear points
+            raise InputError(f"the point pairs cannot be triangulated ({type(e).__name__})", "points") from None
         for side, name in ((0, "source"), (1, "target")):
             flips = _folds(mid, P[:, side], tri.simplices)
             if flips.size:

@@ -212,7 +212,10 @@ def triangulate(p: np.ndarray) -> np.ndarray:
     """Triangles of the polygon p: Delaunay of its vertices, kept where inside the outline."""
     from scipy.spatial import Delaunay
 
-    tri = Delaunay(p).simplices
+    try:
+        tri = Delaunay(p).simplices
+    except Exception as e:  # scipy's QhullError: all points on a line, or repeated
+        raise InputError(f"the outline cannot be triangulated ({type(e).__name__}: its points are degenerate)") from None
     tri = tri[inside(p, p[tri].mean(axis=1))]
     if len(tri) == 0:
         raise InputError("the outline could not be triangulated")

@@ -7,7 +7,7 @@ from typing import Sequence
 import numpy as np
 
 from ..channels.protocol import check_order
-from ..channels.segments import SegmentEasing, segment_coordinates
+from ..channels.segments import SegmentEasing, finite_times, segment_coordinates, with_nan
 from ..errors import InputError
 from . import shape as sh
 
@@ -43,6 +43,10 @@ class ShapeTrack:
 
     def __call__(self, times, order: int = 0) -> np.ndarray:
         check_order(self, order)
+        times, bad = finite_times(times, self.times[0], self.times[-1])
+        return with_nan(self._outlines(times), bad)
+
+    def _outlines(self, times) -> np.ndarray:
         t = np.asarray(times, dtype=float)
         shape = t.shape
         t = t.reshape(-1)

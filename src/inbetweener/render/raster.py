@@ -141,9 +141,15 @@ def static_path(shape):
     return _cached(shape, None, lambda: shape_path(shape))
 
 
+MAX_PIXELS = 1 << 26  # of one frame (67 Mpx: 8K is 33)
+
+
 def frame_size(scene, scale: float = 1.0) -> tuple[int, int]:
-    """Width and height in pixels of the scene's frames at ``scale``."""
-    return int(round(scene.canvas.width * scale)), int(round(scene.canvas.height * scale))
+    """Width and height in pixels of the scene's frames at ``scale`` (at least 1 x 1, at most MAX_PIXELS)."""
+    w, h = max(1, int(round(scene.canvas.width * scale))), max(1, int(round(scene.canvas.height * scale)))
+    if w * h > MAX_PIXELS:
+        raise InputError(f"a frame of {w}x{h} pixels is larger than the {MAX_PIXELS:,} pixels a frame may have", "scale")
+    return w, h
 
 
 def _background(scene, scale: float) -> np.ndarray:

@@ -13,7 +13,7 @@ from typing import Sequence
 import numpy as np
 
 from ..channels.protocol import check_order
-from ..channels.segments import SegmentEasing, segment_coordinates
+from ..channels.segments import SegmentEasing, finite_times, segment_coordinates, with_nan
 from ..errors import InputError
 from ..track import CYCLIC, Key, Track, extrapolation_pair, map_cyclic_time
 from . import convert
@@ -135,8 +135,12 @@ class OrientationTrack:
     def __call__(self, times, order: int = 0) -> np.ndarray:
         """Unit quaternions (w, x, y, z) at ``times``, (..., 4); ``order=1``: the angular velocity, (..., 3)."""
         check_order(self, order, 1)
+        times, bad = finite_times(times, self.times[0], self.times[-1], self.extrapolation)
         if order == 1:
-            return self.angular_velocity(times)
+            return with_nan(self.angular_velocity(times), bad)
+        return with_nan(self._orientations(times), bad)
+
+    def _orientations(self, times) -> np.ndarray:
         t = np.asarray(times, dtype=float)
         shape = t.shape
         t = t.reshape(-1)

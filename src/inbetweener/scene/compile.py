@@ -23,6 +23,9 @@ from ..channels.segments import check_leaving
 from ..errors import InputError
 
 
+MAX_FRAMES = 1_000_000  # frames of one render or bake (9 h at 30 fps)
+
+
 @dataclass(frozen=True)
 class SceneObject:
     """An animated object: an id, its channels by property name, and (to be drawn) a shape."""
@@ -63,7 +66,11 @@ class Scene:
 
     def frame_count(self, fps: float | None = None) -> int:
         """round(duration · fps) frames (at least one): a 2 s film at 30 fps is 60 frames, as editors count."""
-        return max(1, int(round(self.duration * (self.fps if fps is None else fps))))
+        n = self.duration * (self.fps if fps is None else fps)
+        if n > MAX_FRAMES:
+            raise InputError(f"{n:.3g} frames ({self.duration:g} s at {self.fps if fps is None else fps:g} fps) are more "
+                             f"than the {MAX_FRAMES:,} a scene may have", "duration")
+        return max(1, int(round(n)))
 
     def frame_times(self, fps: float | None = None, include_end: bool = False) -> np.ndarray:
         """Frame i at i/fps, i = 0 .. frame_count - 1 (the film lasts exactly the duration; a loop does
@@ -91,6 +98,7 @@ def compile_scene(model: m.Scene, base: str | Path = ".", source: str | None = N
     canvas = model.canvas or m.Canvas()
     camera = _camera(model.camera, base) if model.camera is not None else None
     scene = Scene(float(fps), float(duration), tuple(objects), canvas, camera, model, source, str(base))
+    scene.frame_count()  # a film of more frames than a render may have is refused now
     if camera is None:
         for i, o in enumerate(model.objects):
             obj = next(c for c in objects if c.id == o.id)
@@ -303,8 +311,8 @@ def build_image_morph_track(spec: m.ImageMorphTrack, base: Path):
     from ..morph.imagetrack import ImageMorphTrack
 
     files = [_asset(p, f"images[{i}]", base) for i, p in enumerate(spec.images)]
-    value = build_value_track(m.ValueTrack(keys=spec.keys, interpolation=spec.interpolation, ease=spec.ease,
-                                           extrapolation=spec.extrapolation))
+    value = build_value_track(m.ValueTrack(**{k: getattr(spec, k) for k in ("keys", "interpolation", "ease", "extrapolation")
+                                              if k in spec.model_fields_set}))
     return ImageMorphTrack(value, files, spec.method, spec.lines, spec.points)
 
 
