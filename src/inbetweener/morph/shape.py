@@ -188,7 +188,11 @@ class ARAP:
         # one more row pins the translation: the centroid moves linearly
         anchor = csr_matrix(np.full((1, n), 1.0 / n))
         self._Gx = vstack([self._G, anchor]).tocsr()
-        self._solve = factorized((self._Gx.T @ self._Gx).tocsc())
+        try:
+            self._solve = factorized((self._Gx.T @ self._Gx).tocsc())
+        except RuntimeError:  # "Factor is exactly singular": some vertex is in no kept triangle
+            raise InputError("the outline cannot be morphed as-rigid-as-possible: its triangles leave a vertex out "
+                             "(is it self-intersecting?)") from None
 
     def __call__(self, t) -> np.ndarray:
         out = []

@@ -38,6 +38,12 @@ class ShapeTrack:
         self.discrete = False
         self._easing = SegmentEasing(list(eases or []), np.diff(t), paths=[f"keys[{i}].ease" for i in range(len(t) - 1)])
         self._arap = {}
+        if method == "arap":  # prefactored now, so that an outline it cannot morph is refused at load
+            for k in range(len(t) - 1):
+                try:
+                    self._arap[k] = sh.ARAP(self.keys[k], self.keys[k + 1])
+                except InputError as e:
+                    raise e.at(f"keys[{k}]") from None
 
     kind = "shape"
 
