@@ -47,6 +47,9 @@ class ShapeTrack:
 
     kind = "shape"
 
+    def __getstate__(self):  # the ARAP factorizations do not pickle: a worker makes them again when it draws
+        return {**self.__dict__, "_arap": {}}
+
     def __call__(self, times, order: int = 0) -> np.ndarray:
         check_order(self, order)
         times, bad = finite_times(times, self.times[0], self.times[-1])
