@@ -385,3 +385,18 @@ def test_point_in_polygon_agrees_with_matplotlib():
         lo, hi = poly.min(axis=0), poly.max(axis=0)
         pts = rng.uniform(lo - 5, hi + 5, (4000, 2))
         np.testing.assert_array_equal(inside(poly, pts), MplPath(poly).contains_points(pts))
+
+
+@pytest.mark.parametrize("dtype", [np.uint8, np.uint16, np.float32, np.float64])
+def test_images_as_users_hold_them(dtype):
+    """uint8 and uint16 images are scaled by their type's maximum and come back in their type."""
+    from inbetweener.morph import image as im
+
+    rng = np.random.default_rng(5)
+    a, b = rng.uniform(0, 1, (2, 24, 32, 3))
+    top = np.iinfo(dtype).max if np.issubdtype(dtype, np.integer) else 1.0
+    A, B = (np.round(x * top).astype(dtype) if top != 1.0 else x.astype(dtype) for x in (a, b))
+    out = im.morph(A, B, 0.25)
+    assert out.dtype == dtype
+    np.testing.assert_allclose(out.astype(float) / top, 0.75 * A.astype(float) / top + 0.25 * B.astype(float) / top,
+                               atol=1 / top if top != 1.0 else 1e-6)

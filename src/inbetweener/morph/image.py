@@ -14,8 +14,26 @@ from ..errors import InputError
 METHODS = ("dissolve", "field", "mesh")
 
 
+def as_float(img) -> np.ndarray:
+    """An image as floats in [0, 1]: integer images (uint8, uint16, ...) scaled by their type's maximum."""
+    a = np.asarray(img)
+    if a.dtype.kind in "ui":
+        return a.astype(float) / np.iinfo(a.dtype).max
+    if a.dtype.kind == "b":
+        return a.astype(float)
+    return a.astype(float, copy=False)
+
+
+def as_dtype(img: np.ndarray, like) -> np.ndarray:
+    """A [0, 1] float image back in the dtype of ``like`` (rounded and clipped for integer types)."""
+    dtype = np.asarray(like).dtype
+    if dtype.kind in "ui":
+        return np.clip(np.round(img * np.iinfo(dtype).max), 0, np.iinfo(dtype).max).astype(dtype)
+    return img.astype(dtype) if dtype.kind == "f" else img
+
+
 def _check(src, dst):
-    src, dst = np.asarray(src, dtype=float), np.asarray(dst, dtype=float)
+    src, dst = as_float(src), as_float(dst)
     if src.ndim == 2:
         src = src[..., None]
     if dst.ndim == 2:
@@ -219,9 +237,13 @@ def warps(src, dst, t: float, method: str = "field", lines=None, points=None, a:
 
 def morph(src, dst, t: float, method: str = "dissolve", lines=None, points=None, linear_light: bool = False,
           a: float = 1.0, b: float = 2.0, p: float = 0.5, step: int = 4) -> np.ndarray:
-    """The in-between image at t (H, W, C): both images warped to the in-between geometry, then dissolved."""
+    """The in-between image at t (H, W, C): both images warped to the in-between geometry, then dissolved.
+
+    Images as users hold them: floats in [0, 1], or integers (uint8, uint16) scaled by their type's
+    maximum; the result has the source's dtype."""
     a_img, b_img, _, _ = warps(src, dst, t, method, lines, points, a, b, p, step)
-    return dissolve(a_img, b_img, t, linear_light)
+    out = dissolve(a_img, b_img, t, linear_light)
+    return as_dtype(out if np.ndim(src) == 3 else out[..., 0], src)
 
 
 def _folds(a: np.ndarray, b: np.ndarray, tri: np.ndarray) -> np.ndarray:
