@@ -68,3 +68,21 @@ def test_path_figure_matches_the_code(tmp_path):
     ours = np.asarray(Image.open(out).convert("RGB"), dtype=float)
     golden = np.asarray(Image.open(ROOT / "docs" / "path.png").convert("RGB"), dtype=float)
     assert ours.shape == golden.shape and np.abs(ours - golden).mean() < 1.0
+
+
+def test_rotations_keep_keyed_turns(tmp_path, capsys):
+    """A 0 -> 720° spin: slerp turns 720° per time unit as bake does; the methods that cannot follow
+    turns over half a revolution say so instead of plotting a shortened turn."""
+    from inbetweener.cli import main
+
+    keys = tmp_path / "spin.json"
+    keys.write_text('[{"t": 0, "euler": [0, 0, 0]}, {"t": 1, "euler": [720, 0, 0]}]')
+    assert main(["rotations", str(keys), "-o", str(tmp_path / "r.png")]) == 0
+    out = capsys.readouterr().out
+    assert "slerp    1\n" in out and "squad    not drawn: keys turn 720°" in out
+    from inbetweener.figures.rotations import tracks
+    from inbetweener.rotation.keys import key_quaternion, keyed_spins
+
+    forms = [key_quaternion(k, "YXZ", True, "") for k in ({"euler": [0, 0, 0]}, {"euler": [720, 0, 0]})]
+    slerp = tracks([0.0, 1.0], [q for q, _ in forms], spins=keyed_spins([f for _, f in forms]))["slerp"]
+    np.testing.assert_allclose(np.degrees(np.linalg.norm(slerp(np.linspace(0.1, 0.9, 5), 1), axis=-1)), 720, rtol=1e-9)

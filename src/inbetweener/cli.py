@@ -128,9 +128,8 @@ def _cmd_inbetween(args) -> int:
 
 
 def _orientation_keys(args):
-    """(times, quaternions, order, label) from a scene's orientation track or a keys file."""
-    from .rotation.keys import key_quaternion
-    from .rotation.track import OrientationTrack
+    """(times, quaternions, keyed turns, order, label) from a scene's orientation track or a keys file."""
+    from .rotation.keys import key_quaternion, keyed_spins
     from .scene import load_scene, read_document
 
     doc = read_document(args.source)
@@ -138,30 +137,31 @@ def _orientation_keys(args):
         order = args.order
         try:
             times = [float(k["t"]) for k in doc]
-            quats = [key_quaternion(k, order, True, f"[{i}]")[0] for i, k in enumerate(doc)]
+            forms = [key_quaternion(k, order, True, f"[{i}]") for i, k in enumerate(doc)]
         except (TypeError, KeyError):
             raise InputError("expected a list of keys with 't' and one of euler, quat, matrix, axis", file=args.source) from None
         except InputError as e:
             raise e.at(file=args.source) from None
-        return np.array(times), np.array(quats), order, Path(args.source).name
+        return (np.array(times), np.array([q for q, _ in forms]), keyed_spins([turn for _, turn in forms]), order,
+                Path(args.source).name)
     scene = load_scene(args.source)
     for obj in scene.objects:
         for name, tr in obj.tracks.items():
-            if isinstance(tr, OrientationTrack) and (args.track in (None, f"{obj.id}.{name}")):
-                return tr.times, tr.keys, args.order, f"{obj.id}.{name}"
+            if tr.kind == "orientation" and hasattr(tr, "keys") and (args.track in (None, f"{obj.id}.{name}")):
+                return tr.times, tr.keys, tr.spins, args.order, f"{obj.id}.{name}"
     raise InputError(f"no orientation track{' ' + args.track if args.track else ''} in the scene", file=args.source)
 
 
 def _cmd_rotations(args) -> int:
     from .figures.rotations import plot_rotations
 
-    times, quats, order, label = _orientation_keys(args)
+    times, quats, spins, order, label = _orientation_keys(args)
     if len(times) < 2:
         raise InputError("comparing interpolations needs at least two keys", file=args.source)
-    ratios = plot_rotations(times, quats, args.output, euler_order=order, title=label)
+    ratios = plot_rotations(times, quats, args.output, euler_order=order, title=label, spins=spins)
     print("worst max/min angular speed within a segment (1 = constant):")
     for m, r in ratios.items():
-        print(f"  {m:8s} {r:.4g}")
+        print(f"  {m:8s} {r:.4g}" if not isinstance(r, str) else f"  {m:8s} not drawn: {r}")
     return 0
 
 

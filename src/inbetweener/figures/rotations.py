@@ -7,6 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..errors import InputError
 from ..rotation import quaternion as qt
 from ..rotation.track import OrientationTrack
 from .figure import pyplot, save_figure
@@ -14,11 +15,27 @@ from .figure import pyplot, save_figure
 METHODS = ("euler", "matrix", "slerp", "squad", "bspline")
 
 
-def speed_ratios(times: np.ndarray, keys: np.ndarray, euler_order: str = "YXZ", samples: int = 400) -> dict[str, float]:
-    """Worst max/min angular-speed ratio inside one segment, per method (1 = constant speed)."""
+def tracks(times, keys, euler_order: str = "YXZ", spins=None) -> dict[str, OrientationTrack | str]:
+    """The same keys under each method, turning as keyed (``spins``, as bake and render do); a method
+    that cannot follow the keyed turns gives the reason instead of a track."""
     out = {}
     for m in METHODS:
-        tr = OrientationTrack(times, keys, m, euler_order=euler_order)
+        try:
+            out[m] = OrientationTrack(times, keys, m, euler_order=euler_order, spins=spins)
+        except InputError as e:
+            out[m] = e.message
+    return out
+
+
+def speed_ratios(times: np.ndarray, keys: np.ndarray, euler_order: str = "YXZ", samples: int = 400,
+                 spins=None) -> dict[str, float | str]:
+    """Worst max/min angular-speed ratio inside one segment, per method (1 = constant speed), or why the
+    method is not comparable (it refuses the keyed turns)."""
+    out = {}
+    for m, tr in tracks(times, keys, euler_order, spins).items():
+        if isinstance(tr, str):
+            out[m] = tr
+            continue
         worst = 1.0
         for a, b in zip(times[:-1], times[1:]):
             ts = np.linspace(a, b, samples)[1:-1]
@@ -29,8 +46,9 @@ def speed_ratios(times: np.ndarray, keys: np.ndarray, euler_order: str = "YXZ", 
     return out
 
 
-def plot_rotations(times, keys, path: str | Path, euler_order: str = "YXZ", axis=(0.0, 0.0, 1.0), title: str = "") -> dict[str, float]:
-    """Draw the comparison to ``path`` (PNG, written atomically); returns :func:`speed_ratios`."""
+def plot_rotations(times, keys, path: str | Path, euler_order: str = "YXZ", axis=(0.0, 0.0, 1.0), title: str = "",
+                   spins=None) -> dict[str, float | str]:
+    """Draw the comparison to ``path`` (written atomically); returns :func:`speed_ratios`."""
     plt = pyplot()
 
     times = np.asarray(times, dtype=float)
@@ -40,9 +58,10 @@ def plot_rotations(times, keys, path: str | Path, euler_order: str = "YXZ", axis
     ax2 = fig.add_subplot(1, 2, 2, projection="3d")
     u, v = np.meshgrid(np.linspace(0, 2 * np.pi, 37), np.linspace(0, np.pi, 19))
     ax2.plot_wireframe(np.cos(u) * np.sin(v), np.sin(u) * np.sin(v), np.cos(v), color="0.85", lw=0.4)
-    ratios = speed_ratios(times, keys, euler_order)
-    for m in METHODS:
-        tr = OrientationTrack(times, keys, m, euler_order=euler_order)
+    ratios = speed_ratios(times, keys, euler_order, spins=spins)
+    for m, tr in tracks(times, keys, euler_order, spins).items():
+        if isinstance(tr, str):
+            continue
         speed = np.degrees(np.linalg.norm(tr.angular_velocity(t), axis=-1))
         line, = ax1.plot(t, speed, lw=1.5, label=f"{m}  (max/min {ratios[m]:.3g})")
         p = qt.rotate(tr(t), np.asarray(axis, dtype=float))

@@ -47,6 +47,17 @@ def key_quaternion(k: Mapping[str, Any], order: str, degrees: bool, path: str) -
         raise InputError(f"expected numbers, got {k[form]!r}", f"{path}.{form}") from None
 
 
+def keyed_spins(turns: list) -> np.ndarray:
+    """Per segment, the rotation vector the keys turn by as keyed (NaN where they do not say): the
+    ``spins`` of an OrientationTrack, from the turn descriptions :func:`key_quaternion` returns."""
+    spins = np.full((max(len(turns) - 1, 0), 3), np.nan)
+    for i in range(len(turns) - 1):
+        v = keyed_turn(turns[i], turns[i + 1])
+        if v is not None:
+            spins[i] = v
+    return spins
+
+
 def keyed_turn(a: tuple | None, b: tuple | None) -> np.ndarray | None:
     """World rotation vector taking key a to key b as keyed, or None where the keys do not say."""
     if a is None or b is None or a[0] != b[0]:

@@ -71,6 +71,7 @@ class OrientationTrack:
         self.value_shape = (4,)  # baked as (w, x, y, z)
         self.discrete = False
         self.extrapolation = extrapolation_pair(extrapolation)
+        self.spins = None if spins is None else np.asarray(spins, dtype=float)  # the keyed turns, as given
         self._spins = None
         if spins is not None and t.size > 1:
             v = np.asarray(spins, dtype=float)

@@ -264,7 +264,7 @@ def build_value_track(spec: m.ValueTrack, color: bool = False):
 
 def build_orientation_track(spec: m.OrientationTrack):
     """An orientation track: keys as Euler angles, quaternions, matrices or axis–angle."""
-    from ..rotation.keys import key_quaternion, keyed_turn
+    from ..rotation.keys import key_quaternion, keyed_spins
     from ..rotation.track import OrientationTrack
 
     times, quats, turns = [], [], []
@@ -273,11 +273,7 @@ def build_orientation_track(spec: m.OrientationTrack):
         q, turn = key_quaternion(k.dump(), spec.order, spec.degrees, f"keys[{i}]")
         quats.append(q)
         turns.append(turn)
-    spins = np.full((max(len(times) - 1, 0), 3), np.nan)
-    for i in range(len(times) - 1):
-        v = keyed_turn(turns[i], turns[i + 1])
-        if v is not None:
-            spins[i] = v
+    spins = keyed_spins(turns)
     check_leaving(len(spec.keys), spec.keys[-1].ease, None)
     eases = [k.ease if k.ease is not None else spec.ease for k in spec.keys]
     ext = spec.extrapolation
