@@ -86,3 +86,18 @@ def test_rotations_keep_keyed_turns(tmp_path, capsys):
     forms = [key_quaternion(k, "YXZ", True, "") for k in ({"euler": [0, 0, 0]}, {"euler": [720, 0, 0]})]
     slerp = tracks([0.0, 1.0], [q for q, _ in forms], spins=keyed_spins([f for _, f in forms]))["slerp"]
     np.testing.assert_allclose(np.degrees(np.linalg.norm(slerp(np.linspace(0.1, 0.9, 5), 1), axis=-1)), 720, rtol=1e-9)
+
+
+def test_the_path_figure_shows_the_motion_that_bakes(tmp_path, capsys):
+    """peach.json's ball eases in and out along its path: the figure's third panel is its own motion."""
+    from inbetweener import load_scene
+    from inbetweener.cli import main
+
+    peach = ROOT / "examples" / "peach.json"
+    assert main(["path", str(peach), "-o", str(tmp_path / "p.png"), "--object", "ball"]) == 0
+    out = capsys.readouterr().out
+    ratio = float(out.split("its speed curve: speed max/min ")[1].split()[0])
+    ch = load_scene(peach).objects[1].tracks["position"]
+    t = np.linspace(0, 1, 2001)
+    v = np.linalg.norm(np.diff(ch(t), axis=0), axis=-1)
+    assert ratio > 100 and v.max() / v.min() > 100  # slow at both ends, as its ease-in-out says

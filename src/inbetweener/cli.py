@@ -173,7 +173,8 @@ def _cmd_path(args) -> int:
     for obj in scene.objects:
         ch = obj.tracks.get("position")
         if getattr(ch, "path", None) is not None and args.object in (None, obj.id):
-            ratios = plot_path(ch.path, args.output, n=args.samples, title=f"{obj.id}: length {ch.path.length:.6g}")
+            ratios = plot_path(ch.path, args.output, n=args.samples, title=f"{obj.id}: length {ch.path.length:.6g}",
+                               position=ch, duration=scene.duration)
             print(f"{obj.id}: length {ch.path.length:.10g}")
             for name, r in ratios.items():
                 print(f"  {name}: speed max/min {r:.6g}")
