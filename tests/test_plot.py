@@ -64,7 +64,7 @@ def test_path_figure_matches_the_code(tmp_path):
 
     ch = load_scene(ROOT / "examples" / "peach.json").objects[0].tracks["position"]
     out = tmp_path / "path.png"
-    plot_path(ch.path, out, title=f"peach: length {ch.path.length:.6g}")
+    plot_path(ch.path, out, title=f"peach: length {ch.path.length:.6g}", position=ch, duration=1.0)
     ours = np.asarray(Image.open(out).convert("RGB"), dtype=float)
     golden = np.asarray(Image.open(ROOT / "docs" / "path.png").convert("RGB"), dtype=float)
     assert ours.shape == golden.shape and np.abs(ours - golden).mean() < 1.0
@@ -101,3 +101,19 @@ def test_the_path_figure_shows_the_motion_that_bakes(tmp_path, capsys):
     t = np.linspace(0, 1, 2001)
     v = np.linalg.norm(np.diff(ch(t), axis=0), axis=-1)
     assert ratio > 100 and v.max() / v.min() > 100  # slow at both ends, as its ease-in-out says
+
+
+def test_shape_figures_use_the_renderers_y_down(tmp_path, monkeypatch):
+    """The sword's tip is at y = +2.6 in its outline: down in the render, so down in the figures too."""
+    import inbetweener.figures.curves as curves
+    import inbetweener.figures.morph as morph
+    from inbetweener import load_scene
+    from inbetweener.morph.shape import EXAMPLES
+
+    seen = []
+    for module in (curves, morph):
+        monkeypatch.setattr(module, "save_figure", lambda fig, *a, **k: seen.append(fig))
+    curves.plot_scene(load_scene(ROOT / "examples" / "morph.json"), tmp_path / "a.png")
+    morph.plot_strip(EXAMPLES["star"](), EXAMPLES["sword"](), 2, ["linear"], tmp_path / "b.png")
+    axes = [ax for fig in seen for ax in fig.axes if ax.get_aspect() == 1.0]
+    assert axes and all(ax.yaxis_inverted() for ax in axes)

@@ -11,7 +11,7 @@ from ..errors import InputError
 from ..path.motion import Channel
 from ..rotation.track import OrientationTrack
 from ..scene.compile import Scene
-from .figure import pyplot, save_figure
+from .figure import canvas_axes, pyplot, save_figure
 
 
 def plot_scene(scene: Scene, path: str | Path, samples: int = 600, dpi: int = 100) -> None:
@@ -101,8 +101,8 @@ def _shape_panel(ax, tr: ShapeTrack, t):
         ax.fill(closed[:, 0], closed[:, 1], color=plt_color(k / 6), alpha=0.6)
         ax.plot(closed[:, 0], closed[:, 1], color="black", lw=0.6)
         ax.text(k * width + poly[:, 0].mean(), outlines[..., 1].min() - 0.1 * np.ptp(outlines[..., 1]), f"t={tk:.3g}",
-                ha="center", va="top", fontsize=7)
-    ax.set_aspect("equal")
+                ha="center", va="bottom", fontsize=7)
+    canvas_axes(ax)
     ax.set_xticks([])
     ax.text(0.99, 0.04, f"shape, {tr.method}", transform=ax.transAxes, ha="right", fontsize=8, color="0.3")
 

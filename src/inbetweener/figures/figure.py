@@ -19,6 +19,13 @@ def pyplot():
     return plt
 
 
+def canvas_axes(ax) -> None:
+    """Axes in the scene's own convention, as the renderer and SVG path data: x right, y down, equal scale."""
+    ax.set_aspect("equal")
+    if not ax.yaxis_inverted():
+        ax.invert_yaxis()
+
+
 FORMATS = {".png": "png", ".svg": "svg", ".pdf": "pdf", ".jpg": "jpeg", ".jpeg": "jpeg"}
 
 

@@ -8,7 +8,7 @@ import numpy as np
 
 from ..morph import shape as sh
 from ..morph.quality import strip_measures
-from .figure import pyplot, save_figure
+from .figure import canvas_axes, pyplot, save_figure
 
 
 def plot_strip(a, b, n: int, methods, path: str | Path, match=None) -> dict[str, dict]:
@@ -26,7 +26,7 @@ def plot_strip(a, b, n: int, methods, path: str | Path, match=None) -> dict[str,
             ax.plot(closed[:, 0], closed[:, 1], color="black", lw=0.8)
             ax.set_xlim(-lim, lim)
             ax.set_ylim(-lim, lim)
-            ax.set_aspect("equal")
+            canvas_axes(ax)
             ax.set_xticks([])
             ax.set_yticks([])
             if c == 0:

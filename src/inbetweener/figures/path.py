@@ -7,7 +7,7 @@ from pathlib import Path as FilePath
 
 import numpy as np
 
-from .figure import pyplot, save_figure
+from .figure import canvas_axes, pyplot, save_figure
 
 
 def speed_ratios(path, n: int = 2000) -> dict[str, float]:
@@ -48,8 +48,7 @@ def plot_path(path, out: str | FilePath, n: int = 24, title: str = "", position=
         ax.scatter(*pts.T, color=f"C{k}", s=22, zorder=3)
         ax.set_title(f"{name}: speed max/min {ratios[name]:.4g}", fontsize=10)
         if not three_d:
-            ax.set_aspect("equal")
-            ax.invert_yaxis()  # scene coordinates, y down as in SVG
+            canvas_axes(ax)
             ax.grid(alpha=0.3)
     save_figure(fig, out, title)
     return ratios

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .figure import pyplot, save_figure
+from .figure import canvas_axes, pyplot, save_figure
 
 
 def plot_tracking(times, dense, track, key_times, key_values, path: str | Path, title: str = "") -> None:
@@ -18,8 +18,7 @@ def plot_tracking(times, dense, track, key_times, key_values, path: str | Path, 
     ax.plot(dense[:, 0], dense[:, 1], ".", color="0.6", ms=3, label="tracked")
     ax.plot(curve[:, 0], curve[:, 1], color="C0", lw=1.5, label="interpolated")
     ax.plot(key_values[:, 0], key_values[:, 1], "o", mfc="none", mec="C3", ms=7, label=f"{len(key_times)} keys")
-    ax.invert_yaxis()
-    ax.set_aspect("equal")
+    canvas_axes(ax)
     ax.set_xlabel("x (px)")
     ax.set_ylabel("y (px)")
     ax.legend(fontsize=8)
