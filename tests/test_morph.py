@@ -400,3 +400,40 @@ def test_images_as_users_hold_them(dtype):
     assert out.dtype == dtype
     np.testing.assert_allclose(out.astype(float) / top, 0.75 * A.astype(float) / top + 0.25 * B.astype(float) / top,
                                atol=1 / top if top != 1.0 else 1e-6)
+
+
+def test_shapes_of_different_counts_end_exactly_on_the_target():
+    """A square to a triangle: the resampled outlines keep every vertex, so t = 1 is the triangle itself."""
+    square = np.array([[10, 10], [90, 10], [90, 90], [10, 90]], float)
+    tri = np.array([[50, 5], [95, 95], [5, 95]], float)
+    for method in ("linear", "intrinsic", "arap"):
+        end = sh.blend(square, tri, 1.0, method)
+        assert len(end) == 4
+        np.testing.assert_allclose(sh.area(end), sh.area(tri), rtol=1e-9)
+        for v in tri:  # every corner of the target is a vertex of the last in-between
+            assert np.min(np.linalg.norm(end - v, axis=1)) < 1e-9
+    with pytest.raises(InputError, match="matching by index needs the same vertex count"):
+        sh.correspond(square, tri, "index")
+
+
+def test_morph_shapes_reads_svg_files(tmp_path, capsys):
+    from inbetweener.cli import main
+
+    svg = tmp_path / "shapes.svg"
+    svg.write_text('<svg xmlns="http://www.w3.org/2000/svg"><g><path id="sq" d="M 10 10 L 90 10 L 90 90 L 10 90 Z"/></g>'
+                   '<path id="tri" d="M 50 5 L 95 95 L 5 95 Z"/></svg>')
+    from inbetweener.morph.sequence import read_outline
+
+    sq, tri = read_outline(str(svg)), read_outline(str(svg), "tri")
+    assert sq[:, 0].min() == pytest.approx(10) and sq[:, 1].max() == pytest.approx(90)
+    assert tri[:, 1].min() == pytest.approx(5)
+    assert main(["morph-shapes", str(svg), "star", "-n", "2", "-o", str(tmp_path / "s.png"), "--method", "linear"]) == 0
+    for n in ("0", "-2"):
+        assert main(["morph-shapes", "star", "sword", "-n", n, "-o", str(tmp_path / "x.png")]) == 2
+        assert "-n must be at least 1" in capsys.readouterr().err
+    assert main(["morph-shapes", "star", str(svg), "--path", "nope", "-o", str(tmp_path / "x.png")]) == 2
+    assert "no <path> with id 'nope'" in capsys.readouterr().err
+    tri_json = tmp_path / "tri.json"
+    tri_json.write_text("[[50, 5], [95, 95], [5, 95]]")
+    assert main(["morph-shapes", "star", str(tri_json), "--match", "index", "-o", str(tmp_path / "x.png")]) == 2
+    assert "--match: matching by index needs the same vertex count" in capsys.readouterr().err

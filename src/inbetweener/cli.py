@@ -182,34 +182,18 @@ def _cmd_path(args) -> int:
     raise InputError(f"no object{' ' + args.object if args.object else ''} with a path in the scene", file=args.scene)
 
 
-def _read_outline(text: str):
-    from .morph import shape as sh
-    from .path import Path as Curve
-    from .scene import read_document
-
-    if text in sh.EXAMPLES:
-        return sh.EXAMPLES[text]()
-    doc = read_document(text)
-    try:
-        if isinstance(doc, dict) and "svg" in doc:
-            return Curve.from_svg(doc["svg"]).unit_speed(int(doc.get("samples", 64)) + 1)[:-1]
-        pts = doc["points"] if isinstance(doc, dict) else doc
-        return sh.as_outline(pts)
-    except (KeyError, TypeError):
-        raise InputError("expected a list of [x, y] points, {'points': [...]} or {'svg': path data}", file=text) from None
-    except InputError as e:
-        raise e.at(file=text) from None
-
-
 def _cmd_morph_shapes(args) -> int:
-    from .morph.shape import METHODS
     from .figures.morph import plot_strip
+    from .morph.sequence import read_outline
+    from .morph.shape import METHODS
 
     methods = [m.strip() for m in args.method.split(",") if m.strip()]
     for m in methods:
         if m not in METHODS:
             raise InputError(f"--method: unknown shape blending method {m!r}; expected one of {', '.join(METHODS)}")
-    a, b = _read_outline(args.a), _read_outline(args.b)
+    if args.n < 1:
+        raise InputError(f"-n must be at least 1, got {args.n}")
+    a, b = read_outline(args.a, args.path), read_outline(args.b, args.path)
     report = plot_strip(a, b, args.n, methods, args.output, match=args.match)
     for m, r in report.items():
         print(f"{m:10s} worst area change {r['area_change']:.3%}   self-intersecting: {'yes' if r['self_intersects'] else 'no'}")
@@ -438,6 +422,7 @@ def build_parser() -> argparse.ArgumentParser:
     ms.add_argument("-o", "--output", required=True, help="PNG file to write")
     ms.add_argument("--method", default="linear,intrinsic,arap", help="comma-separated: linear, intrinsic, arap")
     ms.add_argument("--match", choices=("index", "auto"), default=None, help="vertex correspondence (default: by index when counts agree)")
+    ms.add_argument("--path", metavar="ID", help="in an .svg file, the <path> with this id (default: the first)")
     ms.add_argument("--report", action="store_true", help="also print each method's area ratio and self-intersection count at t = 0.5")
     ms.set_defaults(func=_cmd_morph_shapes)
 
@@ -506,7 +491,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 # the library names what was wrong by its parameter; the command line by the flag that set it
 _FLAGS = {"frame": "--frame", "frames": "--frames", "lines": "--lines", "points": "--points", "roi": "--roi",
-          "ease": "--ease", "method": "--method", "scale": "--scale", "workers": "--workers", "fit": "--fit", "n": "-n", "output": "-o"}
+          "ease": "--ease", "method": "--method", "scale": "--scale", "workers": "--workers", "fit": "--fit", "n": "-n", "output": "-o", "match": "--match"}
 
 
 def _as_flags(e: InputError) -> InputError:

@@ -12,6 +12,46 @@ from ..fileio import read_document
 from . import image
 
 
+def read_outline(source: str, path_id: str | None = None, samples: int = 64) -> np.ndarray:
+    """An outline (N, 2) from ``star`` / ``sword`` (the chapter's), an .svg file (its first <path>, or
+    the one with id ``path_id``, sampled at ``samples`` points at equal distances), or a JSON / YAML
+    file of points, ``{"points": [...]}`` or ``{"svg": path data}``."""
+    from ..path import Path as Curve
+    from . import shape as sh
+
+    if source in sh.EXAMPLES:
+        return sh.EXAMPLES[source]()
+    try:
+        if Path(source).suffix.lower() == ".svg":
+            return Curve.from_svg(_svg_path_data(source, path_id)).unit_speed(samples + 1)[:-1]
+        doc = read_document(source)
+        if isinstance(doc, dict) and "svg" in doc:
+            return Curve.from_svg(doc["svg"]).unit_speed(int(doc.get("samples", samples)) + 1)[:-1]
+        return sh.as_outline(doc["points"] if isinstance(doc, dict) else doc)
+    except (KeyError, TypeError, ValueError) as e:
+        if isinstance(e, InputError):
+            raise e.at(file=source) from None
+        raise InputError("expected a list of [x, y] points, {'points': [...]} or {'svg': path data}", file=source) from None
+
+
+def _svg_path_data(file: str, path_id: str | None) -> str:
+    """The ``d`` of an SVG document's first <path> (or the one whose id is ``path_id``)."""
+    import xml.etree.ElementTree as ET
+
+    try:
+        root = ET.parse(file).getroot()
+    except FileNotFoundError:
+        raise InputError("no such file", file=file) from None
+    except ET.ParseError as e:
+        raise InputError(f"not an SVG document: {e}", file=file) from None
+    paths = [el for el in root.iter() if el.tag.rsplit("}", 1)[-1] == "path" and el.get("d")]
+    if path_id is not None:
+        paths = [el for el in paths if el.get("id") == path_id]
+    if not paths:
+        raise InputError(f"no <path> with id {path_id!r}" if path_id else "the SVG has no <path> with data", file=file)
+    return paths[0].get("d")
+
+
 def read_correspondences(path: str | Path, name: str, shape: tuple) -> np.ndarray:
     """``{"lines": [...]}`` (Beier–Neely line pairs) or ``{"points": [...]}`` (mesh point pairs) from a
     JSON or YAML file, checked against an image of ``shape``."""

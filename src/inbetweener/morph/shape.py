@@ -33,11 +33,26 @@ def as_outline(p, name: str = "outline") -> np.ndarray:
 
 
 def resample(p: np.ndarray, n: int) -> np.ndarray:
-    """n points at equal arc-length steps around the closed outline p, starting at p[0]."""
+    """n points around the closed outline p, starting at p[0], the same polygon: every vertex of p is
+    kept and the n - len(p) new points are spread along the edges by their lengths (with fewer points
+    than vertices, n points at equal arc-length steps)."""
     closed = np.vstack([p, p[:1]])
-    if not np.linalg.norm(np.diff(closed, axis=0), axis=1).sum() > 0:
+    lengths = np.linalg.norm(np.diff(closed, axis=0), axis=1)
+    if not lengths.sum() > 0:
         raise InputError("an outline of zero length")
-    return resample_open(closed, n)
+    m = len(p)
+    if n < m:
+        return resample_open(closed, n)
+    # new points per edge by its length, the rest to the largest remainders (rounded, ties by edge order,
+    # so that congruent outlines get the same distribution)
+    share = np.round((n - m) * lengths / lengths.sum(), 9)
+    extra = np.floor(share).astype(int)
+    extra[np.argsort(-(share - extra), kind="stable")[: n - m - extra.sum()]] += 1
+    out = []
+    for i in range(m):
+        f = np.arange(extra[i] + 1)[:, None] / (extra[i] + 1)
+        out.append(closed[i] + f * (closed[i + 1] - closed[i]))
+    return np.vstack(out)
 
 
 def match(a: np.ndarray, b: np.ndarray, n: int | None = None) -> tuple[np.ndarray, np.ndarray]:
@@ -60,10 +75,13 @@ def correspond(a, b, match_mode=None, pairs=None) -> tuple[np.ndarray, np.ndarra
     a, b = as_outline(a, "A"), as_outline(b, "B")
     if pairs is not None:
         return _by_pairs(a, b, np.asarray(pairs, dtype=int))
+    if match_mode not in (None, "index", "auto"):
+        raise InputError(f"unknown match {match_mode!r}; expected None, 'index' or 'auto'")
+    if match_mode == "index" and len(a) != len(b):
+        raise InputError(f"matching by index needs the same vertex count, but A has {len(a)} and B {len(b)}; "
+                         "'auto' resamples and aligns them", "match")
     if match_mode == "auto" or len(a) != len(b):
         return match(a, b)
-    if match_mode not in (None, "index"):
-        raise InputError(f"unknown match {match_mode!r}; expected None, 'index' or 'auto'")
     return a, b
 
 

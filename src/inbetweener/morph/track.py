@@ -28,6 +28,9 @@ class ShapeTrack:
             raise InputError("shape key times must increase strictly", "keys")
         keys = [sh.as_outline(o, f"keys[{i}]") for i, o in enumerate(outlines)]
         counts = {len(k) for k in keys}
+        if match == "index" and len(counts) > 1:
+            raise InputError(f"matching by index needs the same vertex count in every key, got {sorted(counts)}; "
+                             "'auto' resamples and aligns them", "match")
         if match == "auto" or len(counts) > 1:
             n = max(counts)
             keys = [sh.resample(keys[0], n)] + [None] * (len(keys) - 1)
