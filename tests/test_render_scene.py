@@ -292,3 +292,33 @@ def test_a_transparent_canvas_keeps_straight_alpha():
     img = draw_frame(scene, 0).astype(int)
     assert (img[:, 25:, 3] == 0).all()
     assert abs(img[10, 10, 3] - 128) <= 1 and abs(img[10, 10, 0] - 255) <= 1 and abs(img[10, 10, 1] - 128) <= 2
+
+
+def test_gif_timing_averages_the_frame_rate_and_transparency_is_kept(tmp_path):
+    from inbetweener.outputs.encode import gif_delays
+
+    d = gif_delays(30, 30)
+    assert sum(d) == 1000 and set(d) == {30, 40}  # 1 s exactly, not 30 x 30 ms
+    assert sum(gif_delays(48, 24)) == 2000 and sum(gif_delays(7, 10)) == 700
+    doc = {"inbetweener": 1, "fps": 30, "duration": 0.2, "canvas": {"width": 40, "height": 20, "background": [0, 0, 0, 0]},
+           "objects": [{"id": "r", "shape": {"kind": "rect", "width": 10, "height": 10, "fill": "#ff0000"},
+                        "tracks": {"position": {"keys": [{"t": 0, "v": [10, 10]}, {"t": 0.2, "v": [10, 16]}]}}}]}
+    scene = tmp_path / "s.json"
+    scene.write_text(json.dumps(doc))
+    assert main(["render", str(scene), "-o", str(tmp_path / "a.gif")]) == 0
+    with Image.open(tmp_path / "a.gif") as gif:
+        assert gif.n_frames == 6
+        durations = []
+        for k in range(gif.n_frames):
+            gif.seek(k)
+            durations.append(gif.info["duration"])
+            rgba = np.asarray(gif.convert("RGBA"))
+            assert rgba[2, 35, 3] == 0 and tuple(rgba[12, 10]) == (255, 0, 0, 255)
+        assert sum(durations) == 200
+    assert main(["render", str(scene), "-o", str(tmp_path / "a.webm")]) == 0
+    with av.open(str(tmp_path / "a.webm")) as c:
+        s = c.streams.video[0]
+        assert s.metadata.get("alpha_mode") == "1"
+        vpx = av.CodecContext.create("libvpx-vp9", "r")  # FFmpeg's own VP9 decoder ignores the alpha plane
+        frames = [f.to_ndarray(format="rgba") for p in c.demux(s) for f in vpx.decode(p)]
+        assert len(frames) == 6 and frames[0][2, 35, 3] == 0 and frames[0][12, 10, 3] == 255

@@ -49,13 +49,24 @@ def png_bytes(img: np.ndarray) -> bytes:
     return buf.getvalue()
 
 
+def gif_delays(n: int, fps: float) -> list[int]:
+    """Frame delays in ms for a GIF (which counts in hundredths of a second): whole hundredths that
+    alternate so that frame k ends at round(100 (k + 1) / fps) — at 30 fps 30, 40, 30, 30, 40, ... ms,
+    so the film lasts n / fps, not 10% less."""
+    ends = np.round(np.arange(n + 1) * 100.0 / fps).astype(int)
+    return [10 * int(max(d, 1)) for d in np.diff(ends)]
+
+
 def gif_bytes(frames, fps: float) -> bytes:
-    """uint8 frames as an animated, looping GIF's bytes."""
+    """uint8 frames as an animated, looping GIF's bytes; frames with transparent pixels keep them
+    transparent (GIF's alpha is on or off: alpha 0 is transparent)."""
     from PIL import Image
 
-    images = [Image.fromarray(f).convert("RGB") for f in frames]
+    alpha = any(f.ndim == 3 and f.shape[-1] == 4 and (f[..., 3] < 255).any() for f in frames)
+    images = [Image.fromarray(f).convert("RGBA" if alpha else "RGB") for f in frames]
     buf = io.BytesIO()
-    images[0].save(buf, format="GIF", save_all=True, append_images=images[1:], duration=int(1000 / fps), loop=0)
+    images[0].save(buf, format="GIF", save_all=True, append_images=images[1:], duration=gif_delays(len(images), fps),
+                   loop=0, disposal=2 if alpha else 0)
     return buf.getvalue()
 
 
@@ -80,8 +91,9 @@ def write_video(out, frames, fps: float, codec: str = "libx264") -> None:
     _video(Path(out), iter(frames), fps, codec, None)
 
 
-def _video(out: Path, stream, fps: float, codec: str, bar) -> None:
-    """Encode frames with PyAV (yuv420p, plays in browsers) into a temp file, then rename."""
+def _video(out: Path, stream, fps: float, codec: str, bar, alpha: bool = False) -> None:
+    """Encode frames with PyAV (yuv420p, plays in browsers; with ``alpha``, VP9's yuva420p from RGBA
+    frames) into a temp file, then rename."""
     import av
     from fractions import Fraction
 
@@ -92,6 +104,16 @@ def _video(out: Path, stream, fps: float, codec: str, bar) -> None:
         with av.open(tmp, mode="w") as container:
             vs = None
             for img in stream:
+                if alpha:
+                    if vs is None:
+                        vs = container.add_stream(codec, rate=Fraction(fps).limit_denominator(1000))
+                        vs.width, vs.height, vs.pix_fmt = img.shape[1] // 2 * 2, img.shape[0] // 2 * 2, "yuva420p"
+                    rgba = np.ascontiguousarray(img[: vs.height, : vs.width])
+                    for packet in vs.encode(av.VideoFrame.from_ndarray(rgba, format="rgba").reformat(format="yuva420p")):
+                        container.mux(packet)
+                    if bar:
+                        bar.step()
+                    continue
                 planes = img if img.ndim == 2 else to_yuv420p(img)  # (3H/2, W) yuv420p
                 if vs is None:
                     w, h = planes.shape[1], planes.shape[0] * 2 // 3

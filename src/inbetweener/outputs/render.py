@@ -51,9 +51,10 @@ def render(scene, output: str, workers: int = 1, frames: tuple[int, int] | None 
     bar = Progress(len(indices)) if progress and indices else None
     times = [float(times_all[i]) for i in indices]
     workers = min(workers, max(len(times) // 4, 1))
-    yuv = kind in ("mp4", "webm")  # the drawing side converts, the encoder only encodes
-    from ..render.raster import frame_size
+    from ..render.raster import frame_size, transparent
 
+    alpha = kind == "webm" and transparent(scene)  # VP9 keeps alpha (yuva420p); H.264 has none
+    yuv = kind in ("mp4", "webm") and not alpha  # the drawing side converts, the encoder only encodes
     w, h = (n // 2 * 2 for n in frame_size(scene, scale))  # even, as to_yuv420p crops
     stream = _frames(scene, times, workers, scale, motion_blur, yuv, frame_bytes=w * h * 3 // 2)
     if kind == "png":
@@ -71,7 +72,7 @@ def render(scene, output: str, workers: int = 1, frames: tuple[int, int] | None 
                 bar.step()
         write_atomic(out, gif_bytes(images, scene.fps))
     else:
-        _video(out, _prefetch(stream), scene.fps, "libx264" if suffix == ".mp4" else "libvpx-vp9", bar)
+        _video(out, _prefetch(stream), scene.fps, "libx264" if suffix == ".mp4" else "libvpx-vp9", bar, alpha=alpha)
     return len(indices)
 
 

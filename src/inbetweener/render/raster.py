@@ -152,6 +152,12 @@ def frame_size(scene, scale: float = 1.0) -> tuple[int, int]:
     return w, h
 
 
+def transparent(scene) -> bool:
+    """Whether the canvas's background lets anything through (a color with alpha < 1)."""
+    spec = scene.canvas.background
+    return any(_rgba(c)[3] < 1 for c in (spec if is_gradient(spec) else [spec]))
+
+
 def _background(scene, scale: float) -> np.ndarray:
     """The canvas before anything is drawn, (H, W, 4) premultiplied RGBA, made once per size: a color,
     or for a list of colors a vertical gradient from the top down."""
