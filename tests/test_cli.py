@@ -299,3 +299,27 @@ def test_render_to_a_png_draws_one_frame_and_says_which(tmp_path, capsys):
     assert "wrote frame 30 (t = 1 s)" in capsys.readouterr().out and (tmp_path / "100%.png").exists()
     assert main(["render", str(SHAPES), "-o", str(tmp_path / "tail"), "--frames", "57:"]) == 0
     assert sorted(p.name for p in (tmp_path / "tail").iterdir()) == ["frame_0057.png", "frame_0058.png", "frame_0059.png"]
+
+
+def test_bake_writes_the_camera_and_rotations_in_the_form_asked(tmp_path, capsys):
+    from inbetweener import rotation as rot
+
+    doc = {"inbetweener": 1, "camera": {"position": {"keys": [{"t": 0, "v": [0, 0, 1000]}, {"t": 1, "v": [0, 100, 900]}]},
+                                        "fov": 35},
+           "objects": [{"id": "o", "tracks": {"q": {"type": "orientation", "keys": [{"t": 0, "euler": [10, 20, 30]}]}}}]}
+    scene = tmp_path / "s.json"
+    scene.write_text(json.dumps(doc))
+    assert main(["bake", str(scene), "--times", "0,0.5", "-o", str(tmp_path / "b.json")]) == 0
+    baked = json.loads((tmp_path / "b.json").read_text())
+    assert baked["camera"]["position"] == [[0, 0, 1000], [0, 50, 950]] and baked["camera"]["fov"] == [35, 35]
+    assert main(["bake", str(scene), "--times", "0", "--rotation", "euler:YXZ", "-o", str(tmp_path / "e.json")]) == 0
+    np.testing.assert_allclose(json.loads((tmp_path / "e.json").read_text())["objects"]["o"]["q"], [[10, 20, 30]], atol=1e-9)
+    assert main(["bake", str(scene), "--times", "0", "--rotation", "matrix", "-o", str(tmp_path / "m.csv")]) == 0
+    header, row = (tmp_path / "m.csv").read_text().splitlines()[:2]
+    assert "o.q.m00" in header and "camera.position.y" in header and "camera.fov" in header
+    m = rot.to_matrix(rot.from_euler(np.array([10, 20, 30]), "YXZ", degrees=True))
+    cols = header.split(",")
+    np.testing.assert_allclose([float(row.split(",")[cols.index(f"o.q.m{i}{j}")]) for i in range(3) for j in range(3)],
+                               m.ravel(), atol=1e-12)
+    assert main(["bake", str(scene), "--rotation", "euler:XXY"]) == 2
+    assert "--rotation: " in capsys.readouterr().err

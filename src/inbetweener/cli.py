@@ -75,8 +75,8 @@ def _cmd_bake(args) -> int:
     scene = load_scene(args.scene)
     times = args.times if args.times is not None else scene.frame_times(args.fps, include_end=args.include_end)
     fmt = args.format or ("csv" if args.output and args.output.lower().endswith(".csv") else "json")
-    baked = bake(scene, times)
-    text = to_csv(baked, scene) if fmt == "csv" else to_json(baked)
+    baked = bake(scene, times, args.rotation)
+    text = to_csv(baked, scene, args.rotation) if fmt == "csv" else to_json(baked)
     if args.output:
         write_atomic(args.output, text)
     else:
@@ -364,6 +364,8 @@ def build_parser() -> argparse.ArgumentParser:
     g.add_argument("--fps", type=_positive, help="sample frames i/fps, i < round(duration·fps) (default: the scene's fps)")
     g.add_argument("--times", type=_times, help="comma-separated times, e.g. 0,0.5,1")
     b.add_argument("--include-end", action="store_true", help="add the time 'duration' itself (the last key's value)")
+    b.add_argument("--rotation", default="quat", metavar="FORM",
+                   help="orientations as quat (w, x, y, z; default), euler:ORDER (degrees, e.g. euler:YXZ) or matrix")
     b.add_argument("--format", choices=("json", "csv"), help="output format (default: from -o's extension, else json)")
     b.add_argument("-o", "--output", help="output file (default: standard output)")
     b.set_defaults(func=_cmd_bake)
@@ -491,7 +493,8 @@ def build_parser() -> argparse.ArgumentParser:
 
 # the library names what was wrong by its parameter; the command line by the flag that set it
 _FLAGS = {"frame": "--frame", "frames": "--frames", "lines": "--lines", "points": "--points", "roi": "--roi",
-          "ease": "--ease", "method": "--method", "scale": "--scale", "workers": "--workers", "fit": "--fit", "n": "-n", "output": "-o", "match": "--match"}
+          "ease": "--ease", "method": "--method", "scale": "--scale", "workers": "--workers", "fit": "--fit", "n": "-n", "output": "-o", "match": "--match",
+          "rotation": "--rotation"}
 
 
 def _as_flags(e: InputError) -> InputError:
