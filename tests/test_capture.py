@@ -84,9 +84,11 @@ def test_track_command_writes_keys_that_reconstruct_the_path(leaf_video, tmp_pat
     assert main(["track", str(video), "-o", str(out), "--color", LEAF, "--interp", "natural", "--tolerance", "1.5", "--plot", str(tmp_path / "t.png")]) == 0
     printed = capsys.readouterr().out
     assert "followed the object in 75 of 75 frames" in printed and "reconstruction error max" in printed
-    doc = json.loads(out.read_text())
+    doc = json.loads(out.read_text())["objects"][0]["tracks"]["position"]
     assert doc["interpolation"] == "natural"
-    scene = load_scene({"inbetweener": 1, "objects": [{"id": "leaf", "tracks": {"position": doc}}]})
+    scene = load_scene(out)  # a scene that bakes and renders as it is
+    assert scene.fps == 30 and scene.frame_count() == 75 and scene.canvas.width == 320
+    assert main(["render", str(out), "-o", str(tmp_path / "marker.png"), "--frame", "10"]) == 0
     times = np.arange(75) / 30
     rebuilt = scene.objects[0].tracks["position"](times)
     err = np.linalg.norm(rebuilt - truth, axis=1)
@@ -109,3 +111,24 @@ def test_unreadable_video(tmp_path, capsys):
     (tmp_path / "bad.mp4").write_bytes(b"not a video")
     assert main(["track", str(tmp_path / "bad.mp4"), "-o", str(tmp_path / "k.json"), "--color", "#fff"]) == 2
     assert "bad.mp4: cannot read the video" in capsys.readouterr().err
+
+
+def test_track_picks_the_interpolator_that_needs_fewest_keys_and_writes_into_a_scene(leaf_video, tmp_path, capsys):
+    from inbetweener.capture.reduce import AUTO_CANDIDATES
+
+    video, truth = leaf_video
+    out = tmp_path / "scene.json"
+    out.write_text(json.dumps({"inbetweener": 1, "objects": [{"id": "leaf", "tracks": {"x": {"keys": [{"t": 0, "v": 1}]}}}]}))
+    assert main(["track", str(video), "-o", str(out), "--color", LEAF, "--tolerance", "1.5", "--object", "leaf"]) == 0
+    printed = capsys.readouterr().out
+    chosen = printed.split(" keys (")[1].split(",")[0]
+    assert chosen in AUTO_CANDIDATES and "the fewest of" in printed
+    doc = json.loads(out.read_text())
+    leaf = doc["objects"][0]
+    assert set(leaf["tracks"]) == {"x", "position"} and leaf["tracks"]["position"]["interpolation"] == chosen
+    n_auto = len(leaf["tracks"]["position"]["keys"])
+    for mode in AUTO_CANDIDATES:  # no candidate does it with fewer keys
+        assert main(["track", str(video), "-o", str(tmp_path / f"{mode}.json"), "--color", LEAF, "--tolerance", "1.5",
+                     "--interp", mode]) == 0
+        assert len(json.loads((tmp_path / f"{mode}.json").read_text())["objects"][0]["tracks"]["position"]["keys"]) >= n_auto
+    capsys.readouterr()

@@ -60,6 +60,25 @@ def _slide(times, values, chosen, movable, interpolation, window: int = 6) -> np
     return chosen
 
 
+AUTO_CANDIDATES = ("natural", "monotone", "catmull-rom", "linear")  # C2, no overshoot, local, straight
+
+
+def reduce_keys_auto(times, values, tolerance: float | None = 1.0, max_keys: int | None = None,
+                     candidates=AUTO_CANDIDATES) -> tuple[str, Track, np.ndarray, np.ndarray]:
+    """:func:`reduce_keys` under each candidate interpolator; the one that needs the fewest keys (then the
+    smallest worst error) wins: (its name, track, key sample indices, key values)."""
+    best = None
+    for mode in candidates:
+        track, chosen, key_values = reduce_keys(times, values, mode, tolerance, max_keys)
+        v = np.asarray(values, dtype=float).reshape(len(times), -1)
+        good = ~np.isnan(v).any(axis=1)
+        err = float(np.linalg.norm(track(np.asarray(times)[good]).reshape(good.sum(), -1) - v[good], axis=1).max())
+        score = (len(chosen), err)
+        if best is None or score < best[0]:
+            best = (score, mode, track, chosen, key_values)
+    return best[1:]
+
+
 def reduce_keys(times, values, interpolation: str = "catmull-rom", tolerance: float | None = 1.0,
                 max_keys: int | None = None) -> tuple[Track, np.ndarray, np.ndarray]:
     """The fitted track through a few of the sample times (times (N,), values (N, D); NaN rows are
