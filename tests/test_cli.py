@@ -298,7 +298,7 @@ def test_render_to_a_png_draws_one_frame_and_says_which(tmp_path, capsys):
     assert main(["render", str(SHAPES), "-o", str(tmp_path / "100%.png"), "--frame", "30"]) == 0
     assert "wrote frame 30 (t = 1 s)" in capsys.readouterr().out and (tmp_path / "100%.png").exists()
     assert main(["render", str(SHAPES), "-o", str(tmp_path / "tail"), "--frames", "57:"]) == 0
-    assert sorted(p.name for p in (tmp_path / "tail").iterdir()) == ["frame_0057.png", "frame_0058.png", "frame_0059.png"]
+    assert sorted(p.name for p in (tmp_path / "tail").glob("frame_*")) == ["frame_0057.png", "frame_0058.png", "frame_0059.png"]
 
 
 def test_bake_writes_the_camera_and_rotations_in_the_form_asked(tmp_path, capsys):

@@ -37,8 +37,8 @@ def test_shapes_land_where_their_tracks_say():
 def test_workers_do_not_change_the_output(tmp_path):
     for w in (1, 2):
         assert main(["render", str(SHAPES), "-o", str(tmp_path / f"seq{w}"), "--workers", str(w), "--frames", "0:8"]) == 0
-    a = sorted((tmp_path / "seq1").iterdir())
-    b = sorted((tmp_path / "seq2").iterdir())
+    a = sorted((tmp_path / "seq1").glob("frame_*"))
+    b = sorted((tmp_path / "seq2").glob("frame_*"))
     assert [p.name for p in a] == [f"frame_{i:04d}.png" for i in range(8)]
     assert all(x.read_bytes() == y.read_bytes() for x, y in zip(a, b))
 

@@ -138,7 +138,7 @@ def test_the_leaves_film_and_its_saved_scene_give_the_same_frames(tmp_path):
     args = ["--count", "12", "--duration", "0.3", "--scale", "0.25", "--workers", "1"]
     assert main(["demo", "leaves", "-o", str(tmp_path / "a"), "--save-scene", str(tmp_path / "leaves.json"), *args[:-2]]) == 0
     assert main(["render", str(tmp_path / "leaves.json"), "-o", str(tmp_path / "b"), "--scale", "0.25", "--workers", "2"]) == 0
-    a, b = sorted((tmp_path / "a").iterdir()), sorted((tmp_path / "b").iterdir())
+    a, b = sorted((tmp_path / "a").glob("frame_*")), sorted((tmp_path / "b").glob("frame_*"))
     assert len(a) == 9 and [p.name for p in a] == [p.name for p in b]
     assert all(x.read_bytes() == y.read_bytes() for x, y in zip(a, b))
     doc = json.loads((tmp_path / "leaves.json").read_text())
@@ -207,7 +207,7 @@ def test_resume_after_an_interruption_gives_the_full_sequence(tmp_path):
     assert main(["render", str(CARDS), "-o", str(cut), "--frames", "0:2", "--scale", "0.25", "--workers", "1"]) == 0
     (cut / "frame_0001.png").unlink()  # as if killed while writing it (a partial file never has the final name)
     assert main(["render", str(CARDS), "-o", str(cut), "--frames", "0:6", "--scale", "0.25", "--resume", "--workers", "2"]) == 0
-    assert [p.read_bytes() for p in sorted(full.iterdir())] == [p.read_bytes() for p in sorted(cut.iterdir())]
+    assert [p.read_bytes() for p in sorted(full.glob("frame_*"))] == [p.read_bytes() for p in sorted(cut.glob("frame_*"))]
 
 
 def test_broken_assets_and_morphs_are_reported_when_the_scene_loads(tmp_path):

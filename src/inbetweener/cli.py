@@ -534,7 +534,7 @@ def build_parser() -> argparse.ArgumentParser:
 # the library names what was wrong by its parameter; the command line by the flag that set it
 _FLAGS = {"frame": "--frame", "frames": "--frames", "lines": "--lines", "points": "--points", "roi": "--roi",
           "ease": "--ease", "method": "--method", "scale": "--scale", "workers": "--workers", "fit": "--fit", "n": "-n", "output": "-o", "match": "--match",
-          "rotation": "--rotation"}
+          "rotation": "--rotation", "resume": "--resume"}
 
 
 def _as_flags(e: InputError) -> InputError:
@@ -547,6 +547,12 @@ def main(argv: list[str] | None = None) -> int:
     # this process uses no pydantic plugins: skip their discovery (a scan of every installed
     # package's metadata, ~15 ms of each command's start-up)
     os.environ.setdefault("PYDANTIC_DISABLE_PLUGINS", "__all__")
+    import signal
+    import threading
+
+    if threading.current_thread() is threading.main_thread():
+        # SIGTERM unwinds like Ctrl+C: temporary files and shared memory are removed on the way out
+        signal.signal(signal.SIGTERM, lambda signum, frame: sys.exit(128 + signum))
     parser = build_parser()
     argv = sys.argv[1:] if argv is None else argv
     if not argv:  # no command: say what there is

@@ -120,24 +120,75 @@ def _yaml_loader():
     return Loader
 
 
+def output_target(path: str | Path) -> Path:
+    """Check that ``path`` can become a regular file: its folder can be made, and it is not a folder, a
+    FIFO, a device or a symlink (which a rename would replace); remove temporary files that an earlier,
+    killed run left for the same output.  Errors name the path."""
+    path = Path(path)
+    if path.is_symlink() or (path.exists() and not path.is_file()):
+        what = "a symlink" if path.is_symlink() else "a folder" if path.is_dir() else "not a regular file"
+        raise InputError(f"the output {str(path)!r} is {what}; outputs are written as regular files", "output")
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+    except OSError as e:
+        raise InputError(f"cannot make the folder of {str(path)!r}: {e.strerror or e}", "output") from None
+    for stale in path.parent.glob(f".{glob_escape(path.name)}.*.inb*"):
+        pid = stale.name[len(path.name) + 2:].split(".", 1)[0]
+        if pid.isdigit() and not _alive(int(pid)):
+            stale.unlink(missing_ok=True)
+    return path
+
+
+def temporary_beside(path: Path, suffix: str = "") -> str:
+    """A new temporary file beside ``path``, named for this process (``.NAME.PID.XXXX.inb``, plus
+    ``suffix`` for encoders that read it), so that a later run can tell a stale one and remove it."""
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.{os.getpid()}.", suffix=".inb" + suffix, dir=path.parent)
+    except OSError as e:
+        raise InputError(f"cannot write in {str(path.parent)!r}: {e.strerror or e}", "output") from None
+    os.close(fd)
+    return tmp
+
+
+def glob_escape(name: str) -> str:
+    import glob
+
+    return glob.escape(name)
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
+
+
 def write_atomic(path: str | Path, data: str | bytes, durable: bool = False) -> None:
     """Write ``data`` to ``path`` so that no half-written file is ever left behind; ``durable``: the
     bytes reach the disk before the name does (a saved document survives a crash)."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    path = output_target(path)
     try:
-        with os.fdopen(fd, "wb") as f:
-            f.write(data.encode("utf-8") if isinstance(data, str) else data)
+        raw = data.encode("utf-8") if isinstance(data, str) else data
+    except UnicodeEncodeError as e:
+        raise InputError(f"cannot encode {e.object[e.start:e.end]!r} for {str(path)!r} (an id or text that is not valid "
+                         "Unicode)", "output") from None
+    tmp = temporary_beside(path)
+    try:
+        with open(tmp, "wb") as f:
+            f.write(raw)
             if durable:
                 f.flush()
                 os.fsync(f.fileno())
         os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes 0600 files; outputs get the usual mode
         os.replace(tmp, path)
-    except BaseException:
+    except OSError as e:  # a full disk, a file-size limit, a folder that turned read-only
+        raise InputError(f"cannot write {str(path)!r}: {e.strerror or e}", "output") from None
+    finally:
         if os.path.exists(tmp):
             os.unlink(tmp)
-        raise
 
 
 def _umask() -> int:

@@ -7,7 +7,6 @@ from __future__ import annotations
 
 import io
 import os
-import tempfile
 from pathlib import Path
 
 import numpy as np
@@ -97,9 +96,11 @@ def _video(out: Path, stream, fps: float, codec: str, bar, alpha: bool = False) 
     import av
     from fractions import Fraction
 
-    out.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{out.name}.", suffix=out.suffix, dir=out.parent)
-    os.close(fd)
+    from ..errors import InputError
+    from ..fileio import output_target, temporary_beside
+
+    output_target(out)
+    tmp = temporary_beside(out, out.suffix)
     try:
         with av.open(tmp, mode="w") as container:
             vs = None
@@ -133,7 +134,8 @@ def _video(out: Path, stream, fps: float, codec: str, bar, alpha: bool = False) 
                     container.mux(packet)
         os.chmod(tmp, 0o644)
         os.replace(tmp, out)
-    except BaseException:
+    except OSError as e:  # a full disk, a file-size limit (FFmpeg reports them as OSError too)
+        raise InputError(f"cannot write {str(out)!r}: {e.strerror or e}", "output") from None
+    finally:
         if os.path.exists(tmp):
             os.unlink(tmp)
-        raise

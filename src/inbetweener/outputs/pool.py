@@ -5,6 +5,9 @@ frames through shared memory — so that the output is the same for any number o
 
 from __future__ import annotations
 
+import os
+from pathlib import Path
+
 import numpy as np
 
 from .encode import to_yuv420p
@@ -72,13 +75,47 @@ def _render_into(task) -> list:
     return [f.shape for f in frames]
 
 
+SHM_PREFIX = "inbetweener-"  # shared-memory names carry the owner's pid, so that a later run can reclaim them
+
+
+def reclaim_shared_memory() -> int:
+    """Remove the shared-memory blocks of renders that were killed (SIGKILL leaves them in /dev/shm)."""
+    from ..fileio import _alive
+
+    gone = 0
+    shm = Path("/dev/shm")
+    for block in shm.glob(f"{SHM_PREFIX}*") if shm.is_dir() else []:
+        pid = block.name[len(SHM_PREFIX):].split("-", 1)[0]
+        if pid.isdigit() and not _alive(int(pid)):
+            block.unlink(missing_ok=True)
+            gone += 1
+    return gone
+
+
+_LIVE: set = set()  # this process's shared-memory blocks, released however the render ends
+
+
+def release_shared_memory(blocks=None) -> None:
+    """Close and unlink ``blocks`` (default: every block this process still holds)."""
+    for block in list(_LIVE if blocks is None else blocks):
+        _LIVE.discard(block)
+        try:
+            block.close()
+            block.unlink()
+        except (FileNotFoundError, BufferError):
+            pass
+
+
 def _through_shared_memory(pool, batches, slots: int, frame_bytes: int):
     """The frames of ``batches`` in order, each batch rendered by the pool into one of ``slots``
     shared-memory blocks; a block is handed out again once its frames have been copied out."""
     from collections import deque
     from multiprocessing import shared_memory
 
-    blocks = [shared_memory.SharedMemory(create=True, size=frame_bytes * _BATCH) for _ in range(min(slots, len(batches)))]
+    reclaim_shared_memory()
+    blocks = [shared_memory.SharedMemory(create=True, size=frame_bytes * _BATCH, name=f"{SHM_PREFIX}{os.getpid()}-{k}-{os.urandom(3).hex()}")
+              for k in range(min(slots, len(batches)))]
+    _LIVE.update(blocks)
     try:
         pending: deque = deque()
         free = deque(range(len(blocks)))
@@ -98,9 +135,7 @@ def _through_shared_memory(pool, batches, slots: int, frame_bytes: int):
             free.append(k)
             yield from frames
     finally:
-        for block in blocks:
-            block.close()
-            block.unlink()
+        release_shared_memory(blocks)
 
 
 def _prefetch(stream, depth: int = 4):
@@ -144,4 +179,6 @@ def _prefetch(stream, depth: int = 4):
             yield item
     finally:
         stop.set()
-        producer.join(timeout=30)
+        # a producer waiting on workers that died (a signal to the whole process group) never returns:
+        # wait for it briefly, then let the process end (the thread is a daemon; the caller releases memory)
+        producer.join(timeout=2)

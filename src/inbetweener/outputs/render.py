@@ -15,7 +15,7 @@ from pathlib import Path
 from ..errors import InputError
 from ..fileio import write_atomic
 from .encode import _video, gif_bytes, png_bytes
-from .pool import _frames, _prefetch
+from .pool import _frames, _prefetch, release_shared_memory
 
 
 class Progress:
@@ -46,8 +46,8 @@ def render(scene, output: str, workers: int = 1, frames: tuple[int, int] | None 
     kind, pattern = output_kind(out)
     indices = frame_indices(len(times_all), frame, frames, single=kind == "png")
     suffix = out.suffix.lower()
-    if kind == "sequence" and resume:
-        indices = [i for i in indices if not os.path.exists(pattern % i)]
+    if kind == "sequence":
+        indices = _resumable(scene, pattern, indices, scale, motion_blur, resume)
     bar = Progress(len(indices)) if progress and indices else None
     times = [float(times_all[i]) for i in indices]
     workers = min(workers, max(len(times) // 4, 1))
@@ -56,7 +56,16 @@ def render(scene, output: str, workers: int = 1, frames: tuple[int, int] | None 
     alpha = kind == "webm" and transparent(scene)  # VP9 keeps alpha (yuva420p); H.264 has none
     yuv = kind in ("mp4", "webm") and not alpha  # the drawing side converts, the encoder only encodes
     w, h = (n // 2 * 2 for n in frame_size(scene, scale))  # even, as to_yuv420p crops
-    stream = _frames(scene, times, workers, scale, motion_blur, yuv, frame_bytes=w * h * 3 // 2)
+    try:
+        _write(scene, out, kind, pattern, indices, times, workers, scale, motion_blur, yuv, alpha, w * h * 3 // 2, bar)
+    finally:
+        release_shared_memory()
+    return len(indices)
+
+
+def _write(scene, out, kind, pattern, indices, times, workers, scale, motion_blur, yuv, alpha, frame_bytes, bar) -> None:
+    suffix = out.suffix.lower()
+    stream = _frames(scene, times, workers, scale, motion_blur, yuv, frame_bytes=frame_bytes)
     if kind == "png":
         write_atomic(out, png_bytes(next(stream)))
     elif pattern is not None:
@@ -73,7 +82,49 @@ def render(scene, output: str, workers: int = 1, frames: tuple[int, int] | None 
         write_atomic(out, gif_bytes(images, scene.fps))
     else:
         _video(out, _prefetch(stream), scene.fps, "libx264" if suffix == ".mp4" else "libvpx-vp9", bar, alpha=alpha)
-    return len(indices)
+
+
+def _resumable(scene, pattern: str, indices: list[int], scale: float, motion_blur: int, resume: bool) -> list[int]:
+    """The frames of a sequence still to draw.  The folder keeps the settings it was rendered with; a
+    resume with other settings is refused, and a kept frame that does not decode at the render's size
+    is drawn again."""
+    import hashlib
+    import json
+
+    from ..render.raster import frame_size
+    from ..scene.io import dumps
+
+    folder = Path(pattern).parent
+    settings = {"scale": scale, "motion_blur": motion_blur,
+                "scene": hashlib.sha256(dumps(scene).encode()).hexdigest() if scene.model is not None else None}
+    record = folder / ".inbetweener-render.json"
+    if resume and record.exists():
+        try:
+            before = json.loads(record.read_text())
+        except (OSError, ValueError):
+            before = {}
+        changed = [k for k in settings if before.get(k) != settings[k]]
+        if changed:
+            what = ", ".join("the scene" if k == "scene" else f"{k.replace('_', '-')} {before.get(k)}" for k in changed)
+            raise InputError(f"the frames in {str(folder)!r} were rendered with other settings ({what}); resume with "
+                             "the same ones, or render without --resume", "resume")
+    write_atomic(record, json.dumps(settings) + "\n")
+    if not resume:
+        return indices
+    size = frame_size(scene, scale)
+    return [i for i in indices if not _good_frame(pattern % i, size)]
+
+
+def _good_frame(path: str, size: tuple[int, int]) -> bool:
+    """A kept frame: a PNG that decodes whole, at the render's size."""
+    from PIL import Image
+
+    try:
+        with Image.open(path) as im:
+            im.load()
+            return im.size == size
+    except (OSError, ValueError):
+        return False
 
 
 _FIELD = re.compile(r"%%|%0?\d*d|%")

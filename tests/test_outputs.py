@@ -1,0 +1,113 @@
+"""Outputs where users put them: odd paths, full disks, size limits, killed renders, resumes."""
+
+from __future__ import annotations
+
+import errno
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+from PIL import Image
+
+from inbetweener import InputError
+from inbetweener.cli import main
+
+ROOT = Path(__file__).resolve().parents[1]
+BALL = str(ROOT / "examples" / "ball.json")
+SHAPES = str(ROOT / "examples" / "shapes.json")
+
+
+def _one_line(capsys, code, expected):
+    err = capsys.readouterr().err
+    assert code == 2 and len(err.strip().splitlines()) == 1 and expected in err, err
+
+
+def test_outputs_that_are_not_regular_files_are_refused(tmp_path, capsys):
+    (tmp_path / "dir").mkdir()
+    _one_line(capsys, main(["bake", BALL, "-o", str(tmp_path / "dir")]), "is a folder; outputs are written as regular files")
+    os.mkfifo(tmp_path / "fifo.json")
+    _one_line(capsys, main(["bake", BALL, "-o", str(tmp_path / "fifo.json")]), "is not a regular file")
+    target = tmp_path / "real.json"
+    target.write_text("keep")
+    (tmp_path / "link.json").symlink_to(target)
+    _one_line(capsys, main(["bake", BALL, "-o", str(tmp_path / "link.json")]), "is a symlink")
+    assert target.read_text() == "keep" and (tmp_path / "link.json").is_symlink()
+    (tmp_path / "file.txt").write_text("x")
+    _one_line(capsys, main(["bake", BALL, "-o", str(tmp_path / "file.txt" / "out.json")]), "cannot make the folder of")
+
+
+def test_a_full_disk_and_an_unencodable_id_are_one_line_errors(tmp_path, capsys, monkeypatch):
+    import inbetweener.fileio as fileio
+
+    real_replace = os.replace
+
+    def full(src, dst):
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+    monkeypatch.setattr(fileio.os, "replace", full)
+    _one_line(capsys, main(["bake", BALL, "-o", str(tmp_path / "b.json")]), "cannot write")
+    monkeypatch.setattr(fileio.os, "replace", real_replace)
+    assert not any(tmp_path.iterdir())  # no temp file left
+    scene = tmp_path / "s.json"
+    scene.write_text('{"inbetweener": 1, "objects": [{"id": "a\\ud800", "tracks": {"x": {"keys": [{"t": 0, "v": 1}]}}}]}')
+    _one_line(capsys, main(["bake", str(scene), "-o", str(tmp_path / "b.csv")]), "cannot encode")
+    assert not (tmp_path / "b.csv").exists()
+
+
+def test_a_file_size_limit_stops_a_video_with_one_line(tmp_path):
+    code = ("import resource, signal, sys; signal.signal(signal.SIGXFSZ, signal.SIG_IGN); "
+            "resource.setrlimit(resource.RLIMIT_FSIZE, (20000, 20000)); "
+            "from inbetweener.cli import main; sys.exit(main(sys.argv[1:]))")
+    out = tmp_path / "film.mp4"
+    r = subprocess.run([sys.executable, "-c", code, "render", SHAPES, "-o", str(out), "--workers", "1"],
+                       capture_output=True, text=True, timeout=120)
+    errors = [line for line in r.stderr.splitlines() if line.startswith("inbetweener: error:")]
+    assert r.returncode == 2 and len(errors) == 1 and "cannot write" in errors[0] and "File too large" in errors[0], r.stderr
+    assert not out.exists() and not list(tmp_path.glob(".film.mp4.*"))
+
+
+def test_a_killed_render_leaves_nothing_the_next_run_keeps(tmp_path):
+    """SIGTERM unwinds (temp file and shared memory removed); what a SIGKILL leaves, the next run removes."""
+    out = tmp_path / "film.mp4"
+    cmd = [sys.executable, "-m", "inbetweener.cli", "demo", "leaves", "-o", str(out), "--count", "30", "--workers", "2",
+           "--duration", "20", "--scale", "0.5"]
+    for sig in (signal.SIGTERM, signal.SIGKILL):
+        p = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+        deadline = time.time() + 60
+        while not list(tmp_path.glob(".film.mp4.*")) and time.time() < deadline:
+            time.sleep(0.05)
+        time.sleep(0.5)
+        os.killpg(p.pid, sig)
+        p.wait(timeout=60)
+        time.sleep(0.3)
+        left = list(tmp_path.glob(".film.mp4.*"))
+        shm = list(Path("/dev/shm").glob(f"inbetweener-{p.pid}-*"))
+        if sig == signal.SIGTERM:
+            assert not left and not shm and not out.exists()
+    assert left  # SIGKILL cannot be caught: the next run cleans up
+    from inbetweener.outputs.pool import reclaim_shared_memory
+
+    reclaim_shared_memory()
+    assert not list(Path("/dev/shm").glob(f"inbetweener-{p.pid}-*"))
+    assert main(["render", SHAPES, "-o", str(out), "--frames", "0:4", "--scale", "0.25"]) == 0
+    assert out.exists() and not list(tmp_path.glob(".film.mp4.*"))
+
+
+def test_resume_redraws_broken_frames_and_refuses_other_settings(tmp_path, capsys):
+    seq = tmp_path / "seq"
+    assert main(["render", SHAPES, "-o", str(seq), "--frames", "0:4", "--scale", "0.25"]) == 0
+    good = (seq / "frame_0002.png").read_bytes()
+    (seq / "frame_0002.png").write_bytes(good[: len(good) // 2])  # truncated, as a kill mid-write could not leave it, but a copy might
+    Image.new("RGB", (7, 7)).save(seq / "frame_0003.png")  # another size
+    assert main(["render", SHAPES, "-o", str(seq), "--frames", "0:4", "--scale", "0.25", "--resume"]) == 0
+    assert "wrote 2 frame(s)" in capsys.readouterr().out
+    assert (seq / "frame_0002.png").read_bytes() == good
+    assert Image.open(seq / "frame_0003.png").size == Image.open(seq / "frame_0000.png").size
+    _one_line(capsys, main(["render", SHAPES, "-o", str(seq), "--frames", "0:6", "--scale", "0.5", "--resume"]),
+              "--resume: the frames in")
