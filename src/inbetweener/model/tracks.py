@@ -23,6 +23,7 @@ HUE_METHODS = ("shorter", "longer", "increasing", "decreasing")
 HANDLE_TYPES = ("free", "aligned", "vector", "auto", "auto-clamped")
 ORIENTATION_FORMS = ("euler", "quat", "matrix", "axis")
 IMAGE_METHODS = ("dissolve", "field", "mesh")
+MAX_KEYS = 100_000  # keys in one track
 
 
 class _ModeName(str):
@@ -165,7 +166,7 @@ class ValueTrack(_Registered):
     model_config = {**Model.model_config, **_REGISTERED}
     what: ClassVar[str] = "a track object with 'keys'"
     kind: ClassVar[str] = "value"
-    keys: list[Key] = Field(min_length=1)
+    keys: list[Key] = Field(min_length=1, max_length=MAX_KEYS)
     interpolation: ModeName = "linear"
     extrapolation: Extrapolation = "constant"
     ease: Easing | None = None
@@ -215,7 +216,7 @@ class OrientationTrack(_Registered):
     channel: ClassVar[str] = "orientation"
     kind: ClassVar[str] = "orientation"
     type: Literal["orientation"] = "orientation"
-    keys: list[OrientationKey] = Field(min_length=1)
+    keys: list[OrientationKey] = Field(min_length=1, max_length=MAX_KEYS)
     interpolation: OrientationModeName = "slerp"
     extrapolation: Extrapolation = "constant"
     ease: Easing | None = None
@@ -248,7 +249,7 @@ class ShapeTrack(Model):
     what: ClassVar[str] = "a track object with 'keys'"
     kind: ClassVar[str] = "shape"
     type: Literal["shape"]
-    keys: list[ShapeKey] = Field(min_length=1)
+    keys: list[ShapeKey] = Field(min_length=1, max_length=MAX_KEYS)
     method: ShapeModeName = "linear"
     match: Literal["index", "auto"] | None = None
     ease: Easing | None = None
@@ -264,7 +265,7 @@ class ImageMorphTrack(Model):
     method: Literal["dissolve", "field", "mesh"] = "dissolve"
     lines: NumberArray | None = None  # line pairs for the field morph, [[[x, y], [x, y]] (source), [...] (target)], ...
     points: NumberArray | None = None  # point pairs for the mesh morph
-    keys: list[Key] = Field(min_length=1)
+    keys: list[Key] = Field(min_length=1, max_length=MAX_KEYS)
     interpolation: ModeName = "linear"
     ease: Easing | None = None
     extrapolation: Extrapolation = "constant"
