@@ -8,9 +8,11 @@ Run: `.venv/bin/python bench/render.py` (about two minutes on 2 cores).
 from __future__ import annotations
 
 import os
+import subprocess
 import sys
 import tempfile
 import time
+from pathlib import Path
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "src"))
 from inbetweener.outputs.pool import _frames  # noqa: E402
@@ -56,6 +58,10 @@ def main(rounds: int = 3) -> None:
             "render, 2 workers": lambda: [None for _ in _frames(scene, times, 2, 1.0)],
             "render + encode, 1 worker": lambda: render(scene, os.path.join(tmp, "w1.mp4"), workers=1, progress=False),
             "render + encode, 2 workers": lambda: render(scene, os.path.join(tmp, "w2.mp4"), workers=2, progress=False),
+            # as a user runs it: a fresh process, the scene generated, the default worker count
+            "demo leaves + encode, the CLI": lambda: subprocess.run(
+                [str(Path(sys.executable).parent / "inbetweener"), "demo", "leaves", "-o", os.path.join(tmp, "cli.mp4"),
+                 "--duration", str(SECONDS)], check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL),
         }
         best = dict.fromkeys(cases, float("inf"))
         for _ in range(rounds):
@@ -67,6 +73,8 @@ def main(rounds: int = 3) -> None:
     ceiling_rgb, ceiling = fps["PyAV/libx264 alone, from RGB frames"], fps["PyAV/libx264 alone, from yuv420p (strict)"]
     for name, f in fps.items():
         extra = f"   {f / ceiling_rgb:5.0%} of encoding from RGB, {f / ceiling:5.0%} of the strict ceiling" if "+" in name else ""
+        if name.startswith("render, 2"):
+            extra = f"   {'(not slower than 1 worker)' if f >= fps['render, 1 worker'] else '(SLOWER than 1 worker)'}"
         print(f"  {name:42s} {f:6.1f} frames/s{extra}")
 
 

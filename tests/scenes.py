@@ -119,15 +119,15 @@ def scene(draw):
     return doc
 
 
-def _paths(node, path=()):
+def document_paths(node, path=()):
     """Every (path, value) inside a document."""
     yield path, node
     if isinstance(node, dict):
         for k, v in node.items():
-            yield from _paths(v, path + (k,))
+            yield from document_paths(v, path + (k,))
     elif isinstance(node, list):
         for i, v in enumerate(node):
-            yield from _paths(v, path + (i,))
+            yield from document_paths(v, path + (i,))
 
 
 def _other_type(v):
@@ -149,13 +149,13 @@ def mutated_scene(draw):
     """A valid scene with one structural change: a value of another JSON type, a dropped field or an
     unknown field (never a same-type change that only the loader's semantic checks could see)."""
     doc = draw(scene())
-    spots = [p for p, _ in _paths(doc) if p]
+    spots = [p for p, _ in document_paths(doc) if p]
     how = draw(st.sampled_from(["retype", "drop", "add"]))
     out = copy.deepcopy(doc)
     if not spots:
         how = "add"
     if how == "add":
-        dicts = [p for p, v in _paths(out) if isinstance(v, dict)]
+        dicts = [p for p, v in document_paths(out) if isinstance(v, dict)]
         where = draw(st.sampled_from(dicts))
         node = _get(out, where)
         node["zzz_unknown"] = 1

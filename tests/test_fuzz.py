@@ -10,7 +10,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, example, given, settings
+from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from inbetweener import InputError, load_scene
@@ -18,18 +18,10 @@ from inbetweener.errors import MAX_MESSAGE
 from inbetweener.render.raster import draw_frame
 from inbetweener.scene import bake
 
+from scenes import document_paths
+
 ROOT = Path(__file__).resolve().parents[1]
 EXAMPLES = {p.name: json.loads(p.read_text()) for p in sorted((ROOT / "examples").glob("*.json"))}
-
-
-def _spots(node, path=()):
-    yield path
-    if isinstance(node, dict):
-        for k, v in node.items():
-            yield from _spots(v, path + (k,))
-    elif isinstance(node, list):
-        for i, v in enumerate(node):
-            yield from _spots(v, path + (i,))
 
 
 NEW_VALUES = [1e300, -1e300, 1e-300, -1.0, 0, -0.0, math.nan, math.inf, 3.5, 10**20, "x" * 100_000, "", True, None,
@@ -42,7 +34,7 @@ def mutated(draw):
     name = draw(st.sampled_from(sorted(EXAMPLES)))
     doc = copy.deepcopy(EXAMPLES[name])
     for _ in range(draw(st.integers(1, 3))):
-        spots = [p for p in _spots(doc) if p]
+        spots = [p for p, _ in document_paths(doc) if p]
         where = draw(st.sampled_from(spots))
         parent = doc
         for p in where[:-1]:

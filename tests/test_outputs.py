@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import errno
-import json
 import os
 import signal
 import subprocess
@@ -11,11 +10,8 @@ import sys
 import time
 from pathlib import Path
 
-import numpy as np
-import pytest
 from PIL import Image
 
-from inbetweener import InputError
 from inbetweener.cli import main
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -7,7 +7,6 @@ and exits with code 2; no output file is written.
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import sys
 from pathlib import Path

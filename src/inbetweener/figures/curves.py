@@ -91,7 +91,7 @@ def _orientation_panel(ax, tr: OrientationTrack, t):
     ax.text(0.99, 0.04, f"quaternion, {tr.interpolation}", transform=ax.transAxes, ha="right", fontsize=8, color="0.3")
 
 
-def _shape_panel(ax, tr: ShapeTrack, t):
+def _shape_panel(ax, tr, t):
     """A shape track: its outline at seven times, early ones light, late ones dark, side by side."""
     times = np.linspace(t[0], t[-1], 7)
     outlines = tr(times)

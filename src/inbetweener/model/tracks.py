@@ -13,16 +13,17 @@ from pydantic import Discriminator, Field, StrictBool, Tag, TypeAdapter, model_v
 from pydantic_core import core_schema
 
 from ..channels import registry
+# each set of names is defined once, where its meaning is implemented
+from ..color import HUE_METHODS
+from ..color import SPACES as COLOR_SPACES
+from ..curves.bezier import HANDLE_TYPES
 from ..errors import InputError
+from ..morph.image import METHODS as IMAGE_METHODS
+from ..rotation.keys import KEY_FORMS as ORIENTATION_FORMS
+from ..track import EXTRAPOLATIONS
 from .base import Model
 from .fields import Easing, Number, NumberArray, Text, Value, WholeNumber, kind_of
 
-EXTRAPOLATIONS = ("constant", "linear", "cycle", "cycle-offset", "ping-pong")
-COLOR_SPACES = ("srgb", "linear-srgb", "oklab", "oklch", "hsl")
-HUE_METHODS = ("shorter", "longer", "increasing", "decreasing")
-HANDLE_TYPES = ("free", "aligned", "vector", "auto", "auto-clamped")
-ORIENTATION_FORMS = ("euler", "quat", "matrix", "axis")
-IMAGE_METHODS = ("dissolve", "field", "mesh")
 MAX_KEYS = 100_000  # keys in one track
 
 
@@ -86,11 +87,6 @@ class _Registered(Model):
                         raise first_error(e).at(name) from None
         return data
 
-    def get(self, name: str):
-        """A registered mode's field: the value given, else the mode's default."""
-        extra = self.__pydantic_extra__ or {}
-        return extra[name] if name in extra else type(self).extra_fields()[name][1]
-
     @classmethod
     def _registered_schema(cls, schema: dict) -> None:
         props = schema.setdefault("properties", {})
@@ -120,7 +116,7 @@ class Handle(Model):
     """A Bézier handle: its type, and for ``free``/``aligned`` its offset (dt, dv) from the key."""
 
     what: ClassVar[str] = "a handle object with 'type' (and 'dt', 'dv' for free/aligned)"
-    type: Literal["free", "aligned", "vector", "auto", "auto-clamped"] = "auto-clamped"
+    type: Literal[HANDLE_TYPES] = "auto-clamped"
     dt: Number | None = None
     dv: Value | None = None
 
@@ -133,11 +129,11 @@ class Handles(Model):
 
 class ExtrapolationPair(Model):
     what: ClassVar[str] = "an object with 'before' and/or 'after'"
-    before: Literal["constant", "linear", "cycle", "cycle-offset", "ping-pong"] = "constant"
-    after: Literal["constant", "linear", "cycle", "cycle-offset", "ping-pong"] = "constant"
+    before: Literal[EXTRAPOLATIONS] = "constant"
+    after: Literal[EXTRAPOLATIONS] = "constant"
 
 
-ExtrapolationName = Literal["constant", "linear", "cycle", "cycle-offset", "ping-pong"]
+ExtrapolationName = Literal[EXTRAPOLATIONS]
 Extrapolation = Annotated[
     Union[Annotated[ExtrapolationName, Tag("~name")], Annotated[ExtrapolationPair, Tag("~pair")]],
     Discriminator(lambda v: "~name" if isinstance(v, str) else "~pair"),
@@ -172,8 +168,8 @@ class ValueTrack(_Registered):
     ease: Easing | None = None
     angle: Literal["deg", "rad"] | None = None
     wrap: Literal["none", "shortest"] = "none"
-    space: Literal["srgb", "linear-srgb", "oklab", "oklch", "hsl"] | None = None
-    hue: Literal["shorter", "longer", "increasing", "decreasing"] | None = None
+    space: Literal[COLOR_SPACES] | None = None
+    hue: Literal[HUE_METHODS] | None = None
     back: Number = 1.70158
     amplitude: Number = 0.8
     period: Number = 4.1
@@ -262,7 +258,7 @@ class ImageMorphTrack(Model):
     kind: ClassVar[str] = "image-morph"
     type: Literal["image-morph"]
     images: list[Text] = Field(min_length=2)
-    method: Literal["dissolve", "field", "mesh"] = "dissolve"
+    method: Literal[IMAGE_METHODS] = "dissolve"
     lines: NumberArray | None = None  # line pairs for the field morph, [[[x, y], [x, y]] (source), [...] (target)], ...
     points: NumberArray | None = None  # point pairs for the mesh morph
     keys: list[Key] = Field(min_length=1, max_length=MAX_KEYS)

@@ -6,7 +6,6 @@ sequence resumes with ``resume=True``.
 
 from __future__ import annotations
 
-import os
 import re
 import sys
 import time
@@ -45,7 +44,6 @@ def render(scene, output: str, workers: int = 1, frames: tuple[int, int] | None 
     out = Path(output)
     kind, pattern = output_kind(out)
     indices = frame_indices(len(times_all), frame, frames, single=kind == "png")
-    suffix = out.suffix.lower()
     if kind == "sequence":
         indices = _resumable(scene, pattern, indices, scale, motion_blur, resume)
     bar = Progress(len(indices)) if progress and indices else None

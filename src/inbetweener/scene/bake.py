@@ -11,9 +11,6 @@ import numpy as np
 from ..errors import InputError
 from .compile import Scene
 
-ROTATION_FORMS = ("quat", "euler:ORDER", "matrix")
-
-
 def _rotation_form(rotation: str) -> tuple[str, str | None]:
     """("quat" | "euler" | "matrix", Euler order) from ``quat``, ``euler:YXZ`` or ``matrix``."""
     form, _, order = rotation.partition(":")
