@@ -54,7 +54,30 @@ class ArcLength:
         seg, v0, v1, lengths = (np.concatenate(x) for x in (done_seg, done_v0, done_v1, done_len))
         order = np.lexsort((v0, seg))
         seg, v0, v1, lengths = seg[order], v0[order], v1[order], lengths[order]
-        self._refine_inverse(seg, v0, v1, lengths, tol)
+        self.length = float(lengths.sum())
+        if self.length <= 0:
+            raise InputError("the path has zero length")
+        # distances along the quadrature intervals answer s(u) now; the inverse table u(s), which
+        # costs most, is built when a distance is first turned into a parameter
+        self._set_intervals(seg, v0, v1, lengths)
+        self._pending = (tol,)
+        self._table = None
+
+    def _set_intervals(self, seg, v0, v1, lengths) -> None:
+        self.seg, self.v0, self.v1, self.lengths = seg, v0, v1, lengths
+        self.s0 = np.concatenate([[0.0], np.cumsum(lengths)[:-1]])
+        self.u0 = seg + v0
+
+    def prepare(self) -> "ArcLength":
+        """Build the inverse table now (before the path is handed to render workers by pickle)."""
+        _ = self._inverse
+        return self
+
+    @property
+    def _inverse(self):
+        if self._table is None:
+            self._refine_inverse(self.seg, self.v0, self.v1, self.lengths, *self._pending)
+        return self._table
 
     # ------------------------------------------------------------------ quadrature
     def _gl(self, seg, a, b) -> np.ndarray:
@@ -69,10 +92,7 @@ class ArcLength:
 
     # ------------------------------------------------------------------ the inverse table
     def _refine_inverse(self, seg, v0, v1, lengths, tol):
-        length = float(lengths.sum())
-        if length <= 0:
-            raise InputError("the path has zero length")
-        self.length = length
+        length = self.length
         for rnd in range(60):
             keep = lengths > 0  # zero-length pieces carry no distance: skipped, never divided by
             seg, v0, v1, lengths = seg[keep], v0[keep], v1[keep], lengths[keep]
@@ -105,13 +125,11 @@ class ArcLength:
             lengths = np.concatenate([lengths[~bad], left, right])
             order = np.lexsort((nv0, seg))
             seg, v0, v1, lengths = seg[order], nv0[order], nv1[order], lengths[order]
-        self.seg, self.v0, self.v1, self.lengths = seg, v0, v1, lengths
-        self.s0 = s0
-        self.u0 = seg + v0
+        self._set_intervals(seg, v0, v1, lengths)
         breaks = np.concatenate([s0, [length]])
         coeffs = c.copy()
         coeffs[3] = seg + v0  # the global parameter u = segment + v
-        self._inverse = Piecewise(coeffs, breaks)
+        self._table = Piecewise(coeffs, breaks)
 
     # ------------------------------------------------------------------ queries
     def u_of_s(self, s, exact: bool = False) -> np.ndarray:

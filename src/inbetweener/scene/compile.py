@@ -336,6 +336,7 @@ def build_path(spec: m.PathSpec, duration: float = 1.0) -> dict:
     except InputError as e:
         raise e.at("svg" if spec.svg is not None else "points") from None
     curve = curve.with_tolerance(1e-9)  # far below a pixel
+    curve.arclength.prepare()  # once, here: render workers receive the table by pickle
     if spec.velocity is not None:
         try:
             vtrack = build_value_track(spec.velocity)

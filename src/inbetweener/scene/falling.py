@@ -71,7 +71,7 @@ def petal_outline(size: float, n: int = 48) -> np.ndarray:
 def swing_speed(points: np.ndarray, times: np.ndarray, slow: float = 0.45) -> list[m.Key]:
     """Speed-curve keys (progress 0 -> 1 by arc length) reaching each path key at its time, with the
     speed there ``slow`` times the mean of the two segments beside it (monotone: 0 < slow < 3)."""
-    path = Path.catmull_rom(points, 0.5)
+    path = Path.catmull_rom(points, 0.5).with_tolerance(1e-9)  # the keys are rounded to 1e-6 anyway
     s = path.arc_length(np.arange(len(points), dtype=float)) / path.length
     secant = np.gradient(s, times)  # central differences inside, one-sided at the ends
     return [m.Key(t=round(float(t), 4), v=round(float(v), 6), tangent=round(float(slow * d), 6))
