@@ -107,3 +107,9 @@ def test_resume_redraws_broken_frames_and_refuses_other_settings(tmp_path, capsy
     assert Image.open(seq / "frame_0003.png").size == Image.open(seq / "frame_0000.png").size
     _one_line(capsys, main(["render", SHAPES, "-o", str(seq), "--frames", "0:6", "--scale", "0.5", "--resume"]),
               "--resume: the frames in")
+
+
+def test_bake_writes_to_standard_output_with_a_dash(capsys):
+    assert main(["bake", BALL, "-o", "-", "--format", "csv", "--times", "0,1"]) == 0
+    out = capsys.readouterr().out
+    assert out.splitlines()[0].startswith("time,ball.x") and len(out.splitlines()) == 3

@@ -76,9 +76,9 @@ def _cmd_bake(args) -> int:
     fmt = args.format or ("csv" if args.output and args.output.lower().endswith(".csv") else "json")
     baked = bake(scene, times, args.rotation)
     text = to_csv(baked, scene, args.rotation) if fmt == "csv" else to_json(baked)
-    if args.output:
+    if args.output and args.output != "-":
         write_atomic(args.output, text)
-    else:
+    else:  # standard output: no -o, or "-o -"
         sys.stdout.write(text)
     return 0
 
@@ -401,7 +401,7 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--rotation", default="quat", metavar="FORM",
                    help="orientations as quat (w, x, y, z; default), euler:ORDER (degrees, e.g. euler:YXZ) or matrix")
     b.add_argument("--format", choices=("json", "csv"), help="output format (default: from -o's extension, else json)")
-    b.add_argument("-o", "--output", help="output file (default: standard output)")
+    b.add_argument("-o", "--output", help="output file (default, or '-': standard output)")
     b.set_defaults(func=_cmd_bake)
 
     pl = sub.add_parser("plot", help="draw the curves of a scene", description="Draw one panel per track: curve, keys, Bézier handles.")
