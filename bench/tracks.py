@@ -84,6 +84,15 @@ def main() -> None:
                 assert err < 1e-6, f"peer disagrees with the track by {err}"
             ours, theirs = best_times(lambda: track(ts), lambda: peer(ts), REPEAT)
             print(f"{name:24s} {order:9s} {N_SAMPLES / ours / 1e6:16.1f} {N_SAMPLES / theirs / 1e6:16.1f} {theirs / ours:7.2f}  {peer_name}")
+    natural = cases[1][1]
+    print("Blender-style Bezier against the natural spline on the same keys, and against the exact solve of x(u) = t:")
+    for name, track, _, _ in cases[-2:]:
+        seg = track._bezier[0]
+        exact = seg.value(*seg.solve(sorted_times))  # the segment solve itself, Newton to machine precision
+        err = np.abs(track(sorted_times) - exact).max() / np.ptp(v)
+        ours, theirs = best_times(lambda: track(sorted_times), lambda: natural(sorted_times), REPEAT)
+        print(f"  {name:24s} {theirs / ours:5.2f}x the natural spline's speed (target >= 0.5), "
+              f"error {err:.1e} of the range (target <= 1e-9)")
 
 
 if __name__ == "__main__":

@@ -394,3 +394,24 @@ def test_small_and_large_evaluations_use_kernels_that_agree(n, seed):
     small = np.concatenate([tr(chunk) for chunk in np.array_split(x, 8)])
     np.testing.assert_allclose(small, big, rtol=1e-12, atol=1e-12)
     np.testing.assert_allclose(np.concatenate([tr(c, 1) for c in np.array_split(x, 8)]), tr(x, 1), rtol=1e-11, atol=1e-11)
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.integers(2, 30), st.integers(0, 2**32 - 1), st.booleans())
+def test_large_bezier_evaluations_match_the_exact_solve(n, seed, zero_handles):
+    """A large array is evaluated from y(t) tables (quintic pieces); they stay within 1e-9 of the range of
+    the exact solve of x(u) = t, also where a zero-length handle makes y ~ sqrt near a key."""
+    from inbetweener.curves import piecewise
+
+    rng = np.random.default_rng(seed)
+    t = np.cumsum(rng.uniform(0.2, 2.0, n))
+    v = rng.normal(size=n) * 10
+    dt = 0.0 if zero_handles else 0.3
+    keys = [Key(float(a), float(b), left=Handle("free", -dt, float(b + rng.normal())), right=Handle("free", dt, float(b + rng.normal())))
+            for a, b in zip(t, v)]
+    tr = Track(keys, "bezier")
+    x = np.linspace(t[0], t[-1], piecewise.COMPILED_FROM + 7)[:-1]  # on the last key the track gives the key itself
+    seg = tr._bezier[0]
+    exact = seg.value(*seg.solve(x))
+    span = max(np.ptp(tr.values), 1e-12)
+    assert np.abs(tr(x) - exact).max() <= 1e-9 * span

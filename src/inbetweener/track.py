@@ -315,6 +315,7 @@ class Track:
         y = np.where(sel, y, np.stack([p[:-1]] * 2 + [p[1:]] * 2))
         x, y = bezier.correct_segments(x, y)
         self._bezier = [bezier.BezierSegments(x[:, :, d], y[:, :, d]) for d in range(dim)]
+        self._direct_bezier = None  # y(t) tables, built for the first large evaluation (see _bezier_values)
 
     def _fcurve_handles(self):
         """Every key's Bézier handles, computed as Blender does (they also steer extrapolation)."""
@@ -364,6 +365,19 @@ class Track:
         self._ease_groups = bool(self._easing) or bool(self._direct)
 
     kind = "value"
+
+    def _bezier_values(self, d: int, t: np.ndarray, derivative: bool) -> np.ndarray:
+        """Component d of the F-curve at times t inside the keys: solved for x(u) = t, or for a large
+        array from y(t) tables within 1e-10 of the track's range (one pass of the common kernel)."""
+        seg = self._bezier[d]
+        if derivative or t.size < piecewise.COMPILED_FROM:
+            i, u = seg.solve(t)
+            return seg.slope(i, u) if derivative else seg.value(i, u)
+        if self._direct_bezier is None:
+            span = np.ptp(self.values, axis=0)
+            floor = 1e-12 * np.maximum(1.0, np.abs(self.values).max(axis=0))
+            self._direct_bezier = [s.direct(max(1e-10 * float(r), float(f))) for s, r, f in zip(self._bezier, span, floor)]
+        return self._direct_bezier[d](t)
 
     # ------------------------------------------------------------------ evaluation
     def __call__(self, times, order: int = 0) -> np.ndarray:
@@ -454,11 +468,10 @@ class Track:
         """Evaluate inside the key range; times outside are clamped to it."""
         x = self.times
         tm = np.clip(tm, x[0], x[-1])
-        if self._all_bezier and not self._ease_groups:  # a pure F-curve: solve each component directly
+        if self._all_bezier and not self._ease_groups:  # a pure F-curve: each component directly
             v = np.empty((tm.size, len(self._bezier)))
-            for d, seg in enumerate(self._bezier):
-                bi, bu = seg.solve(tm)
-                v[:, d] = seg.slope(bi, bu) if derivative else seg.value(bi, bu)
+            for d in range(len(self._bezier)):
+                v[:, d] = self._bezier_values(d, tm, derivative)
             return v
         i, u = segment_coordinates(x, tm)
         h = np.diff(x)
@@ -475,12 +488,8 @@ class Track:
             m = self._bezier_sel[i]
             if m.any():
                 tb = x[i[m]] + u[m] * h[i[m]]
-                for d, seg in enumerate(self._bezier):
-                    bi, bu = seg.solve(tb)
-                    if derivative:
-                        v[m, d] = seg.slope(bi, bu) * (du[m] if du is not None else 1.0)
-                    else:
-                        v[m, d] = seg.value(bi, bu)
+                for d in range(len(self._bezier)):
+                    v[m, d] = self._bezier_values(d, tb, derivative) * (du[m] if derivative and du is not None else 1.0)
         for m, spec, prm in direct:  # linear + Penner: Blender's easing formula on the values
             if not m.any():
                 continue

@@ -254,6 +254,67 @@ class BezierSegments:
         self.table_s = np.concatenate([ss[:, :-1].ravel()[keep], [float(nseg)]])
         self.nseg = nseg
 
+    def direct(self, tol: float, rounds: int = 14) -> "DirectBezier":
+        """y as a piecewise polynomial in x itself, within ``tol`` of the curve: quintic Hermite pieces
+        between points of the curve (y, dy/dx and d²y/dx² there, from the cubics x(u) and y(u)), each
+        checked at a quarter, the middle and three quarters of its parameter range against the curve's
+        own points and split in u until it passes.  Pieces that never pass (x'(u) -> 0 at a zero-length
+        handle, where y ~ sqrt) keep the exact solve."""
+        k = 4
+        seg = np.repeat(np.arange(self.nseg), k)
+        u0 = np.tile(np.arange(k) / k, self.nseg)
+        u1 = u0 + 1.0 / k
+        done: list[tuple] = []
+        for rnd in range(rounds + 1):
+            (x0, y0, m0, a0), (x1, y1, m1, a1) = self._jet(seg, u0), self._jet(seg, u1)
+            h = x1 - x0
+            with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+                d0 = y1 - y0 - m0 * h - a0 * h * h / 2  # what the quadratic from the left end misses at the right
+                d1 = m1 - m0 - a0 * h
+                d2 = a1 - a0
+                c3 = (20 * d0 - 8 * d1 * h + d2 * h * h) / (2 * h**3)
+                c4 = (-30 * d0 + 14 * d1 * h - 2 * d2 * h * h) / (2 * h**4)
+                c5 = (12 * d0 - 6 * d1 * h + d2 * h * h) / (2 * h**5)
+                coeffs = np.stack([c5, c4, c3, a0 / 2, m0, y0])
+            err = np.zeros_like(h)
+            for f in (0.25, 0.5, 0.75):
+                uc = u0 + f * (u1 - u0)
+                tau = self._x(seg, uc)[0] - x0
+                with np.errstate(invalid="ignore", over="ignore"):
+                    approx = ((((c5 * tau + c4) * tau + c3) * tau + a0 / 2) * tau + m0) * tau + y0
+                    err = np.maximum(err, np.abs(approx - self.value(seg, uc)))
+            good = np.isfinite(err) & (err <= tol) & (h > 0)
+            empty = ~(h > 0)  # a piece of no width in x holds no time
+            take = good | empty | (rnd == rounds)
+            done.append((seg[take], u0[take], x0[take], coeffs[:, take], (~good & ~empty)[take], empty[take]))
+            if take.all():
+                break
+            seg, a, b = seg[~take], u0[~take], u1[~take]
+            mid = (a + b) / 2
+            seg, u0, u1 = np.concatenate([seg, seg]), np.concatenate([a, mid]), np.concatenate([mid, b])
+        seg, u0, x0, c, exact, empty = (np.concatenate([d[j] for d in done], axis=-1) for j in range(6))
+        keep = ~empty
+        seg, u0, x0, c, exact = seg[keep], u0[keep], x0[keep], c[:, keep], exact[keep]
+        order = np.lexsort((u0, seg))
+        x0, c, exact = x0[order], c[:, order], exact[order]
+        end, _ = self._x(np.array([self.nseg - 1]), np.array([1.0]))
+        return DirectBezier(self, Piecewise(np.nan_to_num(c, posinf=0.0, neginf=0.0), np.concatenate([x0, end])), exact)
+
+    def _jet(self, i, u):
+        """x, y, dy/dx and d²y/dx² at parameters u of segments i."""
+        a3, a2, a1, a0 = (self.px[j].take(i) for j in (3, 2, 1, 0))
+        b3, b2, b1, b0 = (self.py[j].take(i) for j in (3, 2, 1, 0))
+        x = ((a3 * u + a2) * u + a1) * u + a0
+        y = ((b3 * u + b2) * u + b1) * u + b0
+        dx, dy = (3 * a3 * u + 2 * a2) * u + a1, (3 * b3 * u + 2 * b2) * u + b1
+        ddx, ddy = 6 * a3 * u + 2 * a2, 6 * b3 * u + 2 * b2
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return x, y, dy / dx, (ddy * dx - dy * ddx) / dx**3
+
+    def _dy(self, i, u):
+        b3, b2, b1 = (self.py[j].take(i) for j in (3, 2, 1))
+        return (3 * b3 * u + 2 * b2) * u + b1
+
     def _x(self, i, u):
         a3, a2, a1, a0 = (self.px[j].take(i) for j in (3, 2, 1, 0))
         return ((a3 * u + a2) * u + a1) * u + a0, (3 * a3 * u + 2 * a2) * u + a1
@@ -309,3 +370,22 @@ class BezierSegments:
         b3, b2, b1 = (self.py[j].take(i) for j in (3, 2, 1))
         with np.errstate(divide="ignore", invalid="ignore"):
             return ((3 * b3 * u + 2 * b2) * u + b1) / ((3 * a3 * u + 2 * a2) * u + a1)
+
+
+class DirectBezier:
+    """y(t) of F-curve segments as one piecewise cubic in t (see :meth:`BezierSegments.direct`): one
+    evaluation by the common kernel, the exact solve only on the few pieces that need it."""
+
+    def __init__(self, segments: BezierSegments, table: Piecewise, exact: np.ndarray):
+        self.segments, self.table, self.exact = segments, table, exact
+        self._any_exact = bool(exact.any())
+
+    def __call__(self, t: np.ndarray) -> np.ndarray:
+        v = self.table(t)
+        if self._any_exact:
+            piece = np.clip(np.searchsorted(self.table.x, t, side="right") - 1, 0, len(self.exact) - 1)
+            m = self.exact[piece]
+            if m.any():
+                i, u = self.segments.solve(t[m])
+                v[m] = self.segments.value(i, u)
+        return v
