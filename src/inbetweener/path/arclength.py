@@ -92,44 +92,68 @@ class ArcLength:
 
     # ------------------------------------------------------------------ the inverse table
     def _refine_inverse(self, seg, v0, v1, lengths, tol):
+        """The inverse table: pieces checked where they are new only (a piece's check is its own), the
+        bad ones split at their parameter midpoint with exact lengths for both halves."""
         length = self.length
+        done = []
         for rnd in range(60):
             keep = lengths > 0  # zero-length pieces carry no distance: skipped, never divided by
             seg, v0, v1, lengths = seg[keep], v0[keep], v1[keep], lengths[keep]
-            s0 = np.concatenate([[0.0], np.cumsum(lengths)[:-1]])
-            sp0, sp1 = self._speed(seg, v0), self._speed(seg, v1)
-            du = v1 - v0
-            secant = du / lengths
-            with np.errstate(divide="ignore"):
-                m0 = np.minimum(np.where(sp0 > 0, 1 / sp0, np.inf), 3 * secant)
-                m1 = np.minimum(np.where(sp1 > 0, 1 / sp1, np.inf), 3 * secant)
-            h = lengths
-            c = np.stack([(m0 + m1 - 2 * secant) / h**2, (3 * secant - 2 * m0 - m1) / h, m0, v0])
+            c = self._pieces(seg, v0, v1, lengths)
             # check each piece at a quarter, half and three quarters of its s-range (near a
             # point of zero speed the inverse is sqrt-like, and the middle alone can pass)
-            bad = np.zeros(len(h), bool)
+            bad = np.zeros(len(lengths), bool)
             for frac in (0.25, 0.5, 0.75):
-                sm = frac * h
-                v_at = ((c[0] * sm + c[1]) * sm + c[2]) * sm + c[3]
+                sm = frac * lengths
+                v_at = c[0]
+                for row in c[1:]:  # Horner, highest power first
+                    v_at = v_at * sm + row
                 exact = self._gl(seg, v0, np.clip(v_at, v0, v1))
-                bad |= np.abs(exact - sm) > np.maximum(tol * length, 1e-14 * h)
-            if not bad.any() or rnd == 59:
+                # checked to 0.7 of the tolerance: between the checked points the error may be a little larger
+                bad |= np.abs(exact - sm) > np.maximum(0.7 * tol * length, 1e-14 * lengths)
+            if rnd == 59:
+                bad[:] = False
+            done.append((seg[~bad], v0[~bad], v1[~bad], lengths[~bad], c[:, ~bad]))
+            if not bad.any():
                 break
-            # split the bad pieces at their parameter midpoint, with exact lengths for both halves
             mid = (v0[bad] + v1[bad]) / 2
-            left = self._gl(seg[bad], v0[bad], mid)
-            right = self._gl(seg[bad], mid, v1[bad])
-            seg = np.concatenate([seg[~bad], seg[bad], seg[bad]])
-            nv0 = np.concatenate([v0[~bad], v0[bad], mid])
-            nv1 = np.concatenate([v1[~bad], mid, v1[bad]])
-            lengths = np.concatenate([lengths[~bad], left, right])
-            order = np.lexsort((nv0, seg))
-            seg, v0, v1, lengths = seg[order], nv0[order], nv1[order], lengths[order]
+            left, right = self._gl(seg[bad], v0[bad], mid), self._gl(seg[bad], mid, v1[bad])
+            seg, v0, v1 = np.tile(seg[bad], 2), np.concatenate([v0[bad], mid]), np.concatenate([mid, v1[bad]])
+            lengths = np.concatenate([left, right])
+        seg, v0, v1, lengths = (np.concatenate([d[j] for d in done]) for j in range(4))
+        c = np.concatenate([d[4] for d in done], axis=1)
+        order = np.lexsort((v0, seg))
+        seg, v0, v1, lengths, c = seg[order], v0[order], v1[order], lengths[order], c[:, order]
         self._set_intervals(seg, v0, v1, lengths)
-        breaks = np.concatenate([s0, [length]])
-        coeffs = c.copy()
-        coeffs[3] = seg + v0  # the global parameter u = segment + v
-        self._table = Piecewise(coeffs, breaks)
+        c[-1] = seg + v0  # the global parameter u = segment + v
+        self._table = Piecewise(c, np.concatenate([self.s0, [length]]))
+
+    def _pieces(self, seg, v0, v1, h) -> np.ndarray:
+        """Power coefficients (6, n), highest first, of v(s) on each piece, s from the piece's start:
+        quintic Hermite with v, dv/ds = 1/|p'| and d²v/ds² = -(p'·p'')/|p'|⁴ at both ends (Hermite
+        interpolation of the inverse function, exact to fifth order); where the speed vanishes at an
+        end, a cubic with slopes limited to three secants, as Fritsch and Carlson keep it monotone."""
+        d1a, d1b = self.path.evaluate_segment(seg, v0, 1), self.path.evaluate_segment(seg, v1, 1)
+        d2a, d2b = self.path.evaluate_segment(seg, v0, 2), self.path.evaluate_segment(seg, v1, 2)
+        sp0, sp1 = np.linalg.norm(d1a, axis=-1), np.linalg.norm(d1b, axis=-1)
+        du = v1 - v0
+        secant = du / h
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            m0, m1 = 1 / sp0, 1 / sp1
+            a0 = -np.einsum("ij,ij->i", d1a, d2a) / sp0**4
+            a1 = -np.einsum("ij,ij->i", d1b, d2b) / sp1**4
+            d0 = du - m0 * h - a0 * h * h / 2
+            dd1 = m1 - m0 - a0 * h
+            dd2 = a1 - a0
+            quintic = np.stack([(12 * d0 - 6 * dd1 * h + dd2 * h * h) / (2 * h**5),
+                                (-30 * d0 + 14 * dd1 * h - 2 * dd2 * h * h) / (2 * h**4),
+                                (20 * d0 - 8 * dd1 * h + dd2 * h * h) / (2 * h**3), a0 / 2, m0, v0])
+            lm0 = np.minimum(np.where(sp0 > 0, m0, np.inf), 3 * secant)
+            lm1 = np.minimum(np.where(sp1 > 0, m1, np.inf), 3 * secant)
+            cubic = np.stack([np.zeros_like(h), np.zeros_like(h), (lm0 + lm1 - 2 * secant) / h**2,
+                              (3 * secant - 2 * lm0 - lm1) / h, lm0, v0])
+        smooth = np.isfinite(quintic).all(axis=0) & (sp0 * secant > 1e-9) & (sp1 * secant > 1e-9)
+        return np.where(smooth[None], quintic, cubic)
 
     # ------------------------------------------------------------------ queries
     def u_of_s(self, s, exact: bool = False) -> np.ndarray:
