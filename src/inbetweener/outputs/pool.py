@@ -33,8 +33,9 @@ _BATCH = 6  # frames per task: the tracks are evaluated once per batch, as array
 
 def _frames(scene, times, workers: int, scale: float, motion_blur: int = 1, yuv: bool = False,
             frame_bytes: int = 0):
-    """Frames in order (RGBA, or yuv420p planes of ``frame_bytes`` each), rendered by ``workers``
-    processes (1: in this process); yuv420p frames come back through shared memory."""
+    """Frames in order (RGBA, or yuv420p planes), rendered by ``workers`` processes (1: in this process);
+    they come back through shared memory (``frame_bytes``: the size of one frame; 0: the RGBA frame's,
+    from the scene), not by pickle."""
     batches = [times[i:i + _BATCH] for i in range(0, len(times), _BATCH)]
     if workers <= 1:
         _init(scene, scale, motion_blur, yuv)
@@ -48,11 +49,12 @@ def _frames(scene, times, workers: int, scale: float, motion_blur: int = 1, yuv:
     ctx = mp.get_context("forkserver")
     ctx.set_forkserver_preload(["inbetweener.render.raster", "inbetweener.outputs.pool", "inbetweener.scene", "av"])
     with ctx.Pool(workers, initializer=_init, initargs=(scene, scale, motion_blur, yuv)) as pool:
-        if yuv and frame_bytes:
-            yield from _through_shared_memory(pool, batches, 2 * workers, frame_bytes)
-            return
-        for frames in pool.imap(_render, batches):
-            yield from frames
+        if not frame_bytes:
+            from ..render.raster import frame_size
+
+            w, h = frame_size(scene, scale)
+            frame_bytes = w * h * 4
+        yield from _through_shared_memory(pool, batches, 2 * workers, frame_bytes)
 
 
 _ATTACHED: dict = {}  # a worker's handles on the shared-memory slots, by name

@@ -55,7 +55,7 @@ def render(scene, output: str, workers: int = 1, frames: tuple[int, int] | None 
     yuv = kind in ("mp4", "webm") and not alpha  # the drawing side converts, the encoder only encodes
     w, h = (n // 2 * 2 for n in frame_size(scene, scale))  # even, as to_yuv420p crops
     try:
-        _write(scene, out, kind, pattern, indices, times, workers, scale, motion_blur, yuv, alpha, w * h * 3 // 2, bar)
+        _write(scene, out, kind, pattern, indices, times, workers, scale, motion_blur, yuv, alpha, w * h * 3 // 2 if yuv else 0, bar)
     finally:
         release_shared_memory()
     return len(indices)
