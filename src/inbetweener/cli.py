@@ -249,6 +249,11 @@ def _cmd_render(args) -> int:
     from .outputs.render import render
     from .scene import load_scene
 
+    if (args.workers or os.cpu_count() or 1) > 1 and args.frame is None:
+        from .outputs.pool import warm_up
+
+        warm_up()  # the workers' server starts while the scene loads
+
     scene = load_scene(args.scene)
     if not any(obj.shape for obj in scene.objects):
         raise InputError("the scene has no object with a 'shape' to draw", file=args.scene)
@@ -367,6 +372,10 @@ def _cmd_demo(args) -> int:
     from .scene import load_scene, save_scene
     from .scene.falling import falling_scene
 
+    if (args.workers or os.cpu_count() or 1) > 1:
+        from .outputs.pool import warm_up
+
+        warm_up()  # the workers' server starts while the scene is made
     model = falling_scene(args.which, count=args.count, seed=args.seed, duration=args.duration)
     if args.save_scene:
         save_scene(model, args.save_scene)

@@ -31,6 +31,29 @@ def _render(times):
 _BATCH = 6  # frames per task: the tracks are evaluated once per batch, as arrays
 
 
+_PRELOAD = ["inbetweener.render.raster", "inbetweener.outputs.pool", "inbetweener.scene", "av"]
+
+
+def _context():
+    import multiprocessing as mp
+
+    # forkserver, not fork: forking a process that runs threads (BLAS, a browser driver) can deadlock;
+    # the server is a fresh single-threaded process that imports the renderer once, then forks workers
+    ctx = mp.get_context("forkserver")
+    ctx.set_forkserver_preload(_PRELOAD)
+    return ctx
+
+
+def warm_up() -> None:
+    """Start the fork server (which imports skia, PyAV and the renderer, ~0.5 s) in the background, so
+    that it is ready when the scene is: a command calls this before it reads or generates the scene."""
+    import threading
+    from multiprocessing import forkserver
+
+    _context()
+    threading.Thread(target=forkserver.ensure_running, daemon=True).start()
+
+
 def _frames(scene, times, workers: int, scale: float, motion_blur: int = 1, yuv: bool = False,
             frame_bytes: int = 0):
     """Frames in order (RGBA, or yuv420p planes), rendered by ``workers`` processes (1: in this process);
@@ -42,12 +65,7 @@ def _frames(scene, times, workers: int, scale: float, motion_blur: int = 1, yuv:
         for batch in batches:
             yield from _render(batch)
         return
-    import multiprocessing as mp
-
-    # forkserver, not fork: forking a process that runs threads (BLAS, a browser driver) can deadlock;
-    # the server is a fresh single-threaded process that imports the renderer once, then forks workers
-    ctx = mp.get_context("forkserver")
-    ctx.set_forkserver_preload(["inbetweener.render.raster", "inbetweener.outputs.pool", "inbetweener.scene", "av"])
+    ctx = _context()
     with ctx.Pool(workers, initializer=_init, initargs=(scene, scale, motion_blur, yuv)) as pool:
         if not frame_bytes:
             from ..render.raster import frame_size
