@@ -3,6 +3,7 @@ file beside the target, flushed to disk, renamed when complete)."""
 
 from __future__ import annotations
 
+import glob
 import json
 import os
 import tempfile
@@ -132,9 +133,9 @@ def output_target(path: str | Path) -> Path:
         path.parent.mkdir(parents=True, exist_ok=True)
     except OSError as e:
         raise InputError(f"cannot make the folder of {str(path)!r}: {e.strerror or e}", "output") from None
-    for stale in path.parent.glob(f".{glob_escape(path.name)}.*.inb*"):
+    for stale in path.parent.glob(f".{glob.escape(path.name)}.*.inb*"):
         pid = stale.name[len(path.name) + 2:].split(".", 1)[0]
-        if pid.isdigit() and not _alive(int(pid)):
+        if pid.isdigit() and not pid_alive(int(pid)):
             stale.unlink(missing_ok=True)
     return path
 
@@ -150,13 +151,7 @@ def temporary_beside(path: Path, suffix: str = "") -> str:
     return tmp
 
 
-def glob_escape(name: str) -> str:
-    import glob
-
-    return glob.escape(name)
-
-
-def _alive(pid: int) -> bool:
+def pid_alive(pid: int) -> bool:
     try:
         os.kill(pid, 0)
     except ProcessLookupError:

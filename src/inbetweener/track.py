@@ -77,10 +77,10 @@ class Key:
 
     def get(self, name: str):
         """A per-key field by name (None where the key does not set it)."""
-        return getattr(self, name) if name in _KEY_ATTRIBUTES else self.params.get(name)
+        return getattr(self, name) if name in KEY_ATTRIBUTES else self.params.get(name)
 
 
-_KEY_ATTRIBUTES = frozenset(("tension", "continuity", "bias", "tangent", "in_tangent", "out_tangent", "control"))
+KEY_ATTRIBUTES = frozenset(("tension", "continuity", "bias", "tangent", "in_tangent", "out_tangent", "control"))
 
 
 def extrapolation_pair(extrapolation) -> tuple[str, str]:

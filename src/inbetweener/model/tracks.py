@@ -27,7 +27,7 @@ from .fields import Easing, Number, NumberArray, Text, Value, WholeNumber, kind_
 MAX_KEYS = 100_000  # keys in one track
 
 
-class _ModeName(str):
+class ModeName(str):
     """An interpolation mode's name, checked against the registry when a scene is read (so a mode
     registered later is valid), and listed in the schema as the registry holds it then."""
 
@@ -49,15 +49,13 @@ class _ModeName(str):
         return x
 
 
-class OrientationModeName(_ModeName):
+class OrientationModeName(ModeName):
     kind = "orientation"
 
 
-class ShapeModeName(_ModeName):
+class ShapeModeName(ModeName):
     kind = "shape"
 
-
-ModeName = _ModeName
 
 
 class _Registered(Model):

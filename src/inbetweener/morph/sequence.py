@@ -23,10 +23,10 @@ def read_outline(source: str, path_id: str | None = None, samples: int = 64) -> 
         return sh.EXAMPLES[source]()
     try:
         if Path(source).suffix.lower() == ".svg":
-            return Curve.from_svg(_svg_path_data(source, path_id)).unit_speed(samples + 1)[:-1]
+            return Curve.from_svg(_svg_path_data(source, path_id)).outline(samples)
         doc = read_document(source)
         if isinstance(doc, dict) and "svg" in doc:
-            return Curve.from_svg(doc["svg"]).unit_speed(int(doc.get("samples", samples)) + 1)[:-1]
+            return Curve.from_svg(doc["svg"]).outline(int(doc.get("samples", samples)))
         return sh.as_outline(doc["points"] if isinstance(doc, dict) else doc)
     except (KeyError, TypeError, ValueError) as e:
         if isinstance(e, InputError):

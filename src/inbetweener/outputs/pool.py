@@ -1,6 +1,6 @@
 """The worker pool that draws frames: worker processes receive the loaded scene by pickle (the
-file is read once, by the caller) and draw batches of frames, handed back in order — yuv420p
-frames through shared memory — so that the output is the same for any number of workers.
+file is read once, by the caller) and draw batches of frames, handed back in order through shared
+memory (RGBA, or yuv420p planes), so that the output is the same for any number of workers.
 """
 
 from __future__ import annotations
@@ -54,11 +54,9 @@ def warm_up() -> None:
     threading.Thread(target=forkserver.ensure_running, daemon=True).start()
 
 
-def _frames(scene, times, workers: int, scale: float, motion_blur: int = 1, yuv: bool = False,
-            frame_bytes: int = 0):
+def _frames(scene, times, workers: int, scale: float, motion_blur: int = 1, yuv: bool = False):
     """Frames in order (RGBA, or yuv420p planes), rendered by ``workers`` processes (1: in this process);
-    they come back through shared memory (``frame_bytes``: the size of one frame; 0: the RGBA frame's,
-    from the scene), not by pickle."""
+    they come back through shared memory, not by pickle."""
     batches = [times[i:i + _BATCH] for i in range(0, len(times), _BATCH)]
     if workers <= 1:
         _init(scene, scale, motion_blur, yuv)
@@ -67,11 +65,10 @@ def _frames(scene, times, workers: int, scale: float, motion_blur: int = 1, yuv:
         return
     ctx = _context()
     with ctx.Pool(workers, initializer=_init, initargs=(scene, scale, motion_blur, yuv)) as pool:
-        if not frame_bytes:
-            from ..render.raster import frame_size
+        from ..render.raster import frame_size
 
-            w, h = frame_size(scene, scale)
-            frame_bytes = w * h * 4
+        w, h = frame_size(scene, scale)
+        frame_bytes = (w // 2 * 2) * (h // 2 * 2) * 3 // 2 if yuv else w * h * 4  # to_yuv420p crops to even sizes
         yield from _through_shared_memory(pool, batches, 2 * workers, frame_bytes)
 
 
@@ -79,8 +76,8 @@ _ATTACHED: dict = {}  # a worker's handles on the shared-memory slots, by name
 
 
 def _render_into(task) -> list:
-    """A worker's task: a batch of yuv420p frames written into a shared-memory slot (the frames are
-    not pickled); returns their shapes."""
+    """A worker's task: a batch of frames written into a shared-memory slot (the frames are not
+    pickled); returns their shapes."""
     from multiprocessing import shared_memory
 
     times, name = task
@@ -100,13 +97,13 @@ SHM_PREFIX = "inbetweener-"  # shared-memory names carry the owner's pid, so tha
 
 def reclaim_shared_memory() -> int:
     """Remove the shared-memory blocks of renders that were killed (SIGKILL leaves them in /dev/shm)."""
-    from ..fileio import _alive
+    from ..fileio import pid_alive
 
     gone = 0
     shm = Path("/dev/shm")
     for block in shm.glob(f"{SHM_PREFIX}*") if shm.is_dir() else []:
         pid = block.name[len(SHM_PREFIX):].split("-", 1)[0]
-        if pid.isdigit() and not _alive(int(pid)):
+        if pid.isdigit() and not pid_alive(int(pid)):
             block.unlink(missing_ok=True)
             gone += 1
     return gone

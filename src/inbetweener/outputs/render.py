@@ -53,33 +53,28 @@ def render(scene, output: str, workers: int = 1, frames: tuple[int, int] | None 
 
     alpha = kind == "webm" and transparent(scene)  # VP9 keeps alpha (yuva420p); H.264 has none
     yuv = kind in ("mp4", "webm") and not alpha  # the drawing side converts, the encoder only encodes
-    w, h = (n // 2 * 2 for n in frame_size(scene, scale))  # even, as to_yuv420p crops
+    frame_size(scene, scale)  # a frame larger than a render may draw is refused before any work
+    stream = _frames(scene, times, workers, scale, motion_blur, yuv)
     try:
-        _write(scene, out, kind, pattern, indices, times, workers, scale, motion_blur, yuv, alpha, w * h * 3 // 2 if yuv else 0, bar)
+        if kind == "png":
+            write_atomic(out, png_bytes(next(stream)))
+        elif kind == "sequence":
+            for i, img in zip(indices, stream):
+                write_atomic(pattern % i, png_bytes(img))
+                if bar:
+                    bar.step()
+        elif kind == "gif":
+            images = []
+            for img in stream:
+                images.append(img)
+                if bar:
+                    bar.step()
+            write_atomic(out, gif_bytes(images, scene.fps))
+        else:
+            _video(out, _prefetch(stream), scene.fps, "libx264" if kind == "mp4" else "libvpx-vp9", bar, alpha=alpha)
     finally:
-        release_shared_memory()
+        release_shared_memory()  # however the render ends (a signal, a full disk)
     return len(indices)
-
-
-def _write(scene, out, kind, pattern, indices, times, workers, scale, motion_blur, yuv, alpha, frame_bytes, bar) -> None:
-    suffix = out.suffix.lower()
-    stream = _frames(scene, times, workers, scale, motion_blur, yuv, frame_bytes=frame_bytes)
-    if kind == "png":
-        write_atomic(out, png_bytes(next(stream)))
-    elif pattern is not None:
-        for i, img in zip(indices, stream):
-            write_atomic(pattern % i, png_bytes(img))
-            if bar:
-                bar.step()
-    elif suffix == ".gif":
-        images = []
-        for img in stream:
-            images.append(img)
-            if bar:
-                bar.step()
-        write_atomic(out, gif_bytes(images, scene.fps))
-    else:
-        _video(out, _prefetch(stream), scene.fps, "libx264" if suffix == ".mp4" else "libvpx-vp9", bar, alpha=alpha)
 
 
 def _resumable(scene, pattern: str, indices: list[int], scale: float, motion_blur: int, resume: bool) -> list[int]:

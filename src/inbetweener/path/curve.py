@@ -179,6 +179,10 @@ class Path:
             raise InputError(f"unit_speed needs at least 2 samples, got {n}")
         return self.point(self.parameter_at(np.linspace(0.0, self.length, n)))
 
+    def outline(self, n: int) -> np.ndarray:
+        """n points at equal distances around a closed path (its end, the start again, left out), (n, dim)."""
+        return self.unit_speed(n + 1)[:-1]
+
     def speed_deviation(self, n: int = 10_000) -> float:
         """The largest | |dp/ds| - 1 | of the arc-length parameterization at n samples."""
         s = np.linspace(0.0, self.length, n)

@@ -222,18 +222,23 @@ def _handle(h: m.Handle | None, path: str):
 
 
 def _key(k: m.Key, path: str, registered: dict):
-    from ..track import Key
+    from ..track import KEY_ATTRIBUTES, Key
 
     left = right = None
     if k.handles is not None:
         left = _handle(k.handles.left, f"{path}.handles.left")
         right = _handle(k.handles.right, f"{path}.handles.right")
-    builtin = {"tension", "continuity", "bias", "tangent", "in_tangent", "out_tangent", "control"}
-    given = k.__pydantic_extra__ or {}
-    extra = {n: given[n] for n in registered if n in given and n in builtin}
-    params = {n: given[n] for n in registered if n in given and n not in builtin}
+    given = {n: v for n, v in (k.__pydantic_extra__ or {}).items() if n in registered}
+    extra = {n: v for n, v in given.items() if n in KEY_ATTRIBUTES}  # Key's own fields
+    params = {n: v for n, v in given.items() if n not in KEY_ATTRIBUTES}  # a registered mode's others
     return Key(k.t, k.v, interpolation=k.interpolation, ease=k.ease, left=left, right=right,
                back=k.back, amplitude=k.amplitude, period=k.period, params=params, **extra)
+
+
+def _extrapolation(spec) -> tuple[str, str]:
+    """(before, after) from a track's ``extrapolation``: one name for both sides, or the pair."""
+    ext = spec.extrapolation
+    return (ext, ext) if isinstance(ext, str) else (ext.before, ext.after)
 
 
 def build_value_track(spec: m.ValueTrack, color: bool = False):
@@ -245,18 +250,16 @@ def build_value_track(spec: m.ValueTrack, color: bool = False):
 
     key_fields = registry.fields("key")
     keys = [_key(k, f"keys[{i}]", key_fields) for i, k in enumerate(spec.keys)]
-    after = spec.extrapolation if isinstance(spec.extrapolation, str) else spec.extrapolation.after
+    extrapolation = _extrapolation(spec)
     # the last key's interpolation picks Blender's rule for linear extrapolation; otherwise it is inert
-    check_leaving(len(keys), keys[-1].ease, keys[-1].interpolation if after != "linear" else None)
+    check_leaving(len(keys), keys[-1].ease, keys[-1].interpolation if extrapolation[1] != "linear" else None)
     given = spec.__pydantic_extra__ or {}
     named = {"alpha": "alpha", "tension": "tension", "continuity": "continuity", "bias": "bias",
              "slopes": "slopes", "bspline": "bspline_fit", "smoothing": "smoothing"}
     kwargs: dict[str, Any] = {named[n]: (tuple(v) if n == "slopes" else v) for n, v in given.items() if n in named}
     params = {n: v for n, v in given.items() if n not in named}
-    ext = spec.extrapolation
     kwargs.update(interpolation=spec.interpolation, ease=spec.ease, back=spec.back, amplitude=spec.amplitude,
-                  period=spec.period, params=params, wrap=spec.wrap, angle=spec.angle,
-                  extrapolation=ext if isinstance(ext, str) else (ext.before, ext.after))
+                  period=spec.period, params=params, wrap=spec.wrap, angle=spec.angle, extrapolation=extrapolation)
     if color or spec.space is not None or spec.hue is not None or any(is_color(k.v) for k in spec.keys):
         return ColorTrack(keys, space=spec.space or "srgb", hue=spec.hue or "shorter", **kwargs)
     return Track(keys, **kwargs)
@@ -276,11 +279,9 @@ def build_orientation_track(spec: m.OrientationTrack):
     spins = keyed_spins(turns)
     check_leaving(len(spec.keys), spec.keys[-1].ease, None)
     eases = [k.ease if k.ease is not None else spec.ease for k in spec.keys]
-    ext = spec.extrapolation
     given = spec.__pydantic_extra__ or {}
     return OrientationTrack(
-        times, np.array(quats), spec.interpolation, eases=eases[:-1],
-        extrapolation=ext if isinstance(ext, str) else (ext.before, ext.after), spins=spins,
+        times, np.array(quats), spec.interpolation, eases=eases[:-1], extrapolation=_extrapolation(spec), spins=spins,
         bspline_fit=given.get("bspline", "approximating"), euler_order=spec.order,
         **{name: float(given[name]) for name in ("tension", "continuity", "bias") if name in given},
     )
@@ -294,7 +295,7 @@ def build_shape_track(spec: m.ShapeTrack):
     outlines = []
     for i, k in enumerate(spec.keys):
         try:
-            outlines.append(Curve.from_svg(k.svg).unit_speed(k.samples + 1)[:-1] if k.svg is not None else k.points)
+            outlines.append(Curve.from_svg(k.svg).outline(k.samples) if k.svg is not None else k.points)
         except InputError as e:
             raise e.at(f"keys[{i}].svg") from None
     check_leaving(len(spec.keys), spec.keys[-1].ease, None)
