@@ -3,7 +3,6 @@ file beside the target, flushed to disk, renamed when complete)."""
 
 from __future__ import annotations
 
-import glob
 import json
 import os
 import tempfile
@@ -133,11 +132,25 @@ def output_target(path: str | Path) -> Path:
         path.parent.mkdir(parents=True, exist_ok=True)
     except OSError as e:
         raise InputError(f"cannot make the folder of {str(path)!r}: {e.strerror or e}", "output") from None
-    for stale in path.parent.glob(f".{glob.escape(path.name)}.*.inb*"):
-        pid = stale.name[len(path.name) + 2:].split(".", 1)[0]
+    _remove_stale(path.parent)
+    return path
+
+
+_CLEANED: set = set()  # folders whose stale temporary files this process has removed
+
+
+def _remove_stale(folder: Path) -> None:
+    """Remove the temporary files (``.NAME.PID.XXXX.inb...``) of writers that are no longer running —
+    once per folder and process: a sequence of many frames does not scan its folder for each one."""
+    key = str(folder.resolve())
+    if key in _CLEANED:
+        return
+    _CLEANED.add(key)
+    for stale in folder.glob(".*.inb*"):
+        parts = stale.name.rsplit(".inb", 1)[0].split(".")
+        pid = parts[-2] if len(parts) >= 3 else ""  # ".", NAME..., PID, XXXX
         if pid.isdigit() and not pid_alive(int(pid)):
             stale.unlink(missing_ok=True)
-    return path
 
 
 def temporary_beside(path: Path, suffix: str = "") -> str:

@@ -282,7 +282,8 @@ class Track:
 
     def per_key(self, name: str) -> np.ndarray:
         """A per-key number (n,): the key's own value, else the track's."""
-        return np.array([self.param(name) if k.get(name) is None else k.get(name) for k in self.keys], dtype=float)
+        default = self.param(name)
+        return np.array([default if k.get(name) is None else k.get(name) for k in self.keys], dtype=float)
 
     def _check_handles(self) -> None:
         for i, k in enumerate(self.keys):

@@ -39,9 +39,9 @@ class Model(BaseModel):
         allowed = cls.field_names()
         for k, v in data.items():
             if k not in allowed:
-                raise InputError(f"unknown field {str(k)[:60]!r}; expected one of {', '.join(sorted(allowed))}", _key(k))
+                raise InputError(f"unknown field {str(k)[:60]!r}; expected one of {', '.join(sorted(allowed))}", str(k))
             if v is None and k not in cls.nullable:
-                raise InputError(f"null is not a value of {str(k)!r}: leave the field out for its default", _key(k))
+                raise InputError(f"null is not a value of {str(k)!r}: leave the field out for its default", str(k))
         return data
 
     @classmethod
@@ -60,7 +60,3 @@ class Model(BaseModel):
     def dump(self) -> dict:
         """The fields as given (defaults left out), as JSON values: what the scene file says."""
         return self.model_dump(mode="json", by_alias=True, exclude_unset=True)
-
-
-def _key(k) -> str:
-    return str(k)

@@ -25,8 +25,9 @@ def location(loc: tuple) -> str:
 
 
 def shown(x: Any) -> str:
+    """A user's value as quoted in a message, cut short."""
     text = repr(x)
-    return text if len(text) <= _MAX_SHOWN else text[: _MAX_SHOWN - 5] + "...'" * isinstance(x, str) + "..." * (not isinstance(x, str))
+    return text if len(text) <= _MAX_SHOWN else text[: _MAX_SHOWN - 3] + "..."
 
 
 _EXPECTED = {
@@ -50,13 +51,14 @@ def _message(err: dict) -> tuple[str, str]:
     if kind in _EXPECTED:
         return f"expected {_EXPECTED[kind]}, got {kind_of(value)}", ""
     if kind in ("literal_error", "enum"):
-        return f"unknown value {shown(value)}; expected one of {ctx.get('expected', '')}".replace("'", "'"), ""
+        return f"unknown value {shown(value)}; expected one of {ctx.get('expected', '')}", ""
     if kind in ("too_short", "too_long"):
         if kind == "too_short" and ctx.get("min_length") == 1:
             return "expected a non-empty list", ""
         n = ctx.get("min_length") if kind == "too_short" else ctx.get("max_length")
-        if isinstance(value, list) and len(err["loc"]) and _fixed(err):
-            return f"expected a list of {_fixed(err)} numbers, got {len(value)}", ""
+        fixed = _fixed(err) if isinstance(value, list) and err["loc"] else None
+        if fixed:
+            return f"expected a list of {fixed} numbers, got {len(value)}", ""
         return f"expected {'at least' if kind == 'too_short' else 'at most'} {n} items, got {ctx.get('actual_length')}", ""
     if kind == "track_type":
         return f"unknown track type {shown(value.get('type') if isinstance(value, dict) else value)}; expected 'orientation', 'shape' or 'image-morph'", "type"
