@@ -245,21 +245,26 @@ def _frame_range(text: str):
         raise argparse.ArgumentTypeError(f"expected A:B, A: or :B (frame numbers), got {text!r}") from None
 
 
-def _cmd_render(args) -> int:
-    from .outputs.render import render
-    from .scene import load_scene
-
-    if (args.workers or os.cpu_count() or 1) > 1 and args.frame is None:
+def _workers(args, warm: bool = True) -> int:
+    """Render worker processes: --workers, else one per core; with more than one (and ``warm``), their
+    fork server starts now, in the background, while the command reads or makes the scene."""
+    workers = args.workers or os.cpu_count() or 1
+    if workers > 1 and warm:
         from .outputs.pool import warm_up
 
-        warm_up()  # the workers' server starts while the scene loads
+        warm_up()
+    return workers
 
+
+def _cmd_render(args) -> int:
+    from .outputs.render import frame_indices, output_kind, render
+    from .scene import load_scene
+
+    workers = _workers(args, warm=args.frame is None)  # the workers' server starts while the scene loads
     scene = load_scene(args.scene)
     if not any(obj.shape for obj in scene.objects):
         raise InputError("the scene has no object with a 'shape' to draw", file=args.scene)
-    from .outputs.render import frame_indices, output_kind
 
-    workers = args.workers or os.cpu_count() or 1
     n = render(scene, args.output, workers=workers, frames=args.frames, frame=args.frame, scale=args.scale,
                resume=args.resume, motion_blur=args.motion_blur)
     if output_kind(Path(args.output))[0] == "png":
@@ -372,17 +377,14 @@ def _cmd_demo(args) -> int:
     from .scene import load_scene, save_scene
     from .scene.falling import falling_scene
 
-    if (args.workers or os.cpu_count() or 1) > 1:
-        from .outputs.pool import warm_up
-
-        warm_up()  # the workers' server starts while the scene is made
+    workers = _workers(args)  # the workers' server starts while the scene is made
     model = falling_scene(args.which, count=args.count, seed=args.seed, duration=args.duration)
     if args.save_scene:
         save_scene(model, args.save_scene)
         print(f"wrote the scene to {args.save_scene}")
     scene = load_scene(model)
     output = args.output or f"{args.which}.mp4"
-    n = render(scene, output, workers=args.workers or os.cpu_count() or 1, scale=args.scale, motion_blur=args.motion_blur)
+    n = render(scene, output, workers=workers, scale=args.scale, motion_blur=args.motion_blur)
     print(f"wrote {n} frame(s) to {output}")
     if args.contact_sheet:
         contact_sheet(scene, args.contact_sheet, frames=8)
