@@ -260,18 +260,79 @@ def _cmd_render(args) -> int:
     from .outputs.render import frame_indices, output_kind, render
     from .scene import load_scene
 
-    workers = _workers(args, warm=args.frame is None)  # the workers' server starts while the scene loads
+    if (args.output is None) == (args.segment_out is None):
+        raise InputError("give -o OUTPUT, or --segment-out PART for one chunk of a film", "output")
+    chunked = args.scheduler is not None or args.chunk_frames is not None
+    if args.segment_out is not None and (args.scheduler is not None or args.frame is not None):
+        raise InputError("--segment-out renders one chunk here: give it --frames A:B, not --frame or --scheduler", "output")
+    workers = _workers(args, warm=args.frame is None and args.scheduler is None)  # starts while the scene loads
     scene = load_scene(args.scene)
     if not any(obj.shape for obj in scene.objects):
         raise InputError("the scene has no object with a 'shape' to draw", file=args.scene)
+    settings = dict(scale=args.scale, motion_blur=args.motion_blur)
+    if args.segment_out is not None:
+        from .outputs.chunked import CHUNK_FRAMES, render_segment
 
-    n = render(scene, args.output, workers=workers, frames=args.frames, frame=args.frame, scale=args.scale,
-               resume=args.resume, motion_blur=args.motion_blur)
+        n = render_segment(scene, args.segment_out, args.frames, args.chunk_frames or CHUNK_FRAMES, profile=args.profile,
+                           workers=workers, **settings)
+        print(f"wrote a segment of {n} frame(s) to {args.segment_out}")
+        return 0
+    if chunked:
+        from .outputs.chunked import CHUNK_FRAMES, render_chunked
+
+        if args.frame is not None:
+            raise InputError("a cluster renders films; render one frame without --scheduler", "frame")
+        options = dict(chunk_frames=args.chunk_frames or CHUNK_FRAMES, frames=args.frames, resume=args.resume,
+                       profile=args.profile, transfer=args.transfer, **settings)
+        if args.scheduler is None:
+            n = render_chunked(scene, args.output, workers=workers, **options)
+        else:
+            from .cluster import Cluster
+
+            with Cluster(args.scheduler) as cluster:
+                n = render_chunked(scene, args.output, runner=cluster.run, **options)
+        print(f"wrote {n} frame(s) to {args.output}")
+        return 0
+    if args.profile != "crf":
+        raise InputError("--profile applies to chunked renders (--chunk-frames or --scheduler)", "profile")
+    n = render(scene, args.output, workers=workers, frames=args.frames, frame=args.frame, resume=args.resume, **settings)
     if output_kind(Path(args.output))[0] == "png":
         k = frame_indices(scene.frame_count(), args.frame, args.frames, single=True)[0]
         print(f"wrote frame {k} (t = {k / scene.fps:.6g} s) to {args.output}")
     else:
         print(f"wrote {n} frame(s) to {args.output}")
+    return 0
+
+
+def _cmd_join(args) -> int:
+    from .outputs.segments import join_segments, read_segment
+
+    folder = Path(args.parts)
+    if not folder.is_dir():
+        raise InputError("not a folder of segments", file=args.parts)
+    suffix = Path(args.output).suffix.lower()
+    if suffix not in (".mp4", ".webm"):
+        raise InputError(f"segments join into an .mp4 or a .webm, not {suffix or 'a folder'!r}", "output")
+    paths = sorted(p for p in folder.iterdir() if p.suffix.lower() == suffix and not p.name.startswith("."))
+    if not paths:
+        raise InputError(f"no {suffix} segments in this folder", file=args.parts)
+    n = join_segments([read_segment(p) for p in paths], args.output)
+    print(f"joined {len(paths)} segment(s), {n} frame(s), into {args.output}")
+    return 0
+
+
+def _cmd_render_many(args) -> int:
+    from .outputs.many import render_many
+
+    settings = dict(fmt=args.format, scale=args.scale, motion_blur=args.motion_blur, transfer=args.transfer)
+    if args.scheduler is None:
+        outs = render_many(args.scenes, args.output, workers=_workers(args), **settings)
+    else:
+        from .cluster import Cluster
+
+        with Cluster(args.scheduler) as cluster:
+            outs = render_many(args.scenes, args.output, runner=cluster.run_many, **settings)
+    print(f"rendered {len(outs)} scene(s) into {args.output}")
     return 0
 
 
@@ -392,10 +453,19 @@ def _cmd_demo(args) -> int:
     return 0
 
 
+def _cluster_flags(p) -> None:
+    p.add_argument("--scheduler", metavar="ADDRESS", help="render on a Dask cluster: tcp://HOST:8786, or local:N for N local "
+                   "worker processes (needs inbetweener[distributed])")
+    p.add_argument("--transfer", choices=("auto", "bytes"), default="auto",
+                   help="how results reach the output: auto (workers write into its folder when they see it) or bytes")
+
+
 def build_parser() -> argparse.ArgumentParser:
     from .channels import registry
 
     MODES = registry.names()
+    from .outputs.encode import PROFILES
+    from .outputs.many import FORMATS
 
     from . import __version__
 
@@ -492,14 +562,37 @@ def build_parser() -> argparse.ArgumentParser:
     rd = sub.add_parser("render", help="render a scene to images or video",
                         description="Render a scene's shapes: .png (with --frame), a folder or name_%%04d.png, .gif, .mp4 or .webm.")
     rd.add_argument("scene")
-    rd.add_argument("-o", "--output", required=True)
+    rd.add_argument("-o", "--output")
     rd.add_argument("--workers", type=_count, default=None, help="worker processes (default: the cores)")
     rd.add_argument("--frames", type=_frame_range, help="A:B, the frames to render (B excluded; A: to the end)")
     rd.add_argument("--frame", type=int, help="render only frame K (a .png output without it is frame 0)")
     rd.add_argument("--scale", type=_positive, default=1.0, help="resolution scale (default 1)")
-    rd.add_argument("--resume", action="store_true", help="skip frames a sequence already has")
+    rd.add_argument("--resume", action="store_true", help="skip the frames a sequence, or the chunks a chunked video, already has")
     rd.add_argument("--motion-blur", type=_samples, default=1, metavar="N", help="average N sub-frame renders per frame (default 1: none)")
+    _cluster_flags(rd)
+    rd.add_argument("--chunk-frames", type=_count, metavar="N", help="render in chunks of N frames (default with --scheduler: 240); "
+                    "a video is encoded as segments joined by stream copy")
+    rd.add_argument("--segment-out", metavar="PART", help="render --frames A:B as one segment PART.mp4/.webm of the film "
+                    "(for render farms; `inbetweener join` makes the film)")
+    rd.add_argument("--profile", choices=PROFILES, default="crf", help="a chunked video's rate control (default crf: x264's CRF 23)")
     rd.set_defaults(func=_cmd_render)
+
+    jn = sub.add_parser("join", help="join the segments of a chunked render into the film",
+                        description="Join the segments (--segment-out) in PARTS into one video, by stream copy.")
+    jn.add_argument("parts", help="the folder of segments")
+    jn.add_argument("-o", "--output", required=True, help="the film: .mp4 or .webm, as the segments")
+    jn.set_defaults(func=_cmd_join)
+
+    rm = sub.add_parser("render-many", help="render many scenes, one task per scene",
+                        description="Render each scene file to OUT/STEM.FORMAT, here or on a Dask cluster (--scheduler).")
+    rm.add_argument("scenes", nargs="+")
+    rm.add_argument("-o", "--output", required=True, help="the output folder")
+    rm.add_argument("--format", choices=FORMATS, default="mp4", help="the outputs' format (default mp4)")
+    rm.add_argument("--scale", type=_positive, default=1.0, help="resolution scale (default 1)")
+    rm.add_argument("--motion-blur", type=_samples, default=1, metavar="N", help="sub-frame samples per frame (default 1)")
+    rm.add_argument("--workers", type=_count, default=None, help="without --scheduler: worker processes (default: the cores)")
+    _cluster_flags(rm)
+    rm.set_defaults(func=_cmd_render_many)
 
     s = sub.add_parser("schema", help="print the scene-file JSON Schema", description="Print the scene-file JSON Schema.")
     s.set_defaults(func=_cmd_schema)
@@ -544,7 +637,8 @@ def build_parser() -> argparse.ArgumentParser:
 # the library names what was wrong by its parameter; the command line by the flag that set it
 _FLAGS = {"frame": "--frame", "frames": "--frames", "lines": "--lines", "points": "--points", "roi": "--roi",
           "ease": "--ease", "method": "--method", "scale": "--scale", "workers": "--workers", "fit": "--fit", "n": "-n", "output": "-o", "match": "--match",
-          "rotation": "--rotation", "resume": "--resume"}
+          "rotation": "--rotation", "resume": "--resume", "scheduler": "--scheduler", "chunk_frames": "--chunk-frames",
+          "segment_out": "--segment-out", "profile": "--profile", "transfer": "--transfer", "format": "--format"}
 
 
 def _as_flags(e: InputError) -> InputError:

@@ -32,5 +32,8 @@ class InputError(ValueError):
             new_path = path or self.path
         return InputError(self.message, new_path, file or self.file)
 
+    def __reduce__(self):  # pickles whole (a worker of a cluster sends it back to the client)
+        return InputError, (self.message, self.path, self.file)
+
     def __str__(self) -> str:  # keep the message current if fields were edited
         return self._render()

@@ -3,8 +3,10 @@ file beside the target, flushed to disk, renamed when complete)."""
 
 from __future__ import annotations
 
+import hashlib
 import json
 import os
+import socket
 import tempfile
 from pathlib import Path
 from typing import Any
@@ -148,16 +150,21 @@ def _remove_stale(folder: Path) -> None:
     _CLEANED.add(key)
     for stale in folder.glob(".*.inb*"):
         parts = stale.name.rsplit(".inb", 1)[0].split(".")
-        pid = parts[-2] if len(parts) >= 3 else ""  # ".", NAME..., PID, XXXX
-        if pid.isdigit() and not pid_alive(int(pid)):
+        writer = parts[-2] if len(parts) >= 3 else ""  # ".", NAME..., PID-HOST, XXXX
+        pid, _, host = writer.partition("-")
+        # in a folder that several machines share, only this machine's dead writers are known dead
+        if pid.isdigit() and host in ("", _HOST) and not pid_alive(int(pid)):
             stale.unlink(missing_ok=True)
 
 
+_HOST = hashlib.sha256(socket.gethostname().encode()).hexdigest()[:8]
+
+
 def temporary_beside(path: Path, suffix: str = "") -> str:
-    """A new temporary file beside ``path``, named for this process (``.NAME.PID.XXXX.inb``, plus
-    ``suffix`` for encoders that read it), so that a later run can tell a stale one and remove it."""
+    """A new temporary file beside ``path``, named for this process and machine (``.NAME.PID-HOST.XXXX.inb``,
+    plus ``suffix`` for encoders that read it), so that a later run can tell a stale one and remove it."""
     try:
-        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.{os.getpid()}.", suffix=".inb" + suffix, dir=path.parent)
+        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.{os.getpid()}-{_HOST}.", suffix=".inb" + suffix, dir=path.parent)
     except OSError as e:
         raise InputError(f"cannot write in {str(path.parent)!r}: {e.strerror or e}", "output") from None
     os.close(fd)

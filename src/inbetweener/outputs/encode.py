@@ -90,48 +90,42 @@ def write_video(out, frames, fps: float, codec: str = "libx264") -> None:
     _video(Path(out), iter(frames), fps, codec, None)
 
 
-def _video(out: Path, stream, fps: float, codec: str, bar, alpha: bool = False) -> None:
-    """Encode frames with PyAV (yuv420p, plays in browsers; with ``alpha``, VP9's yuva420p from RGBA
-    frames) into a temp file, then rename."""
-    import av
-    from fractions import Fraction
+CODECS = {"mp4": "libx264", "webm": "libvpx-vp9"}
+PROFILES = ("crf", "constant-qp")  # the encoder's rate control: x264's default CRF 23, or a constant QP (for tests)
 
+
+def codec_options(codec: str, width: int, height: int, keyint: int | None = None, profile: str = "crf") -> dict:
+    """The encoder's options — one definition for single-pass videos and segments.  ``keyint``: a
+    segment of a chunked render, one closed GOP of at most ``keyint`` frames whose headers do not
+    depend on its content, so that segments join by stream copy."""
+    if codec != "libx264":
+        return {"g": str(keyint)} if keyint else {}
+    # without cpu-independent, x264 chose code paths by CPU and load: ~8% of encodes of the same
+    # frames on a loaded machine differed; with it, 48 of 48 gave one file
+    params = ["cpu-independent=1"]
+    if width % 16 or height % 16:
+        # macroblock-tree rate control is not reproducible when the picture ends in a partial 16-px
+        # macroblock (seen at 240x134, 480x270, 960x540; 1280x720 is): off there
+        params.append("mbtree=0")
+    if profile == "constant-qp":
+        params += ["qp=18", "scenecut=0", "b-adapt=0"]
+    if keyint:
+        params += [f"keyint={keyint}", "open-gop=0", "stitchable=1"]
+    return {"x264-params": ":".join(params)}
+
+
+BITEXACT = {"fflags": "+bitexact"}  # no library version strings, and Matroska's segment UID is not random
+
+
+def _video(out: Path, stream, fps: float, codec: str, bar, alpha: bool = False) -> None:
+    """Encode frames with PyAV into a temp file beside ``out``, then rename."""
     from ..errors import InputError
     from ..fileio import output_target, temporary_beside
 
     output_target(out)
     tmp = temporary_beside(out, out.suffix)
     try:
-        with av.open(tmp, mode="w") as container:
-            vs = None
-            for img in stream:
-                if alpha:
-                    if vs is None:
-                        vs = container.add_stream(codec, rate=Fraction(fps).limit_denominator(1000))
-                        vs.width, vs.height, vs.pix_fmt = img.shape[1] // 2 * 2, img.shape[0] // 2 * 2, "yuva420p"
-                    rgba = np.ascontiguousarray(img[: vs.height, : vs.width])
-                    for packet in vs.encode(av.VideoFrame.from_ndarray(rgba, format="rgba").reformat(format="yuva420p")):
-                        container.mux(packet)
-                    if bar:
-                        bar.step()
-                    continue
-                planes = img if img.ndim == 2 else to_yuv420p(img)  # (3H/2, W) yuv420p
-                if vs is None:
-                    w, h = planes.shape[1], planes.shape[0] * 2 // 3
-                    # x264's macroblock-tree rate control is not reproducible when the picture ends in a
-                    # partial 16-px macroblock (seen at 240x134, 480x270, 960x540; 1280x720 is): off there
-                    options = {"x264-params": "mbtree=0"} if codec == "libx264" and (w % 16 or h % 16) else {}
-                    vs = container.add_stream(codec, rate=Fraction(fps).limit_denominator(1000), options=options)
-                    vs.width, vs.height = w, h
-                    vs.pix_fmt = "yuv420p"
-                frame = yuv_frame(planes)
-                for packet in vs.encode(frame):
-                    container.mux(packet)
-                if bar:
-                    bar.step()
-            if vs is not None:
-                for packet in vs.encode():
-                    container.mux(packet)
+        encode_video(tmp, stream, fps, codec, bar, alpha)
         os.chmod(tmp, 0o644)
         os.replace(tmp, out)
     except OSError as e:  # a full disk, a file-size limit (FFmpeg reports them as OSError too)
@@ -139,3 +133,41 @@ def _video(out: Path, stream, fps: float, codec: str, bar, alpha: bool = False) 
     finally:
         if os.path.exists(tmp):
             os.unlink(tmp)
+
+
+def encode_video(target, stream, fps: float, codec: str, bar=None, alpha: bool = False, keyint: int | None = None,
+                 profile: str = "crf", metadata: dict | None = None, container_format: str | None = None) -> int:
+    """Encode frames with PyAV into ``target`` (a path or a binary file): yuv420p, which plays in
+    browsers (frames as RGB(A), or yuv420p planes from :func:`to_yuv420p`); with ``alpha``, VP9's
+    yuva420p from RGBA frames.  ``keyint``: a segment (see :func:`codec_options`), encoded by one
+    thread.  Returns the number of frames."""
+    import av
+    from fractions import Fraction
+
+    rate = Fraction(fps).limit_denominator(1000)
+    count = 0
+    with av.open(target, mode="w", format=container_format, container_options=BITEXACT) as container:
+        container.metadata.update(metadata or {})
+        vs = None
+        for img in stream:
+            planes = img if alpha or img.ndim == 2 else to_yuv420p(img)  # (3H/2, W) yuv420p
+            if vs is None:
+                w, h = (img.shape[1] // 2 * 2, img.shape[0] // 2 * 2) if alpha else (planes.shape[1], planes.shape[0] * 2 // 3)
+                vs = container.add_stream(codec, rate=rate, options=codec_options(codec, w, h, keyint, profile))
+                vs.width, vs.height, vs.pix_fmt = w, h, "yuva420p" if alpha else "yuv420p"
+                if keyint:
+                    vs.codec_context.thread_count = 1  # the same bytes whatever the machine's cores
+            if alpha:
+                rgba = np.ascontiguousarray(img[: vs.height, : vs.width])
+                frame = av.VideoFrame.from_ndarray(rgba, format="rgba").reformat(format="yuva420p")
+            else:
+                frame = yuv_frame(planes)
+            for packet in vs.encode(frame):
+                container.mux(packet)
+            count += 1
+            if bar:
+                bar.step()
+        if vs is not None:
+            for packet in vs.encode():
+                container.mux(packet)
+    return count

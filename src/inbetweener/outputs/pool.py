@@ -54,10 +54,12 @@ def warm_up() -> None:
     threading.Thread(target=forkserver.ensure_running, daemon=True).start()
 
 
-def _frames(scene, times, workers: int, scale: float, motion_blur: int = 1, yuv: bool = False):
+def _frames(scene, times, workers: int, scale: float, motion_blur: int = 1, yuv: bool = False, first: int = 0):
     """Frames in order (RGBA, or yuv420p planes), rendered by ``workers`` processes (1: in this process);
-    they come back through shared memory, not by pickle."""
-    batches = [times[i:i + _BATCH] for i in range(0, len(times), _BATCH)]
+    they come back through shared memory, not by pickle.  ``first``: the film's frame number of
+    ``times[0]``; batches end at the same frames as a render of the whole film's."""
+    cuts = [0] + list(range(-first % _BATCH or _BATCH, len(times), _BATCH)) + [len(times)]
+    batches = [times[a:b] for a, b in zip(cuts, cuts[1:]) if b > a]
     if workers <= 1:
         _init(scene, scale, motion_blur, yuv)
         for batch in batches:

@@ -13,26 +13,34 @@ from pathlib import Path
 
 from ..errors import InputError
 from ..fileio import write_atomic
-from .encode import _video, gif_bytes, png_bytes
+from .encode import CODECS, _video, gif_bytes, png_bytes
 from .pool import _frames, _prefetch, release_shared_memory
 
 
 class Progress:
     """A one-line progress bar on stderr: frames done, frames/s and time left."""
 
-    def __init__(self, total: int, stream=None):
+    def __init__(self, total: int, stream=None, unit: str = "frames"):
         # the stream is looked up when the bar starts, not when this module was imported
         self.total, self.stream, self.start, self.done = total, stream or sys.stderr, time.perf_counter(), 0
+        self.unit = unit
 
     def step(self):
-        self.done += 1
+        self.update(self.done + 1)
+
+    def update(self, done: int, note: str = ""):
+        """``done`` frames so far; ``note``: what else to show (a cluster's workers and their chunks)."""
+        self.done = done
         elapsed = time.perf_counter() - self.start
         rate = self.done / elapsed if elapsed > 0 else 0.0
         left = (self.total - self.done) / rate if rate > 0 else 0.0
         bar = "#" * int(30 * self.done / self.total)
         end = "\n" if self.done == self.total else ""
-        if self.stream.isatty() or end:
-            self.stream.write(f"\r[{bar:<30s}] {self.done}/{self.total} frames  {rate:.1f} frames/s  {left:.0f} s left{end}")
+        tty = self.stream.isatty()
+        if tty or end:
+            note = f"  {note}" if note and not end else ""
+            clear = "\033[K" if tty else ""  # a shorter line overwrites all of the longer one
+            self.stream.write(f"\r[{bar:<30s}] {self.done}/{self.total} {self.unit}  {rate:.1f} {self.unit}/s  {left:.0f} s left{note}{clear}{end}")
             self.stream.flush()
 
 
@@ -71,7 +79,7 @@ def render(scene, output: str, workers: int = 1, frames: tuple[int, int] | None 
                     bar.step()
             write_atomic(out, gif_bytes(images, scene.fps))
         else:
-            _video(out, _prefetch(stream), scene.fps, "libx264" if kind == "mp4" else "libvpx-vp9", bar, alpha=alpha)
+            _video(out, _prefetch(stream), scene.fps, CODECS[kind], bar, alpha=alpha)
     finally:
         release_shared_memory()  # however the render ends (a signal, a full disk)
     return len(indices)
