@@ -236,6 +236,18 @@ def _cmd_morph(args) -> int:
     return 0
 
 
+def _seeds(text: str) -> range:
+    """N, or A..B (both included)."""
+    try:
+        a, _, b = text.partition("..")
+        seeds = range(int(a), int(b or a) + 1)
+    except ValueError:
+        seeds = range(0)
+    if not seeds:
+        raise argparse.ArgumentTypeError(f"expected a seed N or a range A..B with A ≤ B, got {text!r}")
+    return seeds
+
+
 def _frame_range(text: str):
     """A:B (B excluded), A: (to the end) or :B (from the first)."""
     try:
@@ -438,8 +450,17 @@ def _cmd_demo(args) -> int:
     from .scene import load_scene, save_scene
     from .scene.falling import falling_scene
 
+    if len(args.seed) > 1:  # a dataset of variations: scene files, for render-many
+        if not args.save_scene or args.output or args.contact_sheet:
+            raise InputError("a range of seeds writes scene files: give --save-scene FOLDER (and no -o or --contact-sheet), "
+                             "then render them with `inbetweener render-many FOLDER/*.json -o OUT/`", "seed")
+        for seed in args.seed:
+            model = falling_scene(args.which, count=args.count, seed=seed, duration=args.duration)
+            save_scene(model, Path(args.save_scene) / f"{args.which}-{seed}.json")
+        print(f"wrote {len(args.seed)} scenes to {args.save_scene}")
+        return 0
     workers = _workers(args)  # the workers' server starts while the scene is made
-    model = falling_scene(args.which, count=args.count, seed=args.seed, duration=args.duration)
+    model = falling_scene(args.which, count=args.count, seed=args.seed[0], duration=args.duration)
     if args.save_scene:
         save_scene(model, args.save_scene)
         print(f"wrote the scene to {args.save_scene}")
@@ -622,10 +643,12 @@ def build_parser() -> argparse.ArgumentParser:
                        "(.mp4, .webm, .gif or a folder). curves: bake the built-in curves scene to OUT/demo.csv and plot OUT/demo.png.")
     d.add_argument("which", nargs="?", choices=("leaves", "petals", "curves"), default="leaves")
     d.add_argument("-o", "--output", help="output file (default: leaves.mp4 / petals.mp4; for curves a folder, default out)")
-    d.add_argument("--save-scene", metavar="JSON", help="also write the generated scene, which `inbetweener render` turns into the same film")
+    d.add_argument("--save-scene", metavar="JSON", help="also write the generated scene, which `inbetweener render` turns into "
+                   "the same film (with a range of seeds: a folder)")
     d.add_argument("--contact-sheet", metavar="PNG", help="also write a contact sheet of 8 frames")
     d.add_argument("--count", type=_count, default=None, help="how many leaves or petals (default 60 / 80)")
-    d.add_argument("--seed", type=int, default=7, help="the random seed (default 7)")
+    d.add_argument("--seed", type=_seeds, default=range(7, 8), help="the random seed (default 7), or A..B: with "
+                   "--save-scene FOLDER, the scenes of seeds A to B (for render-many)")
     d.add_argument("--duration", type=_positive, default=6.0, help="seconds (default 6)")
     d.add_argument("--workers", type=int, default=None, help="worker processes (default: the cores)")
     d.add_argument("--scale", type=_positive, default=1.0, help="resolution scale of the 1280x720 film (default 1)")
@@ -638,7 +661,8 @@ def build_parser() -> argparse.ArgumentParser:
 _FLAGS = {"frame": "--frame", "frames": "--frames", "lines": "--lines", "points": "--points", "roi": "--roi",
           "ease": "--ease", "method": "--method", "scale": "--scale", "workers": "--workers", "fit": "--fit", "n": "-n", "output": "-o", "match": "--match",
           "rotation": "--rotation", "resume": "--resume", "scheduler": "--scheduler", "chunk_frames": "--chunk-frames",
-          "segment_out": "--segment-out", "profile": "--profile", "transfer": "--transfer", "format": "--format"}
+          "segment_out": "--segment-out", "profile": "--profile", "transfer": "--transfer", "format": "--format",
+          "seed": "--seed"}
 
 
 def _as_flags(e: InputError) -> InputError:

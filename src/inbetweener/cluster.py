@@ -39,9 +39,17 @@ class Cluster:
         try:
             if scheduler.startswith("local:"):
                 n = _workers(scheduler)
-                # one thread per worker process: the renderer and the encoder use a core each anyway
-                self.local = distributed.LocalCluster(n_workers=n, threads_per_worker=1, processes=True, host="127.0.0.1",
-                                                      dashboard_address=None, silence_logs=40)
+                import dask
+
+                # one thread per worker process: the renderer and the encoder use a core each anyway; one
+                # task at a time on each (saturation 1): a worker that dies is not blamed for a queued chunk
+                import warnings
+
+                with dask.config.set({"distributed.scheduler.worker-saturation": 1.0}), warnings.catch_warnings():
+                    # its HTTP server (health checks; no dashboard) takes another port when 8787 is taken
+                    warnings.filterwarnings("ignore", "Port 8787 is already in use")
+                    self.local = distributed.LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
+                                                          host="127.0.0.1", dashboard_address=None, silence_logs=40)
                 self.client = distributed.Client(self.local)
             else:
                 self.client = distributed.Client(scheduler, timeout=15)
@@ -49,7 +57,11 @@ class Cluster:
         except (OSError, TimeoutError) as e:
             self.close()
             raise InputError(f"cannot reach the scheduler at {scheduler!r} or it has no workers: {e}", "scheduler") from None
-        self._check_versions()
+        try:
+            self._check_versions()
+        except InputError:
+            self.close()
+            raise
 
     def _check_versions(self):
         from .outputs.plan import versions
@@ -112,8 +124,11 @@ class Cluster:
             try:
                 result = future.result()
             except distributed.KilledWorker:
-                raise InputError(f"{task.label} killed every worker that ran it (Dask's allowed-failures): the render "
-                                 "stopped and wrote no file", "scheduler") from None
+                # Dask also fails the chunks that were queued on the dying workers: the poison is the one
+                # that was started most often
+                label = watch.suspect() if watch is not None else None
+                raise InputError(f"{label or task.label} killed every worker that ran it (Dask's allowed-failures): "
+                                 "the render stopped and wrote no file", "scheduler") from None
             except (CancelledError, OSError, TimeoutError) as e:
                 raise InputError(f"lost the scheduler at {self.address!r} ({type(e).__name__}); the finished chunks are "
                                  "kept: run the same command with --resume to render only the missing ones", "scheduler") from None
@@ -144,6 +159,7 @@ class _Watch:
         self.done = dict.fromkeys(sizes, 0)
         self.on: dict = {}
         self.ended: set = set()  # chunks whose results are in: their late events are ignored
+        self.starts = dict.fromkeys(sizes, 0)  # how many times each chunk was started
         self.lock = threading.Lock()
 
     def event(self, event):
@@ -152,9 +168,21 @@ class _Watch:
                 or msg["start"] in self.ended:
             return
         with self.lock:
+            if msg["done"] == 0:
+                self.starts[msg["start"]] += 1
             self.done[msg["start"]] = msg["done"]
             self.on[msg["worker"]] = msg["start"]
             self._show()
+
+    def suspect(self) -> str | None:
+        """The chunk started most often (at least twice) without ending."""
+        time.sleep(0.5)  # the last start events may still be on their way
+        with self.lock:
+            counts = {s: n for s, n in self.starts.items() if s not in self.ended and n >= 2}
+        if not counts:
+            return None
+        start = max(counts, key=counts.get)
+        return f"frames {start}:{start + self.sizes[start]}"
 
     def finished(self, start):
         with self.lock:
@@ -183,14 +211,17 @@ def _chunk(scene, task):
     from .outputs.chunked import run_task
 
     worker = get_worker()
-    state = {"done": 0, "sent": 0.0}
+    state = {"done": 0, "sent": time.monotonic()}
+
+    def send():
+        worker.log_event(TOPIC, {"plan": task.plan.id, "start": task.start, "done": state["done"], "worker": worker.address})
 
     def step():
         state["done"] += 1
         now = time.monotonic()
         if now - state["sent"] > 0.25:
             state["sent"] = now
-            worker.log_event(TOPIC, {"plan": task.plan.id, "start": task.start, "done": state["done"],
-                                     "worker": worker.address})
+            send()
 
+    send()  # started
     return run_task(scene, task, 1, step)

@@ -99,7 +99,12 @@ def codec_options(codec: str, width: int, height: int, keyint: int | None = None
     segment of a chunked render, one closed GOP of at most ``keyint`` frames whose headers do not
     depend on its content, so that segments join by stream copy."""
     if codec != "libx264":
-        return {"g": str(keyint)} if keyint else {}
+        options = {"g": str(keyint)} if keyint else {}
+        if profile == "constant-qp":
+            # constant quality, no look-ahead across a chunk's end; VP9 carries rate-control state across
+            # keyframes all the same, so unlike x264's a joined film differs slightly from a single pass
+            options.update({"crf": "20", "b": "0", "lag-in-frames": "0", "auto-alt-ref": "0"})
+        return options
     # without cpu-independent, x264 chose code paths by CPU and load: ~8% of encodes of the same
     # frames on a loaded machine differed; with it, 48 of 48 gave one file
     params = ["cpu-independent=1"]

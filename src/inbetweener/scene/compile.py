@@ -152,11 +152,12 @@ def _object(o: m.SceneObject, path: str, parent: str | None, base: Path, scene_d
 
 
 def _asset(name: str, where: str, base: Path) -> str:
-    """An asset path, relative to the scene file, that must exist."""
+    """An asset path, relative to the scene file, that must exist; made absolute, so that a process
+    with another working folder (a cluster's worker) finds it too."""
     p = base / name
     if not p.exists():
         raise InputError(f"missing asset {str(p)!r}", where)
-    return str(p)
+    return str(p.resolve())
 
 
 def _shape(shape: m.Shape, path: str, tracks: dict, base: Path) -> m.Shape:
