@@ -128,6 +128,20 @@ def test_a_chunked_video_has_every_frame_once_and_a_keyframe_at_each_chunk(scene
     assert leftovers(tmp_path) == []
 
 
+def test_a_chunked_webm_keeps_its_alpha(tmp_path):
+    doc = {"inbetweener": 1, "fps": 30, "duration": 1, "canvas": {"width": 40, "height": 20, "background": [0, 0, 0, 0]},
+           "objects": [{"id": "r", "shape": {"kind": "rect", "width": 10, "height": 10, "fill": "#ff0000"},
+                        "tracks": {"position": {"keys": [{"t": 0, "v": [10, 10]}, {"t": 1, "v": [10, 16]}]}}}]}
+    render_chunked(load_scene(doc), str(tmp_path / "a.webm"), chunk_frames=8, progress=False)
+    with av.open(str(tmp_path / "a.webm")) as c:
+        s = c.streams.video[0]
+        assert s.metadata.get("alpha_mode") == "1"
+        vpx = av.CodecContext.create("libvpx-vp9", "r")  # FFmpeg's own VP9 decoder ignores the alpha plane
+        frames = [f.to_ndarray(format="rgba") for p in c.demux(s) for f in vpx.decode(p)]
+    assert len(frames) == 30
+    assert all(f[2, 35, 3] == 0 for f in frames) and frames[0][12, 10, 3] == 255 and frames[29][16, 10, 3] >= 250
+
+
 def test_under_constant_qp_the_joined_film_decodes_to_the_single_pass_frames(scene, tmp_path):
     out = tmp_path / "film.mp4"
     render_chunked(scene, str(out), chunk_frames=CHUNK, scale=SCALE, profile="constant-qp", progress=False)

@@ -322,3 +322,43 @@ def test_gif_timing_averages_the_frame_rate_and_transparency_is_kept(tmp_path):
         vpx = av.CodecContext.create("libvpx-vp9", "r")  # FFmpeg's own VP9 decoder ignores the alpha plane
         frames = [f.to_ndarray(format="rgba") for p in c.demux(s) for f in vpx.decode(p)]
         assert len(frames) == 6 and frames[0][2, 35, 3] == 0 and frames[0][12, 10, 3] == 255
+
+
+def test_a_gif_maps_every_frame_to_one_palette_of_all_their_colors(tmp_path):
+    from inbetweener.outputs.encode import gif_bytes
+    from inbetweener.render.raster import draw_frames
+    from inbetweener.scene.falling import falling_scene
+
+    scene = load_scene(falling_scene("leaves", count=10, seed=2, duration=1.0))
+    frames = [f[..., :3] for f in draw_frames(scene, scene.frame_times()[::6], 0.25)]
+    data = gif_bytes(frames, 5)
+    (tmp_path / "a.gif").write_bytes(data)
+    assert _gif_color_tables(data) == (True, [False] * len(frames))  # one global palette, no frame has its own
+    with Image.open(tmp_path / "a.gif") as gif:
+        errors = []
+        for k in range(gif.n_frames):
+            gif.seek(k)
+            errors.append(np.abs(np.asarray(gif.convert("RGB")).astype(float) - frames[k]).mean())
+    assert max(errors) < 3.0, errors  # mean error in 0..255 levels: the palette covers every frame's colors
+
+
+def _gif_color_tables(data: bytes):
+    """From the GIF89a block structure: whether there is a global color table, and for each image
+    whether it has a local one."""
+    def table(packed):
+        return 3 * 2 ** ((packed & 7) + 1) if packed & 0x80 else 0
+
+    def skip_sub_blocks(at):
+        while data[at]:
+            at += data[at] + 1
+        return at + 1
+
+    at, local = 13 + table(data[10]), []
+    while data[at] != 0x3B:  # the trailer
+        if data[at] == 0x21:  # an extension: label, then sub-blocks
+            at = skip_sub_blocks(at + 2)
+        else:  # an image descriptor (0x2C): 9 bytes, a local table, the LZW code size, sub-blocks
+            packed = data[at + 9]
+            local.append(bool(packed & 0x80))
+            at = skip_sub_blocks(at + 10 + table(packed) + 1)
+    return bool(data[10] & 0x80), local

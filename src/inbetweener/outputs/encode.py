@@ -57,16 +57,43 @@ def gif_delays(n: int, fps: float) -> list[int]:
 
 
 def gif_bytes(frames, fps: float) -> bytes:
-    """uint8 frames as an animated, looping GIF's bytes; frames with transparent pixels keep them
-    transparent (GIF's alpha is on or off: alpha 0 is transparent)."""
+    """uint8 frames as an animated, looping GIF's bytes, every frame mapped (Floyd–Steinberg) to one
+    palette made from all of them, so that colors do not flicker from frame to frame; frames with
+    transparent pixels keep them transparent (GIF's alpha is on or off: alpha 0 is transparent)."""
     from PIL import Image
 
-    alpha = any(f.ndim == 3 and f.shape[-1] == 4 and (f[..., 3] < 255).any() for f in frames)
-    images = [Image.fromarray(f).convert("RGBA" if alpha else "RGB") for f in frames]
+    frames = [f if f.ndim == 3 else np.repeat(f[..., None], 3, axis=-1) for f in frames]
+    alpha = any(f.shape[-1] == 4 and (f[..., 3] == 0).any() for f in frames)
+    palette = _palette(frames, 255 if alpha else 256)
+    colors = (palette.getpalette() + [0] * 768)[:765] + [0, 0, 0]  # 256 entries; with alpha, the last is transparent
+    images = []
+    for f in frames:
+        im = Image.fromarray(np.ascontiguousarray(f[..., :3])).quantize(palette=palette)
+        if alpha and f.shape[-1] == 4:
+            index = np.asarray(im).copy()
+            index[f[..., 3] == 0] = 255
+            im = Image.fromarray(index, "P")
+        im.putpalette(colors)
+        images.append(im)
     buf = io.BytesIO()
+    extra = {"transparency": 255, "disposal": 2} if alpha else {"disposal": 0}
     images[0].save(buf, format="GIF", save_all=True, append_images=images[1:], duration=gif_delays(len(images), fps),
-                   loop=0, disposal=2 if alpha else 0)
+                   loop=0, optimize=False, palette=bytes(colors), **extra)
     return buf.getvalue()
+
+
+def _palette(frames, colors: int, most: int = 1 << 20):
+    """A P-mode image whose palette (median cut) holds the colors of all ``frames`` — of their opaque
+    pixels —, from at most ``most`` of their pixels."""
+    from PIL import Image
+
+    step = max(1, int(np.sqrt(sum(f.shape[0] * f.shape[1] for f in frames) / most)))
+    samples = [f[::step, ::step].reshape(-1, f.shape[-1]) for f in frames]
+    pixels = np.concatenate([p[p[:, 3] > 0, :3] if p.shape[-1] == 4 else p for p in samples])
+    if len(pixels) == 0:
+        pixels = np.zeros((1, 3), np.uint8)
+    strip = Image.fromarray(np.ascontiguousarray(pixels[None, :, :3]))
+    return strip.quantize(colors=colors, method=Image.Quantize.MEDIANCUT)
 
 
 def write_frames(out: str | Path, images: list[np.ndarray], fps: float) -> None:

@@ -115,6 +115,8 @@ def join_segments(segments: list[Segment], out: str | Path) -> int:
                     vin = src.streams.video[0]
                     if vout is None:
                         vout = dst.add_stream_from_template(vin)
+                        if vin.metadata.get("alpha_mode") == "1":  # VP9 with alpha: the muxer marks it by pixel format
+                            vout.codec_context.pix_fmt = "yuva420p"
                     tb = vin.time_base
                     for p in src.demux(vin):
                         if p.dts is None:  # the demuxer's end-of-stream marker
