@@ -303,7 +303,8 @@ def test_a_chunk_that_keeps_killing_workers_stops_the_render_by_name(scene, scra
     obj = scene.objects[0]
     track = next(iter(obj.tracks))
     poisoned = dataclasses.replace(obj, tracks={**obj.tracks, track: PoisonChannel(obj.tracks[track], 20 / 30, 21 / 30)})
-    bad = dataclasses.replace(scene, objects=(poisoned, *scene.objects[1:]))
+    # a scene built in code (no document): it travels by pickle, the poison with it
+    bad = dataclasses.replace(scene, objects=(poisoned, *scene.objects[1:]), model=None)
     out = tmp_path / "film.mp4"
     with dask.config.set({"distributed.scheduler.allowed-failures": 2}), Cluster("local:2") as c:
         with pytest.raises(InputError, match=r"frames 16:32 killed every worker that ran it") as e:
@@ -429,9 +430,14 @@ def test_a_sprite_missing_on_a_worker_is_a_located_error(cluster2, tmp_path):
         (tmp_path / "sprite.png").rename(tmp_path / "elsewhere.png")
         yield from cluster2.run(scene, tasks, bar)
 
-    with pytest.raises(InputError, match=r"frames \d+:\d+: missing asset .*sprite\.png.*object 'leaf': shape\.src"):
+    with pytest.raises(InputError, match=r"objects\[0\]\.shape\.src: frames \d+:\d+ on .*: missing asset .*sprite\.png"):
         render_chunked(scene, str(tmp_path / "film.mp4"), chunk_frames=CHUNK, runner=runner, progress=False)
     assert not (tmp_path / "film.mp4").exists()
+    # a scene built in code travels compiled: the worker finds the sprite missing when it draws
+    (tmp_path / "elsewhere.png").rename(tmp_path / "sprite.png")
+    with pytest.raises(InputError, match=r"frames \d+:\d+: missing asset .*sprite\.png.*object 'leaf': shape\.src"):
+        render_chunked(dataclasses.replace(scene, model=None), str(tmp_path / "film.mp4"), chunk_frames=CHUNK,
+                       runner=runner, progress=False)
 
 
 def test_bad_scheduler_addresses_are_one_line_errors(scene_file, tmp_path, capsys):

@@ -14,6 +14,7 @@ import os
 import pickle
 import threading
 import time
+import zlib
 
 from .errors import InputError
 
@@ -88,20 +89,21 @@ class Cluster:
 
     def run(self, scene, tasks, bar):
         """The runner of :func:`~inbetweener.outputs.chunked.render_chunked`: one Dask task per chunk,
-        the scene shipped once (a task of its own, so that it is recomputed if its holder dies)."""
+        each carrying the scene (:func:`shipped`), so that chunks depend on nothing: the scheduler
+        hands them to idle workers one by one, and a worker's death concerns only the chunk it ran."""
         if not tasks:
             return
         plan = tasks[0].plan
         client = self.client
         watch = _Watch(bar, {t.start: t.stop - t.start for t in tasks}, plan.id)
         client.subscribe_topic(TOPIC, watch.event)
-        scene_future = client.submit(pickle.loads, pickle.dumps(scene), key=f"inbetweener-{plan.id[:16]}-scene", pure=False)
-        futures = {client.submit(_chunk, scene_future, t, key=plan.key(t.start), retries=1, pure=False): t for t in tasks}
+        payload = shipped(scene)
+        futures = {client.submit(_chunk, payload, t, key=plan.key(t.start), retries=1, pure=False): t for t in tasks}
         try:
             yield from self._gather(futures, watch)
         finally:
             client.unsubscribe_topic(TOPIC)
-            client.cancel([scene_future, *futures])
+            client.cancel(list(futures))
 
     def run_many(self, jobs):
         """One task per scene: ``jobs`` are (scene, output, settings); yields (output, result)."""
@@ -204,11 +206,52 @@ def _versions():
     return versions()
 
 
-def _chunk(scene, task):
+def shipped(scene) -> tuple:
+    """The scene as a task carries it: its document (compressed; a compiled scene is ~15x larger) and
+    the folder its assets are in, compiled again by each worker once; a scene built in code, which has
+    no document, by pickle."""
+    from pathlib import Path
+
+    from .scene.io import dumps
+
+    if scene.model is None:
+        return "pickle", zlib.compress(pickle.dumps(scene))
+    return "document", zlib.compress(dumps(scene).encode()), str(Path(scene.base).resolve())
+
+
+_SCENES: dict = {}  # a worker's compiled scenes, by their shipped form's digest
+
+
+def _unship(payload):
+    import hashlib
+    import json
+
+    key = hashlib.sha256(payload[1] + "".join(payload[2:]).encode()).hexdigest()
+    if key not in _SCENES:
+        if payload[0] == "pickle":
+            scene = pickle.loads(zlib.decompress(payload[1]))
+        else:
+            from .scene import load_scene
+
+            scene = load_scene(json.loads(zlib.decompress(payload[1])), base=payload[2])
+        while len(_SCENES) >= 4:
+            _SCENES.pop(next(iter(_SCENES)))
+        _SCENES[key] = scene
+    return _SCENES[key]
+
+
+def _chunk(payload, task):
     """A worker's task: one chunk drawn in this worker process (one process per core: no pool)."""
     from distributed import get_worker
 
     from .outputs.chunked import run_task
+
+    try:
+        scene = _unship(payload)
+    except InputError as e:  # a missing asset, seen by this worker
+        import socket
+
+        return task.start, InputError(f"{task.label} on {socket.gethostname()}: {e.message}", e.path, e.file)
 
     worker = get_worker()
     state = {"done": 0, "sent": time.monotonic()}
