@@ -43,6 +43,7 @@ bench: $(VENV)/.test
 	$(PY) bench/path.py
 	$(PY) bench/morph.py
 	$(PY) bench/render.py
+	$(PY) bench/distributed.py
 	$(PY) bench/startup.py
 
 clean:
