@@ -156,11 +156,11 @@ def test_bad_orientation_input():
     with pytest.raises(InputError, match="zero"):
         rot.OrientationTrack([0, 1], [[1, 0, 0, 0], [0, 0, 0, 0]])
     with pytest.raises(InputError, match="unknown orientation interpolation"):
-        rot.OrientationTrack([0, 1], KEYS[:2], "cubic")
+        rot.OrientationTrack([0, 1], KEYS[:2], "quartic")
 
 
 def test_results_are_continuous_in_sign():
-    for mode in MODES:
+    for mode in set(MODES) - {"step", "cubic"}:  # a hold jumps; glTF's cubic follows the keys' signs as given
         out = rot.OrientationTrack(T, KEYS, mode)(np.linspace(T[0], T[-1], 2000))
         assert rot.dot(out[1:], out[:-1]).min() > 0.9, mode
 
@@ -206,3 +206,33 @@ def test_angular_velocity_of_eased_segments(mode):
     rel = rot.mul(tr(ts + h), rot.conjugate(tr(ts - h)))
     rel = np.where(rel[:, :1] < 0, -rel, rel)
     np.testing.assert_allclose(tr.angular_velocity(ts), rot.to_rotvec(rel) / (2 * h), atol=1e-5, rtol=1e-5)
+
+
+def test_step_holds_each_key_and_cubic_is_gltfs_hermite_on_the_components():
+    rng = np.random.default_rng(3)
+    q = rng.normal(size=(4, 4))
+    q /= np.linalg.norm(q, axis=1, keepdims=True)
+    q[2] *= -1  # a sign as a file may give it: the cubic must not flip it
+    t = np.array([0.0, 0.5, 1.25, 2.0])
+    step = rot.OrientationTrack(t, q, "step")
+    tt = np.array([0.0, 0.3, 0.5, 1.0, 1.9, 2.0])
+    expected = [q[0], q[0], q[1], q[1], q[2], q[3]]
+    for got, want in zip(step(tt), expected):
+        assert abs(abs(np.dot(got, want)) - 1) < 1e-12
+    a, b = rng.normal(size=(2, 4, 4))  # in and out tangents, dq/dt
+    cubic = rot.OrientationTrack(t, q, "cubic", tangents=[a, b])
+    u = np.linspace(0, 1, 7)
+    for k in range(3):
+        d = t[k + 1] - t[k]
+        p = ((2 * u**3 - 3 * u**2 + 1)[:, None] * q[k] + (d * (u**3 - 2 * u**2 + u))[:, None] * b[k]
+             + (-2 * u**3 + 3 * u**2)[:, None] * q[k + 1] + (d * (u**3 - u**2))[:, None] * a[k + 1])
+        np.testing.assert_allclose(cubic(t[k] + u * d), p / np.linalg.norm(p, axis=1, keepdims=True), atol=1e-12)
+    # its angular velocity is the derivative of the curve: against a central difference
+    s = np.array([0.2, 0.9, 1.6])
+    h = 1e-6
+    dq = (cubic(s + h) - cubic(s - h)) / (2 * h)
+    w = 2 * np.array([rot.mul(x, rot.conjugate(y))[1:] for x, y in zip(dq, cubic(s))])
+    np.testing.assert_allclose(cubic(s, order=1), w, atol=1e-6)
+    assert np.all(step(s, order=1) == 0)
+    with pytest.raises(InputError, match="tangents apply to the 'cubic' interpolation"):
+        rot.OrientationTrack(t, q, "slerp", tangents=[a, b])

@@ -142,7 +142,7 @@ for _mode in (
 
 for _name, _fields in (("slerp", {}), ("nlerp", {}), ("squad", {}), ("catmull-rom", {}),
                        ("kochanek-bartels", _TCB), ("bspline", {"bspline": (Fit, "approximating")}),
-                       ("expmap", {}), ("euler", {}), ("matrix", {})):
+                       ("expmap", {}), ("euler", {}), ("matrix", {}), ("step", {}), ("cubic", {})):
     register(Interpolator(_name, None, kind="orientation", track_fields=_fields))
 
 for _name in ("linear", "intrinsic", "arap"):

@@ -191,6 +191,10 @@ class OrientationKey(Model):
     axis: EulerAngles | None = None
     angle: Number | None = None
     ease: Easing | None = None
+    # the 'cubic' interpolation's tangents (glTF CUBICSPLINE): dq/dt arriving at and leaving the key,
+    # on the quaternion (w, x, y, z) as given
+    in_tangent: Annotated[list[Number], Field(min_length=4, max_length=4)] | None = None
+    out_tangent: Annotated[list[Number], Field(min_length=4, max_length=4)] | None = None
 
     @model_validator(mode="after")
     def _one_form(self):

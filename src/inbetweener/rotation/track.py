@@ -21,7 +21,8 @@ from . import interpolate as it
 from . import kernels
 from . import quaternion as qt
 
-MODES = ("slerp", "nlerp", "squad", "catmull-rom", "kochanek-bartels", "bspline", "expmap", "euler", "matrix")
+MODES = ("slerp", "nlerp", "squad", "catmull-rom", "kochanek-bartels", "bspline", "expmap", "euler", "matrix", "step",
+         "cubic")
 
 
 class OrientationTrack:
@@ -35,7 +36,10 @@ class OrientationTrack:
     * ``expmap``: rotation vectors relative to the first key, interpolated as a Catmull-Rom
       track (or ``rotvecs`` given by the caller, for keys that spin more than half a turn);
     * ``euler`` (per-angle, order ``euler_order``) and ``matrix`` (per-element, then the nearest
-      rotation): the naive schemes, for comparison.
+      rotation): the naive schemes, for comparison;
+    * ``step``: each key held until the next; ``cubic``: glTF's CUBICSPLINE (Appendix C), a Hermite
+      cubic on the quaternion's components through the keys as given (not sign-canonicalized), with
+      ``tangents`` (in, out) per key in dq/dt, normalized after.
     ``eases`` optionally gives one easing string (or None) per segment.
     """
 
@@ -51,6 +55,7 @@ class OrientationTrack:
         rotvecs=None,
         extrapolation="constant",
         spins=None,
+        tangents=None,
         tension=0.0,
         continuity=0.0,
         bias=0.0,
@@ -67,7 +72,8 @@ class OrientationTrack:
         if q.shape != (t.size, 4):
             raise InputError(f"expected {t.size} quaternions, got shape {list(q.shape)}", "keys")
         self.times = t
-        self.keys = qt.canonicalize(q / qt.norm(q)[:, None])
+        self.raw = q / qt.norm(q)[:, None]  # the keys' signs as given: a cubic's tangents refer to them
+        self.keys = qt.canonicalize(self.raw)
         self.value_shape = (4,)  # baked as (w, x, y, z)
         self.discrete = False
         self.extrapolation = extrapolation_pair(extrapolation)
@@ -88,6 +94,14 @@ class OrientationTrack:
                 if interpolation == "slerp":
                     self._spins = (keyed, np.nan_to_num(v))
         self.interpolation = interpolation
+        self.tangents = None
+        if interpolation == "cubic":
+            d = np.zeros((2, t.size, 4)) if tangents is None else np.asarray(tangents, dtype=float)
+            if d.shape != (2, t.size, 4) or not np.all(np.isfinite(d)):
+                raise InputError(f"expected (in, out) tangents of 4 numbers per key, got shape {list(d.shape)}", "keys")
+            self.tangents = d
+        elif tangents is not None:
+            raise InputError("tangents apply to the 'cubic' interpolation", "interpolation")
         self.bspline_fit = bspline_fit
         n = t.size
         if eases is not None and len(eases) != max(n - 1, 0):
@@ -180,6 +194,10 @@ class OrientationTrack:
             return out
         if mode == "nlerp":
             return it.nlerp(q[i], q[i + 1], u)
+        if mode == "step":
+            return np.where((u >= 1)[:, None], q[np.minimum(i + 1, len(q) - 1)], q[i])
+        if mode == "cubic":
+            return self._cubic(i, u)
         if mode == "squad":
             return kernels.slerp4(self._slerp(i, u), self._slerp_controls(i, u), 2 * u * (1 - u))
         if mode == "catmull-rom":
@@ -201,6 +219,21 @@ class OrientationTrack:
             out = convert.from_matrix(it.matrix_lerp(m[i], m[i + 1], u, orthonormalize=True))
         # these schemes leave the quaternion's sign free: keep it on the keys' side, continuous
         return np.where((qt.dot(out, q[i]) < 0)[..., None], -out, out)
+
+    def _cubic(self, i: np.ndarray, u: np.ndarray, slope: bool = False):
+        """glTF's cubic spline: p(u) = h00 v_k + h10 Δt b_k + h01 v_k+1 + h11 Δt a_k+1, then p / |p|;
+        ``slope``: also dp/du."""
+        v, (a, b) = self.raw, self.tangents
+        dt = np.diff(self.times)[i][:, None]
+        uu = u[:, None]
+        h = [2 * uu**3 - 3 * uu**2 + 1, uu**3 - 2 * uu**2 + uu, -2 * uu**3 + 3 * uu**2, uu**3 - uu**2]
+        p = h[0] * v[i] + h[1] * dt * b[i] + h[2] * v[i + 1] + h[3] * dt * a[i + 1]
+        size = np.linalg.norm(p, axis=-1, keepdims=True)
+        if not slope:
+            return p / size
+        dh = [6 * uu**2 - 6 * uu, 3 * uu**2 - 4 * uu + 1, -6 * uu**2 + 6 * uu, 3 * uu**2 - 2 * uu]
+        dp = dh[0] * v[i] + dh[1] * dt * b[i] + dh[2] * v[i + 1] + dh[3] * dt * a[i + 1]
+        return p / size, dp / size - p * (np.einsum("ij,ij->i", p, dp)[:, None] / size**3)
 
     def angular_velocity(self, times) -> np.ndarray:
         """World-frame angular velocity ω = 2 (dq/dt) q* (rad per time unit), (..., 3).
@@ -257,6 +290,11 @@ class OrientationTrack:
             return qt.rotate(self._ref, _left_jacobian(v, dv))
         if mode == "euler":
             return self._euler_omega(i, u) * rate
+        if mode == "step":
+            return np.zeros((t.size, 3))
+        if mode == "cubic":
+            q, dq = self._cubic(i, u, slope=True)
+            return 2 * qt.mul(dq, qt.conjugate(q))[:, 1:] * rate
         if mode in ("squad", "catmull-rom", "kochanek-bartels"):  # complex step: exact to rounding
             h = 1e-20
             qc = self._generic(i, u + 1j * h)

@@ -281,8 +281,16 @@ def build_orientation_track(spec: m.OrientationTrack):
     check_leaving(len(spec.keys), spec.keys[-1].ease, None)
     eases = [k.ease if k.ease is not None else spec.ease for k in spec.keys]
     given = spec.__pydantic_extra__ or {}
+    tangents = None
+    if spec.interpolation == "cubic":
+        tangents = [[k.in_tangent or [0.0] * 4 for k in spec.keys], [k.out_tangent or [0.0] * 4 for k in spec.keys]]
+    else:
+        for i, k in enumerate(spec.keys):
+            if k.in_tangent is not None or k.out_tangent is not None:
+                raise InputError("in_tangent / out_tangent apply to the 'cubic' interpolation", f"keys[{i}]")
     return OrientationTrack(
         times, np.array(quats), spec.interpolation, eases=eases[:-1], extrapolation=_extrapolation(spec), spins=spins,
+        tangents=tangents,
         bspline_fit=given.get("bspline", "approximating"), euler_order=spec.order,
         **{name: float(given[name]) for name in ("tension", "continuity", "bias") if name in given},
     )
