@@ -34,7 +34,15 @@ chromium:
 	      || echo "warning: could not install chromium; its oracle tests will be skipped"; \
 	  else echo "warning: chromium is missing and cannot be installed here; its oracle tests will be skipped"; fi; }
 
-test: $(VENV)/.test $(BLENDER_VENV)/.installed chromium
+# The Node peers (three.js, the Khronos glTF validator), pinned by the lockfile, installed into .node.
+NODE_DIR := .node
+$(NODE_DIR)/.installed: tests/oracles/node/package.json tests/oracles/node/package-lock.json
+	@mkdir -p $(NODE_DIR)
+	@cp tests/oracles/node/package.json tests/oracles/node/package-lock.json $(NODE_DIR)/
+	@if command -v npm >/dev/null 2>&1; then cd $(NODE_DIR) && npm ci --no-audit --no-fund --silent && touch .installed; \
+	  else echo "warning: npm is missing; the three.js and glTF validator checks will be skipped"; fi
+
+test: $(VENV)/.test $(BLENDER_VENV)/.installed chromium $(NODE_DIR)/.installed
 	$(PY) -m pytest -q
 
 bench: $(VENV)/.test
@@ -47,4 +55,4 @@ bench: $(VENV)/.test
 	$(PY) bench/startup.py
 
 clean:
-	rm -rf $(VENV) $(BLENDER_VENV) out .pytest_cache .hypothesis
+	rm -rf $(VENV) $(BLENDER_VENV) $(NODE_DIR) out .pytest_cache .hypothesis

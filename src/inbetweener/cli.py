@@ -316,6 +316,33 @@ def _cmd_render(args) -> int:
     return 0
 
 
+def _cmd_import(args) -> int:
+    from .interop.gltf import SUFFIXES, import_gltf
+    from .scene import save_scene
+
+    if Path(args.file).suffix.lower() not in SUFFIXES:
+        raise InputError(f"import reads glTF files ({', '.join(SUFFIXES)})", file=args.file)
+    r = import_gltf(args.file, args.animation, args.fps)
+    for w in r.warnings:
+        print(f"inbetweener: warning: {args.file}: {w}", file=sys.stderr)
+    save_scene(r.model, args.output)
+    count = _count_objects(r.model.objects)
+    tracks = sum(len(o.tracks) for o in _walk(r.model.objects))
+    others = f" (of {len(r.clips)}: {', '.join(repr(c) for c in r.clips)})" if len(r.clips) > 1 else ""
+    print(f"imported animation {r.clip!r}{others}: {count} object(s), {tracks} track(s), into {args.output}")
+    return 0
+
+
+def _walk(objects):
+    for o in objects:
+        yield o
+        yield from _walk(o.children)
+
+
+def _count_objects(objects) -> int:
+    return sum(1 for _ in _walk(objects))
+
+
 def _cmd_join(args) -> int:
     from .outputs.segments import join_segments, read_segment
 
@@ -598,6 +625,15 @@ def build_parser() -> argparse.ArgumentParser:
     rd.add_argument("--profile", choices=PROFILES, default="crf", help="a chunked video's rate control (default crf: x264's CRF 23)")
     rd.set_defaults(func=_cmd_render)
 
+    im = sub.add_parser("import", help="a glTF animation as a scene file",
+                        description="Import one animation of a .gltf / .glb file: each animated node an object with "
+                        "translation, rotation, scale and weights tracks, the hierarchy kept.")
+    im.add_argument("file")
+    im.add_argument("-o", "--output", required=True, help="the scene file (.json or .yaml)")
+    im.add_argument("--animation", help="the animation's name or index (default: the first)")
+    im.add_argument("--fps", type=_positive, help="the scene's frame rate (default 30; glTF has none)")
+    im.set_defaults(func=_cmd_import)
+
     jn = sub.add_parser("join", help="join the segments of a chunked render into the film",
                         description="Join the segments (--segment-out) in PARTS into one video, by stream copy.")
     jn.add_argument("parts", help="the folder of segments")
@@ -662,7 +698,7 @@ _FLAGS = {"frame": "--frame", "frames": "--frames", "lines": "--lines", "points"
           "ease": "--ease", "method": "--method", "scale": "--scale", "workers": "--workers", "fit": "--fit", "n": "-n", "output": "-o", "match": "--match",
           "rotation": "--rotation", "resume": "--resume", "scheduler": "--scheduler", "chunk_frames": "--chunk-frames",
           "segment_out": "--segment-out", "profile": "--profile", "transfer": "--transfer", "format": "--format",
-          "seed": "--seed"}
+          "seed": "--seed", "animation": "--animation"}
 
 
 def _as_flags(e: InputError) -> InputError:

@@ -107,11 +107,12 @@ class SceneObject(Model):
 
     @model_validator(mode="after")
     def _known_tracks(self):
-        """A drawn object's tracks must name properties its kind has (a typo would animate nothing);
-        an object that is not drawn (no shape, no children) carries data tracks of any name."""
+        """A drawn object's tracks must name properties its kind has (a typo would animate nothing); an
+        object without a shape groups its children when one of them draws, and otherwise is data (an
+        imported glTF node, say): its tracks may have any name."""
         from .shapes import Group
 
-        properties = self.shape.properties if self.shape is not None else Group.properties if self.children else None
+        properties = self.shape.properties if self.shape is not None else Group.properties if self.draws() else None
         if properties is None:
             return self
         kind = self.shape.kind if self.shape is not None else "group"
@@ -120,6 +121,11 @@ class SceneObject(Model):
                 raise InputError(f"a {kind} has no property {str(name)[:60]!r} to animate; "
                                  f"expected one of {', '.join(sorted(set(properties)))}", f"tracks.{name}")
         return self
+
+
+    def draws(self) -> bool:
+        """Whether this object or one of its descendants has a shape."""
+        return self.shape is not None or any(c.draws() for c in self.children)
 
 
 class Scene(Model):

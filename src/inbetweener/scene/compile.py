@@ -142,7 +142,7 @@ def _object(o: m.SceneObject, path: str, parent: str | None, base: Path, scene_d
                 raise InputError(f"the path makes '{cname}'; the object also has a '{cname}' track", f"{path}.tracks.{cname}")
         tracks.update(channels)
     shape = o.shape
-    if shape is None and o.children:
+    if shape is None and o.draws():  # a data object (nothing below it draws) stays shapeless
         shape = m.shapes.Group(kind="group")
     if shape is not None:
         shape = _shape(shape, f"{path}.shape", tracks, base)

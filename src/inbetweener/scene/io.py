@@ -31,7 +31,8 @@ def parse_scene(doc: Any, file: str | None = None):
 
 
 def load_scene(source: str | Path | Mapping | Any, base: str | Path | None = None) -> Scene:
-    """Load a scene from a file path, an already-parsed mapping or a scene model; asset paths are
+    """Load a scene from a file path (a scene file, or a .gltf / .glb file: its first animation), an
+    already-parsed mapping or a scene model; asset paths are
     relative to ``base`` (default: the file's folder, or the working folder for a mapping or model)."""
     from ..model import Scene as SceneModel
 
@@ -39,6 +40,11 @@ def load_scene(source: str | Path | Mapping | Any, base: str | Path | None = Non
         model, name, base = source, None, base or "."
     elif isinstance(source, Mapping):
         model, name, base = parse_scene(dict(source)), None, base or "."
+    elif Path(source).suffix.lower() in (".gltf", ".glb"):  # a glTF file's first animation
+        from ..interop.gltf import import_gltf
+
+        name = str(source)
+        model, base = import_gltf(source).model, str(Path(name).parent)
     else:
         name = str(source)
         model, base = parse_scene(read_document(source), name), str(Path(name).parent)

@@ -1,0 +1,1 @@
+"""Other tools' formats in and out: glTF 2.0 (:mod:`.gltf`)."""
