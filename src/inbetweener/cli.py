@@ -333,6 +333,24 @@ def _cmd_import(args) -> int:
     return 0
 
 
+def _cmd_export(args) -> int:
+    from .interop.gltf_export import export_gltf
+    from .scene import load_scene
+
+    suffix = Path(args.output).suffix.lower()
+    if suffix not in (".glb", ".gltf"):
+        raise InputError(f"unsupported export {suffix or '(none)'!r}: .glb or .gltf", "output")
+    scene = load_scene(args.scene)
+    report = export_gltf(scene, args.output, args.tolerance)
+    width = max([len(f"{r.object}.{r.track}") for r in report] + [5])
+    for r in report:
+        error = "" if r.error is None else f"  worst error {r.error:.3g}"
+        keys = f"{r.keys_before} -> {r.keys_after} keys" if r.keys_after else f"{r.keys_before} keys"
+        print(f"  {f'{r.object}.{r.track}':<{width}}  {r.how:<17s} {keys}{error}")
+    print(f"wrote {args.output}")
+    return 0
+
+
 def _walk(objects):
     for o in objects:
         yield o
@@ -634,6 +652,15 @@ def build_parser() -> argparse.ArgumentParser:
     im.add_argument("--fps", type=_positive, help="the scene's frame rate (default 30; glTF has none)")
     im.set_defaults(func=_cmd_import)
 
+    ex = sub.add_parser("export", help="a scene's animation as glTF 2.0",
+                        description="Export the scene's objects as glTF nodes with their TRS animation (.glb or .gltf): "
+                        "exact where glTF can hold a track, else resampled within --tolerance; prints each track's fate.")
+    ex.add_argument("scene")
+    ex.add_argument("-o", "--output", required=True)
+    ex.add_argument("--tolerance", type=_positive, default=1e-4,
+                    help="resampling tolerance, of each track's range (rotations: radians; default 1e-4)")
+    ex.set_defaults(func=_cmd_export)
+
     jn = sub.add_parser("join", help="join the segments of a chunked render into the film",
                         description="Join the segments (--segment-out) in PARTS into one video, by stream copy.")
     jn.add_argument("parts", help="the folder of segments")
@@ -698,7 +725,7 @@ _FLAGS = {"frame": "--frame", "frames": "--frames", "lines": "--lines", "points"
           "ease": "--ease", "method": "--method", "scale": "--scale", "workers": "--workers", "fit": "--fit", "n": "-n", "output": "-o", "match": "--match",
           "rotation": "--rotation", "resume": "--resume", "scheduler": "--scheduler", "chunk_frames": "--chunk-frames",
           "segment_out": "--segment-out", "profile": "--profile", "transfer": "--transfer", "format": "--format",
-          "seed": "--seed", "animation": "--animation"}
+          "seed": "--seed", "animation": "--animation", "tolerance": "--tolerance"}
 
 
 def _as_flags(e: InputError) -> InputError:

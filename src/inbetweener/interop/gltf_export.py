@@ -1,0 +1,399 @@
+"""A scene's animation out as glTF 2.0 (``.glb`` / ``.gltf``): objects as nodes with TRS animation.
+
+Flat objects (canvas coordinates, x right, y down) are nodes under a root ``canvas`` node that
+flips y (scale 1, -1, 1), in the z = 0 plane: ``position`` -> translation (x, y, 0), ``rotation``°
+-> a rotation about z, ``scale`` -> (sx, sy, 1), and a non-zero ``anchor`` a child node
+``ID/anchor`` translated by -anchor (our placement is T·R·S·T(-anchor); glTF's is T·R·S), which
+holds the object's children.  Cards (3-D objects) are nodes at the top level: ``position`` ->
+translation, ``orientation`` -> rotation, an in-plane ``rotation`` a child node ``ID/spin``.
+Data objects (an imported glTF's nodes) keep their ``translation``, ``rotation``, ``scale`` and
+``weights``.  Other tracks (opacity, paint, outlines) have no place in plain glTF and are listed.
+
+A track is written exactly where glTF can hold it: ``STEP`` for holds, ``LINEAR`` for straight
+segments (and slerp), ``CUBICSPLINE`` for segments that are cubics in time (Hermite-form modes,
+and Bézier segments whose handles sit at a third of the interval), rotations of a linear angle as
+``LINEAR`` slerps of at most 90° each.  Anything else — easing, free Bézier handles, mixtures of
+holds and curves, splines of orientations, extrapolation past the keys — is resampled over the
+scene's duration: ``LINEAR`` keys at the frame rate, halved where the straight (or slerp) piece
+strays more than the tolerance from the track, each piece turning at most 90°.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import InputError
+
+TOLERANCE = 1e-4  # of the track's range (rotations: radians)
+MAX_TURN = math.pi / 2  # per key interval: three.js and other players slerp the short way
+_JUMP = 1e-4  # s: a hold's jump, when resampled, becomes a ramp this short before its key
+
+
+@dataclass
+class Channel:
+    """One sampler and channel of the export: node, glTF path, interpolation, times and the values
+    (for CUBICSPLINE (n, 3, D): in-tangent, value, out-tangent)."""
+
+    node: int
+    path: str
+    interpolation: str
+    times: np.ndarray
+    values: np.ndarray
+
+
+@dataclass
+class Line:
+    """What became of one track: its object and name, the node and glTF path, ``exact`` or
+    ``resampled``, keys before and after, and the worst error found (None: exact, float32 aside)."""
+
+    object: str
+    track: str
+    target: str
+    how: str
+    keys_before: int
+    keys_after: int
+    error: float | None
+
+
+# --------------------------------------------------------------------------- value tracks
+
+
+def _exact_value(tr, m: np.ndarray, offset: np.ndarray):
+    """``(interpolation, times, values)`` writing the value track ``tr`` mapped by v -> m v + offset
+    exactly, or None where glTF cannot hold it."""
+    from ..track import Track
+
+    if not isinstance(tr, Track):  # a path's motion, a morph: sampled
+        return None
+    t, n = tr.times, len(tr.times)
+    if tr.discrete or tr._ease_groups or any(e != "constant" for e in tr.extrapolation):
+        return None
+    vals = tr.values @ m.T + offset
+    if n == 1:
+        return "STEP", t, vals
+    modes = set(tr.modes[:-1])
+    if modes == {"step"}:
+        return "STEP", t, vals
+    if modes == {"linear"}:
+        return "LINEAR", t, vals
+    if "step" in modes:
+        return None
+    h = np.diff(t)[:, None]
+    c = tr.coeffs  # power coefficients in u per segment, (4, n-1, D)
+    out_t = c[1] / h
+    in_t = (c[1] + 2 * c[2] + 3 * c[3]) / h
+    if tr._bezier_sel.any():
+        lx, ly, rx, ry = tr.handles
+        sel = tr._bezier_sel
+        thirds = np.abs(rx[:-1][sel] - (t[:-1, None][sel] + h[sel] / 3)) + np.abs(lx[1:][sel] - (t[1:, None][sel] - h[sel] / 3))
+        if np.any(thirds > 1e-9 * h[sel]):
+            return None  # x(u) is not linear: y(t) is no cubic
+        out_t[sel] = (3 * (ry[:-1] - tr.values[:-1]) / h)[sel]
+        in_t[sel] = (3 * (tr.values[1:] - ly[1:]) / h)[sel]
+    tangents_in = np.vstack([np.zeros((1, vals.shape[1] if vals.ndim > 1 else 1)), in_t @ m.T])
+    tangents_out = np.vstack([out_t @ m.T, np.zeros((1, tangents_in.shape[1]))])
+    return "CUBICSPLINE", t, np.stack([tangents_in, vals, tangents_out], axis=1)
+
+
+def _frame_knots(t0: float, t1: float, fps: float, keys: np.ndarray) -> np.ndarray:
+    k = np.arange(0, int(math.floor((t1 - t0) * fps + 1e-9)) + 1) / fps + t0
+    return np.unique(np.concatenate([k, [t1], keys[(keys > t0) & (keys < t1)]]))
+
+
+def resample(f, t0: float, t1: float, fps: float, tol: float, keys: np.ndarray, rotation: bool = False):
+    """``(times, values, worst error)`` of straight (or slerp) pieces following ``f`` on [t0, t1]
+    within ``tol``: frame times and keys, halved where a piece strays, holds' jumps kept."""
+    from ..rotation import quaternion as qt
+
+    knots = _frame_knots(t0, t1, fps, keys)
+    if rotation:
+        def err(a, b):
+            return 2 * np.arccos(np.clip(np.abs(np.sum(a * b, axis=-1)), 0, 1))
+
+        def between(a, b, u):
+            from ..rotation.interpolate import slerp
+
+            return slerp(a, b, u)
+    else:
+        def err(a, b):
+            return np.abs(a - b).max(axis=-1)
+
+        def between(a, b, u):
+            return a + (b - a) * u[:, None]
+
+    # a jump (a hold's end): the left limit as a key just before
+    inner = keys[(keys > t0) & (keys <= t1)]
+    if inner.size:
+        left = f(inner - _JUMP)
+        jumps = inner[err(left, f(inner)) > tol]
+        knots = np.unique(np.concatenate([knots, jumps - _JUMP]))
+    worst = 0.0
+    for _ in range(30):
+        v = f(knots)
+        a, b = v[:-1], v[1:]
+        bad = np.zeros(len(knots) - 1, bool)
+        worst = 0.0
+        for u in (0.25, 0.5, 0.75):
+            mid = knots[:-1] + u * np.diff(knots)
+            e = err(f(mid), between(a, b, np.full(len(mid), u)))
+            bad |= e > tol
+            worst = max(worst, float(e.max(initial=0.0)))
+        if rotation:
+            bad |= err(a, b) > MAX_TURN
+        bad &= np.diff(knots) > 4e-6  # float32 times: no finer
+        if not bad.any():
+            break
+        knots = np.unique(np.concatenate([knots, knots[:-1][bad] + np.diff(knots)[bad] / 2]))
+    values = f(knots)
+    if rotation:  # one hemisphere, key to key, so that players take the short way as we do
+        values = qt.canonicalize(values)
+    return knots, values, worst
+
+
+def _dimension(tr) -> int:
+    shape = tr.value_shape
+    return int(np.prod(shape)) if shape else 1
+
+
+def _value_channel(tr, m, offset, duration, fps, tol):
+    """(interpolation, times, values, exact?, worst error) of a value track, mapped."""
+    exact = _exact_value(tr, m, offset)
+    if exact is not None:
+        return (*exact, True, None)
+    def f(t):
+        return np.asarray(tr(t), dtype=float).reshape(len(t), -1) @ m.T + offset
+
+    frames = f(_frame_knots(0.0, duration, fps, np.asarray(tr.times)))
+    tol_abs = tol * max(float(np.ptp(frames, axis=0).max()), 1e-12)  # of the track's range over the film
+
+    times, values, worst = resample(f, 0.0, duration, fps, tol_abs, tr.times)
+    return "LINEAR", times, values, False, worst
+
+
+def _angle_channel(tr, duration, fps, tol):
+    """A rotation° track about z as quaternions (x, y, z, w): a linear angle exactly, as slerps of at most 90°."""
+    def quat(deg):
+        half = np.radians(np.asarray(deg, dtype=float).reshape(-1)) / 2
+        return np.stack([np.cos(half), np.zeros_like(half), np.zeros_like(half), np.sin(half)], axis=-1)
+
+    modes = set(tr.modes[:-1]) if len(tr.times) > 1 else {"step"}
+    plain = not tr._ease_groups and all(e == "constant" for e in tr.extrapolation)
+    if plain and modes <= {"step", "linear"} and len(modes) == 1:
+        t, a = tr.times, tr.values[:, 0]
+        if modes == {"step"}:
+            return "STEP", t, _wxyz_to_xyzw(quat(a)), True, None
+        # split each segment so that no piece turns more than 90°
+        pieces = np.maximum(1, np.ceil(np.abs(np.diff(a)) / 90.0 - 1e-12)).astype(int) if len(t) > 1 else []
+        times = [t[0]]
+        for k, p in enumerate(pieces):
+            times.extend(t[k] + (t[k + 1] - t[k]) * np.arange(1, p + 1) / p)
+        times = np.asarray(times)
+        return "LINEAR", times, _wxyz_to_xyzw(quat(tr(times))), True, None
+    times, values, worst = resample(lambda s: quat(tr(s)), 0.0, duration, fps, tol, tr.times, rotation=True)
+    return "LINEAR", times, _wxyz_to_xyzw(values), False, worst
+
+
+def _orientation_channel(tr, duration, fps, tol):
+    """An orientation track as glTF rotations (x, y, z, w)."""
+    from ..rotation.track import OrientationTrack
+
+    if not isinstance(tr, OrientationTrack):  # a heading along a path: sampled
+        times, values, worst = resample(tr, 0.0, duration, fps, tol, np.asarray(tr.times), rotation=True)
+        return "LINEAR", times, _wxyz_to_xyzw(values), False, worst
+    plain = not tr._easing and all(e == "constant" for e in tr.extrapolation) and tr._spins is None
+    if plain and len(tr.times) == 1:
+        return "STEP", tr.times, _wxyz_to_xyzw(tr.keys), True, None
+    if plain and tr.interpolation == "step":
+        return "STEP", tr.times, _wxyz_to_xyzw(tr.keys), True, None
+    if plain and tr.interpolation == "cubic":
+        a, b = tr.tangents
+        v = np.stack([a, tr.raw, b], axis=1)
+        return "CUBICSPLINE", tr.times, v[..., [1, 2, 3, 0]], True, None
+    if plain and tr.interpolation == "slerp":
+        from ..rotation import quaternion as qt
+
+        q = tr.keys  # canonical: each segment the short way, as glTF's LINEAR
+        turns = 2 * np.arccos(np.clip(np.abs(np.sum(q[1:] * q[:-1], axis=1)), 0, 1))
+        pieces = np.maximum(1, np.ceil(turns / MAX_TURN - 1e-12)).astype(int)
+        times = [tr.times[0]]
+        for k, p in enumerate(pieces):
+            times.extend(tr.times[k] + (tr.times[k + 1] - tr.times[k]) * np.arange(1, p + 1) / p)
+        times = np.asarray(times)
+        return "LINEAR", times, _wxyz_to_xyzw(qt.canonicalize(tr(times))), True, None
+    times, values, worst = resample(tr, 0.0, duration, fps, tol, tr.times, rotation=True)
+    return "LINEAR", times, _wxyz_to_xyzw(values), False, worst
+
+
+def _wxyz_to_xyzw(q):
+    return np.asarray(q)[..., [1, 2, 3, 0]]
+
+
+# --------------------------------------------------------------------------- the scene
+
+
+def _is_card(obj) -> bool:
+    from ..scene.compile import is_card
+
+    return obj.shape is not None and is_card(obj)
+
+
+def plan(scene, tolerance: float = TOLERANCE) -> tuple[list[dict], list[Channel], list[Line]]:
+    """The glTF nodes (as dicts), animation channels and report of ``scene``."""
+    if not tolerance > 0:
+        raise InputError(f"the tolerance must be positive, got {tolerance!r}", "tolerance")
+    nodes: list[dict] = []
+    channels: list[Channel] = []
+    report: list[Line] = []
+    duration, fps = scene.duration, scene.fps
+    flat_root = None
+    attach: dict = {}  # object id -> the node its children hang from
+
+    def add(node: dict, parent: int | None) -> int:
+        nodes.append({**node, "children": []})
+        k = len(nodes) - 1
+        if parent is not None:
+            nodes[parent]["children"].append(k)
+        return k
+
+    def animate(obj, tname, node, path, result, keys_before):
+        interp, times, values, exact, worst = result
+        channels.append(Channel(node, path, interp, np.asarray(times, float), np.asarray(values, float)))
+        report.append(Line(obj.id, tname, f"{nodes[node]['name']}.{path}", f"exact {interp}" if exact else "resampled",
+                           keys_before, len(times), worst))
+
+    for obj in scene.objects:
+        tracks = obj.tracks
+        if obj.shape is None:  # a data object: glTF's own properties
+            node = add({"name": obj.id}, attach.get(obj.parent))
+            attach[obj.id] = node
+            for tname, tr in tracks.items():
+                if tname in ("translation", "scale") and tr.kind == "value" and _dimension(tr) == 3:
+                    d = 3
+                    animate(obj, tname, node, tname, _value_channel(tr, np.eye(d), np.zeros(d), duration, fps, tolerance),
+                            len(tr.times))
+                elif tname == "rotation" and tr.kind == "orientation":
+                    animate(obj, tname, node, "rotation", _orientation_channel(tr, duration, fps, tolerance), len(tr.times))
+                else:  # weights need the mesh, which the export does not write
+                    report.append(Line(obj.id, tname, "-", "not in glTF", len(tr.times), 0, None))
+            continue
+        card = _is_card(obj)
+        parent = attach.get(obj.parent)
+        if parent is None and not card:
+            if flat_root is None:
+                flat_root = add({"name": "canvas", "scale": [1.0, -1.0, 1.0]}, None)
+            parent = flat_root
+        shape = obj.shape
+        node = add({"name": obj.id}, parent)
+        static = {}
+        for tname in ("position", "rotation", "scale", "anchor", "orientation"):
+            if tname in tracks:
+                continue
+            value = getattr(shape, tname, None)
+            if value is not None:
+                static[tname] = value
+        if "position" in static:
+            p = np.asarray(static["position"], float).reshape(-1)
+            nodes[node]["translation"] = [float(p[0]), float(p[1]), float(p[2]) if p.size > 2 else 0.0]
+        if not card and "scale" in static:
+            s = np.broadcast_to(np.asarray(static["scale"], float), (2,))
+            nodes[node]["scale"] = [float(s[0]), float(s[1]), 1.0]
+        if card and static.get("orientation") is not None:  # (w, x, y, z)
+            q = np.asarray(static["orientation"], float)
+            nodes[node]["rotation"] = [float(x) for x in _wxyz_to_xyzw(q / np.linalg.norm(q))]
+        spin = node
+        if card and ("rotation" in tracks or float(static.get("rotation", 0.0) or 0.0) != 0.0):
+            spin = add({"name": f"{obj.id}/spin"}, node)
+        if "rotation" not in tracks and float(static.get("rotation", 0.0) or 0.0) != 0.0:
+            half = math.radians(float(static["rotation"])) / 2
+            nodes[spin]["rotation"] = [0.0, 0.0, math.sin(half), math.cos(half)]
+        anchor_static = np.asarray(static.get("anchor", (0.0, 0.0)), float).reshape(-1)
+        inner = spin
+        if "anchor" in tracks or np.any(anchor_static != 0):
+            inner = add({"name": f"{obj.id}/anchor"}, spin)
+            if "anchor" not in tracks:
+                nodes[inner]["translation"] = [float(-anchor_static[0]), float(-anchor_static[1]), 0.0]
+        attach[obj.id] = inner
+        for tname, tr in tracks.items():
+            if tname == "position":
+                d = _dimension(tr)
+                m = np.eye(3, d)
+                animate(obj, tname, node, "translation", _value_channel(tr, m, np.zeros(3), duration, fps, tolerance),
+                        len(tr.times))
+            elif tname == "scale" and not card:
+                d = _dimension(tr)
+                m = np.array([[1.0], [1.0], [0.0]]) if d == 1 else np.eye(3, 2)
+                animate(obj, tname, node, "scale", _value_channel(tr, m, np.array([0.0, 0.0, 1.0]), duration, fps,
+                                                                  tolerance), len(tr.times))
+            elif tname == "rotation":
+                animate(obj, tname, spin, "rotation", _angle_channel(tr, duration, fps, tolerance), len(tr.times))
+            elif tname == "orientation":
+                animate(obj, tname, node, "rotation", _orientation_channel(tr, duration, fps, tolerance), len(tr.times))
+            elif tname == "anchor":
+                m = -np.eye(3, _dimension(tr))
+                animate(obj, tname, inner, "translation", _value_channel(tr, m, np.zeros(3), duration, fps, tolerance),
+                        len(tr.times))
+            else:
+                report.append(Line(obj.id, tname, "-", "not in glTF", len(getattr(tr, "times", [])), 0, None))
+    return nodes, channels, report
+
+
+def export_gltf(scene, output, tolerance: float = TOLERANCE) -> list[Line]:
+    """Write ``scene``'s animation to ``output`` (``.glb`` or ``.gltf``, atomically); returns the report."""
+    from pathlib import Path
+
+    import pygltflib as g
+
+    from ..fileio import write_atomic
+
+    out = Path(output)
+    if out.suffix.lower() not in (".glb", ".gltf"):
+        raise InputError(f"a glTF export is .glb or .gltf, not {out.suffix or 'a folder'!r}", "output")
+    nodes, channels, report = plan(scene, tolerance)
+    if not nodes:
+        raise InputError("the scene has no objects to export", "objects")
+    doc = g.GLTF2(asset=g.Asset(version="2.0", generator="inbetweener"), scene=0)
+    blob = bytearray()
+
+    def accessor(values: np.ndarray, minmax: bool = False) -> int:
+        values = np.asarray(values, dtype="<f4").reshape(len(values), -1)
+        while len(blob) % 4:
+            blob.append(0)
+        data = values.tobytes()
+        doc.bufferViews.append(g.BufferView(buffer=0, byteOffset=len(blob), byteLength=len(data)))
+        blob.extend(data)
+        acc = g.Accessor(bufferView=len(doc.bufferViews) - 1, componentType=5126, count=len(values),
+                         type={1: "SCALAR", 2: "VEC2", 3: "VEC3", 4: "VEC4"}[values.shape[1]])
+        if minmax:
+            acc.min, acc.max = [float(x) for x in values.min(axis=0)], [float(x) for x in values.max(axis=0)]
+        doc.accessors.append(acc)
+        return len(doc.accessors) - 1
+
+    for n in nodes:
+        doc.nodes.append(g.Node(name=n["name"], children=n["children"] or [], translation=n.get("translation"),
+                                rotation=n.get("rotation"), scale=n.get("scale")))
+    children = {c for n in nodes for c in n["children"]}
+    doc.scenes = [g.Scene(nodes=[k for k in range(len(nodes)) if k not in children])]
+    if channels:
+        anim = g.Animation(name=scene.model.name if scene.model is not None and scene.model.name else "scene",
+                           samplers=[], channels=[])
+        for ch in channels:
+            values = ch.values.reshape(-1, ch.values.shape[-1]) if ch.values.ndim == 3 else ch.values
+            if ch.path == "weights":
+                values = values.reshape(-1, 1)
+            anim.samplers.append(g.AnimationSampler(input=accessor(ch.times[:, None], minmax=True), output=accessor(values),
+                                                    interpolation=ch.interpolation))
+            anim.channels.append(g.AnimationChannel(sampler=len(anim.samplers) - 1,
+                                                    target=g.AnimationChannelTarget(node=ch.node, path=ch.path)))
+        doc.animations = [anim]
+    doc.buffers = [g.Buffer(byteLength=len(blob))]
+    doc.set_binary_blob(bytes(blob))
+    if out.suffix.lower() == ".glb":
+        data = b"".join(doc.save_to_bytes())
+    else:
+        doc.convert_buffers(g.BufferFormat.DATAURI)
+        data = doc.to_json()
+    write_atomic(out, data)
+    return report
