@@ -5,6 +5,7 @@ their JSON path."""
 from __future__ import annotations
 
 import json
+import os
 import shutil
 import subprocess
 from pathlib import Path
@@ -146,3 +147,53 @@ def test_rotations_that_are_not_unit_length_are_normalized_and_said_so(tmp_path,
         b2.animation("a", [(0, "rotation", "LINEAR", [0, 1], np.zeros((2, 4)), np.float32)])
         b2.save(tmp_path / "z.glb")
         import_gltf(tmp_path / "z.glb")
+
+
+def _mutations():
+    from hypothesis import strategies as st
+
+    junk = st.one_of(st.none(), st.integers(-3, 10**6), st.floats(allow_nan=True), st.text(max_size=5),
+                     st.lists(st.integers(-2, 50), max_size=4), st.dictionaries(st.text(max_size=3), st.integers(), max_size=2))
+    return st.lists(st.tuples(st.integers(0, 10**6), junk), min_size=1, max_size=4)
+
+
+def _leaves(node, path=()):
+    """Every (path, value) inside a JSON document."""
+    if isinstance(node, dict):
+        for k, v in node.items():
+            yield from _leaves(v, path + (k,))
+    elif isinstance(node, list):
+        for i, v in enumerate(node):
+            yield from _leaves(v, path + (i,))
+    yield path, node
+
+
+def test_the_gltf_reader_never_crashes_on_mutated_files(tmp_path):
+    """Random edits anywhere in a .gltf document: a located error or a scene, never a traceback."""
+    from hypothesis import HealthCheck, given, settings
+
+    sample_file(tmp_path / "s.gltf")
+    original = json.loads((tmp_path / "s.gltf").read_text())
+    spots = [p for p, _ in _leaves(original) if p and not (p[0] == "buffers" and p[-1] == "uri")]
+
+    @settings(max_examples=int(os.environ.get("FUZZ_EXAMPLES", 150)), deadline=None, suppress_health_check=list(HealthCheck))
+    @given(_mutations())
+    def check(edits):
+        doc = json.loads(json.dumps(original))
+        for where, value in edits:
+            path = spots[where % len(spots)]
+            node = doc
+            try:
+                for k in path[:-1]:
+                    node = node[k]
+                node[path[-1]] = value
+            except (KeyError, IndexError, TypeError):
+                continue
+        f = tmp_path / "m.gltf"
+        f.write_text(json.dumps(doc))
+        try:
+            load_scene(f)
+        except InputError as e:
+            assert "m.gltf" in str(e) and "\n" not in str(e)
+
+    check()

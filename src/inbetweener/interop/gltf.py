@@ -62,6 +62,24 @@ def read(path: str | Path):
     return doc
 
 
+def _whole(v, where: str, what: str = "a whole number >= 0") -> int:
+    if isinstance(v, bool) or not isinstance(v, int) or v < 0:
+        raise InputError(f"expected {what}, got {v!r}"[:200], where)
+    return v
+
+
+def _element(items, index, kind, where: str, what: str, container: str | None = None):
+    """``items[index]``, which must exist and be a ``kind`` (pygltflib leaves wrong JSON types as they
+    are); ``where``: the reference's path, ``container``: the list's (default ``what`` + s)."""
+    items = items if isinstance(items, list) else []
+    if isinstance(index, bool) or not isinstance(index, int) or not 0 <= index < len(items):
+        raise InputError(f"{what} {index!r} does not exist ({len(items)} {what}s)"[:200], where)
+    item = items[index]
+    if not isinstance(item, kind):
+        raise InputError(f"expected an object, got {item!r}"[:200], f"{container or what + 's'}[{index}]")
+    return item
+
+
 class _Buffers:
     """The bytes of a document's buffers: the GLB's binary chunk, data URIs, or files beside it."""
 
@@ -69,12 +87,14 @@ class _Buffers:
         self.doc, self.path, self.cache = doc, path, {}
 
     def buffer(self, index: int, where: str) -> bytes:
-        if index in self.cache:
+        import pygltflib
+
+        if isinstance(index, int) and index in self.cache:
             return self.cache[index]
-        buffers = self.doc.buffers or []
-        if not 0 <= index < len(buffers):
-            raise InputError(f"buffer {index} does not exist ({len(buffers)} buffers)", where)
-        b, bwhere = buffers[index], f"buffers[{index}]"
+        b = _element(self.doc.buffers, index, pygltflib.Buffer, where, "buffer")
+        bwhere = f"buffers[{index}]"
+        if b.uri is not None and not isinstance(b.uri, str):
+            raise InputError(f"expected a URI string, got {b.uri!r}"[:200], f"{bwhere}.uri")
         if b.uri is None:
             data = self.doc.binary_blob() if index == 0 else None
             if data is None:
@@ -91,45 +111,46 @@ class _Buffers:
                 data = (self.path.parent / unquote(b.uri)).read_bytes()
             except OSError as e:
                 raise InputError(f"cannot read {b.uri!r}: {e.strerror or e}", f"{bwhere}.uri") from None
-        if b.byteLength is None or len(data) < b.byteLength:
+        if len(data) < _whole(b.byteLength, f"{bwhere}.byteLength"):
             raise InputError(f"holds {len(data)} bytes, not the byteLength {b.byteLength}", bwhere)
         self.cache[index] = data
         return data
 
     def accessor(self, index, where: str) -> np.ndarray:
         """Accessor ``index`` as float64, (count, width); normalized integers mapped to [-1, 1] / [0, 1]."""
-        accessors = self.doc.accessors or []
-        if not isinstance(index, int) or not 0 <= index < len(accessors):
-            raise InputError(f"accessor {index} does not exist ({len(accessors)} accessors)", where)
-        a, awhere = accessors[index], f"accessors[{index}]"
+        import pygltflib
+
+        a = _element(self.doc.accessors, index, pygltflib.Accessor, where, "accessor")
+        awhere = f"accessors[{index}]"
         if a.componentType not in _COMPONENTS or a.type not in _WIDTHS:
-            raise InputError(f"unsupported componentType {a.componentType} / type {a.type!r}", awhere)
+            raise InputError(f"unsupported componentType {a.componentType!r} / type {a.type!r}"[:200], awhere)
         if a.sparse is not None:
             raise InputError("sparse accessors are not supported in animations", f"{awhere}.sparse")
         if a.bufferView is None:
             raise InputError("an animation accessor needs a bufferView", awhere)
         dtype, scale = _COMPONENTS[a.componentType]
-        width, count = _WIDTHS[a.type], int(a.count or 0)
-        views = self.doc.bufferViews or []
-        if not 0 <= a.bufferView < len(views):
-            raise InputError(f"bufferView {a.bufferView} does not exist", f"{awhere}.bufferView")
-        view = views[a.bufferView]
-        data = self.buffer(view.buffer, f"bufferViews[{a.bufferView}].buffer")
-        start = int(view.byteOffset or 0)
-        if start + int(view.byteLength or 0) > len(data):
-            raise InputError(f"runs past the end of buffer {view.buffer} ({len(data)} bytes)", f"bufferViews[{a.bufferView}]")
+        width, count = _WIDTHS[a.type], _whole(a.count, f"{awhere}.count")
+        view = _element(self.doc.bufferViews, a.bufferView, pygltflib.BufferView, f"{awhere}.bufferView", "bufferView")
+        vwhere = f"bufferViews[{a.bufferView}]"
+        data = self.buffer(view.buffer, f"{vwhere}.buffer")
+        start = _whole(view.byteOffset or 0, f"{vwhere}.byteOffset")
+        length = _whole(view.byteLength, f"{vwhere}.byteLength")
+        if start + length > len(data):
+            raise InputError(f"runs past the end of buffer {view.buffer} ({len(data)} bytes)", vwhere)
         item = np.dtype(dtype).itemsize * width
-        stride = int(view.byteStride or item)
-        offset = int(a.byteOffset or 0)
+        stride = _whole(view.byteStride or item, f"{vwhere}.byteStride")
+        if stride < item:
+            raise InputError(f"byteStride {stride} is less than an element's {item} bytes", f"{vwhere}.byteStride")
+        offset = _whole(a.byteOffset or 0, f"{awhere}.byteOffset")
         need = offset + (stride * (count - 1) + item if count else 0)
-        if need > int(view.byteLength or 0):
+        if need > length:
             raise InputError(f"{count} elements at byteOffset {offset} need {need} bytes; its bufferView has "
                              f"{view.byteLength}", awhere)
-        raw = np.frombuffer(data, np.uint8, count=int(view.byteLength), offset=start)
+        raw = np.frombuffer(data, np.uint8, count=length, offset=start)
         rows = np.lib.stride_tricks.as_strided(raw[offset:], (count, item), (stride, 1)) if count else np.zeros((0, item), np.uint8)
         values = np.ascontiguousarray(rows).view(np.dtype(dtype).newbyteorder("<")).reshape(count, width).astype(float)
         if scale is not None:
-            if not a.normalized:
+            if a.normalized is not True:
                 raise InputError("integer components in an animation must be normalized", f"{awhere}.normalized")
             values = np.maximum(values / scale, -1.0)
         if not np.all(np.isfinite(values)):
@@ -138,7 +159,13 @@ class _Buffers:
 
 
 def clip_names(doc) -> list[str]:
-    return [a.name or f"animation{k}" for k, a in enumerate(doc.animations or [])]
+    import pygltflib
+
+    anims = doc.animations if isinstance(doc.animations, list) else []
+    for k, a in enumerate(anims):
+        if not isinstance(a, pygltflib.Animation):
+            raise InputError(f"expected an object, got {a!r}"[:200], f"animations[{k}]")
+    return [a.name if isinstance(a.name, str) and a.name else f"animation{k}" for k, a in enumerate(anims)]
 
 
 def import_gltf(path: str | Path, animation: str | int | None = None, fps: float | None = None) -> Imported:
@@ -157,7 +184,7 @@ def import_gltf(path: str | Path, animation: str | int | None = None, fps: float
         tracks, end = _tracks(doc, _Buffers(doc, path), k, warnings)
     except InputError as e:
         raise e.at(file=str(path)) from None
-    nodes = doc.nodes or []
+    nodes = _nodes(doc)
     names = _node_ids(nodes)
     parents = {c: p for p, n in enumerate(nodes) for c in (n.children or [])}
     keep = set()
@@ -194,12 +221,41 @@ def _pick(clips: list[str], animation) -> int:
                      "animation")
 
 
+def _nodes(doc) -> list:
+    """The document's nodes, checked: objects whose children are indices of other nodes, a tree."""
+    import pygltflib
+
+    nodes = doc.nodes if isinstance(doc.nodes, list) else []
+    parent: dict = {}
+    for i, n in enumerate(nodes):
+        if not isinstance(n, pygltflib.Node):
+            raise InputError(f"expected an object, got {n!r}"[:200], f"nodes[{i}]")
+        kids = n.children or []
+        if not isinstance(kids, list):
+            raise InputError(f"expected a list of node indices, got {kids!r}"[:200], f"nodes[{i}].children")
+        for j, c in enumerate(kids):
+            if isinstance(c, bool) or not isinstance(c, int) or not 0 <= c < len(nodes) or c == i:
+                raise InputError(f"node {c!r} does not exist or is the node itself"[:200], f"nodes[{i}].children[{j}]")
+            if c in parent:
+                raise InputError(f"node {c} is a child of nodes {parent[c]} and {i}: glTF's nodes form trees",
+                                 f"nodes[{i}].children[{j}]")
+            parent[c] = i
+    for c in parent:  # no cycles: every chain of parents ends
+        seen, n = set(), c
+        while n in parent:
+            if n in seen:
+                raise InputError("the nodes' children form a cycle", f"nodes[{n}].children")
+            seen.add(n)
+            n = parent[n]
+    return nodes
+
+
 def _node_ids(nodes) -> list[str]:
     """Object ids: node names, made unique (``name``, ``name.1``), ``node<index>`` where unnamed."""
     seen: dict = {}
     out = []
     for i, n in enumerate(nodes):
-        base = n.name or f"node{i}"
+        base = n.name if isinstance(n.name, str) and n.name else f"node{i}"
         name = base if base not in seen else f"{base}.{seen[base]}"
         seen[base] = seen.get(base, 0) + 1
         out.append(name)
@@ -208,31 +264,33 @@ def _node_ids(nodes) -> list[str]:
 
 def _tracks(doc, buffers: _Buffers, k: int, warnings: list[str]) -> tuple[dict, float]:
     """The tracks of animation ``k`` by node index, and the clip's last key time."""
+    import pygltflib
+
     anim = doc.animations[k]
     where = f"animations[{k}]"
-    samplers = anim.samplers or []
     out: dict = {}
     end = 0.0
-    nodes = doc.nodes or []
-    for c, channel in enumerate(anim.channels or []):
+    nodes = _nodes(doc)
+    channels = anim.channels if isinstance(anim.channels, list) else []
+    for c, channel in enumerate(channels):
         cwhere = f"{where}.channels[{c}]"
+        channel = _element(channels, c, pygltflib.AnimationChannel, cwhere, "channel", f"{where}.channels")
         target = channel.target
-        if target is None or target.path not in PATHS:
-            if target is not None and target.path == "pointer":
+        if not isinstance(target, pygltflib.AnimationChannelTarget) or target.path not in PATHS:
+            if isinstance(target, pygltflib.AnimationChannelTarget) and target.path == "pointer":
                 continue  # KHR_animation_pointer targets: not node properties
-            raise InputError(f"unknown target path {getattr(target, 'path', None)!r}; expected one of {', '.join(PATHS)}",
+            raise InputError(f"unknown target path {getattr(target, 'path', None)!r}; expected one of {', '.join(PATHS)}"[:240],
                              f"{cwhere}.target.path")
         if target.node is None:
             continue  # the spec allows channels without a node (targeting extensions): nothing to animate
-        if not 0 <= target.node < len(nodes):
-            raise InputError(f"node {target.node} does not exist ({len(nodes)} nodes)", f"{cwhere}.target.node")
-        if not isinstance(channel.sampler, int) or not 0 <= channel.sampler < len(samplers):
-            raise InputError(f"sampler {channel.sampler} does not exist ({len(samplers)} samplers)", f"{cwhere}.sampler")
-        s = samplers[channel.sampler]
+        if isinstance(target.node, bool) or not isinstance(target.node, int) or not 0 <= target.node < len(nodes):
+            raise InputError(f"node {target.node!r} does not exist ({len(nodes)} nodes)"[:200], f"{cwhere}.target.node")
+        s = _element(anim.samplers, channel.sampler, pygltflib.AnimationSampler, f"{cwhere}.sampler", "sampler",
+                     f"{where}.samplers")
         swhere = f"{where}.samplers[{channel.sampler}]"
         interp = s.interpolation or "LINEAR"
-        if interp not in MODES:
-            raise InputError(f"unknown interpolation {interp!r}; expected STEP, LINEAR or CUBICSPLINE", f"{swhere}.interpolation")
+        if not isinstance(interp, str) or interp not in MODES:
+            raise InputError(f"unknown interpolation {interp!r}; expected STEP, LINEAR or CUBICSPLINE"[:200], f"{swhere}.interpolation")
         times = buffers.accessor(s.input, f"{swhere}.input")[:, 0]
         values = buffers.accessor(s.output, f"{swhere}.output")
         n = len(times)
