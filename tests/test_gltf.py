@@ -197,3 +197,28 @@ def test_the_gltf_reader_never_crashes_on_mutated_files(tmp_path):
             assert "m.gltf" in str(e) and "\n" not in str(e)
 
     check()
+
+
+def test_a_blender_sampled_gltf_simplifies_to_a_handful_of_keys(tmp_path, capsys):
+    from conftest import _blender_python
+    from inbetweener.scene.simplify import simplify
+
+    py = _blender_python()
+    if not py.exists():
+        pytest.skip("Blender (bpy) is not installed; `make test` installs it")
+    done = subprocess.run([str(py), str(ROOT / "tests" / "oracles" / "blender_gltf_export.py"), str(tmp_path / "b.glb")],
+                          capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr[-2000:]
+    dense = load_scene(tmp_path / "b.glb")
+    assert {k: len(v.times) for k, v in dense.objects[0].tracks.items()} == {"translation": 240, "rotation": 240}
+    model, report = simplify(dense, 1e-3)
+    assert all(r.keys_after <= 12 and r.error <= 1e-3 for r in report), report
+    # the simplified tracks, baked against the dense ones everywhere (frames and between)
+    light = load_scene(model)
+    t = np.linspace(dense.objects[0].tracks["translation"].times[0], dense.objects[0].tracks["translation"].times[-1], 2001)
+    a, b = bake(dense, t)["objects"]["Cube"], bake(light, t)["objects"]["Cube"]
+    assert np.linalg.norm(np.asarray(a["translation"]) - np.asarray(b["translation"]), axis=1).max() <= 1e-3
+    assert rotation_error(np.asarray(a["rotation"]), np.asarray(b["rotation"])).max() <= 1e-3
+    assert main(["simplify", str(tmp_path / "b.glb"), "-o", str(tmp_path / "light.json"), "--tolerance", "1e-3"]) == 0
+    out = capsys.readouterr().out
+    assert "Cube.translation  240 -> " in out and "480 -> " in out

@@ -351,6 +351,24 @@ def _cmd_export(args) -> int:
     return 0
 
 
+def _cmd_simplify(args) -> int:
+    from .scene import load_scene, save_scene
+    from .scene.simplify import simplify
+
+    model, report = simplify(load_scene(args.scene), args.tolerance)
+    width = max([len(f"{r.object}.{r.track}") for r in report] + [5])
+    for r in report:
+        if r.interpolation is None:
+            print(f"  {f'{r.object}.{r.track}':<{width}}  {r.keys_before} keys, kept")
+        else:
+            print(f"  {f'{r.object}.{r.track}':<{width}}  {r.keys_before} -> {r.keys_after} keys ({r.interpolation}), "
+                  f"worst error {r.error:.3g}")
+    before, after = sum(r.keys_before for r in report), sum(r.keys_after for r in report)
+    save_scene(model, args.output)
+    print(f"{before} -> {after} keys; wrote {args.output}")
+    return 0
+
+
 def _walk(objects):
     for o in objects:
         yield o
@@ -660,6 +678,15 @@ def build_parser() -> argparse.ArgumentParser:
     ex.add_argument("--tolerance", type=_positive, default=1e-4,
                     help="resampling tolerance, of each track's range (rotations: radians; default 1e-4)")
     ex.set_defaults(func=_cmd_export)
+
+    sm = sub.add_parser("simplify", help="reduce dense keys to few, within a tolerance",
+                        description="Reduce every track of a scene (or a .glb / .gltf) to the fewest keys within "
+                        "--tolerance, choosing the interpolator (Bézier included) that needs the fewest.")
+    sm.add_argument("scene")
+    sm.add_argument("-o", "--output", required=True, help="the scene file written (.json or .yaml)")
+    sm.add_argument("--tolerance", type=_positive, default=1e-3,
+                    help="the largest error, in each track's units (rotations: radians; default 1e-3)")
+    sm.set_defaults(func=_cmd_simplify)
 
     jn = sub.add_parser("join", help="join the segments of a chunked render into the film",
                         description="Join the segments (--segment-out) in PARTS into one video, by stream copy.")

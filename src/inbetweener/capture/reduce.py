@@ -14,16 +14,55 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import InputError
-from ..track import Key, Track
+from ..track import Handle, Key, Track
 
 
 def _track(times, values, interpolation: str) -> Track:
+    if interpolation == "bezier":  # values and slopes side by side, (K, 2D)
+        return _bezier_track(times, values)
     return Track([Key(float(t), v) for t, v in zip(times, values)], interpolation=interpolation)
+
+
+def _bezier_track(times, values_slopes) -> Track:
+    """Blender-style Bézier keys with free handles a third of the way to each neighbour, along the
+    key's slope: the C1 cubic through the keys with those slopes (x(u) is linear, so y(t) is cubic)."""
+    d = values_slopes.shape[1] // 2
+    v, m = values_slopes[:, :d], values_slopes[:, d:]
+    t = np.asarray(times, dtype=float)
+    keys = []
+    for k in range(len(t)):
+        left = right = None
+        if k > 0:
+            dt = -(t[k] - t[k - 1]) / 3
+            left = Handle("free", dt, (m[k] * dt).tolist() if d > 1 else float(m[k, 0] * dt))
+        if k < len(t) - 1:
+            dt = (t[k + 1] - t[k]) / 3
+            right = Handle("free", dt, (m[k] * dt).tolist() if d > 1 else float(m[k, 0] * dt))
+        keys.append(Key(float(t[k]), v[k].tolist() if d > 1 else float(v[k, 0]), left=left, right=right))
+    return Track(keys, interpolation="bezier")
+
+
+def _hermite_fit(times, values, key_times) -> tuple[np.ndarray, np.ndarray]:
+    """Key values and slopes (K, 2D) of the C1 cubic (Hermite, per segment) that fits the samples best."""
+    K = len(key_times)
+    i = np.clip(np.searchsorted(key_times, times, side="right") - 1, 0, K - 2)
+    h = key_times[i + 1] - key_times[i]
+    u = (times - key_times[i]) / h
+    basis = np.zeros((len(times), 2 * K))
+    rows = np.arange(len(times))
+    basis[rows, i] = 2 * u**3 - 3 * u**2 + 1
+    basis[rows, i + 1] = -2 * u**3 + 3 * u**2
+    basis[rows, K + i] = h * (u**3 - 2 * u**2 + u)
+    basis[rows, K + i + 1] = h * (u**3 - u**2)
+    x = np.linalg.lstsq(basis, values, rcond=None)[0]
+    return np.hstack([x[:K], x[K:]]), basis @ x
 
 
 def fit_values(times, values, key_times, interpolation: str) -> tuple[np.ndarray, np.ndarray]:
     """Key values (K, D) at ``key_times`` whose interpolation best fits the samples (least squares),
-    and that curve at the sample times (N, D)."""
+    and that curve at the sample times (N, D); for ``bezier``, values and slopes (K, 2D)."""
+    if interpolation == "bezier":
+        return _hermite_fit(np.asarray(times, float), values, np.asarray(key_times, float))
     K = len(key_times)
     basis = _track(key_times, np.eye(K), interpolation)(times)  # (N, K): the curve of each unit key
     fitted = np.linalg.lstsq(basis, values, rcond=None)[0]
@@ -61,6 +100,7 @@ def _slide(times, values, chosen, movable, interpolation, window: int = 6) -> np
 
 
 AUTO_CANDIDATES = ("natural", "monotone", "catmull-rom", "linear")  # C2, no overshoot, local, straight
+WITH_BEZIER = ("bezier",) + AUTO_CANDIDATES  # and free slopes first: the C1 cubic, as Blender Bézier keys
 
 
 def reduce_keys_auto(times, values, tolerance: float | None = 1.0, max_keys: int | None = None,
@@ -69,7 +109,9 @@ def reduce_keys_auto(times, values, tolerance: float | None = 1.0, max_keys: int
     smallest worst error) wins: (its name, track, key sample indices, key values)."""
     best = None
     for mode in candidates:
-        track, chosen, key_values = reduce_keys(times, values, mode, tolerance, max_keys)
+        # a candidate that needs more keys than the best so far cannot win: stop it there
+        budget = max_keys if best is None else min(max_keys or best[0][0], best[0][0])
+        track, chosen, key_values = reduce_keys(times, values, mode, tolerance, budget)
         v = np.asarray(values, dtype=float).reshape(len(times), -1)
         good = ~np.isnan(v).any(axis=1)
         err = float(np.linalg.norm(track(np.asarray(times)[good]).reshape(good.sum(), -1) - v[good], axis=1).max())
