@@ -338,8 +338,10 @@ def _cmd_export(args) -> int:
     from .scene import load_scene
 
     suffix = Path(args.output).suffix.lower()
+    if args.output.lower().endswith(".blend.json"):
+        return _export_blender(args)
     if suffix not in (".glb", ".gltf"):
-        raise InputError(f"unsupported export {suffix or '(none)'!r}: .glb or .gltf", "output")
+        raise InputError(f"unsupported export {suffix or '(none)'!r}: .glb, .gltf or .blend.json", "output")
     scene = load_scene(args.scene)
     report = export_gltf(scene, args.output, args.tolerance)
     width = max([len(f"{r.object}.{r.track}") for r in report] + [5])
@@ -366,6 +368,24 @@ def _cmd_simplify(args) -> int:
     before, after = sum(r.keys_before for r in report), sum(r.keys_after for r in report)
     save_scene(model, args.output)
     print(f"{before} -> {after} keys; wrote {args.output}")
+    return 0
+
+
+def _export_blender(args) -> int:
+    import json
+
+    from .fileio import write_atomic
+    from .interop.blender_export import export_blender
+    from .scene import load_scene
+
+    doc, report = export_blender(load_scene(args.scene), args.tolerance)
+    width = max([len(f"{o}.{t}") for o, t, *_ in report] + [5])
+    for oid, name, how, keys, worst in report:
+        error = "" if worst is None else f"  worst error {worst:.3g}"
+        print(f"  {f'{oid}.{name}':<{width}}  {how:<12s} {keys} keys{error}")
+    write_atomic(args.output, json.dumps(doc) + "\n")
+    print(f"wrote {args.output}; in Blender: blender -b --python {Path(__file__).parent / 'interop' / 'blender_load.py'} "
+          f"-- {args.output} -o scene.blend")
     return 0
 
 

@@ -533,7 +533,8 @@ def map_cyclic_time(t: np.ndarray, t0: float, t1: float, extrapolation: tuple[st
         k = np.floor((t[mask] - t0) / period)
         local = t[mask] - k * period
         if side == "after":  # the end of a lap belongs to that lap, as in Blender's Cycles modifier
-            at_end = local == t0
+            # (within rounding: a frame time in seconds, i / fps, lands a few ulps either side of the seam)
+            at_end = np.abs(local - t0) <= 8 * np.spacing(np.abs(t[mask]) + abs(period))
             local = np.where(at_end, t1, local)
             k = np.where(at_end, k - 1, k)
         if mode == "ping-pong":

@@ -26,10 +26,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InputError
+from .resample import MAX_TURN, frame_knots, resample
 
 TOLERANCE = 1e-4  # of the track's range (rotations: radians)
-MAX_TURN = math.pi / 2  # per key interval: three.js and other players slerp the short way
-_JUMP = 1e-4  # s: a hold's jump, when resampled, becomes a ramp this short before its key
 
 
 @dataclass
@@ -98,61 +97,6 @@ def _exact_value(tr, m: np.ndarray, offset: np.ndarray):
     return "CUBICSPLINE", t, np.stack([tangents_in, vals, tangents_out], axis=1)
 
 
-def _frame_knots(t0: float, t1: float, fps: float, keys: np.ndarray) -> np.ndarray:
-    k = np.arange(0, int(math.floor((t1 - t0) * fps + 1e-9)) + 1) / fps + t0
-    return np.unique(np.concatenate([k, [t1], keys[(keys > t0) & (keys < t1)]]))
-
-
-def resample(f, t0: float, t1: float, fps: float, tol: float, keys: np.ndarray, rotation: bool = False):
-    """``(times, values, worst error)`` of straight (or slerp) pieces following ``f`` on [t0, t1]
-    within ``tol``: frame times and keys, halved where a piece strays, holds' jumps kept."""
-    from ..rotation import quaternion as qt
-
-    knots = _frame_knots(t0, t1, fps, keys)
-    if rotation:
-        def err(a, b):
-            return 2 * np.arccos(np.clip(np.abs(np.sum(a * b, axis=-1)), 0, 1))
-
-        def between(a, b, u):
-            from ..rotation.interpolate import slerp
-
-            return slerp(a, b, u)
-    else:
-        def err(a, b):
-            return np.abs(a - b).max(axis=-1)
-
-        def between(a, b, u):
-            return a + (b - a) * u[:, None]
-
-    # a jump (a hold's end): the left limit as a key just before
-    inner = keys[(keys > t0) & (keys <= t1)]
-    if inner.size:
-        left = f(inner - _JUMP)
-        jumps = inner[err(left, f(inner)) > tol]
-        knots = np.unique(np.concatenate([knots, jumps - _JUMP]))
-    worst = 0.0
-    for _ in range(30):
-        v = f(knots)
-        a, b = v[:-1], v[1:]
-        bad = np.zeros(len(knots) - 1, bool)
-        worst = 0.0
-        for u in (0.25, 0.5, 0.75):
-            mid = knots[:-1] + u * np.diff(knots)
-            e = err(f(mid), between(a, b, np.full(len(mid), u)))
-            bad |= e > tol
-            worst = max(worst, float(e.max(initial=0.0)))
-        if rotation:
-            bad |= err(a, b) > MAX_TURN
-        bad &= np.diff(knots) > 4e-6  # float32 times: no finer
-        if not bad.any():
-            break
-        knots = np.unique(np.concatenate([knots, knots[:-1][bad] + np.diff(knots)[bad] / 2]))
-    values = f(knots)
-    if rotation:  # one hemisphere, key to key, so that players take the short way as we do
-        values = qt.canonicalize(values)
-    return knots, values, worst
-
-
 def _dimension(tr) -> int:
     shape = tr.value_shape
     return int(np.prod(shape)) if shape else 1
@@ -166,7 +110,7 @@ def _value_channel(tr, m, offset, duration, fps, tol):
     def f(t):
         return np.asarray(tr(t), dtype=float).reshape(len(t), -1) @ m.T + offset
 
-    frames = f(_frame_knots(0.0, duration, fps, np.asarray(tr.times)))
+    frames = f(frame_knots(0.0, duration, fps, np.asarray(tr.times)))
     tol_abs = tol * max(float(np.ptp(frames, axis=0).max()), 1e-12)  # of the track's range over the film
 
     times, values, worst = resample(f, 0.0, duration, fps, tol_abs, tr.times)

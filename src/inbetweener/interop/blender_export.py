@@ -1,0 +1,183 @@
+"""A scene's tracks as Blender F-curves: ``export SCENE -o scene.blend.json``, which the script
+:mod:`inbetweener.interop.blender_load` (run by Blender) turns into actions of a .blend file.
+
+Each object becomes an empty with one F-curve per component of each number or vector track:
+``position`` -> ``location``, ``rotation``° -> ``rotation_euler[2]`` (radians), ``scale`` -> ``scale``,
+a dumped ``data_path[index]`` track back to its own path, any other track to a custom property
+``["name"]``; orientation tracks to ``rotation_quaternion`` (w, x, y, z).  Keys go over one to one
+wherever Blender has the segment: holds (CONSTANT), straight and Penner-eased segments (LINEAR,
+SINE, ..., with easing, back, amplitude, period), Bézier segments with their handle types and
+handles, and every segment that is a cubic in time (Hermite-form modes) as a Bézier segment with
+free handles at a third of the interval; ``constant`` / ``linear`` extrapolation and cycles (a
+Cycles modifier) as Blender has them.  Other tracks (CSS easing, eases on curves, orientation
+splines) are resampled like :mod:`.resample` does, within the tolerance.  Frames are seconds
+times the scene's fps.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+
+import numpy as np
+
+from ..errors import InputError
+from .resample import resample
+
+FORMAT = "inbetweener-blender"
+PENNER = ("sine", "quad", "cubic", "quart", "quint", "expo", "circ", "back", "elastic", "bounce")
+DIRECTIONS = {"-in": "EASE_IN", "-out": "EASE_OUT", "-in-out": "EASE_IN_OUT", "": "AUTO"}
+CYCLES = {"cycle": "REPEAT", "cycle-offset": "REPEAT_OFFSET", "ping-pong": "MIRROR"}
+SMOOTHING = {"none": "NONE", "continuous-acceleration": "CONT_ACCEL"}
+_DUMPED = re.compile(r"^(.+)\[(\d+)\]$")
+
+
+def _penner(ease):
+    """(Blender interpolation, easing) of a Penner ease name, or None."""
+    if not isinstance(ease, str):
+        return None
+    for fam in PENNER:
+        for suffix, direction in DIRECTIONS.items():
+            if ease == fam + suffix:
+                return fam.upper(), direction
+    return None
+
+
+def _targets(name: str, dim: int) -> tuple[str, list[int], float]:
+    """(data_path, array indices, scale of the values) for a track of ``dim`` components."""
+    if name == "position":
+        return "location", list(range(dim)), 1.0
+    if name == "rotation" and dim == 1:
+        return "rotation_euler", [2], math.pi / 180
+    if name == "scale":
+        return "scale", list(range(dim)), 1.0
+    m = _DUMPED.match(name)
+    if m and dim == 1:
+        return m.group(1), [int(m.group(2))], 1.0
+    return f'["{name}"]', list(range(dim)), 1.0
+
+
+def _keys_exact(tr, fps: float, k: int, scale: float) -> list[dict] | None:
+    """Component ``k`` of a value track as Blender keys, or None where Blender cannot hold it."""
+    from ..track import Track
+
+    if type(tr) is not Track or tr.discrete:  # a color track interpolates in its own space: sampled
+        return None
+    t, v = tr.times, tr.values[:, k] * scale
+    n = len(t)
+    keys = [{"co": [float(t[i] * fps), float(v[i])], "interpolation": "LINEAR", "easing": "AUTO",
+             "handle_left_type": "AUTO_CLAMPED", "handle_right_type": "AUTO_CLAMPED"} for i in range(n)]
+    if n == 1:
+        return keys
+    handles = tr.handles if "bezier" in tr.modes else None
+    converted: set = set()
+    c = tr.coeffs[:, :, k] * scale
+    for i in range(n - 1):
+        mode, key, nxt, h = tr.modes[i], tr.keys[i], tr.keys[i + 1], t[i + 1] - t[i]
+        ease = key.ease if key.ease is not None else tr.ease
+        if mode == "step" and ease is None:
+            keys[i]["interpolation"] = "CONSTANT"
+        elif mode == "linear":
+            if ease is None:
+                continue
+            penner = _penner(ease)
+            if penner is None:
+                return None
+            keys[i]["interpolation"], keys[i]["easing"] = penner
+            defaults = tr._penner_defaults
+            for name in ("back", "amplitude", "period"):
+                own = getattr(key, name)
+                value = float(own if own is not None else getattr(defaults, name))
+                keys[i][name] = value * fps if name == "period" else value  # a time: s -> frames
+        elif ease is not None:
+            return None  # an ease warping a curve's parameter: Blender has no such segment
+        elif mode == "bezier":
+            lx, ly, rx, ry = handles
+            keys[i]["interpolation"] = "BEZIER"
+            for j, side, hx, hy, handle in ((i, "right", rx, ry, key.right), (i + 1, "left", lx, ly, nxt.left)):
+                kind = (handle.type if handle is not None else "auto-clamped").upper().replace("-", "_")
+                keys[j][f"handle_{side}_type"] = kind
+                keys[j][f"handle_{side}"] = [float(hx[j, k] * fps), float(hy[j, k] * scale)]
+        else:  # a cubic in time: Bézier with free handles at thirds
+            converted.update({(i, "right"), (i + 1, "left")})
+            out_slope, in_slope = c[1, i] / h, (c[1, i] + 2 * c[2, i] + 3 * c[3, i]) / h
+            keys[i]["interpolation"] = "BEZIER"
+            keys[i]["handle_right_type"] = "FREE"
+            keys[i]["handle_right"] = [float((t[i] + h / 3) * fps), float(v[i] + out_slope * h / 3)]
+            keys[i + 1]["handle_left_type"] = "FREE"
+            keys[i + 1]["handle_left"] = [float((t[i + 1] - h / 3) * fps), float(v[i + 1] - in_slope * h / 3)]
+    last = tr.modes[-1]  # the last key's own mode steers a linear extrapolation, in Blender as here
+    ease = tr.keys[-1].ease if tr.keys[-1].ease is not None else tr.ease
+    keys[-1]["interpolation"] = ("CONSTANT" if last == "step" else
+                                 (_penner(ease) or ("LINEAR",))[0] if last == "linear" else "BEZIER")
+    for j in range(n):  # a key with a converted (free) handle: Blender would recompute an auto one beside it
+        if (j, "left") in converted or (j, "right") in converted:
+            for side, other in (("left", "right"), ("right", "left")):
+                if f"handle_{side}" not in keys[j]:  # unused by any segment: along the other one
+                    hx, hy = keys[j][f"handle_{other}"]
+                    keys[j][f"handle_{side}"] = [2 * keys[j]["co"][0] - hx, 2 * keys[j]["co"][1] - hy]
+                keys[j][f"handle_{side}_type"] = "FREE"
+    return keys
+
+
+def _extrapolation(tr) -> tuple[str, list | None] | None:
+    before, after = tr.extrapolation
+    cyc = [CYCLES.get(before, "NONE"), CYCLES.get(after, "NONE")]
+    plain = {e for e in (before, after) if e not in CYCLES}
+    if len(plain) > 1:
+        return None  # constant on one side, linear on the other: one extrapolation per F-curve in Blender
+    return (plain.pop() if plain else "constant").upper(), cyc if cyc != ["NONE", "NONE"] else None
+
+
+def export_blender(scene, tolerance: float = 1e-4) -> tuple[dict, list]:
+    """The ``.blend.json`` document of ``scene`` and a report: (object, track, how, keys)."""
+    from ..rotation.track import OrientationTrack
+
+    if not tolerance > 0:
+        raise InputError(f"the tolerance must be positive, got {tolerance!r}", "tolerance")
+    fps, duration = scene.fps, scene.duration
+    objects, report = [], []
+    for obj in scene.objects:
+        curves = []
+        for name, tr in obj.tracks.items():
+            if tr.kind == "orientation":
+                f = (lambda t, tr=tr: tr(t)) if isinstance(tr, OrientationTrack) else tr
+                times, values, worst = resample(f, 0.0, duration, fps, tolerance, np.asarray(tr.times))
+                for k in range(4):
+                    curves.append(_sampled("rotation_quaternion", k, times, values[:, k], fps))
+                report.append((obj.id, name, "resampled", len(times), worst))
+                continue
+            if tr.kind not in ("value", "color") or getattr(tr, "discrete", False):
+                report.append((obj.id, name, "not exported", 0, None))
+                continue
+            dim = int(np.prod(tr.value_shape)) if tr.value_shape else 1
+            path, indices, scale = _targets(name, dim)
+            ends = _extrapolation(tr) if hasattr(tr, "extrapolation") else None
+            exact = [_keys_exact(tr, fps, k, scale) for k in range(dim)] if ends is not None else [None]
+            if all(e is not None for e in exact):
+                for k, keys in zip(indices, exact):
+                    curves.append({"data_path": path, "array_index": k, "extrapolation": ends[0], "cycles": ends[1],
+                                   "auto_smoothing": SMOOTHING.get(tr.smoothing, "NONE"), "keys": keys})
+                report.append((obj.id, name, "exact", len(tr.times), None))
+                continue
+
+            def f(t, tr=tr):
+                return np.asarray(tr(t), dtype=float).reshape(len(t), -1) * scale
+
+            frames = f(np.arange(int(duration * fps) + 1) / fps)
+            tol = tolerance * max(float(np.ptp(frames, axis=0).max()), 1e-12)
+            times, values, worst = resample(f, 0.0, duration, fps, tol, np.asarray(tr.times))
+            for j, k in enumerate(indices):
+                curves.append(_sampled(path, k, times, values[:, j], fps))
+            report.append((obj.id, name, "resampled", len(times), worst))
+        if curves:
+            objects.append({"name": obj.id, "fcurves": curves})
+    doc = {FORMAT: 1, "fps": fps, "frame_end": int(math.ceil(duration * fps)), "objects": objects}
+    return doc, report
+
+
+def _sampled(path: str, index: int, times, values, fps: float) -> dict:
+    keys = [{"co": [float(t * fps), float(v)], "interpolation": "LINEAR", "easing": "AUTO",
+             "handle_left_type": "VECTOR", "handle_right_type": "VECTOR"} for t, v in zip(times, values)]
+    return {"data_path": path, "array_index": index, "extrapolation": "CONSTANT", "cycles": None,
+            "auto_smoothing": "NONE", "keys": keys}
