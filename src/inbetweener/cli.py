@@ -340,8 +340,10 @@ def _cmd_export(args) -> int:
     suffix = Path(args.output).suffix.lower()
     if args.output.lower().endswith(".blend.json"):
         return _export_blender(args)
+    if suffix in (".html", ".css"):
+        return _export_web(args, suffix)
     if suffix not in (".glb", ".gltf"):
-        raise InputError(f"unsupported export {suffix or '(none)'!r}: .glb, .gltf or .blend.json", "output")
+        raise InputError(f"unsupported export {suffix or '(none)'!r}: .glb, .gltf, .blend.json, .html or .css", "output")
     scene = load_scene(args.scene)
     report = export_gltf(scene, args.output, args.tolerance)
     width = max([len(f"{r.object}.{r.track}") for r in report] + [5])
@@ -371,6 +373,25 @@ def _cmd_simplify(args) -> int:
     return 0
 
 
+def _export_web(args, suffix: str) -> int:
+    from .fileio import write_atomic
+    from .interop.css import page, stylesheet
+    from .scene import load_scene
+
+    text, report = (page if suffix == ".html" else stylesheet)(load_scene(args.scene), args.tolerance)
+    _print_report(report)
+    write_atomic(args.output, text)
+    print(f"wrote {args.output}")
+    return 0
+
+
+def _print_report(report) -> None:
+    width = max([len(f"{o}.{t}") for o, t, *_ in report] + [5])
+    for oid, name, how, keys, worst in report:
+        error = "" if worst is None else f"  worst error {worst:.3g}"
+        print(f"  {f'{oid}.{name}':<{width}}  {how:<12s} {keys} keys{error}")
+
+
 def _export_blender(args) -> int:
     import json
 
@@ -379,10 +400,7 @@ def _export_blender(args) -> int:
     from .scene import load_scene
 
     doc, report = export_blender(load_scene(args.scene), args.tolerance)
-    width = max([len(f"{o}.{t}") for o, t, *_ in report] + [5])
-    for oid, name, how, keys, worst in report:
-        error = "" if worst is None else f"  worst error {worst:.3g}"
-        print(f"  {f'{oid}.{name}':<{width}}  {how:<12s} {keys} keys{error}")
+    _print_report(report)
     write_atomic(args.output, json.dumps(doc) + "\n")
     print(f"wrote {args.output}; in Blender: blender -b --python {Path(__file__).parent / 'interop' / 'blender_load.py'} "
           f"-- {args.output} -o scene.blend")

@@ -1,0 +1,259 @@
+"""A 2-D scene for the web: ``export SCENE -o page.html`` (a self-contained page that plays the scene
+with the Web Animations API on SVG elements) or ``-o anim.css`` (``@keyframes`` per object and
+property, with the SVG it animates).
+
+Our placement T(position) · R(rotation°) · S(scale) · T(-anchor) is exactly CSS's individual
+transform properties, applied in that order: ``translate``, ``rotate``, ``scale`` and ``transform:
+translate(-anchor)``; ``opacity``, ``fill`` and ``stroke`` are animated as themselves.  Each track
+becomes keyframes at its keys, the easing of each keyframe the segment leaving it: ``linear``,
+``steps(1, end)`` for holds, a CSS easing as itself, a Bézier segment (Blender handles) or a cubic in
+time (Hermite-form modes) of a number track as the ``cubic-bezier()`` it is.  Anything else — a
+vector's Bézier or spline segments (CSS eases a property as a whole), eases on curves, paths,
+colors interpolated in another space, extrapolation past the keys — is resampled: straight pieces
+within the tolerance (:mod:`.resample`), keyframes with linear easing.
+"""
+
+from __future__ import annotations
+
+import html
+import json
+
+import numpy as np
+
+from ..errors import InputError
+from .resample import frame_knots, resample
+
+PROPERTIES = {"position": "translate", "rotation": "rotate", "scale": "scale", "anchor": "transform",
+              "opacity": "opacity", "fill": "fill", "stroke": "stroke"}
+
+
+def _value_css(prop: str, v) -> str:
+    v = np.asarray(v, dtype=float).reshape(-1)
+    if prop == "translate":
+        return f"{_n(v[0])}px {_n(v[1])}px"
+    if prop == "rotate":
+        return f"{_n(v[0])}deg"
+    if prop == "scale":
+        return f"{_n(v[0])}" if v.size == 1 else f"{_n(v[0])} {_n(v[1])}"
+    if prop == "transform":
+        return f"translate({_n(-v[0])}px, {_n(-v[1])}px)"
+    if prop in ("fill", "stroke"):
+        r, g, b = (np.clip(v[:3], 0, 1) * 255).tolist()
+        a = float(v[3]) if v.size > 3 else 1.0
+        return f"rgba({_n(r)}, {_n(g)}, {_n(b)}, {_n(a)})"
+    return _n(v[0])
+
+
+def _n(x: float) -> str:
+    return f"{float(x):.9g}"
+
+
+def _easing_of_segment(tr, i: int):
+    """The CSS easing that makes segment ``i`` of a number track exactly, or None."""
+    mode = tr.modes[i]
+    key = tr.keys[i]
+    ease = key.ease if key.ease is not None else tr.ease
+    if mode == "step":
+        return "steps(1, end)" if ease is None else None
+    if mode == "linear":
+        if ease is None:
+            return "linear"
+        from ..easing import easing as parse
+
+        try:
+            parse(ease)
+        except InputError:
+            return None
+        if ease.startswith(("cubic-bezier", "steps", "ease", "linear")) or ease in ("ease", "ease-in", "ease-out", "ease-in-out"):
+            return ease  # a CSS easing, which CSS applies as we do
+        return None
+    if ease is not None or tr.value_shape != ():
+        return None
+    v0, v1 = float(tr.values[i, 0]), float(tr.values[i + 1, 0])
+    if v1 == v0:
+        return None
+    h = tr.times[i + 1] - tr.times[i]
+    if mode == "bezier":
+        lx, ly, rx, ry = (a[:, 0] for a in tr.handles)
+        x1, x2 = (rx[i] - tr.times[i]) / h, (lx[i + 1] - tr.times[i]) / h
+        y1, y2 = (ry[i] - v0) / (v1 - v0), (ly[i + 1] - v0) / (v1 - v0)
+        if not (0 <= x1 <= 1 and 0 <= x2 <= 1):
+            return None
+    else:  # a cubic in time: handles at thirds
+        c = tr.coeffs[:, i, 0]
+        x1, x2 = 1 / 3, 2 / 3
+        y1 = (c[1] / 3) / (v1 - v0)
+        y2 = 1 - ((c[1] + 2 * c[2] + 3 * c[3]) / 3) / (v1 - v0)
+    return f"cubic-bezier({_n(x1)}, {_n(y1)}, {_n(x2)}, {_n(y2)})"
+
+
+def keyframes(tr, prop: str, duration: float, fps: float, tolerance: float):
+    """(keyframes [{offset, easing, prop: value}], exact?, worst error) of a track over [0, duration]."""
+    from ..color import ColorTrack
+    from ..track import Track
+
+    t = np.asarray(tr.times, dtype=float)
+    # CSS interpolates rgba() colors in sRGB, premultiplied, as a color track in 'srgb' does
+    inner, values = (tr.track, tr._key_rgba) if isinstance(tr, ColorTrack) and tr.space == "srgb" else (tr, None)
+    plain = (type(inner) is Track and not inner.discrete and all(e == "constant" for e in inner.extrapolation)
+             and t[0] >= 0 and t[-1] <= duration)
+    values = inner.values if values is None and plain else values
+    easings = [_easing_of_segment(inner, i) for i in range(len(t) - 1)] if plain else [None]
+    if plain and all(e is not None for e in easings):
+        frames = []
+        if t[0] > 0:
+            frames.append({"offset": 0.0, "easing": "linear", prop: _value_css(prop, values[0])})
+        for i in range(len(t)):
+            frames.append({"offset": float(t[i] / duration), "easing": easings[i] if i < len(easings) else "linear",
+                           prop: _value_css(prop, values[i])})
+        if t[-1] < duration:
+            frames.append({"offset": 1.0, "easing": "linear", prop: _value_css(prop, values[-1])})
+        return frames, True, None
+
+    def f(s):
+        return np.asarray(tr(s), dtype=float).reshape(len(s), -1)
+
+    sampled = f(frame_knots(0.0, duration, fps, t))
+    span = max(float(np.ptp(sampled, axis=0).max()), 1e-12)
+    times, values, worst = resample(f, 0.0, duration, fps, tolerance * span, t)
+    frames = [{"offset": float(a / duration), "easing": "linear", prop: _value_css(prop, v)} for a, v in zip(times, values)]
+    return frames, False, worst
+
+
+def _svg_d(path) -> str:
+    """SVG path data of a skia.Path (conics as quadratics)."""
+    import skia
+
+    out, it = [], skia.Path.Iter(path, False)
+    while True:
+        verb, pts = it.next()
+        if verb == skia.Path.Verb.kDone_Verb:
+            break
+        p = [(q.x(), q.y()) for q in pts]
+        if verb == skia.Path.Verb.kMove_Verb:
+            out.append(f"M{_n(p[0][0])} {_n(p[0][1])}")
+        elif verb == skia.Path.Verb.kLine_Verb:
+            out.append(f"L{_n(p[1][0])} {_n(p[1][1])}")
+        elif verb == skia.Path.Verb.kQuad_Verb:
+            out.append(f"Q{_n(p[1][0])} {_n(p[1][1])} {_n(p[2][0])} {_n(p[2][1])}")
+        elif verb == skia.Path.Verb.kConic_Verb:
+            q = skia.Path.ConvertConicToQuads(pts[0], pts[1], pts[2], it.conicWeight(), 2)
+            for a in range(1, len(q) - 1, 2):
+                out.append(f"Q{_n(q[a].x())} {_n(q[a].y())} {_n(q[a + 1].x())} {_n(q[a + 1].y())}")
+        elif verb == skia.Path.Verb.kCubic_Verb:
+            out.append("C" + " ".join(f"{_n(x)} {_n(y)}" for x, y in p[1:]))
+        elif verb == skia.Path.Verb.kClose_Verb:
+            out.append("Z")
+    return " ".join(out)
+
+
+def _color(value) -> str | None:
+    if value is None:
+        return None
+    from ..color import parse_color
+
+    c = np.asarray(parse_color(value), dtype=float)
+    return _value_css("fill", c)
+
+
+def plan(scene, tolerance: float = 1e-4):
+    """(svg markup, animations [{id, property, keyframes}], report [(object, track, how, keys, worst)])."""
+    from ..render.raster import shape_path
+    from ..scene.compile import is_card
+
+    if not tolerance > 0:
+        raise InputError(f"the tolerance must be positive, got {tolerance!r}", "tolerance")
+    cards = [o.id for o in scene.objects if o.shape is not None and is_card(o)]
+    if cards or scene.camera is not None:
+        raise InputError(f"the scene is 3-D (object {cards[0]!r} is a card seen through the camera); CSS and the Web "
+                         "Animations API place elements in the page's plane: export it as glTF" if cards else
+                         "the scene has a camera (3-D); CSS places elements in the page's plane: export it as glTF",
+                         "objects")
+    duration, fps = scene.duration, scene.fps
+    animations, report = [], []
+    children: dict = {}
+    for o in scene.objects:
+        children.setdefault(o.parent, []).append(o)
+    ids = {o.id: f"o{k}" for k, o in enumerate(scene.objects)}
+
+    def element(o) -> str:
+        shape = o.shape
+        style = []
+        for name, prop in PROPERTIES.items():
+            if name in o.tracks:
+                continue
+            v = getattr(shape, name, None) if shape is not None else None
+            if v is None:
+                continue
+            if name in ("fill", "stroke"):
+                style.append(f"{prop}: {_color(v)}")
+            elif name == "anchor" and not np.any(np.asarray(v, float)):
+                continue
+            else:
+                style.append(f"{prop}: {_value_css(prop, v)}")
+        if shape is not None and shape.kind != "group":
+            if getattr(shape, "fill", None) is None:
+                style.append("fill: none")
+            if getattr(shape, "stroke", None) is not None and "stroke_width" not in o.tracks:
+                style.append(f"stroke-width: {_n(shape.stroke_width)}")
+        inner = ""
+        if shape is not None and shape.kind not in ("group", "text", "image"):
+            path = shape_path(shape)
+            if path is not None:
+                inner = f'<path d="{_svg_d(path)}"/>'
+        elif shape is not None and shape.kind == "text":
+            inner = f'<text text-anchor="middle" font-family="DejaVu Sans, sans-serif" font-size="{_n(shape.size)}">' \
+                    f"{html.escape(str(shape.text))}</text>"
+        kids = "".join(element(c) for c in sorted(children.get(o.id, []), key=lambda c: float(getattr(c.shape, "z", 0) or 0)))
+        return f'<g id="{ids[o.id]}" data-object="{html.escape(o.id)}" style="{"; ".join(style)}">{inner}{kids}</g>'
+
+    for o in scene.objects:
+        for name, tr in o.tracks.items():
+            prop = PROPERTIES.get(name)
+            if prop is None:
+                report.append((o.id, name, "not in CSS", len(getattr(tr, "times", [])), None))
+                continue
+            frames, exact, worst = keyframes(tr, prop, duration, fps, tolerance)
+            animations.append({"id": ids[o.id], "object": o.id, "track": name, "property": prop, "keyframes": frames})
+            report.append((o.id, name, "exact" if exact else "resampled", len(frames), worst))
+    w, h = scene.canvas.width, scene.canvas.height
+    top = "".join(element(o) for o in children.get(None, []))
+    svg = (f'<svg xmlns="http://www.w3.org/2000/svg" width="{_n(w)}" height="{_n(h)}" viewBox="0 0 {_n(w)} {_n(h)}">'
+           f"{top}</svg>")
+    return svg, animations, report
+
+
+def page(scene, tolerance: float = 1e-4) -> tuple[str, list]:
+    """A self-contained HTML page that plays ``scene`` once, held at its end (Web Animations API)."""
+    svg, animations, report = plan(scene, tolerance)
+    data = json.dumps({"duration": scene.duration * 1000, "animations": animations}, separators=(",", ":"))
+    # in a function: no global names, so the page can be loaded into a document again (document.write)
+    script = ("(() => {\n  const spec = " + data.replace("</", "<\\/") + ";\n"
+              "  for (const a of spec.animations) {\n"
+              "    document.getElementById(a.id).animate(a.keyframes, {duration: spec.duration, fill: 'both'});\n"
+              "  }\n})();\n")
+    title = html.escape(scene.model.name if scene.model is not None and scene.model.name else "inbetweener")
+    text = (f"<!doctype html>\n<html><head><meta charset=\"utf-8\"><title>{title}</title>"
+            "<style>body{margin:0} svg *{transform-box:view-box}</style></head>\n"
+            f"<body>{svg}\n<script>\n{script}</script></body></html>\n")
+    return text, report
+
+
+def stylesheet(scene, tolerance: float = 1e-4) -> tuple[str, list]:
+    """``@keyframes`` per object and property, the rules that run them (``#o0`` ...), and, in a
+    comment, the SVG markup they animate."""
+    svg, animations, report = plan(scene, tolerance)
+    lines = [f"/* inbetweener: {len(animations)} animations over {scene.duration:g} s; the SVG they animate:\n"
+             f"{svg.replace('*/', '* /')}\n*/", "svg * { transform-box: view-box; }"]
+    rules: dict = {}
+    for k, a in enumerate(animations):
+        name = f"{a['id']}-{a['property']}-{k}"
+        body = []
+        for fr in a["keyframes"]:
+            body.append(f"  {_n(fr['offset'] * 100)}% {{ {a['property']}: {fr[a['property']]}; "
+                        f"animation-timing-function: {fr['easing']}; }}")
+        lines.append(f"@keyframes {name} {{\n" + "\n".join(body) + "\n}")
+        rules.setdefault(a["id"], []).append(f"{name} {_n(scene.duration)}s linear both")
+    for ident, runs in rules.items():
+        lines.append(f"#{ident} {{ animation: {', '.join(runs)}; }}")
+    return "\n".join(lines) + "\n", report
