@@ -146,3 +146,50 @@ def test_bad_export_requests_are_one_line_errors(tmp_path, capsys):
     assert "unsupported export '.txt'" in capsys.readouterr().err
     assert main(["export", str(scene_file), "-o", str(tmp_path / "x.glb"), "--tolerance", "0"]) == 2
     assert "--tolerance" in capsys.readouterr().err and not (tmp_path / "x.glb").exists()
+
+
+CAMERA = {"inbetweener": 1, "fps": 30, "duration": 2, "canvas": {"width": 320, "height": 180},
+          "camera": {"position": {"keys": [{"t": 0, "v": [0, 50, 400]}, {"t": 2, "v": [200, 20, 300]}], "interpolation": "natural"},
+                     "look_at": [10, 0, -5], "fov": {"keys": [{"t": 0, "v": 40}, {"t": 2, "v": 60}]}},
+          "objects": [{"id": "card", "shape": {"kind": "rect", "width": 50, "height": 30, "position": [0, 0, 0]}}]}
+
+
+@needs_node
+def test_the_camera_exports_as_a_gltf_camera_looking_where_ours_looks(tmp_path):
+    scene = load_scene(CAMERA)
+    out = tmp_path / "camera.glb"
+    report = export_gltf(scene, out)
+    how = {r.track: (r.how, r.target) for r in report if r.object == "camera"}
+    assert how["position"][0] == "exact CUBICSPLINE" and how["look_at"][0] == "resampled"
+    assert how["fov"] == ("exact LINEAR", "/cameras/0/perspective/yfov")
+    issues = validate(out)
+    assert issues["numErrors"] == 0, issues["messages"]
+    doc = pygltflib.GLTF2().load(str(out))
+    assert doc.cameras[0].type == "perspective" and doc.extensionsUsed == ["KHR_animation_pointer"]
+    node = next(k for k, n in enumerate(doc.nodes) if n.camera == 0)
+    times = np.linspace(0, 2, 61)
+    peer = three(out, times)["nodes"][str(node)]
+    eye = np.asarray(bake(scene, times)["camera"]["position"])
+    np.testing.assert_allclose(peer["translation"], eye, atol=2e-6 * 400)
+    # glTF's cameras look down their -z: the rotation three.js plays turns -z toward look_at, y toward up
+    q = np.asarray(peer["rotation"])  # (x, y, z, w)
+    x, y, z, w = q.T
+    minus_z = -np.stack([2 * (x * z + w * y), 2 * (y * z - w * x), 1 - 2 * (x * x + y * y)], axis=1)
+    want = np.array([10, 0, -5]) - eye
+    want /= np.linalg.norm(want, axis=1, keepdims=True)
+    angle = np.arccos(np.clip(np.sum(minus_z * want, axis=1), -1, 1))
+    assert angle.max() < 1e-4 * 1.5 + 1e-6
+    # and keeps the world's up up: its x axis level, its y axis upward
+    right = np.stack([1 - 2 * (y * y + z * z), 2 * (x * y + w * z), 2 * (x * z - w * y)], axis=1)
+    up = np.stack([2 * (x * y - w * z), 1 - 2 * (x * x + z * z), 2 * (y * z + w * x)], axis=1)
+    assert np.abs(right[:, 1]).max() < 2e-4 and np.all(up[:, 1] > 0)
+    # the yfov pointer channel holds the fov in radians
+    anim = doc.animations[0]
+    ch = next(c for c in anim.channels if c.target.path == "pointer")
+    assert ch.target.extensions["KHR_animation_pointer"]["pointer"] == "/cameras/0/perspective/yfov"
+    from inbetweener.interop.gltf import _Buffers
+
+    sampler = anim.samplers[ch.sampler]
+    buffers = _Buffers(doc, out)
+    t, v = buffers.accessor(sampler.input, "input")[:, 0], buffers.accessor(sampler.output, "output")[:, 0]
+    np.testing.assert_allclose(np.interp(times, t, v), np.radians(bake(scene, times)["camera"]["fov"]), rtol=1e-6)

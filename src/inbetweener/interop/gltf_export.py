@@ -7,7 +7,8 @@ flips y (scale 1, -1, 1), in the z = 0 plane: ``position`` -> translation (x, y,
 holds the object's children.  Cards (3-D objects) are nodes at the top level: ``position`` ->
 translation, ``orientation`` -> rotation, an in-plane ``rotation`` a child node ``ID/spin``.
 Data objects (an imported glTF's nodes) keep their ``translation``, ``rotation``, ``scale`` and
-``weights``.  Other tracks (opacity, paint, outlines) have no place in plain glTF and are listed.
+``weights``.  The camera becomes a glTF perspective camera on a node ``camera`` (position and
+look_at as its translation and rotation), its ``yfov`` animated through ``KHR_animation_pointer``.  Other tracks (opacity, paint, outlines) have no place in plain glTF and are listed.
 
 A track is written exactly where glTF can hold it: ``STEP`` for holds, ``LINEAR`` for straight
 segments (and slerp), ``CUBICSPLINE`` for segments that are cubics in time (Hermite-form modes,
@@ -36,11 +37,12 @@ class Channel:
     """One sampler and channel of the export: node, glTF path, interpolation, times and the values
     (for CUBICSPLINE (n, 3, D): in-tangent, value, out-tangent)."""
 
-    node: int
+    node: int | None
     path: str
     interpolation: str
     times: np.ndarray
     values: np.ndarray
+    pointer: str | None = None  # KHR_animation_pointer's target, for path "pointer"
 
 
 @dataclass
@@ -203,10 +205,7 @@ def plan(scene, tolerance: float = TOLERANCE) -> tuple[list[dict], list[Channel]
         return k
 
     def animate(obj, tname, node, path, result, keys_before):
-        interp, times, values, exact, worst = result
-        channels.append(Channel(node, path, interp, np.asarray(times, float), np.asarray(values, float)))
-        report.append(Line(obj.id, tname, f"{nodes[node]['name']}.{path}", f"exact {interp}" if exact else "resampled",
-                           keys_before, len(times), worst))
+        _add(channels, report, nodes, obj.id, tname, node, path, result, keys_before)
 
     for obj in scene.objects:
         tracks = obj.tracks
@@ -281,7 +280,59 @@ def plan(scene, tolerance: float = TOLERANCE) -> tuple[list[dict], list[Channel]
                         len(tr.times))
             else:
                 report.append(Line(obj.id, tname, "-", "not in glTF", len(getattr(tr, "times", [])), 0, None))
+    if scene.camera is not None:
+        _camera(scene, nodes, channels, report, tolerance, add)
     return nodes, channels, report
+
+
+def _camera(scene, nodes, channels, report, tolerance, add) -> None:
+    """The scene's camera as a glTF perspective camera on a node of its own: its translation the
+    camera's position, its rotation from look_at and up (glTF's cameras look down -z with y up),
+    its ``yfov`` (radians) animated through ``KHR_animation_pointer`` when the fov is a track."""
+    from ..render.camera import view_matrix
+    from ..rotation import convert
+    from ..rotation import quaternion as qt
+
+    cam, duration, fps = scene.camera, scene.duration, scene.fps
+
+    def at(key, t):
+        v = cam[key]
+        return np.asarray(v(t), float).reshape(len(t), -1) if callable(v) else np.broadcast_to(np.asarray(v, float), (len(t), np.size(v)))
+
+    def rotation(t):
+        eye, target = at("position", t), at("look_at", t)
+        up = np.asarray(cam["up"], float)
+        m = np.array([view_matrix(e, g, up) for e, g in zip(eye, target)])  # rows right, down, forward
+        to_world = np.stack([m[:, 0], -m[:, 1], -m[:, 2]], axis=-1)  # columns: right, up, backward
+        return qt.canonicalize(convert.from_matrix(to_world))
+
+    fov0 = float(at("fov", np.zeros(1))[0, 0])
+    node = add({"name": "camera", "camera": 0, "yfov": math.radians(fov0),
+                "aspect": float(scene.canvas.width) / float(scene.canvas.height)}, None)
+    t0 = np.zeros(1)
+    if callable(cam["position"]):
+        animate_camera = _value_channel(cam["position"], np.eye(3), np.zeros(3), duration, fps, tolerance)
+        _add(channels, report, nodes, "camera", "position", node, "translation", animate_camera, len(cam["position"].times))
+    else:
+        nodes[node]["translation"] = [float(x) for x in at("position", t0)[0]]
+    if callable(cam["position"]) or callable(cam["look_at"]):
+        keys = np.unique(np.concatenate([np.asarray(cam[k].times) for k in ("position", "look_at") if callable(cam[k])]))
+        times, values, worst = resample(rotation, 0.0, duration, fps, tolerance, keys, rotation=True)
+        _add(channels, report, nodes, "camera", "look_at", node, "rotation",
+             ("LINEAR", times, _wxyz_to_xyzw(values), False, worst), len(keys))
+    else:
+        nodes[node]["rotation"] = [float(x) for x in _wxyz_to_xyzw(rotation(t0)[0])]
+    if callable(cam["fov"]):
+        result = _value_channel(cam["fov"], np.array([[math.pi / 180]]), np.zeros(1), duration, fps, tolerance)
+        _add(channels, report, nodes, "camera", "fov", None, "pointer", result, len(cam["fov"].times),
+             pointer="/cameras/0/perspective/yfov")
+
+
+def _add(channels, report, nodes, oid, tname, node, path, result, keys_before, pointer=None) -> None:
+    interp, times, values, exact, worst = result
+    channels.append(Channel(node, path, interp, np.asarray(times, float), np.asarray(values, float), pointer))
+    target = pointer if pointer else f"{nodes[node]['name']}.{path}"
+    report.append(Line(oid, tname, target, f"exact {interp}" if exact else "resampled", keys_before, len(times), worst))
 
 
 def export_gltf(scene, output, tolerance: float = TOLERANCE) -> list[Line]:
@@ -317,7 +368,10 @@ def export_gltf(scene, output, tolerance: float = TOLERANCE) -> list[Line]:
 
     for n in nodes:
         doc.nodes.append(g.Node(name=n["name"], children=n["children"] or [], translation=n.get("translation"),
-                                rotation=n.get("rotation"), scale=n.get("scale")))
+                                rotation=n.get("rotation"), scale=n.get("scale"), camera=n.get("camera")))
+        if "camera" in n:
+            doc.cameras = [g.Camera(type="perspective", perspective=g.Perspective(
+                yfov=n["yfov"], aspectRatio=n["aspect"], znear=0.01))]
     children = {c for n in nodes for c in n["children"]}
     doc.scenes = [g.Scene(nodes=[k for k in range(len(nodes)) if k not in children])]
     if channels:
@@ -329,8 +383,11 @@ def export_gltf(scene, output, tolerance: float = TOLERANCE) -> list[Line]:
                 values = values.reshape(-1, 1)
             anim.samplers.append(g.AnimationSampler(input=accessor(ch.times[:, None], minmax=True), output=accessor(values),
                                                     interpolation=ch.interpolation))
-            anim.channels.append(g.AnimationChannel(sampler=len(anim.samplers) - 1,
-                                                    target=g.AnimationChannelTarget(node=ch.node, path=ch.path)))
+            target = g.AnimationChannelTarget(node=ch.node, path=ch.path)
+            if ch.pointer is not None:
+                target.extensions = {"KHR_animation_pointer": {"pointer": ch.pointer}}
+                doc.extensionsUsed = sorted(set(doc.extensionsUsed or []) | {"KHR_animation_pointer"})
+            anim.channels.append(g.AnimationChannel(sampler=len(anim.samplers) - 1, target=target))
         doc.animations = [anim]
     doc.buffers = [g.Buffer(byteLength=len(blob))]
     doc.set_binary_blob(bytes(blob))
