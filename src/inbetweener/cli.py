@@ -342,8 +342,11 @@ def _cmd_export(args) -> int:
         return _export_blender(args)
     if suffix in (".html", ".css"):
         return _export_web(args, suffix)
+    if suffix == ".json":
+        return _export_lottie(args)
     if suffix not in (".glb", ".gltf"):
-        raise InputError(f"unsupported export {suffix or '(none)'!r}: .glb, .gltf, .blend.json, .html or .css", "output")
+        raise InputError(f"unsupported export {suffix or '(none)'!r}: .glb, .gltf, .blend.json, .html, .css or .json "
+                         "(Lottie)", "output")
     scene = load_scene(args.scene)
     report = export_gltf(scene, args.output, args.tolerance)
     width = max([len(f"{r.object}.{r.track}") for r in report] + [5])
@@ -382,6 +385,20 @@ def _export_web(args, suffix: str) -> int:
     _print_report(report)
     write_atomic(args.output, text)
     print(f"wrote {args.output}")
+    return 0
+
+
+def _export_lottie(args) -> int:
+    import json
+
+    from .fileio import write_atomic
+    from .interop.lottie import export_lottie
+    from .scene import load_scene
+
+    doc, report = export_lottie(load_scene(args.scene), args.tolerance)
+    _print_report(report)
+    write_atomic(args.output, json.dumps(doc, separators=(",", ":")) + "\n")
+    print(f"wrote {args.output} (Lottie {doc['v']})")
     return 0
 
 
@@ -708,9 +725,11 @@ def build_parser() -> argparse.ArgumentParser:
     im.add_argument("--fps", type=_positive, help="the scene's frame rate (default 30; glTF has none)")
     im.set_defaults(func=_cmd_import)
 
-    ex = sub.add_parser("export", help="a scene's animation as glTF 2.0",
-                        description="Export the scene's objects as glTF nodes with their TRS animation (.glb or .gltf): "
-                        "exact where glTF can hold a track, else resampled within --tolerance; prints each track's fate.")
+    ex = sub.add_parser("export", help="a scene's animation as glTF, Blender F-curves, CSS / Web Animations or Lottie",
+                        description="Export the scene's animation by the output's extension: .glb / .gltf (glTF 2.0 nodes), "
+                        ".blend.json (Blender F-curves, for interop/blender_load.py), .html (a page with Web Animations), "
+                        ".css (@keyframes) or .json (Lottie): exact where the format holds a track, else resampled within "
+                        "--tolerance; prints each track's fate.")
     ex.add_argument("scene")
     ex.add_argument("-o", "--output", required=True)
     ex.add_argument("--tolerance", type=_positive, default=1e-4,

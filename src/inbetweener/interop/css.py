@@ -22,6 +22,7 @@ import numpy as np
 
 from ..errors import InputError
 from .resample import frame_knots, resample
+from .segments import _n, standard_easing
 
 PROPERTIES = {"position": "translate", "rotation": "rotate", "scale": "scale", "anchor": "transform",
               "opacity": "opacity", "fill": "fill", "stroke": "stroke"}
@@ -44,49 +45,6 @@ def _value_css(prop: str, v) -> str:
     return _n(v[0])
 
 
-def _n(x: float) -> str:
-    return f"{float(x):.9g}"
-
-
-def _easing_of_segment(tr, i: int):
-    """The CSS easing that makes segment ``i`` of a number track exactly, or None."""
-    mode = tr.modes[i]
-    key = tr.keys[i]
-    ease = key.ease if key.ease is not None else tr.ease
-    if mode == "step":
-        return "steps(1, end)" if ease is None else None
-    if mode == "linear":
-        if ease is None:
-            return "linear"
-        from ..easing import easing as parse
-
-        try:
-            parse(ease)
-        except InputError:
-            return None
-        if ease.startswith(("cubic-bezier", "steps", "ease", "linear")) or ease in ("ease", "ease-in", "ease-out", "ease-in-out"):
-            return ease  # a CSS easing, which CSS applies as we do
-        return None
-    if ease is not None or tr.value_shape != ():
-        return None
-    v0, v1 = float(tr.values[i, 0]), float(tr.values[i + 1, 0])
-    if v1 == v0:
-        return None
-    h = tr.times[i + 1] - tr.times[i]
-    if mode == "bezier":
-        lx, ly, rx, ry = (a[:, 0] for a in tr.handles)
-        x1, x2 = (rx[i] - tr.times[i]) / h, (lx[i + 1] - tr.times[i]) / h
-        y1, y2 = (ry[i] - v0) / (v1 - v0), (ly[i + 1] - v0) / (v1 - v0)
-        if not (0 <= x1 <= 1 and 0 <= x2 <= 1):
-            return None
-    else:  # a cubic in time: handles at thirds
-        c = tr.coeffs[:, i, 0]
-        x1, x2 = 1 / 3, 2 / 3
-        y1 = (c[1] / 3) / (v1 - v0)
-        y2 = 1 - ((c[1] + 2 * c[2] + 3 * c[3]) / 3) / (v1 - v0)
-    return f"cubic-bezier({_n(x1)}, {_n(y1)}, {_n(x2)}, {_n(y2)})"
-
-
 def keyframes(tr, prop: str, duration: float, fps: float, tolerance: float):
     """(keyframes [{offset, easing, prop: value}], exact?, worst error) of a track over [0, duration]."""
     from ..color import ColorTrack
@@ -98,7 +56,7 @@ def keyframes(tr, prop: str, duration: float, fps: float, tolerance: float):
     plain = (type(inner) is Track and not inner.discrete and all(e == "constant" for e in inner.extrapolation)
              and t[0] >= 0 and t[-1] <= duration)
     values = inner.values if values is None and plain else values
-    easings = [_easing_of_segment(inner, i) for i in range(len(t) - 1)] if plain else [None]
+    easings = [standard_easing(inner, i) for i in range(len(t) - 1)] if plain else [None]
     if plain and all(e is not None for e in easings):
         frames = []
         if t[0] > 0:

@@ -1,0 +1,207 @@
+"""A 2-D scene as a Lottie animation (``export SCENE -o anim.json``, plain JSON).
+
+Each drawn object becomes a shape layer (children parented to their group's layer): its outline as
+Lottie paths (lines and cubic Béziers; conics and quadratics raised to cubics), fill and stroke, and
+the transform ``ks`` — anchor, position, rotation (degrees), scale (percent), opacity (0–100) —,
+which Lottie applies as T(position) · R(rotation) · S(scale) · T(-anchor), our own placement.
+Keyframes carry the segment's easing as Lottie's normalized handles (``o``/``i``): straight segments,
+CSS easings and the Bézier and cubic-in-time segments of number tracks exactly (one easing per
+property: scalar, also on position, as Lottie wants for spatial keys), holds as ``h: 1``.  Lottie
+has no extrapolation and eases vectors as a whole, so the rest — vectors' curves, eases on curves,
+paths, other color spaces, handles that span the whole interval (lottie-web's solver is off by up
+to 8e-2 there) — is resampled within the tolerance, as linear keyframes.
+"""
+
+from __future__ import annotations
+
+import re
+
+import numpy as np
+
+from ..errors import InputError
+from .resample import frame_knots, resample
+from .segments import standard_easing
+
+VERSION = "5.7.0"
+NAMED = {"ease": (0.25, 0.1, 0.25, 1.0), "ease-in": (0.42, 0.0, 1.0, 1.0), "ease-out": (0.0, 0.0, 0.58, 1.0),
+         "ease-in-out": (0.42, 0.0, 0.58, 1.0), "linear": (0.0, 0.0, 1.0, 1.0)}
+_BEZIER = re.compile(r"^cubic-bezier\(([^,]+),([^,]+),([^,]+),([^)]+)\)$")
+
+
+def _handles(easing: str):
+    """(hold?, (x1, y1, x2, y2)) of a standard easing, or None where Lottie cannot hold it exactly."""
+    if easing == "steps(1, end)":
+        return True, None
+    e = easing.replace(" ", "")
+    if e in NAMED:
+        h = NAMED[e]
+    else:
+        m = _BEZIER.match(e)
+        if not m:
+            return None
+        h = tuple(float(x) for x in m.groups())
+    if h[0] > 0.9 and h[2] < 0.1:
+        return None  # lottie-web's solver strays where the handles span the whole interval
+    return False, h
+
+
+def _lottie_value(prop: str, v) -> list[float]:
+    v = np.asarray(v, dtype=float).reshape(-1)
+    if prop == "p" or prop == "a":
+        return [float(v[0]), float(v[1]), 0.0]
+    if prop == "s":
+        s = np.broadcast_to(v, (2,)) if v.size == 1 else v[:2]
+        return [float(s[0] * 100), float(s[1] * 100), 100.0]
+    if prop == "o":
+        return [float(v[0] * 100)]
+    if prop == "c":
+        return [float(x) for x in np.clip(v[:4], 0, 1)]
+    return [float(v[0])]
+
+
+def _static(value: list[float]) -> dict:
+    """A property that does not move: a number for scalar ones (rotation, opacity), else the list."""
+    return {"a": 0, "k": value[0] if len(value) == 1 else value}
+
+
+def _keyframes(tr, prop: str, fps: float, duration: float, tolerance: float):
+    """(animated property, exact?, worst error)."""
+    from ..color import ColorTrack
+    from ..track import Track
+
+    t = np.asarray(tr.times, dtype=float)
+    inner, values = (tr.track, tr._key_rgba) if isinstance(tr, ColorTrack) and tr.space == "srgb" else (tr, None)
+    plain = type(inner) is Track and not inner.discrete and all(e == "constant" for e in inner.extrapolation)
+    if plain:
+        values = inner.values if values is None else values
+        forms = [standard_easing(inner, i) for i in range(len(t) - 1)]
+        forms = [_handles(f) if f is not None else None for f in forms]
+        if all(f is not None for f in forms):
+            keys = []
+            for i in range(len(t)):
+                k = {"t": float(t[i] * fps), "s": _lottie_value(prop, values[i])}
+                if i < len(forms):
+                    hold, h = forms[i]
+                    if hold:
+                        k["h"] = 1
+                    else:
+                        k["o"], k["i"] = {"x": [h[0]], "y": [h[1]]}, {"x": [h[2]], "y": [h[3]]}
+                keys.append(k)
+            return ({"a": 1, "k": keys} if len(keys) > 1 else _static(keys[0]["s"])), True, None
+
+    def f(s):
+        return np.asarray(tr(s), dtype=float).reshape(len(s), -1)
+
+    sampled = f(frame_knots(0.0, duration, fps, t))
+    span = max(float(np.ptp(sampled, axis=0).max()), 1e-12)
+    times, vals, worst = resample(f, 0.0, duration, fps, tolerance * span, t)
+    keys = [{"t": float(a * fps), "s": _lottie_value(prop, v), "o": {"x": [0.0], "y": [0.0]}, "i": {"x": [1.0], "y": [1.0]}}
+            for a, v in zip(times, vals)]
+    keys[-1].pop("o")
+    keys[-1].pop("i")
+    return {"a": 1, "k": keys}, False, worst
+
+
+def _contours(path) -> list[dict]:
+    """Lottie bezier shapes ({c, v, i, o}) of a skia.Path: one per contour."""
+    import skia
+
+    out, cur = [], None
+    it = skia.Path.Iter(path, False)
+
+    def cubic(p0, c1, c2, p3):
+        cur["o"][-1] = [c1[0] - p0[0], c1[1] - p0[1]]
+        cur["v"].append(list(p3))
+        cur["i"].append([c2[0] - p3[0], c2[1] - p3[1]])
+        cur["o"].append([0.0, 0.0])
+
+    while True:
+        verb, pts = it.next()
+        if verb == skia.Path.Verb.kDone_Verb:
+            break
+        p = [(float(q.x()), float(q.y())) for q in pts]
+        if verb == skia.Path.Verb.kMove_Verb:
+            cur = {"c": False, "v": [list(p[0])], "i": [[0.0, 0.0]], "o": [[0.0, 0.0]]}
+            out.append(cur)
+        elif verb == skia.Path.Verb.kLine_Verb:
+            cubic(p[0], p[0], p[1], p[1])
+        elif verb == skia.Path.Verb.kQuad_Verb:
+            q0, q1, q2 = (np.array(x) for x in p)
+            cubic(p[0], tuple(q0 + 2 / 3 * (q1 - q0)), tuple(q2 + 2 / 3 * (q1 - q2)), p[2])
+        elif verb == skia.Path.Verb.kConic_Verb:
+            q = skia.Path.ConvertConicToQuads(pts[0], pts[1], pts[2], it.conicWeight(), 2)
+            for a in range(0, len(q) - 2, 2):
+                q0, q1, q2 = (np.array([q[a + j].x(), q[a + j].y()]) for j in range(3))
+                cubic(tuple(q0), tuple(q0 + 2 / 3 * (q1 - q0)), tuple(q2 + 2 / 3 * (q1 - q2)), tuple(q2))
+        elif verb == skia.Path.Verb.kCubic_Verb:
+            cubic(p[0], p[1], p[2], p[3])
+        elif verb == skia.Path.Verb.kClose_Verb and cur is not None:
+            cur["c"] = True
+            if len(cur["v"]) > 1 and np.allclose(cur["v"][-1], cur["v"][0]):  # the closing point repeats the first
+                cur["i"][0] = cur["i"].pop()
+                cur["v"].pop()
+                cur["o"].pop()
+    return [c for c in out if len(c["v"]) > 1]
+
+
+def export_lottie(scene, tolerance: float = 1e-4) -> tuple[dict, list]:
+    """The Lottie document of a 2-D ``scene`` and a report: (object, track, how, keys, worst error)."""
+    from ..color import parse_color
+    from ..render.raster import shape_path
+    from ..scene.compile import is_card
+
+    if not tolerance > 0:
+        raise InputError(f"the tolerance must be positive, got {tolerance!r}", "tolerance")
+    cards = [o.id for o in scene.objects if o.shape is not None and is_card(o)]
+    if cards or scene.camera is not None:
+        what = f"object {cards[0]!r} is a card seen through the camera" if cards else "it has a camera"
+        raise InputError(f"the scene is 3-D ({what}); Lottie layers lie in one plane: export it as glTF", "objects")
+    fps, duration = scene.fps, scene.duration
+    frames = float(round(duration * fps))
+    index = {o.id: k + 1 for k, o in enumerate(scene.objects)}
+    layers, report = [], []
+    props = {"position": "p", "anchor": "a", "scale": "s", "rotation": "r", "opacity": "o"}
+    for o in scene.objects:
+        shape = o.shape
+        ks = {}
+        for name, key in props.items():
+            if name in o.tracks:
+                ks[key], exact, worst = _keyframes(o.tracks[name], key, fps, duration, tolerance)
+                report.append((o.id, name, "exact" if exact else "resampled", len(ks[key]["k"]) if ks[key]["a"] else 1, worst))
+            else:
+                default = {"p": (0, 0), "a": (0, 0), "s": 1.0, "r": 0.0, "o": 1.0}[key]
+                value = getattr(shape, name, None) if shape is not None else None
+                ks[key] = _static(_lottie_value(key, default if value is None else value))
+        items = []
+        if shape is not None and shape.kind not in ("group", "text", "image"):
+            for c in _contours(shape_path(shape)):
+                items.append({"ty": "sh", "nm": "outline", "ks": {"a": 0, "k": c}})
+            for paint, ty in (("fill", "fl"), ("stroke", "st")):
+                if paint in o.tracks:
+                    color, exact, worst = _keyframes(o.tracks[paint], "c", fps, duration, tolerance)
+                    report.append((o.id, paint, "exact" if exact else "resampled", len(color["k"]) if color["a"] else 1, worst))
+                elif getattr(shape, paint, None) is not None:
+                    color = {"a": 0, "k": _lottie_value("c", parse_color(getattr(shape, paint)))}
+                else:
+                    continue
+                item = {"ty": ty, "nm": paint, "c": color, "o": {"a": 0, "k": 100}}
+                if ty == "fl":
+                    item["r"] = 1
+                else:
+                    item.update(w={"a": 0, "k": float(shape.stroke_width)}, lc=2, lj=2)
+                items.append(item)
+        items.append({"ty": "tr", "p": {"a": 0, "k": [0, 0]}, "a": {"a": 0, "k": [0, 0]}, "s": {"a": 0, "k": [100, 100]},
+                      "r": {"a": 0, "k": 0}, "o": {"a": 0, "k": 100}})
+        for name in o.tracks:
+            if name not in props and name not in ("fill", "stroke"):
+                report.append((o.id, name, "not in Lottie", len(getattr(o.tracks[name], "times", [])), None))
+        layer = {"ddd": 0, "ind": index[o.id], "ty": 4, "nm": o.id, "sr": 1, "ip": 0, "op": frames, "st": 0, "bm": 0,
+                 "ks": ks, "ao": 0, "shapes": [{"ty": "gr", "nm": o.id, "it": items}]}
+        if o.parent is not None:
+            layer["parent"] = index[o.parent]
+        layers.append(layer)
+    layers.reverse()  # Lottie draws its first layer on top; our later objects are drawn over earlier ones
+    doc = {"v": VERSION, "fr": fps, "ip": 0, "op": frames, "w": int(scene.canvas.width), "h": int(scene.canvas.height),
+           "nm": scene.model.name if scene.model is not None and scene.model.name else "inbetweener", "ddd": 0,
+           "assets": [], "layers": layers}
+    return doc, report

@@ -1,0 +1,51 @@
+"""A track's segments in the form web players take them: one standard easing per segment, the
+progress from one key's value to the next (CSS keyframes, Lottie keyframes)."""
+
+from __future__ import annotations
+
+from ..errors import InputError
+
+
+def _n(x: float) -> str:
+    return f"{float(x):.9g}"
+
+
+def standard_easing(tr, i: int):
+    """The CSS easing (``linear``, ``steps(1, end)``, a CSS easing, ``cubic-bezier()``) that makes
+    segment ``i`` of a track exactly, or None: curves only for number tracks (CSS and Lottie ease a
+    vector as a whole)."""
+    mode = tr.modes[i]
+    key = tr.keys[i]
+    ease = key.ease if key.ease is not None else tr.ease
+    if mode == "step":
+        return "steps(1, end)" if ease is None else None
+    if mode == "linear":
+        if ease is None:
+            return "linear"
+        from ..easing import easing as parse
+
+        try:
+            parse(ease)
+        except InputError:
+            return None
+        if ease.startswith(("cubic-bezier", "steps", "ease", "linear")) or ease in ("ease", "ease-in", "ease-out", "ease-in-out"):
+            return ease  # a CSS easing, which CSS applies as we do
+        return None
+    if ease is not None or tr.value_shape != ():
+        return None
+    v0, v1 = float(tr.values[i, 0]), float(tr.values[i + 1, 0])
+    if v1 == v0:
+        return None
+    h = tr.times[i + 1] - tr.times[i]
+    if mode == "bezier":
+        lx, ly, rx, ry = (a[:, 0] for a in tr.handles)
+        x1, x2 = (rx[i] - tr.times[i]) / h, (lx[i + 1] - tr.times[i]) / h
+        y1, y2 = (ry[i] - v0) / (v1 - v0), (ly[i + 1] - v0) / (v1 - v0)
+        if not (0 <= x1 <= 1 and 0 <= x2 <= 1):
+            return None
+    else:  # a cubic in time: handles at thirds
+        c = tr.coeffs[:, i, 0]
+        x1, x2 = 1 / 3, 2 / 3
+        y1 = (c[1] / 3) / (v1 - v0)
+        y2 = 1 - ((c[1] + 2 * c[2] + 3 * c[3]) / 3) / (v1 - v0)
+    return f"cubic-bezier({_n(x1)}, {_n(y1)}, {_n(x2)}, {_n(y2)})"

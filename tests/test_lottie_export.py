@@ -1,0 +1,129 @@
+"""Lottie out, checked by lottie-web (npm, pinned) in Chromium: at 30 frames spread over the
+animation, every layer's transform as lottie-web computes it (its final matrix, parents included,
+and its position, rotation and opacity) agrees with our bake — positions to 0.05 px, angles to
+1e-2 rad, opacity to 1/255 — and the export validates against the Lottie community schema."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import jsonschema
+import numpy as np
+import pytest
+
+from inbetweener.cli import main
+from inbetweener.interop.lottie import export_lottie
+from inbetweener.scene import bake, load_scene
+from test_css_export import SCENE as FLAT
+
+pytestmark = pytest.mark.chromium
+ROOT = Path(__file__).resolve().parents[1]
+LOTTIE = ROOT / ".node" / "node_modules" / "lottie-web" / "build" / "player" / "lottie.min.js"
+
+SCENE = json.loads(json.dumps(FLAT))
+SCENE["objects"].append({"id": "arm", "shape": {"kind": "group", "position": [100, 100]},
+                         "tracks": {"rotation": {"keys": [{"t": 0, "v": 0}, {"t": 3, "v": 180}], "ease": "ease-in-out"}},
+                         "children": [{"id": "hand", "shape": {"kind": "rect", "width": 10, "height": 6, "fill": "#222222"},
+                                       "tracks": {"position": {"keys": [{"t": 0, "v": [40, 0]}, {"t": 3, "v": [60, 10]}]},
+                                                  "scale": {"keys": [{"t": 0, "v": 1}, {"t": 1.5, "v": 2}, {"t": 3, "v": 1}],
+                                                            "interpolation": "monotone"}}}]})
+
+READ = """([data, frames]) => {
+  document.body.innerHTML = "<div id='c' style='width:300px;height:200px'></div>";
+  const a = lottie.loadAnimation({container: document.getElementById('c'), renderer: 'svg', loop: false,
+                                  autoplay: false, animationData: data});
+  const out = {};
+  for (const f of frames) {
+    a.goToAndStop(f, true);
+    for (const el of a.renderer.elements) {
+      if (!el) continue;
+      const m = el.finalTransform.mProp, name = el.data.nm;
+      (out[name] ??= []).push({mat: Array.from(el.finalTransform.mat.props), p: Array.from(m.p.v), r: m.r.v, o: m.o.v});
+    }
+  }
+  a.destroy();
+  return out;
+}"""
+
+
+def _matrix(p, deg, s, a) -> np.ndarray:
+    """T(p) R(deg) S(s) T(-a), as 3 x 3."""
+    c, n = math.cos(math.radians(deg)), math.sin(math.radians(deg))
+    s = np.broadcast_to(np.asarray(s, float).reshape(-1), (2,)) if np.size(s) == 1 else np.asarray(s, float)
+    m = np.array([[c * s[0], -n * s[1], 0.0], [n * s[0], c * s[1], 0.0], [0, 0, 1]])
+    m[:2, 2] = np.asarray(p, float)[:2] - m[:2, :2] @ np.asarray(a, float)[:2]
+    return m
+
+
+def _placements(scene, times) -> dict:
+    """Each object's full matrix (its parents' included) at ``times``, from our bake."""
+    baked = bake(scene, times)["objects"]
+    out = {}
+    for obj in scene.objects:
+        rows = []
+        for k in range(len(times)):
+            def get(name, default):
+                if name in baked[obj.id]:
+                    return np.asarray(baked[obj.id][name][k], float)
+                v = getattr(obj.shape, name, None)
+                return np.asarray(default if v is None else v, float)
+            m = _matrix(get("position", (0, 0)), float(get("rotation", 0.0)), get("scale", 1.0), get("anchor", (0, 0)))
+            rows.append(out[obj.parent][k] @ m if obj.parent else m)
+        out[obj.id] = rows
+    return out
+
+
+def test_lottie_web_plays_the_export_as_we_bake_it(chromium_page):
+    if not LOTTIE.exists():
+        pytest.skip("lottie-web is not installed (make .node/.installed)")
+    scene = load_scene(SCENE)
+    doc, report = export_lottie(scene)
+    how = {(o, t): h for o, t, h, *_ in report}
+    assert how[("ball", "rotation")] == how[("ball", "scale")] == how[("ball", "position")] == "exact"
+    assert how[("hand", "scale")] == "exact" and how[("star", "anchor")] == "resampled"
+    chromium_page.set_content("<!doctype html><html><body></body></html>")
+    chromium_page.add_script_tag(path=str(LOTTIE))
+    frames = np.linspace(0, scene.frame_count() - 1, 30)  # the film's frames: Lottie's op is exclusive, as our end
+    theirs = chromium_page.evaluate(READ, [doc, frames.tolist()])
+    times = frames / scene.fps
+    ours = _placements(scene, times)
+    baked = bake(scene, times)["objects"]
+    for obj in scene.objects:
+        got = theirs[obj.id]
+        for k in range(len(times)):
+            m = np.asarray(got[k]["mat"])
+            mat = np.array([[m[0], m[4], m[12]], [m[1], m[5], m[13]], [0, 0, 1]])
+            want = ours[obj.id][k]
+            assert np.abs(mat[:2, 2] - want[:2, 2]).max() < 0.05, (obj.id, times[k], mat, want)
+            assert np.abs(mat[:2, :2] - want[:2, :2]).max() < 1e-2 * max(1.0, np.abs(want[:2, :2]).max()), (obj.id, times[k])
+        if "position" in obj.tracks:
+            np.testing.assert_allclose([g["p"][:2] for g in got], baked[obj.id]["position"], atol=0.05, err_msg=obj.id)
+        if "rotation" in obj.tracks:
+            np.testing.assert_allclose([g["r"] for g in got], np.radians(baked[obj.id]["rotation"]), atol=1e-2, err_msg=obj.id)
+        if "opacity" in obj.tracks:
+            np.testing.assert_allclose([g["o"] for g in got], baked[obj.id]["opacity"], atol=1 / 255, err_msg=obj.id)
+
+
+def test_the_export_validates_against_the_lottie_schema(tmp_path, capsys):
+    from importlib import resources
+
+    schema = json.loads((resources.files("lottie_specs") / "data" / "lottie.schema.json").read_text())
+    (tmp_path / "s.json").write_text(json.dumps(SCENE))
+    assert main(["export", str(tmp_path / "s.json"), "-o", str(tmp_path / "anim.json")]) == 0
+    assert "Lottie" in capsys.readouterr().out
+    doc = json.loads((tmp_path / "anim.json").read_text())
+    errors = [e.json_path for e in jsonschema.Draft202012Validator(schema).iter_errors(doc)]
+    assert errors == []
+    assert [layer["nm"] for layer in doc["layers"]] == ["hand", "arm", "star", "ball"]  # the first is drawn on top
+    assert next(layer for layer in doc["layers"] if layer["nm"] == "hand")["parent"] == 3
+
+
+def test_a_3d_scene_is_refused_for_lottie(tmp_path, capsys):
+    from test_gltf_export import CAMERA
+
+    (tmp_path / "c.json").write_text(json.dumps(CAMERA))
+    assert main(["export", str(tmp_path / "c.json"), "-o", str(tmp_path / "anim.json")]) == 2
+    err = capsys.readouterr().err
+    assert "the scene is 3-D" in err and "export it as glTF" in err and not (tmp_path / "anim.json").exists()
