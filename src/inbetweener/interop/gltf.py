@@ -310,28 +310,34 @@ def _tracks(doc, buffers: _Buffers, k: int, warnings: list[str]) -> tuple[dict, 
             raise InputError(f"{len(values)} outputs of {values.shape[1]} components for {n} input times: expected "
                              f"{n * per_key} of {width} ({interp})", f"{swhere}.output")
         triples = values.reshape(n, per_key, width)
-        v = triples[:, 1] if per_key == 3 else triples[:, 0]
         end = max(end, float(times[-1]))
         name = target.path
         if name == "rotation":
             track = _rotation(times, triples, interp, swhere, warnings)
         else:
-            track = _value(times, v, triples, interp, name == "weights" and width == 1)
+            track = _value(times, triples, interp, name == "weights" and width == 1)
         out.setdefault(target.node, {})[name] = track
     return out, end
 
 
-def _value(times, v, triples, interp: str, scalar: bool) -> dict:
+def _keys(times, triples, interp: str, field: str, convert) -> list[dict]:
+    """Keys from a sampler's (n, 1 or 3, D) outputs: ``field`` the value (converted), and for
+    CUBICSPLINE the in and out tangents stored beside it."""
+    cubic = interp == "CUBICSPLINE"
+    keys = []
+    for i, t in enumerate(times):
+        key = {"t": float(t), field: convert(triples[i, 1 if cubic else 0])}
+        if cubic:
+            key["in_tangent"], key["out_tangent"] = convert(triples[i, 0]), convert(triples[i, 2])
+        keys.append(key)
+    return keys
+
+
+def _value(times, triples, interp: str, scalar: bool) -> dict:
     def val(x):
         return float(x[0]) if scalar else [float(c) for c in x]
 
-    keys = []
-    for i, t in enumerate(times):
-        key = {"t": float(t), "v": val(v[i])}
-        if interp == "CUBICSPLINE":
-            key["in_tangent"], key["out_tangent"] = val(triples[i, 0]), val(triples[i, 2])
-        keys.append(key)
-    return {"keys": keys, "interpolation": MODES[interp]}
+    return {"keys": _keys(times, triples, interp, "v", val), "interpolation": MODES[interp]}
 
 
 def _rotation(times, triples, interp: str, where: str, warnings: list[str]) -> dict:
@@ -349,10 +355,4 @@ def _rotation(times, triples, interp: str, where: str, warnings: list[str]) -> d
     def wxyz(q):
         return [float(q[3]), float(q[0]), float(q[1]), float(q[2])]
 
-    keys = []
-    for i, t in enumerate(times):
-        key = {"t": float(t), "quat": wxyz(xyzw[i])}
-        if interp == "CUBICSPLINE":
-            key["in_tangent"], key["out_tangent"] = wxyz(triples[i, 0]), wxyz(triples[i, 2])
-        keys.append(key)
-    return {"type": "orientation", "keys": keys, "interpolation": ROTATION_MODES[interp]}
+    return {"type": "orientation", "keys": _keys(times, triples, interp, "quat", wxyz), "interpolation": ROTATION_MODES[interp]}
