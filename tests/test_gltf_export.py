@@ -193,3 +193,39 @@ def test_the_camera_exports_as_a_gltf_camera_looking_where_ours_looks(tmp_path):
     buffers = _Buffers(doc, out)
     t, v = buffers.accessor(sampler.input, "input")[:, 0], buffers.accessor(sampler.output, "output")[:, 0]
     np.testing.assert_allclose(np.interp(times, t, v), np.radians(bake(scene, times)["camera"]["fov"]), rtol=1e-6)
+
+
+MORPH = {"inbetweener": 1, "fps": 30, "duration": 2, "canvas": {"width": 200, "height": 200},
+         "objects": [{"id": "blob", "shape": {"kind": "polygon", "points": [[0, 0], [10, 0], [10, 10], [0, 10]], "position": [50, 50]},
+                      "tracks": {"outline": {"type": "shape", "keys": [
+                          {"t": 0, "points": [[0, 0], [10, 0], [10, 10], [0, 10]]},
+                          {"t": 1, "points": [[-5, 0], [5, -5], [15, 5], [5, 15]], "ease": "ease-in-out"},
+                          {"t": 2, "points": [[0, 0], [20, 0], [20, 5], [0, 5]]}], "method": "linear"}}}]}
+
+
+@needs_node
+def test_a_vertex_blend_exports_as_morph_targets_that_three_js_blends_as_we_do(tmp_path):
+    scene = load_scene(MORPH)
+    out = tmp_path / "morph.glb"
+    report = export_gltf(scene, out)
+    line = next(r for r in report if r.track == "outline")
+    assert line.how == "resampled" and line.target == "blob.weights"  # the eased segment is sampled
+    assert validate(out)["numErrors"] == 0
+    doc = pygltflib.GLTF2().load(str(out))
+    node = next(k for k, n in enumerate(doc.nodes) if n.mesh is not None)
+    times = np.linspace(0, 2, 81)
+    weights = np.asarray(three(out, times)["nodes"][str(node)]["weights"])
+    from inbetweener.interop.gltf import _Buffers
+
+    prim = doc.meshes[doc.nodes[node].mesh].primitives[0]
+    buffers = _Buffers(doc, out)
+    base = buffers.accessor(prim.attributes.POSITION, "base")[:, :2]
+    targets = np.stack([buffers.accessor(t["POSITION"], "target")[:, :2] for t in prim.targets])
+    played = base + np.einsum("tk,kni->tni", weights, targets)  # what three.js draws
+    ours = np.asarray(bake(scene, times)["objects"]["blob"]["outline"])
+    span = np.ptp(ours.reshape(-1, 2), axis=0).max()
+    assert np.abs(played - ours).max() <= 1e-4 * span * 1.5 + 1e-5
+    plain = json.loads(json.dumps(MORPH))
+    del plain["objects"][0]["tracks"]["outline"]["keys"][1]["ease"]
+    (line,) = [r for r in export_gltf(load_scene(plain), tmp_path / "plain.glb") if r.track == "outline"]
+    assert line.how == "exact LINEAR" and line.keys_after == 3  # one-hot weights at the keys blend as the track does

@@ -8,7 +8,9 @@ holds the object's children.  Cards (3-D objects) are nodes at the top level: ``
 translation, ``orientation`` -> rotation, an in-plane ``rotation`` a child node ``ID/spin``.
 Data objects (an imported glTF's nodes) keep their ``translation``, ``rotation``, ``scale`` and
 ``weights``.  The camera becomes a glTF perspective camera on a node ``camera`` (position and
-look_at as its translation and rotation), its ``yfov`` animated through ``KHR_animation_pointer``.  Other tracks (opacity, paint, outlines) have no place in plain glTF and are listed.
+look_at as its translation and rotation), its ``yfov`` animated through ``KHR_animation_pointer``.  A shape track that blends vertices (``linear``) becomes a mesh (its first outline
+as a closed line) with a morph target per further key, and its weights animated.  Other tracks
+(opacity, paint, other shape blends) have no place in plain glTF and are listed.
 
 A track is written exactly where glTF can hold it: ``STEP`` for holds, ``LINEAR`` for straight
 segments (and slerp), ``CUBICSPLINE`` for segments that are cubics in time (Hermite-form modes,
@@ -97,6 +99,28 @@ def _exact_value(tr, m: np.ndarray, offset: np.ndarray):
     tangents_in = np.vstack([np.zeros((1, vals.shape[1] if vals.ndim > 1 else 1)), in_t @ m.T])
     tangents_out = np.vstack([out_t @ m.T, np.zeros((1, tangents_in.shape[1]))])
     return "CUBICSPLINE", t, np.stack([tangents_in, vals, tangents_out], axis=1)
+
+
+def _weights_channel(tr, duration, fps, tol):
+    """A vertex-blend shape track as morph-target weights: target j is key j + 1 minus key 0, so that
+    at key j the weights are one-hot and between keys they blend two outlines as the track does —
+    exactly, as LINEAR weights, unless a segment is eased."""
+    from ..channels.segments import segment_coordinates
+
+    k = len(tr.times)
+
+    def weights(t):
+        i, u = segment_coordinates(tr.times, np.clip(np.asarray(t, float), tr.times[0], tr.times[-1]))
+        u = tr._easing.eased(i, u)[0]
+        w = np.zeros((len(u), k))
+        w[np.arange(len(u)), i] = 1 - u
+        w[np.arange(len(u)), i + 1] += u
+        return w[:, 1:]
+
+    if not tr._easing:
+        return "LINEAR", tr.times, weights(tr.times), True, None
+    times, values, worst = resample(weights, 0.0, duration, fps, tol, tr.times)
+    return "LINEAR", times, values, False, worst
 
 
 def _dimension(tr) -> int:
@@ -278,6 +302,9 @@ def plan(scene, tolerance: float = TOLERANCE) -> tuple[list[dict], list[Channel]
                 m = -np.eye(3, _dimension(tr))
                 animate(obj, tname, inner, "translation", _value_channel(tr, m, np.zeros(3), duration, fps, tolerance),
                         len(tr.times))
+            elif tname == "outline" and getattr(tr, "method", None) == "linear" and len(tr.times) > 1:
+                nodes[inner]["mesh"] = {"base": tr.keys[0], "targets": tr.keys[1:] - tr.keys[0]}
+                animate(obj, tname, inner, "weights", _weights_channel(tr, duration, fps, tolerance), len(tr.times))
             else:
                 report.append(Line(obj.id, tname, "-", "not in glTF", len(getattr(tr, "times", [])), 0, None))
     if scene.camera is not None:
@@ -369,6 +396,16 @@ def export_gltf(scene, output, tolerance: float = TOLERANCE) -> list[Line]:
     for n in nodes:
         doc.nodes.append(g.Node(name=n["name"], children=n["children"] or [], translation=n.get("translation"),
                                 rotation=n.get("rotation"), scale=n.get("scale"), camera=n.get("camera")))
+        if "mesh" in n:  # an outline and its morph targets, as a closed line
+            base, targets = n["mesh"]["base"], n["mesh"]["targets"]
+
+            def xyz(a):
+                return np.hstack([a, np.zeros((len(a), 1))])
+
+            prim = g.Primitive(attributes=g.Attributes(POSITION=accessor(xyz(base), minmax=True)), mode=2,
+                               targets=[{"POSITION": accessor(xyz(d), minmax=True)} for d in targets])
+            doc.meshes.append(g.Mesh(primitives=[prim], weights=[0.0] * len(targets)))
+            doc.nodes[-1].mesh = len(doc.meshes) - 1
         if "camera" in n:
             doc.cameras = [g.Camera(type="perspective", perspective=g.Perspective(
                 yfov=n["yfov"], aspectRatio=n["aspect"], znear=0.01))]

@@ -37,7 +37,7 @@ loader.parse(buffer, dirname(resolve(file)) + "/", (gltf) => {
       n.translation.push(o.position.toArray());
       n.rotation.push(o.quaternion.toArray());
       n.scale.push(o.scale.toArray());
-      let mesh = o.isMesh ? o : o.children.find((c) => c.isMesh && c.morphTargetInfluences);
+      const mesh = o.morphTargetInfluences ? o : o.children.find((c) => c.morphTargetInfluences);
       n.weights.push(mesh && mesh.morphTargetInfluences ? Array.from(mesh.morphTargetInfluences) : []);
     }
   }
