@@ -116,7 +116,7 @@ def test_the_export_validates_against_the_lottie_schema(tmp_path, capsys):
     doc = json.loads((tmp_path / "anim.json").read_text())
     errors = [e.json_path for e in jsonschema.Draft202012Validator(schema).iter_errors(doc)]
     assert errors == []
-    assert [layer["nm"] for layer in doc["layers"]] == ["hand", "arm", "star", "ball"]  # the first is drawn on top
+    assert [layer["nm"] for layer in doc["layers"]] == ["hand", "arm", "star", "ball", "background"]  # the first on top
     assert next(layer for layer in doc["layers"] if layer["nm"] == "hand")["parent"] == 3
 
 
@@ -127,3 +127,80 @@ def test_a_3d_scene_is_refused_for_lottie(tmp_path, capsys):
     assert main(["export", str(tmp_path / "c.json"), "-o", str(tmp_path / "anim.json")]) == 2
     err = capsys.readouterr().err
     assert "the scene is 3-D" in err and "export it as glTF" in err and not (tmp_path / "anim.json").exists()
+
+
+RENDER = """async ([data, frames, w, h]) => {
+  document.body.innerHTML = `<div id='c' style='width:${w}px;height:${h}px'></div>`;
+  const a = lottie.loadAnimation({container: document.getElementById('c'), renderer: 'canvas', loop: false,
+                                  autoplay: false, animationData: data,
+                                  rendererSettings: {clearCanvas: true, preserveAspectRatio: 'xMidYMid meet'}});
+  // embedded pictures decode asynchronously: lottie-web says DOMLoaded once they have
+  if (!a.isLoaded) await new Promise((resolve) => { a.addEventListener('DOMLoaded', resolve); setTimeout(resolve, 5000); });
+  const out = [];
+  for (const f of frames) {
+    a.goToAndStop(f, true);
+    out.push(document.querySelector('#c canvas').toDataURL('image/png'));
+  }
+  a.destroy();
+  return out;
+}"""
+
+
+def test_lottie_webs_canvas_rendering_matches_ours(chromium_page):
+    import base64
+    import io
+
+    from PIL import Image
+
+    from inbetweener.render.raster import draw_frames
+
+    if not LOTTIE.exists():
+        pytest.skip("lottie-web is not installed (make .node/.installed)")
+    doc_scene = json.loads(json.dumps(SCENE))
+    doc_scene["canvas"]["background"] = "#f3efe6"
+    scene = load_scene(doc_scene)
+    doc, _ = export_lottie(scene)
+    chromium_page.set_content("<!doctype html><html><body style='margin:0'></body></html>")
+    chromium_page.add_script_tag(path=str(LOTTIE))
+    frames = [0, 22, 45, 67, 89]
+    urls = chromium_page.evaluate(RENDER, [doc, frames, scene.canvas.width, scene.canvas.height])
+    ours = draw_frames(scene, [f / scene.fps for f in frames])
+    for f, url, mine in zip(frames, urls, ours):
+        theirs = np.asarray(Image.open(io.BytesIO(base64.b64decode(url.split(",", 1)[1]))).convert("RGB"), float)
+        assert theirs.shape == mine[..., :3].shape
+        diff = np.abs(theirs - mine[..., :3].astype(float)).mean() / 255
+        # and where the objects are (a mean over the whole canvas would hide a missing shape)
+        bg = np.array([243, 239, 230])
+        ink = (np.abs(mine[..., :3] - bg).sum(axis=-1) > 30) | (np.abs(theirs - bg).sum(axis=-1) > 30)
+        assert ink.any() and np.abs(theirs - mine[..., :3])[ink].mean() <= 4, f
+        assert diff <= 2 / 255, (f, diff * 255)
+
+
+def test_sprites_and_text_render_in_lottie_web_as_ours(chromium_page):
+    """examples/objects.json (a sprite, text, a group, shapes; not its image morph, which Lottie lacks)."""
+    import base64
+    import io
+
+    from PIL import Image
+
+    from inbetweener.render.raster import draw_frames
+
+    if not LOTTIE.exists():
+        pytest.skip("lottie-web is not installed (make .node/.installed)")
+    doc_scene = json.loads((ROOT / "examples" / "objects.json").read_text())
+    doc_scene["objects"] = [o for o in doc_scene["objects"] if "morph" not in o.get("tracks", {})]
+    scene = load_scene(doc_scene, base=ROOT / "examples")
+    doc, report = export_lottie(scene)
+    assert {r[0] for r in report if r[2] == "not in Lottie"} == set()
+    assert any(layer["ty"] == 2 for layer in doc["layers"]) and doc["assets"][0]["p"].startswith("data:image/png;base64,")
+    chromium_page.set_content("<!doctype html><html><body style='margin:0'></body></html>")
+    chromium_page.add_script_tag(path=str(LOTTIE))
+    frames = [0, 30, 59]
+    urls = chromium_page.evaluate(RENDER, [doc, frames, scene.canvas.width, scene.canvas.height])
+    bg = np.array([251, 248, 241])
+    for f, url, mine in zip(frames, urls, draw_frames(scene, [f / scene.fps for f in frames])):
+        theirs = np.asarray(Image.open(io.BytesIO(base64.b64decode(url.split(",", 1)[1]))).convert("RGB"), float)
+        mine = mine[..., :3].astype(float)
+        assert np.abs(theirs - mine).mean() <= 2, f
+        ink = (np.abs(mine - bg).sum(axis=-1) > 30) | (np.abs(theirs - bg).sum(axis=-1) > 30)
+        assert ink.mean() > 0.05 and np.abs(theirs - mine)[ink].mean() <= 8, (f, np.abs(theirs - mine)[ink].mean())

@@ -144,10 +144,98 @@ def _contours(path) -> list[dict]:
     return [c for c in out if len(c["v"]) > 1]
 
 
+class _Product:
+    """Opacities multiplied: the object's own and its groups' (tracks or numbers), as a track."""
+
+    def __init__(self, factors):
+        self.factors = factors
+        self.times = np.unique(np.concatenate([np.asarray(f.times, float) for f in factors if callable(f)]))
+
+    def __call__(self, t):
+        out = np.ones(len(t))
+        for f in self.factors:
+            out = out * (np.asarray(f(t), float).reshape(-1) if callable(f) else f)
+        return out
+
+
+def _faded(own, groups, fps, duration, tolerance):
+    """The opacity property of an object inside faded groups, and its report line (or None)."""
+    constant = float(np.prod([g for g in groups if not callable(g)]))
+    moving = [g for g in groups if callable(g)]
+    if not callable(own) and not moving:
+        return _static([own * constant * 100]), None
+    if callable(own) and not moving:  # the groups' fade is a constant: the keys scale, their easing stays
+        prop, exact, worst = _keyframes(own, "o", fps, duration, tolerance)
+        for k in prop["k"] if prop["a"] else []:
+            k["s"] = [v * constant for v in k["s"]]
+        if not prop["a"]:
+            prop["k"] = prop["k"] * constant
+        return prop, ("exact" if exact else "resampled", len(prop["k"]) if prop["a"] else 1, worst)
+    prop, _, worst = _keyframes(_Product([own, *moving, constant]), "o", fps, duration, tolerance)
+    return prop, ("resampled", len(prop["k"]), worst)
+
+
+def _sprite(o, shape, index, ks, frames, assets, report) -> list[dict]:
+    """A sprite: the picture embedded as a PNG asset, on an image layer scaled to the shape's width
+    and height and centred, below a null layer that carries the object's transform."""
+    import base64
+
+    from ..morph.imagetrack import load_image
+    from ..outputs.encode import png_bytes
+
+    if "morph" in o.tracks:
+        report.append((o.id, "morph", "not in Lottie", len(o.tracks["morph"].times), None))
+    pixels = load_image(shape.src)
+    h, w = pixels.shape[:2]
+    dw = float(w if shape.width is None else shape.width)
+    dh = float(dw * h / w if shape.height is None else shape.height)
+    data = base64.b64encode(png_bytes((np.clip(pixels, 0, 1) * 255).round().astype(np.uint8))).decode()
+    ref = f"image_{len(assets)}"
+    assets.append({"id": ref, "w": w, "h": h, "u": "", "p": f"data:image/png;base64,{data}", "e": 1})
+    # a parent passes its transform on, not its opacity: that goes on the picture itself
+    holder = {"ddd": 0, "ind": index[o.id], "ty": 3, "nm": o.id, "sr": 1, "ip": 0, "op": frames, "st": 0, "bm": 0,
+              "ks": {**ks, "o": _static([100.0])}, "ao": 0}
+    if o.parent is not None:
+        holder["parent"] = index[o.parent]
+    picture = {"ddd": 0, "ind": 100000 + index[o.id], "ty": 2, "nm": f"{o.id} picture", "refId": ref, "sr": 1, "ip": 0,
+               "op": frames, "st": 0, "bm": 0, "ao": 0, "parent": index[o.id],
+               "ks": {"p": _static([-dw / 2, -dh / 2, 0.0]), "a": _static([0.0, 0.0, 0.0]),
+                      "s": _static([dw / w * 100, dh / h * 100, 100.0]), "r": _static([0.0]), "o": ks["o"]}}
+    return [holder, picture]
+
+
+def _background(scene, frames: float) -> dict:
+    """The canvas's background as the bottom layer: a rectangle filled with its color, or with its
+    top-to-bottom gradient."""
+    from ..color import is_gradient, parse_color
+
+    w, h = float(scene.canvas.width), float(scene.canvas.height)
+    spec = scene.canvas.background
+    if is_gradient(spec):
+        colors = [np.asarray(parse_color(c), float) for c in spec]
+        stops = []
+        for k, c in enumerate(colors):
+            stops += [k / (len(colors) - 1), *map(float, c[:3])]
+        paint = {"ty": "gf", "nm": "background", "o": {"a": 0, "k": 100}, "r": 1, "t": 1,
+                 "s": {"a": 0, "k": [w / 2, 0]}, "e": {"a": 0, "k": [w / 2, h]},
+                 "g": {"p": len(colors), "k": {"a": 0, "k": stops}}}
+    else:
+        c = np.asarray(parse_color(spec), float)
+        paint = {"ty": "fl", "nm": "background", "c": {"a": 0, "k": [float(x) for x in c[:4]]},
+                 "o": {"a": 0, "k": float(c[3] * 100) if len(c) > 3 else 100.0}, "r": 1}
+    rect = {"ty": "rc", "nm": "canvas", "p": {"a": 0, "k": [w / 2, h / 2]}, "s": {"a": 0, "k": [w, h]}, "r": {"a": 0, "k": 0}}
+    tr = {"ty": "tr", "p": {"a": 0, "k": [0, 0]}, "a": {"a": 0, "k": [0, 0]}, "s": {"a": 0, "k": [100, 100]},
+          "r": {"a": 0, "k": 0}, "o": {"a": 0, "k": 100}}
+    return {"ddd": 0, "ind": 0, "ty": 4, "nm": "background", "sr": 1, "ip": 0, "op": frames, "st": 0, "bm": 0, "ao": 0,
+            "ks": {"p": _static([0.0, 0.0, 0.0]), "a": _static([0.0, 0.0, 0.0]), "s": _static([100.0, 100.0, 100.0]),
+                   "r": _static([0.0]), "o": _static([100.0])},
+            "shapes": [{"ty": "gr", "nm": "background", "it": [rect, paint, tr]}]}
+
+
 def export_lottie(scene, tolerance: float = 1e-4) -> tuple[dict, list]:
     """The Lottie document of a 2-D ``scene`` and a report: (object, track, how, keys, worst error)."""
     from ..color import parse_color
-    from ..render.raster import shape_path
+    from ..render.raster import shape_path, text_path
     from ..scene.compile import is_card
 
     if not tolerance > 0:
@@ -159,13 +247,30 @@ def export_lottie(scene, tolerance: float = 1e-4) -> tuple[dict, list]:
     fps, duration = scene.fps, scene.duration
     frames = float(round(duration * fps))
     index = {o.id: k + 1 for k, o in enumerate(scene.objects)}
-    layers, report = [], []
+    layers, report, assets = [], [], []
     props = {"position": "p", "anchor": "a", "scale": "s", "rotation": "r", "opacity": "o"}
+    objects = {o.id: o for o in scene.objects}
+
+    def own_opacity(o):
+        if "opacity" in o.tracks:
+            return o.tracks["opacity"]
+        v = getattr(o.shape, "opacity", None) if o.shape is not None else None
+        return 1.0 if v is None else float(v)
+
     for o in scene.objects:
         shape = o.shape
         ks = {}
+        # Lottie's parents pass on their transform, not their opacity: a group's fade goes to its members
+        faded, p = [], o.parent
+        while p is not None:
+            faded.append(own_opacity(objects[p]))
+            p = objects[p].parent
         for name, key in props.items():
-            if name in o.tracks:
+            if name == "opacity" and faded and any(callable(f) or f != 1.0 for f in faded):
+                ks[key], how = _faded(own_opacity(o), faded, fps, duration, tolerance)
+                if how is not None:
+                    report.append((o.id, "opacity", how[0], how[1], how[2]))
+            elif name in o.tracks:
                 ks[key], exact, worst = _keyframes(o.tracks[name], key, fps, duration, tolerance)
                 report.append((o.id, name, "exact" if exact else "resampled", len(ks[key]["k"]) if ks[key]["a"] else 1, worst))
             else:
@@ -173,8 +278,12 @@ def export_lottie(scene, tolerance: float = 1e-4) -> tuple[dict, list]:
                 value = getattr(shape, name, None) if shape is not None else None
                 ks[key] = _static(_lottie_value(key, default if value is None else value))
         items = []
-        if shape is not None and shape.kind not in ("group", "text", "image"):
-            for c in _contours(shape_path(shape)):
+        if shape is not None and shape.kind == "image":
+            layers.extend(_sprite(o, shape, index, ks, frames, assets, report))
+            continue
+        if shape is not None and shape.kind not in ("group", "image"):
+            outline = text_path(shape) if shape.kind == "text" else shape_path(shape)
+            for c in _contours(outline):
                 items.append({"ty": "sh", "nm": "outline", "ks": {"a": 0, "k": c}})
             for paint, ty in (("fill", "fl"), ("stroke", "st")):
                 if paint in o.tracks:
@@ -188,7 +297,7 @@ def export_lottie(scene, tolerance: float = 1e-4) -> tuple[dict, list]:
                 if ty == "fl":
                     item["r"] = 1
                 else:
-                    item.update(w={"a": 0, "k": float(shape.stroke_width)}, lc=2, lj=2)
+                    item.update(w={"a": 0, "k": float(shape.stroke_width)}, lc=1, lj=1, ml=4)  # butt, miter 4: skia's
                 items.append(item)
         items.append({"ty": "tr", "p": {"a": 0, "k": [0, 0]}, "a": {"a": 0, "k": [0, 0]}, "s": {"a": 0, "k": [100, 100]},
                       "r": {"a": 0, "k": 0}, "o": {"a": 0, "k": 100}})
@@ -201,7 +310,8 @@ def export_lottie(scene, tolerance: float = 1e-4) -> tuple[dict, list]:
             layer["parent"] = index[o.parent]
         layers.append(layer)
     layers.reverse()  # Lottie draws its first layer on top; our later objects are drawn over earlier ones
+    layers.append(_background(scene, frames))  # and its last at the bottom
     doc = {"v": VERSION, "fr": fps, "ip": 0, "op": frames, "w": int(scene.canvas.width), "h": int(scene.canvas.height),
            "nm": scene.model.name if scene.model is not None and scene.model.name else "inbetweener", "ddd": 0,
-           "assets": [], "layers": layers}
+           "assets": assets, "layers": layers}
     return doc, report

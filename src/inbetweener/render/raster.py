@@ -198,17 +198,34 @@ def _draw_image(canvas, obj, shape, t, opacity):
     canvas.drawImageRect(img, skia.Rect.MakeXYWH(-dw / 2, -dh / 2, dw, dh), skia.SamplingOptions(skia.FilterMode.kLinear), paint)
 
 
-def _draw_text(canvas, shape, fill, opacity):
-    """One line of text in the bundled font, its baseline's middle (or end) at the origin, centred on x height."""
+def _text_layout(shape):
+    """(font, x, y): one line of text in the bundled font, its baseline's start at (x, y), so that its
+    middle (or end) is at the origin, centred on the glyphs' extent."""
     skia = _skia()
     font = skia.Font(typeface(), float(shape.size))
     font.setEdging(skia.Font.Edging.kAntiAlias)
-    text = shape.text
-    width = font.measureText(text)
+    width = font.measureText(shape.text)
     x = {"left": 0.0, "center": -width / 2, "right": -width}[shape.align]
     metrics = font.getMetrics()
-    y = -(metrics.fAscent + metrics.fDescent) / 2  # vertically centred on the glyphs' extent
-    canvas.drawString(text, x, y, font, _paint(fill, opacity))
+    return font, x, -(metrics.fAscent + metrics.fDescent) / 2
+
+
+def _draw_text(canvas, shape, fill, opacity):
+    font, x, y = _text_layout(shape)
+    canvas.drawString(shape.text, x, y, font, _paint(fill, opacity))
+
+
+def text_path(shape):
+    """The outlines of a text shape's glyphs, placed as :func:`_draw_text` draws them (a skia.Path)."""
+    skia = _skia()
+    font, x, y = _text_layout(shape)
+    glyphs = font.textToGlyphs(shape.text)
+    path = skia.Path()
+    for glyph, dx in zip(glyphs, font.getXPos(glyphs)):
+        outline = font.getPath(glyph)
+        if outline is not None:
+            path.addPath(outline, x + float(dx), y)
+    return path
 
 
 class _Frame:
