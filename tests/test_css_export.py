@@ -25,7 +25,8 @@ SCENE = {"inbetweener": 1, "fps": 30, "duration": 3, "canvas": {"width": 300, "h
                          "rotation": {"keys": [{"t": 0, "v": 0}, {"t": 1, "v": 90}, {"t": 2, "v": -30}, {"t": 3, "v": 400}],
                                       "interpolation": "catmull-rom"},
                          "scale": {"keys": [{"t": 0, "v": 1}, {"t": 1, "v": 2}, {"t": 2.5, "v": 0.5}], "interpolation": "step"},
-                         "fill": {"keys": [{"t": 0, "v": "#ff0000"}, {"t": 3, "v": "#0000ff"}]}}},
+                         "fill": {"keys": [{"t": 0, "v": "#ff0000"}, {"t": 3, "v": "#0000ff"}]},
+                         "opacity": {"keys": [{"t": 0, "v": 1, "ease": "bounce-out"}, {"t": 2, "v": 0.3}, {"t": 3, "v": 0.8}]}}},
              {"id": "star", "shape": {"kind": "star", "sides": 5, "radius": 20, "position": [150, 100], "anchor": [3, 4]},
               "tracks": {"opacity": {"keys": [
                   {"t": 0.5, "v": 1, "interpolation": "bezier", "handles": {"right": {"type": "free", "dt": 0.4, "dv": 0.1}}},
@@ -93,6 +94,7 @@ def test_the_page_plays_in_chromium_as_we_bake_it(chromium_page, tmp_path):
     how = {(o, t): h for o, t, h, *_ in report}
     assert how[("ball", "rotation")] == how[("ball", "scale")] == how[("ball", "position")] == how[("ball", "fill")] == "exact"
     assert how[("star", "opacity")] == "exact" and how[("star", "anchor")] == how[("star", "position")] == "resampled"
+    assert how[("ball", "opacity")] == "linear()"  # a Penner ease: CSS linear() stops within the tolerance
     times = np.linspace(0, 3, 181)
     chromium_page.set_content(text)
     styles = chromium_page.evaluate(SAMPLE, times.tolist())
@@ -105,12 +107,14 @@ def test_the_page_plays_in_chromium_as_we_bake_it(chromium_page, tmp_path):
         quantum = 0.5 / 255 if track == "fill" else 0.0  # Chromium serializes colors as whole 0..255 levels
         if kind == "exact":
             bad = np.abs(got - want) > 2e-5 * scale + quantum + 1e-9
+        elif kind == "linear()":
+            bad = np.abs(got - want) > 1.5e-4 * max(float(np.ptp(want)), 1e-12) + 2e-5 * scale
         else:
             span = max(float(np.ptp(want, axis=0).max()), 1e-12)
             bad = np.abs(got - want) > 1.5e-4 * span + 2e-5 * scale + quantum
         assert not bad.any(), f"{oid}.{track}: worst {np.abs(got - want).max():.3g} at t = {times[bad.any(axis=1)][0]:.4g}"
         checked += 1
-    assert checked == 7
+    assert checked == 8
 
 
 def test_the_stylesheet_runs_the_same_keyframes(chromium_page, tmp_path, capsys):

@@ -7,8 +7,9 @@ transform properties, applied in that order: ``translate``, ``rotate``, ``scale`
 translate(-anchor)``; ``opacity``, ``fill`` and ``stroke`` are animated as themselves.  Each track
 becomes keyframes at its keys, the easing of each keyframe the segment leaving it: ``linear``,
 ``steps(1, end)`` for holds, a CSS easing as itself, a Bézier segment (Blender handles) or a cubic in
-time (Hermite-form modes) of a number track as the ``cubic-bezier()`` it is.  Anything else — a
-vector's Bézier or spline segments (CSS eases a property as a whole), eases on curves, paths,
+time (Hermite-form modes) of a number track as the ``cubic-bezier()`` it is, any other segment of a
+number track (a Penner ease, free handles) as a ``linear()`` easing with enough stops to stay within
+the tolerance.  Anything else — a vector's Bézier or spline segments (CSS eases a property as a whole), eases on curves, paths,
 colors interpolated in another space, extrapolation past the keys — is resampled: straight pieces
 within the tolerance (:mod:`.resample`), keyframes with linear easing.
 """
@@ -57,6 +58,10 @@ def keyframes(tr, prop: str, duration: float, fps: float, tolerance: float):
              and t[0] >= 0 and t[-1] <= duration)
     values = inner.values if values is None and plain else values
     easings = [standard_easing(inner, i) for i in range(len(t) - 1)] if plain else [None]
+    approximate = False
+    if plain and inner.value_shape == () and None in easings:  # a number's other segments: linear() easings
+        easings = [e if e is not None else _linear_easing(inner, i, fps, tolerance) for i, e in enumerate(easings)]
+        approximate = all(e is not None for e in easings)
     if plain and all(e is not None for e in easings):
         frames = []
         if t[0] > 0:
@@ -66,6 +71,8 @@ def keyframes(tr, prop: str, duration: float, fps: float, tolerance: float):
                            prop: _value_css(prop, values[i])})
         if t[-1] < duration:
             frames.append({"offset": 1.0, "easing": "linear", prop: _value_css(prop, values[-1])})
+        if approximate:
+            return frames, "linear()", None
         return frames, True, None
 
     def f(s):
@@ -76,6 +83,23 @@ def keyframes(tr, prop: str, duration: float, fps: float, tolerance: float):
     times, values, worst = resample(f, 0.0, duration, fps, tolerance * span, t)
     frames = [{"offset": float(a / duration), "easing": "linear", prop: _value_css(prop, v)} for a, v in zip(times, values)]
     return frames, False, worst
+
+
+def _linear_easing(tr, i: int, fps: float, tolerance: float) -> str | None:
+    """CSS ``linear()`` with enough stops that segment ``i`` of a number track stays within the
+    tolerance (of the track's range), or None when the segment starts and ends at one value."""
+    t0, t1 = float(tr.times[i]), float(tr.times[i + 1])
+    v0, v1 = float(tr.values[i, 0]), float(tr.values[i + 1, 0])
+    if v1 == v0:
+        return None
+    span = max(float(np.ptp(tr.values)), 1e-12)
+
+    def progress(s):
+        return ((np.asarray(tr(s), dtype=float).reshape(-1) - v0) / (v1 - v0))[:, None]
+
+    times, p, _ = resample(progress, t0, t1, max(fps, 8 / (t1 - t0)), tolerance * span / abs(v1 - v0), np.array([t0, t1]))
+    stops = ", ".join(f"{_n(q[0])} {_n(100 * (a - t0) / (t1 - t0))}%" for a, q in zip(times, p))
+    return f"linear({stops})"
 
 
 def _svg_d(path) -> str:
@@ -173,7 +197,8 @@ def plan(scene, tolerance: float = 1e-4):
                 continue
             frames, exact, worst = keyframes(tr, prop, duration, fps, tolerance)
             animations.append({"id": ids[o.id], "object": o.id, "track": name, "property": prop, "keyframes": frames})
-            report.append((o.id, name, "exact" if exact else "resampled", len(frames), worst))
+            how = exact if isinstance(exact, str) else "exact" if exact else "resampled"
+            report.append((o.id, name, how, len(frames), worst))
     w, h = scene.canvas.width, scene.canvas.height
     top = "".join(element(o) for o in children.get(None, []))
     svg = (f'<svg xmlns="http://www.w3.org/2000/svg" width="{_n(w)}" height="{_n(h)}" viewBox="0 0 {_n(w)} {_n(h)}">'
