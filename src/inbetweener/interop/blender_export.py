@@ -22,7 +22,7 @@ import re
 import numpy as np
 
 from ..errors import InputError
-from .resample import resample
+from .resample import resample, resample_track
 
 FORMAT = "inbetweener-blender"
 PENNER = ("sine", "quad", "cubic", "quart", "quint", "expo", "circ", "back", "elastic", "bounce")
@@ -161,12 +161,7 @@ def export_blender(scene, tolerance: float = 1e-4) -> tuple[dict, list]:
                 report.append((obj.id, name, "exact", len(tr.times), None))
                 continue
 
-            def f(t, tr=tr):
-                return np.asarray(tr(t), dtype=float).reshape(len(t), -1) * scale
-
-            frames = f(np.arange(int(duration * fps) + 1) / fps)
-            tol = tolerance * max(float(np.ptp(frames, axis=0).max()), 1e-12)
-            times, values, worst = resample(f, 0.0, duration, fps, tol, np.asarray(tr.times))
+            times, values, worst = resample_track(tr, duration, fps, tolerance, scale * np.eye(dim))
             for j, k in enumerate(indices):
                 curves.append(_sampled(path, k, times, values[:, j], fps))
             report.append((obj.id, name, "resampled", len(times), worst))

@@ -22,7 +22,7 @@ import json
 import numpy as np
 
 from ..errors import InputError
-from .resample import frame_knots, resample
+from .resample import resample, resample_track
 from .segments import _n, standard_easing
 
 PROPERTIES = {"position": "translate", "rotation": "rotate", "scale": "scale", "anchor": "transform",
@@ -75,12 +75,7 @@ def keyframes(tr, prop: str, duration: float, fps: float, tolerance: float):
             return frames, "linear()", None
         return frames, True, None
 
-    def f(s):
-        return np.asarray(tr(s), dtype=float).reshape(len(s), -1)
-
-    sampled = f(frame_knots(0.0, duration, fps, t))
-    span = max(float(np.ptp(sampled, axis=0).max()), 1e-12)
-    times, values, worst = resample(f, 0.0, duration, fps, tolerance * span, t)
+    times, values, worst = resample_track(tr, duration, fps, tolerance)
     frames = [{"offset": float(a / duration), "easing": "linear", prop: _value_css(prop, v)} for a, v in zip(times, values)]
     return frames, False, worst
 

@@ -29,7 +29,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InputError
-from .resample import MAX_TURN, frame_knots, resample
+from .resample import MAX_TURN, resample, resample_track
 
 TOLERANCE = 1e-4  # of the track's range (rotations: radians)
 
@@ -133,13 +133,7 @@ def _value_channel(tr, m, offset, duration, fps, tol):
     exact = _exact_value(tr, m, offset)
     if exact is not None:
         return (*exact, True, None)
-    def f(t):
-        return np.asarray(tr(t), dtype=float).reshape(len(t), -1) @ m.T + offset
-
-    frames = f(frame_knots(0.0, duration, fps, np.asarray(tr.times)))
-    tol_abs = tol * max(float(np.ptp(frames, axis=0).max()), 1e-12)  # of the track's range over the film
-
-    times, values, worst = resample(f, 0.0, duration, fps, tol_abs, tr.times)
+    times, values, worst = resample_track(tr, duration, fps, tol, m, offset)
     return "LINEAR", times, values, False, worst
 
 

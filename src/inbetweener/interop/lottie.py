@@ -19,7 +19,7 @@ import re
 import numpy as np
 
 from ..errors import InputError
-from .resample import frame_knots, resample
+from .resample import resample_track
 from .segments import standard_easing
 
 VERSION = "5.7.0"
@@ -89,12 +89,7 @@ def _keyframes(tr, prop: str, fps: float, duration: float, tolerance: float):
                 keys.append(k)
             return ({"a": 1, "k": keys} if len(keys) > 1 else _static(keys[0]["s"])), True, None
 
-    def f(s):
-        return np.asarray(tr(s), dtype=float).reshape(len(s), -1)
-
-    sampled = f(frame_knots(0.0, duration, fps, t))
-    span = max(float(np.ptp(sampled, axis=0).max()), 1e-12)
-    times, vals, worst = resample(f, 0.0, duration, fps, tolerance * span, t)
+    times, vals, worst = resample_track(tr, duration, fps, tolerance)
     keys = [{"t": float(a * fps), "s": _lottie_value(prop, v), "o": {"x": [0.0], "y": [0.0]}, "i": {"x": [1.0], "y": [1.0]}}
             for a, v in zip(times, vals)]
     keys[-1].pop("o")

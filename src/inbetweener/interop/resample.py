@@ -66,3 +66,16 @@ def resample(f, t0: float, t1: float, fps: float, tol: float, keys: np.ndarray, 
     if rotation:  # one hemisphere, key to key, so that players take the short way as we do
         values = qt.canonicalize(values)
     return knots, values, worst
+
+
+def resample_track(tr, duration: float, fps: float, tolerance: float, m=None, offset=None):
+    """``resample`` of a track's values (mapped v -> m v + offset) over the scene's [0, duration],
+    the tolerance relative to the track's range over the film's frames: (times, values, worst)."""
+    def f(t):
+        v = np.asarray(tr(t), dtype=float).reshape(len(t), -1)
+        return v if m is None else v @ np.asarray(m).T + (0 if offset is None else offset)
+
+    keys = np.asarray(tr.times, dtype=float)
+    span = max(float(np.ptp(f(frame_knots(0.0, duration, fps, keys)), axis=0).max()), 1e-12)
+    return resample(f, 0.0, duration, fps, tolerance * span, keys)
+
