@@ -143,3 +143,49 @@ def test_a_3d_scene_is_refused_for_the_web(tmp_path, capsys):
     assert main(["export", str(tmp_path / "c.json"), "-o", str(tmp_path / "c.html")]) == 2
     err = capsys.readouterr().err
     assert "the scene is 3-D" in err and "export it as glTF" in err and not (tmp_path / "c.html").exists()
+
+
+PATHED = {"inbetweener": 1, "fps": 30, "duration": 2, "canvas": {"width": 300, "height": 200},
+          "objects": [{"id": "leaf", "shape": {"kind": "rect", "width": 12, "height": 6, "scale": 1.5, "anchor": [2, 1]},
+                       "path": {"points": [[20, 20], [200, 60], [120, 180], [280, 150]], "curve": "catmull-rom",
+                                "orient": "tangent", "offset_angle": 10,
+                                "speed": {"keys": [{"t": 0, "v": 0}, {"t": 2, "v": 1}], "interpolation": "natural"},
+                                "progress": "normalized"}}]}
+
+CTM = """(times) => {
+  const out = [];
+  for (const t of times) {
+    for (const a of document.getAnimations()) { a.pause(); a.currentTime = t * 1000; }
+    const m = document.querySelector('g[data-object="leaf"]').getCTM();
+    out.push([m.a, m.b, m.c, m.d, m.e, m.f]);
+  }
+  return out;
+}"""
+
+
+def test_a_motion_path_plays_as_offset_path(chromium_page):
+    import math
+
+    scene = load_scene(PATHED)
+    text, report = page(scene)
+    how = {t: h for o, t, h, *_ in report}
+    assert how == {"position": "offset-path", "rotation": "offset-rotate"}
+    assert all(r[4] is not None and r[4] < 1e-4 * 600 for r in report)
+    assert "offset-path: path('M20 20 C" in text
+    chromium_page.set_content(text)
+    times = np.linspace(0, 2, 41)
+    got = np.asarray(chromium_page.evaluate(CTM, times.tolist()))
+    baked = bake(scene, times)["objects"]["leaf"]
+    worst = 0.0
+    for k, t in enumerate(times):
+        p, deg = np.asarray(baked["position"][k]), float(baked["rotation"][k])
+        c, s = math.cos(math.radians(deg)), math.sin(math.radians(deg))
+        want = np.array([c * 1.5, s * 1.5, -s * 1.5, c * 1.5, *(p - np.array([[c, -s], [s, c]]) @ (1.5 * np.array([2.0, 1.0])))])
+        # Chromium measures the path itself, with skia's contour measure (a polyline within half a pixel
+        # of the curve): positions to 1 px; the distances themselves agree to Chromium's 6 digits
+        worst = max(worst, float(np.abs(got[k, 4:] - want[4:]).max()))
+        assert np.abs(got[k, 4:] - want[4:]).max() < 1.0, (t, got[k], want)
+        # our heading, as offset-rotate keyframes: within the tolerance of its range
+        turn = math.radians(1.5e-4 * np.ptp(baked["rotation"]))
+        assert np.abs(got[k, :4] - want[:4]).max() < 1.5 * turn + 1e-5, (t, got[k], want)
+    assert worst > 0  # a real comparison (Chromium does not return our own numbers)

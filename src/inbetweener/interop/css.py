@@ -11,13 +11,16 @@ time (Hermite-form modes) of a number track as the ``cubic-bezier()`` it is, any
 number track (a Penner ease, free handles) as a ``linear()`` easing with enough stops to stay within
 the tolerance.  Anything else — a vector's Bézier or spline segments (CSS eases a property as a whole), eases on curves, paths,
 colors interpolated in another space, extrapolation past the keys — is resampled: straight pieces
-within the tolerance (:mod:`.resample`), keyframes with linear easing.
+within the tolerance (:mod:`.resample`), keyframes with linear easing.  An object on a 2-D path
+of cubic pieces moves by ``offset-path: path()``, its ``offset-distance`` the arc length travelled
+and its ``offset-rotate`` our heading (Chromium measures paths only to skia's half a pixel).
 """
 
 from __future__ import annotations
 
 import html
 import json
+import re
 
 import numpy as np
 
@@ -97,6 +100,37 @@ def _linear_easing(tr, i: int, fps: float, tolerance: float) -> str | None:
     return f"linear({stops})"
 
 
+class _Distance:
+    """The distance travelled along a path at t (arc length), as a track."""
+
+    def __init__(self, path, motion):
+        self.path, self.motion = path, motion
+        self.times = np.asarray(getattr(motion.speed, "times", [0.0]), dtype=float)
+
+    def __call__(self, t):
+        return self.path.arc_length(self.motion.parameter(np.asarray(t, dtype=float)))
+
+
+def _motion_path(o):
+    """(SVG path data, the path channel) when ``o`` moves along a 2-D path that CSS can take as
+    ``offset-path``: cubic pieces (no arcs), and no animated scale or anchor (CSS applies those before
+    the motion path; ours after).  Else None."""
+    tr = o.tracks.get("position")
+    curve = getattr(tr, "path", None)
+    if curve is None or curve.dim != 2 or curve._is_arc.any() or "scale" in o.tracks or "anchor" in o.tracks:
+        return None
+    c = curve._poly  # power coefficients per segment: p(v) = c0 + c1 v + c2 v² + c3 v³
+    starts = set(curve.subpath_starts)
+    parts = []
+    for i in range(curve.n_segments):
+        p0, p1 = c[0, i], c[0, i] + c[1, i] / 3
+        p2, p3 = c[0, i] + (2 * c[1, i] + c[2, i]) / 3, c[:, i].sum(axis=0)
+        if i in starts:
+            parts.append(f"M{_n(p0[0])} {_n(p0[1])}")
+        parts.append("C" + " ".join(f"{_n(x)} {_n(y)}" for x, y in (p1, p2, p3)))
+    return " ".join(parts), tr
+
+
 def _svg_d(path) -> str:
     """SVG path data of a skia.Path (conics as quadratics)."""
     import skia
@@ -156,8 +190,11 @@ def plan(scene, tolerance: float = 1e-4):
     def element(o) -> str:
         shape = o.shape
         style = []
+        motion = motions.get(o.id)
+        if motion is not None:  # the heading is animated as offset-rotate: ours, not Chromium's measured tangent
+            style += [f"offset-path: path('{motion[0]}')", "offset-rotate: 0deg", "offset-anchor: 0px 0px"]
         for name, prop in PROPERTIES.items():
-            if name in o.tracks:
+            if name in o.tracks or (motion is not None and name in ("position", "scale", "anchor")):
                 continue
             v = getattr(shape, name, None) if shape is not None else None
             if v is None:
@@ -168,6 +205,11 @@ def plan(scene, tolerance: float = 1e-4):
                 continue
             else:
                 style.append(f"{prop}: {_value_css(prop, v)}")
+        if motion is not None:  # after the motion path, as ours: the static scale, then the anchor
+            sc = np.broadcast_to(np.asarray(getattr(shape, "scale", 1.0) or 1.0, float).reshape(-1), (2,)) \
+                if np.size(getattr(shape, "scale", 1.0) or 1.0) == 1 else np.asarray(shape.scale, float)
+            an = np.asarray(getattr(shape, "anchor", (0, 0)) or (0, 0), float)
+            style.append(f"transform: scale({_n(sc[0])}, {_n(sc[1])}) translate({_n(-an[0])}px, {_n(-an[1])}px)")
         if shape is not None and shape.kind != "group":
             if getattr(shape, "fill", None) is None:
                 style.append("fill: none")
@@ -184,8 +226,29 @@ def plan(scene, tolerance: float = 1e-4):
         kids = "".join(element(c) for c in sorted(children.get(o.id, []), key=lambda c: float(getattr(c.shape, "z", 0) or 0)))
         return f'<g id="{ids[o.id]}" data-object="{html.escape(o.id)}" style="{"; ".join(style)}">{inner}{kids}</g>'
 
+    motions = {o.id: m for o in scene.objects if (m := _motion_path(o)) is not None}
     for o in scene.objects:
+        motion = motions.get(o.id)
+        if motion is not None:
+            tr = motion[1]
+            progress = _Distance(tr.path, tr.path_motion)
+            times, values, worst = resample_track(progress, duration, fps, tolerance)
+            frames = [{"offset": float(a / duration), "easing": "linear", "offsetDistance": f"{_n(v[0])}px"}
+                      for a, v in zip(times, values)]
+            animations.append({"id": ids[o.id], "object": o.id, "track": "position", "property": "offset-distance",
+                               "keyframes": frames})
+            report.append((o.id, "position", "offset-path", len(frames), worst))
         for name, tr in o.tracks.items():
+            if motion is not None and name == "position":
+                continue
+            if motion is not None and name == "rotation":  # after the motion path's translation, as ours
+                times, values, worst = resample_track(tr, duration, fps, tolerance)
+                frames = [{"offset": float(a / duration), "easing": "linear", "offsetRotate": f"{_n(v[0])}deg"}
+                          for a, v in zip(times, values)]
+                animations.append({"id": ids[o.id], "object": o.id, "track": name, "property": "offset-rotate",
+                                   "keyframes": frames})
+                report.append((o.id, name, "offset-rotate", len(frames), worst))
+                continue
             prop = PROPERTIES.get(name)
             if prop is None:
                 report.append((o.id, name, "not in CSS", len(getattr(tr, "times", [])), None))
@@ -227,8 +290,9 @@ def stylesheet(scene, tolerance: float = 1e-4) -> tuple[str, list]:
     for k, a in enumerate(animations):
         name = f"{a['id']}-{a['property']}-{k}"
         body = []
+        key = re.sub(r"-(\w)", lambda m: m.group(1).upper(), a["property"])  # WAAPI's name: offsetDistance
         for fr in a["keyframes"]:
-            body.append(f"  {_n(fr['offset'] * 100)}% {{ {a['property']}: {fr[a['property']]}; "
+            body.append(f"  {_n(fr['offset'] * 100)}% {{ {a['property']}: {fr[key]}; "
                         f"animation-timing-function: {fr['easing']}; }}")
         lines.append(f"@keyframes {name} {{\n" + "\n".join(body) + "\n}")
         rules.setdefault(a["id"], []).append(f"{name} {_n(scene.duration)}s linear both")
