@@ -40,7 +40,9 @@ READ = """([data, frames]) => {
     for (const el of a.renderer.elements) {
       if (!el) continue;
       const m = el.finalTransform.mProp, name = el.data.nm;
-      (out[name] ??= []).push({mat: Array.from(el.finalTransform.mat.props), p: Array.from(m.p.v), r: m.r.v, o: m.o.v});
+      const path = el.layerElement && el.layerElement.querySelector('path[fill]');
+      (out[name] ??= []).push({mat: Array.from(el.finalTransform.mat.props), p: Array.from(m.p.v), r: m.r.v, o: m.o.v,
+                               fill: path ? path.getAttribute('fill') : null});
     }
   }
   a.destroy();
@@ -90,6 +92,7 @@ def test_lottie_web_plays_the_export_as_we_bake_it(chromium_page):
     times = frames / scene.fps
     ours = _placements(scene, times)
     baked = bake(scene, times)["objects"]
+    checked_fill = False
     for obj in scene.objects:
         got = theirs[obj.id]
         for k in range(len(times)):
@@ -104,6 +107,11 @@ def test_lottie_web_plays_the_export_as_we_bake_it(chromium_page):
             np.testing.assert_allclose([g["r"] for g in got], np.radians(baked[obj.id]["rotation"]), atol=1e-2, err_msg=obj.id)
         if "opacity" in obj.tracks:
             np.testing.assert_allclose([g["o"] for g in got], baked[obj.id]["opacity"], atol=1 / 255, err_msg=obj.id)
+        if "fill" in obj.tracks:  # lottie-web writes whole 0..255 levels
+            fills = np.array([[float(x) for x in g["fill"][4:-1].split(",")] for g in got]) / 255
+            np.testing.assert_allclose(fills, np.asarray(baked[obj.id]["fill"])[:, :3], atol=1 / 255, err_msg=obj.id)
+            checked_fill = True
+    assert checked_fill
 
 
 def test_the_export_validates_against_the_lottie_schema(tmp_path, capsys):
