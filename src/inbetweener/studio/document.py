@@ -1,0 +1,347 @@
+"""The studio's document: the one source of truth for a scene being edited — its JSON document, its
+revision, its undo history and its file.  Python owns all of it; a page only sends operations.
+
+An operation is a dict with an ``op`` name (see :data:`OPERATIONS`) and the revision it was based on.
+It is applied to a copy of the document, which must then load as a scene (the same checks and the
+same located messages as the command line); a refused operation leaves the document as it was.
+A drag is :meth:`Document.begin`, any number of :meth:`Document.update` (each the drag's *total*
+change from where it began, applied to the document as it was then, so nothing drifts),
+then :meth:`Document.commit` — one undo step — or :meth:`Document.cancel`, which leaves no trace.
+"""
+
+from __future__ import annotations
+
+import copy
+import hashlib
+import json
+from pathlib import Path
+
+from ..errors import InputError
+
+HISTORY = 500  # undo steps kept
+
+
+class StaleRevision(InputError):
+    """An operation or a save based on a revision that is no longer the document's."""
+
+
+def _objects(doc: dict):
+    """Every object of the document, depth first, by id."""
+    out, todo = {}, list(doc.get("objects", []))
+    while todo:
+        o = todo.pop(0)
+        out[o["id"]] = o
+        todo[:0] = o.get("children", [])
+    return out
+
+
+def _object(doc: dict, oid: str, where: str = "object") -> dict:
+    objects = _objects(doc)
+    if oid not in objects:
+        raise InputError(f"no object {oid!r}; the scene has {', '.join(map(repr, objects)) or 'none'}", where)
+    return objects[oid]
+
+
+def _track(doc: dict, oid: str, name: str) -> dict:
+    tracks = _object(doc, oid).setdefault("tracks", {})
+    if name not in tracks:
+        raise InputError(f"object {oid!r} has no track {name!r}; it has {', '.join(map(repr, tracks)) or 'none'}", "track")
+    return tracks[name]
+
+
+def _key(doc: dict, ref: dict) -> dict:
+    keys = _track(doc, ref["object"], ref["track"])["keys"]
+    i = ref.get("index")
+    if not isinstance(i, int) or isinstance(i, bool) or not 0 <= i < len(keys):
+        raise InputError(f"key {i!r} does not exist ({len(keys)} keys)", f"{ref['object']}.{ref['track']}.keys")
+    return keys[i]
+
+
+def _move_keys(doc, keys, dt):
+    """Shift keys in time by ``dt``; each track's keys are then sorted (a key may pass another)."""
+    touched = set()
+    for ref in keys:
+        key = _key(doc, ref)
+        key["t"] = round(float(key["t"]) + float(dt), 12)
+        touched.add((ref["object"], ref["track"]))
+    for oid, name in touched:
+        _track(doc, oid, name)["keys"].sort(key=lambda k: k["t"])
+
+
+def _set_key(doc, key, **fields):
+    k = _key(doc, key)
+    for name, value in fields.items():
+        if value is None:
+            k.pop(name, None)
+        else:
+            k[name] = value
+
+
+def _set_handle(doc, key, side, **fields):
+    if side not in ("left", "right"):
+        raise InputError(f"a handle is 'left' or 'right', not {side!r}", "side")
+    k = _key(doc, key)
+    handle = k.setdefault("handles", {}).setdefault(side, {})
+    for name, value in fields.items():
+        if value is None:
+            handle.pop(name, None)
+        else:
+            handle[name] = value
+
+
+def _add_key(doc, object, track, t, v, **fields):  # noqa: A002 - the field's name in the protocol
+    keys = _track(doc, object, track)["keys"]
+    keys.append({"t": t, "v": v, **fields})
+    keys.sort(key=lambda k: k["t"])
+
+
+def _delete_keys(doc, keys):
+    by_track: dict = {}
+    for ref in keys:
+        _key(doc, ref)
+        by_track.setdefault((ref["object"], ref["track"]), set()).add(ref["index"])
+    for (oid, name), gone in by_track.items():
+        track = _track(doc, oid, name)
+        track["keys"] = [k for i, k in enumerate(track["keys"]) if i not in gone]
+        if not track["keys"]:
+            raise InputError("a track keeps at least one key: delete the track instead", f"{oid}.{name}")
+
+
+def _add_track(doc, object, track, spec):  # noqa: A002
+    tracks = _object(doc, object).setdefault("tracks", {})
+    if track in tracks:
+        raise InputError(f"object {object!r} already has a track {track!r}", "track")
+    tracks[track] = spec
+
+
+def _delete_track(doc, object, track):  # noqa: A002
+    _track(doc, object, track)
+    del _object(doc, object)["tracks"][track]
+
+
+def _add_object(doc, spec, parent=None):
+    if not isinstance(spec, dict) or "id" not in spec:
+        raise InputError("an object needs an 'id'", "spec")
+    if spec["id"] in _objects(doc):
+        raise InputError(f"an object {spec['id']!r} already exists", "spec.id")
+    siblings = _object(doc, parent, "parent").setdefault("children", []) if parent else doc.setdefault("objects", [])
+    siblings.append(spec)
+
+
+def _delete_object(doc, object):  # noqa: A002
+    _object(doc, object)
+
+    def prune(items):
+        return [dict(o, children=prune(o.get("children", []))) if o.get("children") else o
+                for o in items if o["id"] != object]
+
+    doc["objects"] = prune(doc.get("objects", []))
+
+
+def _move_path_point(doc, object, index, point):  # noqa: A002
+    path = _object(doc, object).get("path")
+    if not path or "points" not in path:
+        raise InputError(f"object {object!r} has no path of points", "object")
+    if not isinstance(index, int) or not 0 <= index < len(path["points"]):
+        raise InputError(f"path point {index!r} does not exist ({len(path['points'])} points)", "index")
+    path["points"][index] = point
+
+
+OPERATIONS = {
+    "move_keys": lambda d, a: _move_keys(d, a["keys"], a["dt"]),
+    "set_value": lambda d, a: _set_key(d, a["key"], v=a["value"]),
+    "set_time": lambda d, a: _set_key(d, a["key"], t=a["t"]),
+    "set_interpolation": lambda d, a: _set_key(d, a["key"], interpolation=a.get("interpolation")),
+    "set_ease": lambda d, a: _set_key(d, a["key"], ease=a.get("ease")),
+    "set_handle": lambda d, a: _set_handle(d, a["key"], a["side"], dt=a.get("dt"), dv=a.get("dv")),
+    "set_handle_type": lambda d, a: _set_handle(d, a["key"], a["side"], type=a["type"],
+                                                **({"dt": None, "dv": None} if a["type"] not in ("free", "aligned") else {})),
+    "add_key": lambda d, a: _add_key(d, a["object"], a["track"], a["t"], a["v"], **a.get("fields", {})),
+    "delete_keys": lambda d, a: _delete_keys(d, a["keys"]),
+    "add_track": lambda d, a: _add_track(d, a["object"], a["track"], a["spec"]),
+    "delete_track": lambda d, a: _delete_track(d, a["object"], a["track"]),
+    "add_object": lambda d, a: _add_object(d, a["spec"], a.get("parent")),
+    "delete_object": lambda d, a: _delete_object(d, a["object"]),
+    "move_path_point": lambda d, a: _move_path_point(d, a["object"], a["index"], a["point"]),
+}
+
+
+class Document:
+    """A scene document being edited: ``doc`` (the scene file's JSON document), ``revision``, the
+    undo history, and the file it is saved to."""
+
+    def __init__(self, path: str | Path, doc: dict | None = None):
+        from ..scene.io import dump, load_scene
+
+        self.path = Path(path)
+        self.base = str(self.path.parent)
+        if doc is None:
+            if self.path.exists():
+                doc = dump(load_scene(self.path))
+            else:  # a new scene: a canvas and an empty object, created when first saved
+                doc = {"inbetweener": 1, "canvas": {"width": 1280, "height": 720, "fps": 30, "duration": 2},
+                       "objects": [{"id": "object", "shape": {"kind": "rect", "width": 100, "height": 100,
+                                                              "position": [640, 360]}}]}
+        self._check(doc)
+        self.doc, self.revision = doc, 0
+        self.saved_revision = 0 if self.path.exists() else -1
+        self._undo: list = []
+        self._redo: list = []
+        self._drag = None
+        self._disk = self._fingerprint()
+
+    # ---------------------------------------------------------------- edits
+    def _check(self, doc: dict):
+        """The compiled scene of ``doc``, or the error the command line would print."""
+        from ..scene.io import load_scene
+
+        return load_scene(doc, base=self.base)
+
+    def scene(self):
+        return self._check(self.doc)
+
+    def _applied(self, doc: dict, op: dict) -> dict:
+        name = op.get("op")
+        if name not in OPERATIONS:
+            raise InputError(f"unknown operation {name!r}; expected one of {', '.join(OPERATIONS)}", "op")
+        new = copy.deepcopy(doc)
+        try:
+            OPERATIONS[name](new, op)
+        except KeyError as e:
+            raise InputError(f"the operation {name!r} needs {e.args[0]!r}", "op") from None
+        except (TypeError, ValueError) as e:
+            if isinstance(e, InputError):
+                raise
+            raise InputError(f"the operation {name!r} has a field of the wrong type ({e})", "op") from None
+        self._check(new)
+        return new
+
+    def _based_on(self, revision) -> None:
+        if revision != self.revision:
+            raise StaleRevision(f"the edit was based on revision {revision}, the document is at {self.revision}: "
+                                "reload it", "revision")
+
+    def apply(self, op: dict, revision: int) -> int:
+        """Apply one operation (one undo step); returns the new revision."""
+        self._based_on(revision)
+        if self._drag is not None:
+            raise InputError("a drag is in progress: commit or cancel it first", "op")
+        new = self._applied(self.doc, op)
+        self._push(new)
+        return self.revision
+
+    def _push(self, new: dict) -> None:
+        self._undo.append(self.doc)
+        del self._undo[:-HISTORY]
+        self._redo.clear()
+        self.doc = new
+        self.revision += 1
+
+    def begin(self, revision: int) -> None:
+        """Start a drag at the document as it is now."""
+        self._based_on(revision)
+        self._drag = {"start": self.doc, "revision": self.revision}
+
+    def update(self, op: dict) -> int:
+        """The drag so far: ``op`` is its total change from where it began.  The document shows it
+        (and its revision grows, so that views follow), but the history does not, yet."""
+        if self._drag is None:
+            raise InputError("no drag in progress", "op")
+        self.doc = self._applied(self._drag["start"], op)
+        self.revision += 1
+        return self.revision
+
+    def commit(self) -> int:
+        """End the drag: one undo step back to where it began."""
+        if self._drag is None:
+            raise InputError("no drag in progress", "op")
+        start, self._drag = self._drag["start"], None
+        if self.doc is not start:
+            self._undo.append(start)
+            del self._undo[:-HISTORY]
+            self._redo.clear()
+        return self.revision
+
+    def cancel(self) -> int:
+        """Abandon the drag: the document as it was, no history entry."""
+        if self._drag is None:
+            raise InputError("no drag in progress", "op")
+        start, self._drag = self._drag["start"], None
+        if self.doc is not start:
+            self.doc = start
+            self.revision += 1
+        return self.revision
+
+    def undo(self) -> int:
+        if self._drag is not None or not self._undo:
+            raise InputError("nothing to undo" if self._drag is None else "a drag is in progress", "undo")
+        self._redo.append(self.doc)
+        self.doc = self._undo.pop()
+        self.revision += 1
+        return self.revision
+
+    def redo(self) -> int:
+        if self._drag is not None or not self._redo:
+            raise InputError("nothing to redo" if self._drag is None else "a drag is in progress", "redo")
+        self._undo.append(self.doc)
+        self.doc = self._redo.pop()
+        self.revision += 1
+        return self.revision
+
+    # ---------------------------------------------------------------- the file
+    @property
+    def dirty(self) -> bool:
+        return self.revision != self.saved_revision
+
+    def _fingerprint(self):
+        try:
+            return hashlib.sha256(self.path.read_bytes()).hexdigest()
+        except OSError:
+            return None
+
+    def save(self, revision: int) -> None:
+        """Write the document atomically (a temporary file, fsync, rename), keeping the previous
+        file as ``NAME.bak``; refused when based on a stale revision or when the file changed on disk
+        since it was read (a conflict to resolve first)."""
+        from ..fileio import write_atomic
+        from ..scene.io import dumps, parse_scene
+
+        self._based_on(revision)
+        if self._fingerprint() != self._disk:
+            raise StaleRevision(f"{str(self.path)!r} changed on disk since it was read: reload it or overwrite it", "file")
+        text = dumps(parse_scene(self.doc, str(self.path)))
+        if self.path.exists():
+            old = self.path.read_bytes()
+            if old != text.encode():
+                write_atomic(self.path.with_name(self.path.name + ".bak"), old, durable=True)
+        write_atomic(self.path, text, durable=True)
+        self.saved_revision, self._disk = self.revision, self._fingerprint()
+
+    def check_disk(self) -> str:
+        """What happened to the file since it was read: ``same``, ``reloaded`` (changed, and the
+        document had no unsaved edits: it is the file's now) or ``conflict`` (changed, and there are
+        unsaved edits: both kept until the user chooses)."""
+        from ..scene.io import dump, load_scene
+
+        now = self._fingerprint()
+        if now == self._disk:
+            return "same"
+        if self.dirty:
+            return "conflict"
+        self._push(dump(load_scene(self.path)))
+        self.saved_revision, self._disk = self.revision, now
+        return "reloaded"
+
+    def overwrite(self) -> None:
+        """Resolve a conflict in favour of the document: the next save replaces the changed file."""
+        self._disk = self._fingerprint()
+
+    def state(self) -> dict:
+        """What a view needs: revision, dirty flag, and each object's track names and key times."""
+        objects = {}
+        for oid, o in _objects(self.doc).items():
+            objects[oid] = {name: [k["t"] for k in spec.get("keys", [])] for name, spec in o.get("tracks", {}).items()}
+        return {"revision": self.revision, "dirty": self.dirty, "objects": objects}
+
+    def text(self) -> str:
+        return json.dumps(self.doc, sort_keys=True)

@@ -1,0 +1,189 @@
+"""The studio's document: operations applied through the scene model (refused with the command
+line's located messages, the document unchanged), drags as one undo step, undo/redo, stale
+revisions, atomic saves with a .bak, and the file changed on disk."""
+
+from __future__ import annotations
+
+import json
+import re
+import os
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from inbetweener.errors import InputError
+from inbetweener.scene import bake, load_scene
+from inbetweener.studio.document import Document, StaleRevision
+
+SCENE = {"inbetweener": 1, "canvas": {"width": 200, "height": 100, "fps": 30, "duration": 2},
+         "objects": [{"id": "ball", "shape": {"kind": "ellipse", "width": 10},
+                      "tracks": {"position": {"keys": [{"t": 0, "v": [0, 0]}, {"t": 1, "v": [100, 50]}, {"t": 2, "v": [150, 20]}],
+                                              "interpolation": "bezier"},
+                                 "opacity": {"keys": [{"t": 0, "v": 1}, {"t": 2, "v": 0}]}}},
+                     {"id": "box", "shape": {"kind": "rect", "width": 10, "height": 10},
+                      "path": {"points": [[0, 0], [50, 50], [100, 0]], "curve": "catmull-rom"}}]}
+
+
+@pytest.fixture
+def doc(tmp_path):
+    path = tmp_path / "scene.json"
+    path.write_text(json.dumps(SCENE))
+    return Document(path)
+
+
+def key(track="position", index=1, object="ball"):  # noqa: A002
+    return {"object": object, "track": track, "index": index}
+
+
+def test_an_edit_changes_what_bakes_and_undo_redo_walk_the_history(doc):
+    r = doc.apply({"op": "set_value", "key": key(), "value": [80, 60]}, doc.revision)
+    assert r == 1 and bake(doc.scene(), [1.0])["objects"]["ball"]["position"] == [[80.0, 60.0]]
+    doc.apply({"op": "set_ease", "key": key("opacity", 0), "ease": "ease-in-out"}, doc.revision)
+    doc.undo()
+    doc.undo()
+    assert bake(doc.scene(), [1.0])["objects"]["ball"]["position"] == [[100.0, 50.0]]
+    with pytest.raises(InputError, match="nothing to undo"):
+        doc.undo()
+    doc.redo()
+    assert doc.doc["objects"][0]["tracks"]["position"]["keys"][1]["v"] == [80, 60]
+
+
+@pytest.mark.parametrize("op, message", [
+    ({"op": "set_ease", "key": key("opacity", 0), "ease": "cubic-bezier(1.5,0,0,1)"}, "cubic-bezier x1 = 1.5 is outside [0, 1]"),
+    ({"op": "move_keys", "keys": [key(index=0)], "dt": 1.0}, "must increase strictly"),
+    ({"op": "set_handle", "key": key(), "side": "left", "dt": -0.3, "dv": [1, 1]}, "dt and dv are only for 'free' and 'aligned'"),
+    ({"op": "set_interpolation", "key": key(index=0), "interpolation": "wobbly"}, "unknown interpolation 'wobbly'"),
+    ({"op": "set_value", "key": key(index=7), "value": 1}, "key 7 does not exist (3 keys)"),
+    ({"op": "teleport"}, "unknown operation 'teleport'"),
+    ({"op": "delete_keys", "keys": [key("opacity", 0), key("opacity", 1)]}, "a track keeps at least one key"),
+])
+def test_a_bad_edit_is_refused_with_a_located_message_and_changes_nothing(doc, op, message):
+    before, revision = doc.text(), doc.revision
+    with pytest.raises(InputError, match=re.escape(message)) as e:
+        doc.apply(op, doc.revision)
+    assert "\n" not in str(e.value)
+    assert doc.text() == before and doc.revision == revision
+
+
+def test_a_drag_is_one_undo_step_and_escape_leaves_no_trace(doc):
+    before = doc.text()
+    doc.begin(doc.revision)
+    for k in range(1, 51):  # 50 moves, each the total change from where the drag began
+        doc.update({"op": "move_keys", "keys": [key(index=1), key(index=2)], "dt": 0.004 * k})
+    doc.commit()
+    times = [k["t"] for k in doc.doc["objects"][0]["tracks"]["position"]["keys"]]
+    assert times == [0, pytest.approx(1.2), pytest.approx(2.2)]  # no drift: 0.2 from the start, not a sum of steps
+    doc.undo()
+    assert doc.text() == before
+    doc.redo()
+    assert [k["t"] for k in doc.doc["objects"][0]["tracks"]["position"]["keys"]] == times
+    after, history = doc.text(), len(doc._undo)
+    doc.begin(doc.revision)
+    doc.update({"op": "set_value", "key": key(), "value": [0, 0]})
+    doc.cancel()
+    assert doc.text() == after and len(doc._undo) == history
+
+
+def test_an_edit_on_a_stale_revision_is_refused(doc):
+    doc.apply({"op": "set_value", "key": key(), "value": [1, 2]}, 0)
+    with pytest.raises(StaleRevision, match="based on revision 0, the document is at 1"):
+        doc.apply({"op": "set_value", "key": key(), "value": [3, 4]}, 0)
+    with pytest.raises(StaleRevision):
+        doc.save(0)
+
+
+def test_saves_are_atomic_keep_a_bak_and_repeat_byte_for_byte(doc, tmp_path, monkeypatch):
+    path = doc.path
+    original = path.read_bytes()
+    doc.save(doc.revision)  # no edits: the canonical text of the same scene
+    first = path.read_bytes()
+    doc.save(doc.revision)
+    assert path.read_bytes() == first
+    doc.apply({"op": "set_value", "key": key(), "value": [7, 7]}, doc.revision)
+    doc.save(doc.revision)
+    assert (tmp_path / "scene.json.bak").read_bytes() in (first, original) and not doc.dirty
+    assert load_scene(path).objects[0].tracks["position"]([1.0]).tolist() == [[7.0, 7.0]]
+    saved = path.read_bytes()
+    doc.apply({"op": "set_value", "key": key(), "value": [9, 9]}, doc.revision)
+
+    def interrupted(src, dst):  # the machine stops just before the rename
+        raise OSError(5, "Input/output error")
+
+    monkeypatch.setattr(os, "replace", interrupted)
+    with pytest.raises(InputError, match="cannot write"):
+        doc.save(doc.revision)
+    monkeypatch.undo()
+    assert path.read_bytes() == saved and doc.dirty
+    assert not [p for p in tmp_path.iterdir() if ".inb" in p.name]
+
+
+def test_the_file_changed_on_disk_reloads_or_conflicts(doc):
+    other = json.loads(json.dumps(SCENE))
+    other["objects"][0]["tracks"]["opacity"]["keys"][1]["v"] = 0.5
+    doc.path.write_text(json.dumps(other))
+    assert doc.check_disk() == "reloaded"  # no unsaved edits: the file's version is the document now
+    assert doc.doc["objects"][0]["tracks"]["opacity"]["keys"][1]["v"] == 0.5 and not doc.dirty
+    doc.apply({"op": "set_value", "key": key("opacity", 0), "value": 0.9}, doc.revision)
+    other["objects"][0]["tracks"]["opacity"]["keys"][1]["v"] = 0.25
+    doc.path.write_text(json.dumps(other))
+    assert doc.check_disk() == "conflict"
+    assert doc.doc["objects"][0]["tracks"]["opacity"]["keys"][0]["v"] == 0.9  # the edit is kept
+    with pytest.raises(StaleRevision, match="changed on disk"):
+        doc.save(doc.revision)
+    doc.overwrite()
+    doc.save(doc.revision)
+    assert json.loads(doc.path.read_text())["objects"][0]["tracks"]["opacity"]["keys"][0]["v"] == 0.9
+
+
+def test_objects_tracks_and_path_points(doc):
+    doc.apply({"op": "add_object", "spec": {"id": "dot", "shape": {"kind": "ellipse", "width": 4}}}, doc.revision)
+    doc.apply({"op": "add_track", "object": "dot", "track": "opacity",
+               "spec": {"keys": [{"t": 0, "v": 0}, {"t": 1, "v": 1}]}}, doc.revision)
+    doc.apply({"op": "add_key", "object": "dot", "track": "opacity", "t": 0.5, "v": 0.2}, doc.revision)
+    assert doc.state()["objects"]["dot"] == {"opacity": [0, 0.5, 1]}
+    doc.apply({"op": "move_path_point", "object": "box", "index": 1, "point": [50, 80]}, doc.revision)
+    assert bake(doc.scene(), [1.0])["objects"]["box"]["position"][0][1] > 50
+    doc.apply({"op": "delete_object", "object": "dot"}, doc.revision)
+    assert "dot" not in doc.state()["objects"]
+    with pytest.raises(InputError, match="a rect has no property 'wobble'"):
+        doc.apply({"op": "add_track", "object": "box", "track": "wobble", "spec": {"keys": [{"t": 0, "v": 1}]}}, doc.revision)
+
+
+def test_a_new_scene_is_made_when_first_saved(tmp_path):
+    doc = Document(tmp_path / "new.json")
+    assert not (tmp_path / "new.json").exists() and doc.dirty
+    doc.save(doc.revision)
+    assert [o.id for o in load_scene(tmp_path / "new.json").objects] == ["object"]
+
+
+OPS = st.one_of(
+    st.builds(lambda i, v: {"op": "set_value", "key": key("opacity", i), "value": v}, st.integers(0, 2), st.floats(-2, 2)),
+    st.builds(lambda i, dt: {"op": "move_keys", "keys": [key(index=i)], "dt": dt}, st.integers(0, 2), st.floats(-1, 1)),
+    st.builds(lambda i, e: {"op": "set_ease", "key": key("opacity", i), "ease": e}, st.integers(0, 1),
+              st.sampled_from(["ease-in", "sine-out", "steps(3, end)", "cubic-bezier(.2,.8,.3,1)", "nonsense", None])),
+    st.builds(lambda i, ty: {"op": "set_handle_type", "key": key(index=i), "side": "right", "type": ty},
+              st.integers(0, 2), st.sampled_from(["vector", "auto", "auto-clamped", "free"])),
+    st.builds(lambda t: {"op": "add_key", "object": "ball", "track": "opacity", "t": t, "v": 0.5}, st.floats(0, 2)),
+)
+
+
+@settings(max_examples=60, deadline=None, suppress_health_check=list(HealthCheck))
+@given(st.lists(OPS, max_size=12))
+def test_any_edits_then_undo_all_give_back_the_original(tmp_path_factory, ops):
+    path = tmp_path_factory.mktemp("doc") / "scene.json"
+    path.write_text(json.dumps(SCENE))
+    doc = Document(path)
+    original, applied = doc.text(), 0
+    for op in ops:
+        try:
+            doc.apply(op, doc.revision)
+            applied += 1
+        except InputError:
+            pass  # refused: nothing changed (checked by the loader of every applied state below)
+        load_scene(doc.doc, base=str(tmp_path_factory.getbasetemp()))
+    for _ in range(applied):
+        doc.undo()
+    assert doc.text() == original
+    assert np.isfinite(bake(doc.scene(), np.linspace(0, 2, 9))["objects"]["ball"]["opacity"]).all()
