@@ -13,7 +13,7 @@ $(VENV)/.runtime: pyproject.toml constraints.txt
 	@touch $@
 
 $(VENV)/.test: $(VENV)/.runtime requirements-test.txt
-	$(PY) -m pip install -q --disable-pip-version-check -c constraints.txt -r requirements-test.txt -e '.[distributed]'
+	$(PY) -m pip install -q --disable-pip-version-check -c constraints.txt -r requirements-test.txt -e '.[distributed,studio]'
 	@touch $@
 
 # Blender (bpy) pins numpy<2, so the Blender oracle lives in a venv of its own and runs as a subprocess.

@@ -424,6 +424,37 @@ def _export_blender(args) -> int:
     return 0
 
 
+def _cmd_studio(args) -> int:
+    import secrets
+
+    from .studio.document import Document
+
+    try:
+        import uvicorn
+
+        from .studio.server import create_app
+    except ImportError:
+        raise InputError("the studio needs FastAPI and uvicorn: pip install 'inbetweener[studio]'") from None
+    if args.host not in ("127.0.0.1", "localhost"):
+        print(f"inbetweener: warning: the studio listens on {args.host}: anyone who can reach it and has the token "
+              "can write files in the scene's folder", file=sys.stderr)
+    document = Document(args.scene)
+    token = secrets.token_urlsafe(24)
+    url = f"http://{args.host}:{args.port}/?token={token}"
+    print(f"the studio edits {args.scene} at {url}  (Ctrl+C stops it)", flush=True)
+    if not args.no_browser:
+        import webbrowser
+
+        webbrowser.open(url)
+    try:  # the app needs no lifespan events; without them Ctrl+C ends the server without a traceback
+        uvicorn.run(create_app(document, token, args.host, args.port), host=args.host, port=args.port,
+                    log_level="warning", lifespan="off")
+    except KeyboardInterrupt:
+        pass
+    print("the studio stopped" + (" (unsaved edits were not written)" if document.dirty else ""))
+    return 0
+
+
 def _walk(objects):
     for o in objects:
         yield o
@@ -744,6 +775,15 @@ def build_parser() -> argparse.ArgumentParser:
     sm.add_argument("--tolerance", type=_positive, default=1e-3,
                     help="the largest error, in each track's units (rotations: radians; default 1e-3)")
     sm.set_defaults(func=_cmd_simplify)
+
+    st = sub.add_parser("studio", help="edit a scene in the browser (first step: the viewport and the edit API)",
+                        description="Serve SCENE to a browser page: frames by the renderer, edits as operations on the "
+                        "document Python owns (needs inbetweener[studio]).")
+    st.add_argument("scene")
+    st.add_argument("--port", type=int, default=8765)
+    st.add_argument("--host", default="127.0.0.1", help="the address to listen on (default 127.0.0.1: this machine only)")
+    st.add_argument("--no-browser", action="store_true", help="do not open the page")
+    st.set_defaults(func=_cmd_studio)
 
     jn = sub.add_parser("join", help="join the segments of a chunked render into the film",
                         description="Join the segments (--segment-out) in PARTS into one video, by stream copy.")

@@ -1,0 +1,214 @@
+"""The studio's server: FastAPI over one :class:`~inbetweener.studio.document.Document`.
+
+The page never evaluates tracks: it asks for curve samples (``/api/samples``, the same evaluator as
+``bake``) and for frames (``/api/frame``, the same renderer as ``render``, cached per revision), and
+sends operations (``/api/edit``, ``/api/drag``).  Every open page hears of every new revision on the
+WebSocket ``/api/ws``, so two tabs show one document.
+
+Because this server writes files, it trusts nothing: it answers only when the Host header names
+it (DNS rebinding), refuses state-changing requests and WebSocket handshakes from another Origin,
+sends no CORS headers, wants the per-launch token on every API call, serves only its own static
+files and the assets inside the scene's folder, limits request bodies, and evaluates no strings.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import json
+from functools import lru_cache
+from pathlib import Path
+from urllib.parse import unquote
+
+from fastapi import Request, WebSocket  # at the top: FastAPI reads the handlers' annotations from here
+
+from ..errors import InputError
+from .document import Document, StaleRevision
+
+STATIC = Path(__file__).parent / "static"
+MAX_BODY = 1 << 20  # bytes of a request's JSON
+
+
+def create_app(document: Document, token: str, host: str = "127.0.0.1", port: int = 8765):
+    """The ASGI application serving ``document`` at http://host:port, for holders of ``token``."""
+    from fastapi import FastAPI, WebSocketDisconnect
+    from fastapi.responses import FileResponse, JSONResponse, Response
+
+    app = FastAPI(docs_url=None, redoc_url=None, openapi_url=None)
+    hosts = {f"{h}:{port}" for h in {host, "127.0.0.1", "localhost"}}
+    origins = {f"http://{h}" for h in hosts}
+    sockets: set = set()
+    lock = asyncio.Lock()
+
+    def refuse(status: int, message: str):
+        return JSONResponse({"error": message}, status_code=status)
+
+    @app.middleware("http")
+    async def guard(request: Request, call_next):
+        if request.headers.get("host") not in hosts:
+            return refuse(403, "unknown Host header")
+        origin = request.headers.get("origin")
+        if request.method not in ("GET", "HEAD") and origin is not None and origin not in origins:
+            return refuse(403, f"requests from {origin} are refused")
+        raw = unquote(unquote(request.url.path))
+        if ".." in raw.split("/") or "\\" in raw:
+            return refuse(404, "not found")
+        if request.url.path.startswith("/api/"):
+            given = request.headers.get("x-studio-token") or request.query_params.get("token")
+            if given != token:
+                return refuse(401, "this studio's token is missing or wrong")
+            if int(request.headers.get("content-length") or 0) > MAX_BODY:
+                return refuse(413, f"a request body is at most {MAX_BODY} bytes")
+        return await call_next(request)
+
+    async def body(request: Request) -> dict:
+        data = await request.body()
+        if len(data) > MAX_BODY:
+            raise InputError(f"a request body is at most {MAX_BODY} bytes", "body")
+        try:
+            value = json.loads(data or b"{}")
+        except ValueError:
+            raise InputError("the request body is not JSON", "body") from None
+        if not isinstance(value, dict):
+            raise InputError("the request body is a JSON object", "body")
+        return value
+
+    async def answer(action):
+        """Run an edit: the new state, told to every page; a refused edit: its located message."""
+        async with lock:
+            try:
+                action()
+            except StaleRevision as e:
+                return refuse(409, str(e))
+            except InputError as e:
+                return refuse(400, str(e))
+            state = document.state()
+        await broadcast(state)
+        return state
+
+    async def broadcast(state: dict):
+        for ws in list(sockets):
+            try:
+                await ws.send_json({"revision": state["revision"]})
+            except Exception:  # a closed page
+                sockets.discard(ws)
+
+    @app.get("/")
+    async def index():
+        return FileResponse(STATIC / "index.html")
+
+    @app.get("/static/{name}")
+    async def static(name: str):
+        path = STATIC / name
+        if not path.is_file() or path.parent != STATIC:
+            return refuse(404, "not found")
+        return FileResponse(path)
+
+    @app.get("/assets/{name:path}")
+    async def asset(name: str):
+        folder = Path(document.base).resolve()
+        path = (folder / name).resolve()
+        if not path.is_relative_to(folder) or not path.is_file():
+            return refuse(404, "not found")
+        return FileResponse(path)
+
+    @app.get("/api/state")
+    async def state():
+        return {**document.state(), "document": document.doc}
+
+    @app.post("/api/edit")
+    async def edit(request: Request):
+        try:
+            b = await body(request)
+        except InputError as e:
+            return refuse(400, str(e))
+        return await answer(lambda: document.apply(b.get("op") or {}, b.get("revision")))
+
+    @app.post("/api/drag/{phase}")
+    async def drag(phase: str, request: Request):
+        try:
+            b = await body(request)
+        except InputError as e:
+            return refuse(400, str(e))
+        actions = {"begin": lambda: document.begin(b.get("revision")), "update": lambda: document.update(b.get("op") or {}),
+                   "commit": document.commit, "cancel": document.cancel}
+        if phase not in actions:
+            return refuse(404, "not found")
+        return await answer(actions[phase])
+
+    @app.post("/api/undo")
+    async def undo():
+        return await answer(document.undo)
+
+    @app.post("/api/redo")
+    async def redo():
+        return await answer(document.redo)
+
+    @app.post("/api/save")
+    async def save(request: Request):
+        try:
+            b = await body(request)
+        except InputError as e:
+            return refuse(400, str(e))
+        return await answer(lambda: document.save(b.get("revision")))
+
+    @app.get("/api/disk")
+    async def disk():
+        async with lock:
+            what = document.check_disk()
+        if what == "reloaded":
+            await broadcast(document.state())
+        return {"disk": what, **document.state()}
+
+    @app.get("/api/samples")
+    async def samples(object: str, track: str, n: int = 200):  # noqa: A002 - the protocol's name
+        import numpy as np
+
+        n = max(2, min(int(n), 20_000))
+        try:
+            scene = compiled(document.revision)
+            obj = next(o for o in scene.objects if o.id == object)
+            channel = obj.tracks[track]
+        except (StopIteration, KeyError):
+            return refuse(404, f"no track {object}.{track}")
+        times = np.linspace(0.0, scene.duration, n)
+        return {"revision": document.revision, "times": times.tolist(), "values": np.asarray(channel(times)).tolist(),
+                "keys": np.asarray(channel.times).tolist()}
+
+    @app.get("/api/frame")
+    async def frame(t: float = 0.0, scale: float = 1.0):
+        if not 0 < scale <= 4:
+            return refuse(400, "scale is in (0, 4]")
+        png = await asyncio.to_thread(_frame_png, document.revision, round(float(t), 9), float(scale))
+        return Response(png, media_type="image/png", headers={"Cache-Control": "no-store"})
+
+    @lru_cache(maxsize=8)
+    def compiled(revision: int):
+        return document.scene()
+
+    @lru_cache(maxsize=256)
+    def _frame_png(revision: int, t: float, scale: float) -> bytes:
+        from ..outputs.encode import png_bytes
+        from ..render.raster import draw_frames
+
+        return png_bytes(draw_frames(compiled(revision), [t], scale)[0])
+
+    @app.websocket("/api/ws")
+    async def ws(socket: WebSocket):
+        host_ok = socket.headers.get("host") in hosts
+        origin = socket.headers.get("origin")
+        if not host_ok or (origin is not None and origin not in origins) or socket.query_params.get("token") != token:
+            await socket.close(code=1008)
+            return
+        await socket.accept()
+        sockets.add(socket)
+        try:
+            await socket.send_json({"revision": document.revision})
+            while True:
+                await socket.receive_text()
+        except WebSocketDisconnect:
+            pass
+        finally:
+            sockets.discard(socket)
+
+    app.state.document = document
+    return app

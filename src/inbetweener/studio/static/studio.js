@@ -1,0 +1,55 @@
+// The studio page (first step): the viewport — frames rendered by the server — with scrubbing that
+// updates while dragging, play/pause and frame stepping, following every revision the server
+// announces.  It evaluates nothing itself.  window.studio is the automation contract (see README).
+const token = new URLSearchParams(location.search).get("token") || "";
+const api = (path, init = {}) => fetch(path, {...init, headers: {...(init.headers || {}), "X-Studio-Token": token}});
+const view = document.getElementById("viewport"), bar = document.getElementById("timeline");
+const label = document.getElementById("time"), status = document.getElementById("status");
+let doc = {revision: 0, objects: {}}, duration = 1, fps = 30, playhead = 0, playing = false, pending = 0;
+
+async function refresh() {
+  const s = await (await api("/api/state")).json();
+  doc = s;
+  const canvas = s.document.canvas || {};
+  duration = canvas.duration || s.document.duration || 1;
+  fps = canvas.fps || s.document.fps || 30;
+  bar.max = duration;
+  status.textContent = `revision ${s.revision}${s.dirty ? " · unsaved" : ""}`;
+  show();
+}
+
+function show() {  // the latest request wins: a stale frame is never drawn over a newer one
+  const seq = ++pending;
+  const url = `/api/frame?t=${playhead.toFixed(6)}&token=${encodeURIComponent(token)}&r=${doc.revision}`;
+  const img = new Image();
+  img.onload = () => { if (seq === pending) view.src = img.src; };
+  img.src = url;
+  label.textContent = `${playhead.toFixed(3)} s`;
+}
+
+bar.addEventListener("input", () => { playhead = Number(bar.value); show(); });
+document.getElementById("play").addEventListener("click", toggle);
+function toggle() { playing = !playing; if (playing) requestAnimationFrame(tick); }
+let last = null;
+function tick(now) {
+  if (!playing) { last = null; return; }
+  if (last !== null) { playhead = (playhead + (now - last) / 1000) % duration; bar.value = playhead; show(); }
+  last = now;
+  requestAnimationFrame(tick);
+}
+addEventListener("keydown", (e) => {
+  if (e.key === " ") { e.preventDefault(); toggle(); }
+  if (e.key === "ArrowRight" || e.key === "ArrowLeft") {
+    playhead = Math.min(duration, Math.max(0, playhead + (e.key === "ArrowRight" ? 1 : -1) / fps));
+    bar.value = playhead; show();
+  }
+});
+
+const ws = new WebSocket(`ws://${location.host}/api/ws?token=${encodeURIComponent(token)}`);
+ws.onmessage = (m) => { if (JSON.parse(m.data).revision !== doc.revision) refresh(); };
+
+window.studio = {
+  state: () => ({revision: doc.revision, playhead, selection: [], objects: doc.objects}),
+  seek: (t) => { playhead = t; bar.value = t; show(); },
+};
+refresh();
