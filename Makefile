@@ -52,6 +52,7 @@ bench: $(VENV)/.test
 	$(PY) bench/morph.py
 	$(PY) bench/render.py
 	$(PY) bench/distributed.py
+	$(PY) bench/studio.py
 	$(PY) bench/startup.py
 
 clean:

@@ -115,6 +115,7 @@ def _broken(tmp_path, edit) -> Path:
     (lambda d: d["animations"][0]["channels"][0].update(sampler=99), "animations[0].channels[0].sampler: sampler 99 does not exist"),
     (lambda d: d["animations"][0]["channels"][0]["target"].update(path="color"), "animations[0].channels[0].target.path: unknown target path 'color'"),
     (lambda d: d.update(asset={"version": "1.0"}), "asset.version: glTF version '1.0' is not 2.x"),
+    (lambda d: d["animations"].append(None), "animations[2]: expected an object, got None"),  # found by the fuzzer
 ])
 def test_broken_files_are_one_line_errors_at_their_element(tmp_path, capsys, edit, expected):
     bad = _broken(tmp_path, edit)

@@ -175,7 +175,10 @@ def import_gltf(path: str | Path, animation: str | int | None = None, fps: float
 
     path = Path(path)
     doc = read(path)
-    clips = clip_names(doc)
+    try:
+        clips = clip_names(doc)
+    except InputError as e:
+        raise e.at(file=str(path)) from None
     if not clips:
         raise InputError("has no animations", "animations", str(path))
     k = _pick(clips, animation)

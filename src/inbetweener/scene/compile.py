@@ -10,6 +10,8 @@ not decode) is checked here, so that everything that can fail fails at load.
 
 from __future__ import annotations
 
+from collections import OrderedDict
+
 import math
 from dataclasses import dataclass, field
 from functools import cached_property
@@ -120,6 +122,29 @@ def is_card(obj: SceneObject) -> bool:
     return len(obj.shape.position) == 3
 
 
+_TRACKS: OrderedDict = OrderedDict()  # compiled tracks by their document: see _reused_track
+_TRACKS_SIZE = 4096
+
+
+def _reused_track(spec, base: Path, color: bool):
+    """``build_track``, reusing the channel of an identical track document compiled before (tracks
+    are immutable): a scene edited one key at a time (the studio) recompiles only the edited track.
+    Tracks that read files (image morphs) are always built again."""
+    if isinstance(spec, m.ImageMorphTrack):
+        return build_track(spec, base, color=color)
+    from ..channels import registry
+
+    key = (spec.model_dump_json(), str(base), color, registry.version())
+    hit = _TRACKS.get(key)
+    if hit is None:
+        hit = _TRACKS[key] = build_track(spec, base, color=color)
+        if len(_TRACKS) > _TRACKS_SIZE:
+            _TRACKS.popitem(last=False)
+    else:
+        _TRACKS.move_to_end(key)
+    return hit
+
+
 def _object(o: m.SceneObject, path: str, parent: str | None, base: Path, scene_duration: float,
             objects: list, last_key: list) -> None:
     """Compile one object (and, depth first, its children) and append it to ``objects``."""
@@ -127,7 +152,7 @@ def _object(o: m.SceneObject, path: str, parent: str | None, base: Path, scene_d
     for tname, spec in o.tracks.items():
         tpath = f"{path}.tracks.{tname}"
         try:
-            tracks[tname] = build_track(spec, base, color=o.shape is not None and tname in m.shapes.PAINT_COLORS)
+            tracks[tname] = _reused_track(spec, base, o.shape is not None and tname in m.shapes.PAINT_COLORS)
         except InputError as e:
             raise _at(e, tpath) from None
         last_key[0] = max(last_key[0], float(tracks[tname].times[-1]))

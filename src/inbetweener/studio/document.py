@@ -182,7 +182,7 @@ class Document:
                 doc = {"inbetweener": 1, "canvas": {"width": 1280, "height": 720, "fps": 30, "duration": 2},
                        "objects": [{"id": "object", "shape": {"kind": "rect", "width": 100, "height": 100,
                                                               "position": [640, 360]}}]}
-        self._check(doc)
+        self._compiled = (doc, self._check(doc))
         self.doc, self.revision = doc, 0
         self.saved_revision = 0 if self.path.exists() else -1
         self._undo: list = []
@@ -198,7 +198,10 @@ class Document:
         return load_scene(doc, base=self.base)
 
     def scene(self):
-        return self._check(self.doc)
+        """The compiled scene of the document as it is now (compiled once per state)."""
+        if self._compiled is None or self._compiled[0] is not self.doc:
+            self._compiled = (self.doc, self._check(self.doc))
+        return self._compiled[1]
 
     def _applied(self, doc: dict, op: dict) -> dict:
         name = op.get("op")
@@ -213,7 +216,7 @@ class Document:
             if isinstance(e, InputError):
                 raise
             raise InputError(f"the operation {name!r} has a field of the wrong type ({e})", "op") from None
-        self._check(new)
+        self._compiled = (new, self._check(new))  # checked, and kept: the views ask for this state next
         return new
 
     def _based_on(self, revision) -> None:

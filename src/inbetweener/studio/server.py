@@ -181,16 +181,20 @@ def create_app(document: Document, token: str, host: str = "127.0.0.1", port: in
         png = await asyncio.to_thread(_frame_png, document.revision, round(float(t), 9), float(scale))
         return Response(png, media_type="image/png", headers={"Cache-Control": "no-store"})
 
-    @lru_cache(maxsize=8)
     def compiled(revision: int):
         return document.scene()
 
     @lru_cache(maxsize=256)
     def _frame_png(revision: int, t: float, scale: float) -> bytes:
-        from ..outputs.encode import png_bytes
+        import io
+
+        from PIL import Image
+
         from ..render.raster import draw_frames
 
-        return png_bytes(draw_frames(compiled(revision), [t], scale)[0])
+        buf = io.BytesIO()  # the fastest PNG compression: the same pixels, ~5x quicker than the default
+        Image.fromarray(draw_frames(compiled(revision), [t], scale)[0]).save(buf, format="PNG", compress_level=1)
+        return buf.getvalue()
 
     @app.websocket("/api/ws")
     async def ws(socket: WebSocket):
