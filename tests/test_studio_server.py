@@ -178,3 +178,53 @@ def test_the_studio_command_prints_its_url_and_stops_cleanly_on_ctrl_c(tmp_path)
         out, err = proc.communicate(timeout=20)
     assert proc.returncode == 0 and "the studio stopped" in out and "Traceback" not in err, err
     assert sorted(p.name for p in tmp_path.iterdir()) == ["scene.json"]
+
+
+@pytest.mark.chromium
+def test_box_select_and_drag_keys_by_ten_frames_in_the_dope_sheet(chromium_page, live):
+    doc, port = live
+    page = chromium_page.context.browser.new_page()
+    errors = []
+    page.on("console", lambda m: errors.append(m.text) if m.type == "error" else None)
+    page.goto(f"http://127.0.0.1:{port}/?token={TOKEN}")
+    page.wait_for_function("() => window.studio && window.studio.keyAt('ball', 'position', 2)"
+                           " && document.getElementById('viewport').complete")
+    a, b = (page.evaluate(f"() => window.studio.keyAt('ball', 'position', {i}).dope") for i in (1, 2))
+    # a box around the last two keys of ball.position (and nothing else on that row)
+    page.mouse.move(a[0] - 8, a[1] - 9)
+    page.mouse.down()
+    page.mouse.move(b[0] + 8, b[1] + 9, steps=5)
+    page.mouse.up()
+    assert page.evaluate("() => window.studio.state().selection") == [
+        {"object": "ball", "track": "position", "index": 1}, {"object": "ball", "track": "position", "index": 2}]
+    frame = page.evaluate("() => { const a = window.studio.keyAt('ball', 'position', 1).dope[0];"
+                          " return (window.studio.keyAt('ball', 'position', 2).dope[0] - a) / 30; }")  # px per frame
+    page.mouse.move(a[0], a[1])
+    page.mouse.down()
+    page.mouse.move(a[0] + 10 * frame + 0.3 * frame, a[1], steps=12)  # a little past 10 frames: snapped back
+    page.mouse.up()
+    page.evaluate("() => window.studio.idle()")
+    page.wait_for_function("() => window.studio.state().objects.ball.position[1] > 1.2")
+    assert doc.state()["objects"]["ball"]["position"] == [0, pytest.approx(1 + 10 / 30), pytest.approx(2 + 10 / 30)]
+    page.keyboard.press("Control+s")
+    page.evaluate("() => window.studio.idle()")
+    page.wait_for_function("() => !document.getElementById('status').textContent.includes('unsaved')")
+    saved = json.loads(doc.path.read_text())["objects"][0]["tracks"]["position"]["keys"]
+    assert [k["t"] for k in saved] == [0, pytest.approx(1 + 1 / 3), pytest.approx(2 + 1 / 3)]
+    # the whole drag was one undo step
+    page.keyboard.press("Control+z")
+    page.evaluate("() => window.studio.idle()")
+    page.wait_for_function("() => window.studio.state().objects.ball.position[1] === 1")
+    # Escape during a drag leaves no trace
+    revision = doc.revision
+    page.keyboard.press("Control+a")
+    c = page.evaluate("() => window.studio.keyAt('ball', 'opacity', 1).dope")
+    page.mouse.move(c[0], c[1])
+    page.mouse.down()
+    page.mouse.move(c[0] - 5 * frame, c[1], steps=4)
+    page.keyboard.press("Escape")
+    page.mouse.up()
+    page.evaluate("() => window.studio.idle()")
+    assert doc.state()["objects"]["ball"]["position"] == [0, 1, 2] and len(doc._undo) == 0 and doc.revision > revision
+    page.close()
+    assert errors == []
