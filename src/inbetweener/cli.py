@@ -319,6 +319,7 @@ def _cmd_render(args) -> int:
 def _cmd_import(args) -> int:
     from .interop.gltf import SUFFIXES, import_gltf
     from .scene import save_scene
+    from .scene.io import document_objects, dump
 
     if Path(args.file).suffix.lower() not in SUFFIXES:
         raise InputError(f"import reads glTF files ({', '.join(SUFFIXES)})", file=args.file)
@@ -326,8 +327,8 @@ def _cmd_import(args) -> int:
     for w in r.warnings:
         print(f"inbetweener: warning: {args.file}: {w}", file=sys.stderr)
     save_scene(r.model, args.output)
-    count = _count_objects(r.model.objects)
-    tracks = sum(len(o.tracks) for o in _walk(r.model.objects))
+    objects = list(document_objects(dump(r.model)))
+    count, tracks = len(objects), sum(len(o.get("tracks", {})) for o in objects)
     others = f" (of {len(r.clips)}: {', '.join(repr(c) for c in r.clips)})" if len(r.clips) > 1 else ""
     print(f"imported animation {r.clip!r}{others}: {count} object(s), {tracks} track(s), into {args.output}")
     return 0
@@ -453,16 +454,6 @@ def _cmd_studio(args) -> int:
         pass
     print("the studio stopped" + (" (unsaved edits were not written)" if document.dirty else ""))
     return 0
-
-
-def _walk(objects):
-    for o in objects:
-        yield o
-        yield from _walk(o.children)
-
-
-def _count_objects(objects) -> int:
-    return sum(1 for _ in _walk(objects))
 
 
 def _cmd_join(args) -> int:

@@ -39,13 +39,13 @@ class Cluster:
         self.address, self.local = scheduler, None
         try:
             if scheduler.startswith("local:"):
-                n = _workers(scheduler)
-                import dask
-
-                # one thread per worker process: the renderer and the encoder use a core each anyway; one
-                # task at a time on each (saturation 1): a worker that dies is not blamed for a queued chunk
                 import warnings
 
+                import dask
+
+                n = _workers(scheduler)
+                # one thread per worker process: the renderer and the encoder use a core each anyway; one
+                # task at a time on each (saturation 1): a worker that dies is not blamed for a queued chunk
                 with dask.config.set({"distributed.scheduler.worker-saturation": 1.0}), warnings.catch_warnings():
                     # its HTTP server (health checks; no dashboard) takes another port when 8787 is taken
                     warnings.filterwarnings("ignore", "Port 8787 is already in use")
@@ -65,13 +65,13 @@ class Cluster:
             raise
 
     def _check_versions(self):
-        from .outputs.plan import versions
+        from .outputs.plan import version_difference, versions
 
         mine = versions()
         for worker, theirs in self.client.run(_versions).items():
-            if theirs != mine:
-                diff = ", ".join(f"{k} {theirs.get(k)} (here {v})" for k, v in mine.items() if theirs.get(k) != v)
-                raise InputError(f"the worker {worker} has {diff}: install the same versions on every worker", "scheduler")
+            differs = version_difference(mine, theirs)
+            if differs:
+                raise InputError(f"the worker {worker} has {differs}: install the same versions on every worker", "scheduler")
 
     def close(self):
         for thing in (getattr(self, "client", None), self.local):

@@ -26,7 +26,7 @@ import numpy as np
 
 from ..errors import InputError
 from .resample import resample, resample_track
-from .segments import _n, standard_easing
+from .segments import _n, keyed, standard_easing
 
 PROPERTIES = {"position": "translate", "rotation": "rotate", "scale": "scale", "anchor": "transform",
               "opacity": "opacity", "fill": "fill", "stroke": "stroke"}
@@ -51,15 +51,10 @@ def _value_css(prop: str, v) -> str:
 
 def keyframes(tr, prop: str, duration: float, fps: float, tolerance: float):
     """(keyframes [{offset, easing, prop: value}], exact?, worst error) of a track over [0, duration]."""
-    from ..color import ColorTrack
-    from ..track import Track
-
     t = np.asarray(tr.times, dtype=float)
-    # CSS interpolates rgba() colors in sRGB, premultiplied, as a color track in 'srgb' does
-    inner, values = (tr.track, tr._key_rgba) if isinstance(tr, ColorTrack) and tr.space == "srgb" else (tr, None)
-    plain = (type(inner) is Track and not inner.discrete and all(e == "constant" for e in inner.extrapolation)
-             and t[0] >= 0 and t[-1] <= duration)
-    values = inner.values if values is None and plain else values
+    form = keyed(tr)
+    plain = form is not None and t[0] >= 0 and t[-1] <= duration  # keyframe offsets lie in [0, 1]
+    inner, values = form if plain else (None, None)
     easings = [standard_easing(inner, i) for i in range(len(t) - 1)] if plain else [None]
     approximate = False
     if plain and inner.value_shape == () and None in easings:  # a number's other segments: linear() easings

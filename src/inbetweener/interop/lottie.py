@@ -20,7 +20,7 @@ import numpy as np
 
 from ..errors import InputError
 from .resample import resample_track
-from .segments import standard_easing
+from .segments import keyed, standard_easing
 
 VERSION = "5.7.0"
 NAMED = {"ease": (0.25, 0.1, 0.25, 1.0), "ease-in": (0.42, 0.0, 1.0, 1.0), "ease-out": (0.0, 0.0, 0.58, 1.0),
@@ -66,14 +66,10 @@ def _static(value: list[float]) -> dict:
 
 def _keyframes(tr, prop: str, fps: float, duration: float, tolerance: float):
     """(animated property, exact?, worst error)."""
-    from ..color import ColorTrack
-    from ..track import Track
-
     t = np.asarray(tr.times, dtype=float)
-    inner, values = (tr.track, tr._key_rgba) if isinstance(tr, ColorTrack) and tr.space == "srgb" else (tr, None)
-    plain = type(inner) is Track and not inner.discrete and all(e == "constant" for e in inner.extrapolation)
-    if plain:
-        values = inner.values if values is None else values
+    form = keyed(tr)
+    if form is not None:
+        inner, values = form
         forms = [standard_easing(inner, i) for i in range(len(t) - 1)]
         forms = [_handles(f) if f is not None else None for f in forms]
         if all(f is not None for f in forms):

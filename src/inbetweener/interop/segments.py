@@ -49,3 +49,17 @@ def standard_easing(tr, i: int):
         y1 = (c[1] / 3) / (v1 - v0)
         y2 = 1 - ((c[1] + 2 * c[2] + 3 * c[3]) / 3) / (v1 - v0)
     return f"cubic-bezier({_n(x1)}, {_n(y1)}, {_n(x2)}, {_n(y2)})"
+
+
+def keyed(tr):
+    """``(the track whose segments are eased, its keys' values)`` when a web player can take ``tr``
+    key by key — a number or vector track holding its ends, or a color track interpolating in sRGB
+    (CSS and Lottie interpolate colors there, premultiplied, as it does) —; else None."""
+    from ..color import ColorTrack
+    from ..track import Track
+
+    inner, values = (tr.track, tr._key_rgba) if isinstance(tr, ColorTrack) and tr.space == "srgb" else (tr, None)
+    if type(inner) is not Track or inner.discrete or any(e != "constant" for e in inner.extrapolation):
+        return None
+    return inner, inner.values if values is None else values
+

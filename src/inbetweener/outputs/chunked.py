@@ -20,7 +20,7 @@ from pathlib import Path
 
 from ..errors import InputError
 from ..fileio import write_atomic
-from .plan import CHUNK_FRAMES, Plan, assets, make_plan, versions
+from .plan import CHUNK_FRAMES, Plan, assets, make_plan, version_difference, versions
 
 VIDEO = ("mp4", "webm")
 _TOKEN = ".inbetweener-token"
@@ -46,10 +46,10 @@ class Task:
 
 def draw(scene, plan: Plan, indices, workers: int = 1, step=None):
     """The frames ``indices`` of ``plan``'s scene, in order (yuv420p planes for an opaque video)."""
-    from ..render.raster import transparent
     from .pool import _frames
+    from .render import keeps_alpha
 
-    alpha = plan.kind == "webm" and transparent(scene)
+    alpha = keeps_alpha(plan.kind, scene)
     times = scene.frame_times()
     stream = _frames(scene, [float(times[i]) for i in indices], workers, plan.settings["scale"],
                      plan.settings["motion_blur"], yuv=plan.kind in VIDEO and not alpha, first=indices[0] if indices else 0)
@@ -74,10 +74,9 @@ def _run(scene, task: Task, workers: int, step):
     from .pool import _prefetch
     from .segments import segment_metadata
 
-    if task.versions is not None and task.versions != (mine := versions()):
-        theirs = ", ".join(f"{k} {v}" for k, v in task.versions.items())
-        raise InputError(f"the worker on {socket.gethostname()} has {', '.join(f'{k} {v}' for k, v in mine.items())}; "
-                         f"the client has {theirs}: install the same versions everywhere")
+    differs = version_difference(task.versions, versions(), here="the client has") if task.versions is not None else None
+    if differs:
+        raise InputError(f"the worker on {socket.gethostname()} has {differs}: install the same versions on every worker")
     for path, where in assets(scene):
         if not os.path.exists(path):
             raise InputError(f"missing asset {path!r} on {socket.gethostname()} ({where}): put it on a path every "
@@ -88,10 +87,10 @@ def _run(scene, task: Task, workers: int, step):
     if plan.kind in VIDEO:
         import io
 
-        from ..render.raster import transparent
+        from .render import keeps_alpha
 
         buf = io.BytesIO()
-        encode_video(buf, _prefetch(frames), scene.fps, CODECS[plan.kind], alpha=plan.kind == "webm" and transparent(scene),
+        encode_video(buf, _prefetch(frames), scene.fps, CODECS[plan.kind], alpha=keeps_alpha(plan.kind, scene),
                      keyint=plan.chunk_frames, profile=plan.settings["profile"], container_format=plan.kind,
                      metadata=segment_metadata(plan, task.start, task.stop, scene.fps))
         data = buf.getvalue()
@@ -161,12 +160,12 @@ def render_chunked(scene, output: str, chunk_frames: int = CHUNK_FRAMES, frames:
     drawn = sum(len(t.indices) for t in tasks)
     bar = Progress(drawn) if progress and drawn else None
     run = runner or (lambda scene, tasks, bar: run_here(scene, tasks, workers, bar))
-    results = {}
+    results, by_start = {}, {t.start: t for t in tasks}
     try:
         for start, result in run(scene, tasks, bar):
             if isinstance(result, InputError):
                 raise result
-            task = next(t for t in tasks if t.start == start)
+            task = by_start[start]
             if kind == "gif":
                 results[start] = result
             elif result is not None:
@@ -254,4 +253,4 @@ def _whole(path: Path, plan: Plan, start: int, stop: int) -> bool:
         s = read_segment(path)
     except InputError:
         return False
-    return s.plan == plan.id and (s.start, s.stop) == (start, stop) and s.frames == stop - start and s.starts_with_keyframe
+    return s.plan == plan.id and (s.start, s.stop) == (start, stop) and s.complete

@@ -36,6 +36,13 @@ def versions() -> dict:
             "libavcodec": ".".join(map(str, av.library_versions["libavcodec"]))}
 
 
+def version_difference(mine: dict, theirs: dict, here: str = "here") -> str | None:
+    """What ``theirs`` (another process's :func:`versions`) has that differs from ``mine`` —
+    ``inbetweener 0.0.9 (here 0.1.0)`` —, or None."""
+    differs = [f"{k} {theirs.get(k)} ({here} {v})" for k, v in mine.items() if theirs.get(k) != v]
+    return ", ".join(differs) or None
+
+
 def assets(scene) -> list[tuple[str, str]]:
     """The files a scene's frames read while drawing: (path, where) for every sprite and morph image."""
     out = []

@@ -44,6 +44,13 @@ class Progress:
             self.stream.flush()
 
 
+def keeps_alpha(kind: str, scene) -> bool:
+    """Whether a ``kind`` output keeps the scene's transparency: VP9 does (yuva420p); H.264 has none."""
+    from ..render.raster import transparent
+
+    return kind == "webm" and transparent(scene)
+
+
 def render(scene, output: str, workers: int = 1, frames: tuple[int, int] | None = None,
            frame: int | None = None, scale: float = 1.0, resume: bool = False, progress: bool = True,
            motion_blur: int = 1) -> int:
@@ -57,9 +64,9 @@ def render(scene, output: str, workers: int = 1, frames: tuple[int, int] | None 
     bar = Progress(len(indices)) if progress and indices else None
     times = [float(times_all[i]) for i in indices]
     workers = min(workers, max(len(times) // 4, 1))
-    from ..render.raster import frame_size, transparent
+    from ..render.raster import frame_size
 
-    alpha = kind == "webm" and transparent(scene)  # VP9 keeps alpha (yuva420p); H.264 has none
+    alpha = keeps_alpha(kind, scene)
     yuv = kind in ("mp4", "webm") and not alpha  # the drawing side converts, the encoder only encodes
     frame_size(scene, scale)  # a frame larger than a render may draw is refused before any work
     stream = _frames(scene, times, workers, scale, motion_blur, yuv)

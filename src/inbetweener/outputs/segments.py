@@ -41,6 +41,11 @@ class Segment:
     header: tuple  # codec, size, pixel format, extradata: equal for the segments of one film
     starts_with_keyframe: bool
 
+    @property
+    def complete(self) -> bool:
+        """It holds the frames it claims and starts with a keyframe."""
+        return self.frames == self.stop - self.start and self.starts_with_keyframe
+
 
 def read_segment(path: str | Path) -> Segment:
     """The segment at ``path``; an error names the file when it is not one, or is cut short."""

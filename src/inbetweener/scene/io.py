@@ -62,6 +62,14 @@ def dump(scene) -> dict:
     return model.dump()
 
 
+def document_objects(doc: dict):
+    """Every object of a scene document, its children after it, in the order ``compile_scene``
+    compiles them."""
+    for o in doc.get("objects", []):
+        yield o
+        yield from document_objects({"objects": o.get("children", [])})
+
+
 def dumps(scene, fmt: str = "json") -> str:
     """The text of the scene file: JSON with two-space indents, or YAML, ending in a newline."""
     doc = dump(scene)

@@ -112,16 +112,10 @@ def _orientation_track(spec: dict, tr, fps: float, tolerance: float):
     return out, mode, err
 
 
-def _walk(objects):
-    for o in objects:
-        yield o
-        yield from _walk(o.get("children", []))
-
-
 def simplify(scene, tolerance: float):
     """(the simplified scene model, a :class:`Reduced` per track) of a compiled ``scene``; ``tolerance``
     is absolute, in each track's units (radians for orientations)."""
-    from ..scene.io import dump, parse_scene
+    from ..scene.io import document_objects, dump, parse_scene
     from ..track import Track
     from ..rotation.track import OrientationTrack
 
@@ -129,7 +123,7 @@ def simplify(scene, tolerance: float):
         raise InputError(f"the tolerance must be positive, got {tolerance!r}", "tolerance")
     doc = dump(scene)
     report = []
-    for spec_obj, obj in zip(_walk(doc.get("objects", [])), scene.objects):
+    for spec_obj, obj in zip(document_objects(doc), scene.objects):
         for name, spec in list(spec_obj.get("tracks", {}).items()):
             tr = obj.tracks.get(name)
             before = len(spec.get("keys", []))

@@ -25,14 +25,11 @@ class StaleRevision(InputError):
     """An operation or a save based on a revision that is no longer the document's."""
 
 
-def _objects(doc: dict):
+def _objects(doc: dict) -> dict:
     """Every object of the document, depth first, by id."""
-    out, todo = {}, list(doc.get("objects", []))
-    while todo:
-        o = todo.pop(0)
-        out[o["id"]] = o
-        todo[:0] = o.get("children", [])
-    return out
+    from ..scene.io import document_objects
+
+    return {o["id"]: o for o in document_objects(doc)}
 
 
 def _object(doc: dict, oid: str, where: str = "object") -> dict:
@@ -233,10 +230,14 @@ class Document:
         self._push(new)
         return self.revision
 
-    def _push(self, new: dict) -> None:
-        self._undo.append(self.doc)
+    def _remember(self, before: dict) -> None:
+        """One undo step back to ``before``; what could be redone is gone."""
+        self._undo.append(before)
         del self._undo[:-HISTORY]
         self._redo.clear()
+
+    def _push(self, new: dict) -> None:
+        self._remember(self.doc)
         self.doc = new
         self.revision += 1
 
@@ -260,9 +261,7 @@ class Document:
             raise InputError("no drag in progress", "op")
         start, self._drag = self._drag["start"], None
         if self.doc is not start:
-            self._undo.append(start)
-            del self._undo[:-HISTORY]
-            self._redo.clear()
+            self._remember(start)
         return self.revision
 
     def cancel(self) -> int:
@@ -276,18 +275,17 @@ class Document:
         return self.revision
 
     def undo(self) -> int:
-        if self._drag is not None or not self._undo:
-            raise InputError("nothing to undo" if self._drag is None else "a drag is in progress", "undo")
-        self._redo.append(self.doc)
-        self.doc = self._undo.pop()
-        self.revision += 1
-        return self.revision
+        return self._step(self._undo, self._redo, "undo")
 
     def redo(self) -> int:
-        if self._drag is not None or not self._redo:
-            raise InputError("nothing to redo" if self._drag is None else "a drag is in progress", "redo")
-        self._undo.append(self.doc)
-        self.doc = self._redo.pop()
+        return self._step(self._redo, self._undo, "redo")
+
+    def _step(self, source: list, target: list, what: str) -> int:
+        """Undo (or redo): the state on top of ``source`` becomes the document, which goes onto ``target``."""
+        if self._drag is not None or not source:
+            raise InputError(f"nothing to {what}" if self._drag is None else "a drag is in progress", what)
+        target.append(self.doc)
+        self.doc = source.pop()
         self.revision += 1
         return self.revision
 

@@ -72,11 +72,16 @@ def create_app(document: Document, token: str, host: str = "127.0.0.1", port: in
             raise InputError("the request body is a JSON object", "body")
         return value
 
-    async def answer(action):
-        """Run an edit: the new state, told to every page; a refused edit: its located message."""
+    async def answer(action, request: Request | None = None):
+        """Run an edit (given the request's JSON body when there is a request): the new state, told
+        to every page; a refused edit, or a body that is no JSON object: its located message."""
+        try:
+            given = await body(request) if request is not None else None
+        except InputError as e:
+            return refuse(400, str(e))
         async with lock:
             try:
-                action()
+                action(given) if request is not None else action()
             except StaleRevision as e:
                 return refuse(409, str(e))
             except InputError as e:
@@ -117,23 +122,15 @@ def create_app(document: Document, token: str, host: str = "127.0.0.1", port: in
 
     @app.post("/api/edit")
     async def edit(request: Request):
-        try:
-            b = await body(request)
-        except InputError as e:
-            return refuse(400, str(e))
-        return await answer(lambda: document.apply(b.get("op") or {}, b.get("revision")))
+        return await answer(lambda b: document.apply(b.get("op") or {}, b.get("revision")), request)
 
     @app.post("/api/drag/{phase}")
     async def drag(phase: str, request: Request):
-        try:
-            b = await body(request)
-        except InputError as e:
-            return refuse(400, str(e))
-        actions = {"begin": lambda: document.begin(b.get("revision")), "update": lambda: document.update(b.get("op") or {}),
-                   "commit": document.commit, "cancel": document.cancel}
+        actions = {"begin": lambda b: document.begin(b.get("revision")), "update": lambda b: document.update(b.get("op") or {}),
+                   "commit": lambda b: document.commit(), "cancel": lambda b: document.cancel()}
         if phase not in actions:
             return refuse(404, "not found")
-        return await answer(actions[phase])
+        return await answer(actions[phase], request)
 
     @app.post("/api/undo")
     async def undo():
@@ -145,11 +142,7 @@ def create_app(document: Document, token: str, host: str = "127.0.0.1", port: in
 
     @app.post("/api/save")
     async def save(request: Request):
-        try:
-            b = await body(request)
-        except InputError as e:
-            return refuse(400, str(e))
-        return await answer(lambda: document.save(b.get("revision")))
+        return await answer(lambda b: document.save(b.get("revision")), request)
 
     @app.get("/api/disk")
     async def disk():
