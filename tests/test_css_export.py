@@ -142,7 +142,7 @@ def test_a_3d_scene_is_refused_for_the_web(tmp_path, capsys):
     (tmp_path / "c.json").write_text(json.dumps(cards))
     assert main(["export", str(tmp_path / "c.json"), "-o", str(tmp_path / "c.html")]) == 2
     err = capsys.readouterr().err
-    assert "the scene is 3-D" in err and "export it as glTF" in err and not (tmp_path / "c.html").exists()
+    assert "the scene is 3-D" in err and "export it as glTF" in err and "c.json: objects:" in err and not (tmp_path / "c.html").exists()
 
 
 PATHED = {"inbetweener": 1, "fps": 30, "duration": 2, "canvas": {"width": 300, "height": 200},

@@ -134,7 +134,7 @@ def test_a_3d_scene_is_refused_for_lottie(tmp_path, capsys):
     (tmp_path / "c.json").write_text(json.dumps(CAMERA))
     assert main(["export", str(tmp_path / "c.json"), "-o", str(tmp_path / "anim.json")]) == 2
     err = capsys.readouterr().err
-    assert "the scene is 3-D" in err and "export it as glTF" in err and not (tmp_path / "anim.json").exists()
+    assert "the scene is 3-D" in err and "export it as glTF" in err and "c.json: objects:" in err and not (tmp_path / "anim.json").exists()
 
 
 RENDER = """async ([data, frames, w, h]) => {

@@ -335,19 +335,28 @@ def _cmd_import(args) -> int:
 
 
 def _cmd_export(args) -> int:
+    suffix = Path(args.output).suffix.lower()
+    if args.output.lower().endswith(".blend.json"):
+        export = _export_blender
+    elif suffix in (".html", ".css"):
+        export = _export_web
+    elif suffix == ".json":
+        export = _export_lottie
+    elif suffix in (".glb", ".gltf"):
+        export = _export_gltf
+    else:
+        raise InputError(f"unsupported export {suffix or '(none)'!r}: .glb, .gltf, .blend.json, .html, .css or .json "
+                         "(Lottie)", "output")
+    try:
+        return export(args)
+    except InputError as e:  # what the scene cannot become (a 3-D scene for the web) names the scene's file
+        raise e if e.file or e.path in _FLAGS else e.at(file=args.scene) from None
+
+
+def _export_gltf(args) -> int:
     from .interop.gltf_export import export_gltf
     from .scene import load_scene
 
-    suffix = Path(args.output).suffix.lower()
-    if args.output.lower().endswith(".blend.json"):
-        return _export_blender(args)
-    if suffix in (".html", ".css"):
-        return _export_web(args, suffix)
-    if suffix == ".json":
-        return _export_lottie(args)
-    if suffix not in (".glb", ".gltf"):
-        raise InputError(f"unsupported export {suffix or '(none)'!r}: .glb, .gltf, .blend.json, .html, .css or .json "
-                         "(Lottie)", "output")
     scene = load_scene(args.scene)
     report = export_gltf(scene, args.output, args.tolerance)
     width = max([len(f"{r.object}.{r.track}") for r in report] + [5])
@@ -377,12 +386,13 @@ def _cmd_simplify(args) -> int:
     return 0
 
 
-def _export_web(args, suffix: str) -> int:
+def _export_web(args) -> int:
     from .fileio import write_atomic
     from .interop.css import page, stylesheet
     from .scene import load_scene
 
-    text, report = (page if suffix == ".html" else stylesheet)(load_scene(args.scene), args.tolerance)
+    make = page if Path(args.output).suffix.lower() == ".html" else stylesheet
+    text, report = make(load_scene(args.scene), args.tolerance)
     _print_report(report)
     write_atomic(args.output, text)
     print(f"wrote {args.output}")
