@@ -15,6 +15,7 @@ import json
 import os
 import shutil
 import socket
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -108,6 +109,21 @@ def _run(scene, task: Task, workers: int, step):
     return files
 
 
+@contextmanager
+def folder_token(folder: Path | None):
+    """A random token written into ``folder`` while results are gathered, so that a task can tell
+    it sees the client's folder (:func:`_sees`); None (and nothing written) without a folder."""
+    if folder is None:
+        yield None
+        return
+    token = os.urandom(16).hex()
+    write_atomic(folder / _TOKEN, token)
+    try:
+        yield token
+    finally:
+        (folder / _TOKEN).unlink(missing_ok=True)
+
+
 def _sees(target: str, token: str | None) -> bool:
     """Whether this process sees the client's output folder: it holds the client's token."""
     try:
@@ -151,17 +167,13 @@ def render_chunked(scene, output: str, chunk_frames: int = CHUNK_FRAMES, frames:
     frame_size(scene, scale)  # a frame larger than a render may draw is refused before any work
     folder = parts_folder(out) if kind in VIDEO else Path(pattern).parent if kind == "sequence" else None
     todo = _todo(scene, plan, kind, pattern, out, folder, resume)
-    token = None
-    if folder is not None and transfer == "auto":
-        token = os.urandom(16).hex()
-        write_atomic(folder / _TOKEN, token)
-    tasks = [Task(plan, a, b, tuple(ix), target, token, versions() if runner is not None else None)
-             for a, b, ix, target in todo]
-    drawn = sum(len(t.indices) for t in tasks)
-    bar = Progress(drawn) if progress and drawn else None
-    run = runner or (lambda scene, tasks, bar: run_here(scene, tasks, workers, bar))
-    results, by_start = {}, {t.start: t for t in tasks}
-    try:
+    with folder_token(folder if transfer == "auto" else None) as token:
+        tasks = [Task(plan, a, b, tuple(ix), target, token, versions() if runner is not None else None)
+                 for a, b, ix, target in todo]
+        drawn = sum(len(t.indices) for t in tasks)
+        bar = Progress(drawn) if progress and drawn else None
+        run = runner or (lambda scene, tasks, bar: run_here(scene, tasks, workers, bar))
+        results, by_start = {}, {t.start: t for t in tasks}
         for start, result in run(scene, tasks, bar):
             if isinstance(result, InputError):
                 raise result
@@ -174,9 +186,6 @@ def render_chunked(scene, output: str, chunk_frames: int = CHUNK_FRAMES, frames:
                         write_atomic(pattern % i, data)
                 else:
                     write_atomic(task.target, result)
-    finally:
-        if token is not None:
-            (folder / _TOKEN).unlink(missing_ok=True)
     if kind == "gif":
         from .encode import gif_bytes
 

@@ -55,21 +55,16 @@ def render_many(sources: list[str], folder: str | Path, fmt: str = "mp4", runner
     """Render every scene file of ``sources`` to FOLDER/STEM.FMT; ``runner(jobs)`` runs the jobs
     ``(source, output, settings)`` and yields ``(output, result)`` as each ends (default: one after
     the other, here, drawn by ``workers`` processes).  Returns the outputs written."""
-    import os
-
-    from .chunked import _TOKEN
+    from .chunked import folder_token
     from .render import Progress
 
     outs = outputs(sources, folder, fmt)
-    token = None
-    if transfer == "auto":
-        token = os.urandom(16).hex()
-        write_atomic(Path(folder) / _TOKEN, token)
-    jobs = [(str(Path(src).resolve()), str(Path(out).resolve()), dict(settings, token=token)) for src, out in zip(sources, outs)]
-    by_output = dict(zip((j[1] for j in jobs), outs))
-    bar = Progress(len(jobs), unit="scenes") if progress and jobs else None
-    run = runner or (lambda jobs: (render_one(*job, workers=workers) for job in jobs))
-    try:
+    with folder_token(Path(folder) if transfer == "auto" else None) as token:
+        jobs = [(str(Path(src).resolve()), str(Path(out).resolve()), dict(settings, token=token))
+                for src, out in zip(sources, outs)]
+        by_output = dict(zip((j[1] for j in jobs), outs))
+        bar = Progress(len(jobs), unit="scenes") if progress and jobs else None
+        run = runner or (lambda jobs: (render_one(*job, workers=workers) for job in jobs))
         for output, result in run(jobs):
             if isinstance(result, InputError):
                 raise result
@@ -77,7 +72,4 @@ def render_many(sources: list[str], folder: str | Path, fmt: str = "mp4", runner
                 write_atomic(by_output[output], result)
             if bar:
                 bar.step()
-    finally:
-        if token is not None:
-            (Path(folder) / _TOKEN).unlink(missing_ok=True)
     return outs
