@@ -411,6 +411,11 @@ _KEYWORDS = {
 }
 
 
+PRESETS = ("linear", *_KEYWORDS, "step-start", "step-end",
+           *(f"{family}-{direction}" for family in PENNER_FAMILIES for direction in _DIRECTIONS))
+"""The easings a menu offers: the CSS keywords and the Penner families in each direction."""
+
+
 def _numbers(args: str, count: int, what: str) -> list[float]:
     parts = [p.strip() for p in args.split(",")]
     if len(parts) != count or not all(re.fullmatch(_NUM, p) for p in parts):

@@ -52,16 +52,17 @@ def keeps_alpha(kind: str, scene) -> bool:
 
 
 def render(scene, output: str, workers: int = 1, frames: tuple[int, int] | None = None,
-           frame: int | None = None, scale: float = 1.0, resume: bool = False, progress: bool = True,
+           frame: int | None = None, scale: float = 1.0, resume: bool = False, progress: "bool | Progress" = True,
            motion_blur: int = 1) -> int:
-    """Render a loaded ``scene`` to ``output``; returns the number of frames."""
+    """Render a loaded ``scene`` to ``output``; returns the number of frames.  ``progress``: a bar on
+    stderr (True), none, or a :class:`Progress` of one's own to watch (the studio's render button)."""
     times_all = scene.frame_times()
     out = Path(output)
     kind, pattern = output_kind(out)
     indices = frame_indices(len(times_all), frame, frames, single=kind == "png")
     if kind == "sequence":
         indices = _resumable(scene, pattern, indices, scale, motion_blur, resume)
-    bar = Progress(len(indices)) if progress and indices else None
+    bar = progress if isinstance(progress, Progress) else Progress(len(indices)) if progress and indices else None
     times = [float(times_all[i]) for i in indices]
     workers = min(workers, max(len(times) // 4, 1))
     from ..render.raster import frame_size

@@ -39,8 +39,20 @@ def _object(doc: dict, oid: str, where: str = "object") -> dict:
     return objects[oid]
 
 
+SPEED = "path.speed"  # the name a path's speed curve goes by among its object's tracks
+
+
+def _tracks(o: dict) -> dict:
+    """An object's tracks by name, with its path's speed curve when that is a track of keys."""
+    tracks = dict(o.get("tracks", {}))
+    speed = (o.get("path") or {}).get("speed")
+    if isinstance(speed, dict) and "keys" in speed:
+        tracks[SPEED] = speed
+    return tracks
+
+
 def _track(doc: dict, oid: str, name: str) -> dict:
-    tracks = _object(doc, oid).setdefault("tracks", {})
+    tracks = _tracks(_object(doc, oid))
     if name not in tracks:
         raise InputError(f"object {oid!r} has no track {name!r}; it has {', '.join(map(repr, tracks)) or 'none'}", "track")
     return tracks[name]
@@ -75,6 +87,8 @@ def _set_key(doc, key, **fields):
 
 
 def _set_handle(doc, key, side, **fields):
+    """Set a handle's fields.  Moving one of two aligned handles turns the other to stay opposite
+    it, keeping the other's reach in time (as dragging one does in Blender's Graph Editor)."""
     if side not in ("left", "right"):
         raise InputError(f"a handle is 'left' or 'right', not {side!r}", "side")
     k = _key(doc, key)
@@ -84,6 +98,52 @@ def _set_handle(doc, key, side, **fields):
             handle.pop(name, None)
         else:
             handle[name] = value
+    other = k["handles"].get("right" if side == "left" else "left") or {}
+    if (handle.get("type") == other.get("type") == "aligned" and fields.get("dt") and other.get("dt") is not None
+            and other.get("dv") is not None and handle.get("dv") is not None):
+        reach = -abs(float(other["dt"]) / float(fields["dt"]))
+        other["dt"] = round(reach * float(handle["dt"]), 12)
+        dv = handle["dv"]
+        other["dv"] = [round(reach * float(c), 12) for c in dv] if isinstance(dv, list) else round(reach * float(dv), 12)
+
+
+def _paste_keys(doc, keys, at):
+    """Paste copied keys with their spacing kept, the earliest at time ``at``; a pasted key
+    replaces one already at its time (as pasting does in Blender's Dope Sheet)."""
+    if not keys:
+        raise InputError("nothing to paste", "keys")
+    start = min(float(k["key"]["t"]) for k in keys)
+    touched = set()
+    for item in keys:
+        track = _track(doc, item["object"], item["track"])
+        new = {**item["key"], "t": round(float(at) + float(item["key"]["t"]) - start, 12)}
+        track["keys"] = [k for k in track["keys"] if abs(float(k["t"]) - new["t"]) > 1e-9] + [new]
+        touched.add((item["object"], item["track"]))
+    for oid, name in touched:
+        _track(doc, oid, name)["keys"].sort(key=lambda k: k["t"])
+
+
+def _set_shape(doc, object, field, value):  # noqa: A002
+    shape = _object(doc, object).get("shape")
+    if not isinstance(shape, dict):
+        raise InputError(f"object {object!r} has no shape", "object")
+    if field == "kind":
+        raise InputError("a shape's kind is chosen when the object is made", "field")
+    if value is None:
+        shape.pop(field, None)
+    else:
+        shape[field] = value
+
+
+def _batch(doc, ops):
+    """Several operations as one edit (one undo step)."""
+    if not isinstance(ops, list) or not ops:
+        raise InputError("a batch is a non-empty list of operations", "ops")
+    for i, op in enumerate(ops):
+        name = op.get("op") if isinstance(op, dict) else None
+        if name not in OPERATIONS or name == "batch":
+            raise InputError(f"unknown operation {name!r}", f"ops[{i}].op")
+        OPERATIONS[name](doc, op)
 
 
 def _add_key(doc, object, track, t, v, **fields):  # noqa: A002 - the field's name in the protocol
@@ -113,7 +173,10 @@ def _add_track(doc, object, track, spec):  # noqa: A002
 
 def _delete_track(doc, object, track):  # noqa: A002
     _track(doc, object, track)
-    del _object(doc, object)["tracks"][track]
+    if track == SPEED:  # back to the default: constant speed
+        del _object(doc, object)["path"]["speed"]
+    else:
+        del _object(doc, object)["tracks"][track]
 
 
 def _add_object(doc, spec, parent=None):
@@ -150,7 +213,9 @@ OPERATIONS = {
     "set_time": lambda d, a: _set_key(d, a["key"], t=a["t"]),
     "set_interpolation": lambda d, a: _set_key(d, a["key"], interpolation=a.get("interpolation")),
     "set_ease": lambda d, a: _set_key(d, a["key"], ease=a.get("ease")),
-    "set_handle": lambda d, a: _set_handle(d, a["key"], a["side"], dt=a.get("dt"), dv=a.get("dv")),
+    "set_fields": lambda d, a: _set_key(d, a["key"], **a["fields"]),
+    "set_handle": lambda d, a: _set_handle(d, a["key"], a["side"], dt=a.get("dt"), dv=a.get("dv"),
+                                           **({"type": a["type"]} if "type" in a else {})),
     "set_handle_type": lambda d, a: _set_handle(d, a["key"], a["side"], type=a["type"],
                                                 **({"dt": None, "dv": None} if a["type"] not in ("free", "aligned") else {})),
     "add_key": lambda d, a: _add_key(d, a["object"], a["track"], a["t"], a["v"], **a.get("fields", {})),
@@ -160,6 +225,9 @@ OPERATIONS = {
     "add_object": lambda d, a: _add_object(d, a["spec"], a.get("parent")),
     "delete_object": lambda d, a: _delete_object(d, a["object"]),
     "move_path_point": lambda d, a: _move_path_point(d, a["object"], a["index"], a["point"]),
+    "paste_keys": lambda d, a: _paste_keys(d, a["keys"], a["at"]),
+    "set_shape": lambda d, a: _set_shape(d, a["object"], a["field"], a.get("value")),
+    "batch": lambda d, a: _batch(d, a["ops"]),
 }
 
 
@@ -322,16 +390,22 @@ class Document:
         """What happened to the file since it was read: ``same``, ``reloaded`` (changed, and the
         document had no unsaved edits: it is the file's now) or ``conflict`` (changed, and there are
         unsaved edits: both kept until the user chooses)."""
-        from ..scene.io import dump, load_scene
-
-        now = self._fingerprint()
-        if now == self._disk:
+        if self._fingerprint() == self._disk:
             return "same"
         if self.dirty:
             return "conflict"
+        self.reload()
+        return "reloaded"
+
+    def reload(self) -> None:
+        """The file's version becomes the document (one undo step: the edits it replaced come back with undo)."""
+        from ..scene.io import dump, load_scene
+
+        if self._drag is not None:
+            raise InputError("a drag is in progress", "reload")
+        now = self._fingerprint()
         self._push(dump(load_scene(self.path)))
         self.saved_revision, self._disk = self.revision, now
-        return "reloaded"
 
     def overwrite(self) -> None:
         """Resolve a conflict in favour of the document: the next save replaces the changed file."""
@@ -341,7 +415,7 @@ class Document:
         """What a view needs: revision, dirty flag, and each object's track names and key times."""
         objects = {}
         for oid, o in _objects(self.doc).items():
-            objects[oid] = {name: [k["t"] for k in spec.get("keys", [])] for name, spec in o.get("tracks", {}).items()}
+            objects[oid] = {name: [k["t"] for k in spec.get("keys", [])] for name, spec in _tracks(o).items()}
         return {"revision": self.revision, "dirty": self.dirty, "objects": objects}
 
     def text(self) -> str:

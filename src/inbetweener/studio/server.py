@@ -22,10 +22,21 @@ from urllib.parse import unquote
 from fastapi import Request, WebSocket  # at the top: FastAPI reads the handlers' annotations from here
 
 from ..errors import InputError
-from .document import Document, StaleRevision
+from .document import SPEED, Document, StaleRevision
 
 STATIC = Path(__file__).parent / "static"
 MAX_BODY = 1 << 20  # bytes of a request's JSON
+
+
+def _choices() -> dict:
+    """What the page's menus offer, each list from where it is defined."""
+    from ..channels import registry
+    from ..curves.bezier import HANDLE_TYPES
+    from ..easing import PRESETS
+    from ..model.tracks import ValueTrack
+
+    return {"interpolation": list(registry.names("value")), "ease": list(PRESETS), "handle": list(HANDLE_TYPES),
+            "params": {p: ValueTrack.model_fields[p].default for p in ("back", "amplitude", "period")}}
 
 
 def create_app(document: Document, token: str, host: str = "127.0.0.1", port: int = 8765):
@@ -118,7 +129,7 @@ def create_app(document: Document, token: str, host: str = "127.0.0.1", port: in
 
     @app.get("/api/state")
     async def state():
-        return {**document.state(), "document": document.doc}
+        return {**document.state(), "document": document.doc, "duration": document.scene().duration, "choices": _choices()}
 
     @app.post("/api/edit")
     async def edit(request: Request):
@@ -147,10 +158,68 @@ def create_app(document: Document, token: str, host: str = "127.0.0.1", port: in
     @app.get("/api/disk")
     async def disk():
         async with lock:
-            what = document.check_disk()
+            try:
+                what = document.check_disk()
+            except InputError as e:  # the file now on disk is no scene: the document stays
+                return {"disk": "broken", "error": str(e), **document.state()}
         if what == "reloaded":
             await broadcast(document.state())
         return {"disk": what, **document.state()}
+
+    @app.post("/api/reload")
+    async def reload():
+        return await answer(document.reload)
+
+    @app.post("/api/overwrite")
+    async def overwrite():
+        return await answer(document.overwrite)
+
+    job: dict = {}  # the render the page started: its Progress, file and outcome
+
+    @app.post("/api/render")
+    async def render_film(request: Request):
+        def start(b):
+            document._based_on(b.get("revision"))
+            if job.get("state") == "running":
+                raise StaleRevision("a render is running: wait for it to finish", "render")
+            scene = document.scene()
+            if not any(o.shape for o in scene.objects):
+                raise InputError("the scene has no object with a 'shape' to draw", file=str(document.path))
+            out = document.path.with_suffix(".mp4")
+            job.update(state="running", done=0, total=scene.frame_count(), file=out.name, error=None,
+                       bar=_Tally(scene.frame_count()))
+            asyncio.get_running_loop().run_in_executor(None, _render, scene, out)
+
+        return await answer(start, request)
+
+    def _render(scene, out: Path):
+        from ..outputs.render import render
+
+        try:
+            render(scene, str(out), progress=job["bar"])
+            job["state"] = "done"
+        except InputError as e:
+            job.update(state="failed", error=str(e))
+        except Exception as e:  # noqa: BLE001 - told to the page, which started it
+            job.update(state="failed", error=f"the render failed: {e}")
+
+    @app.get("/api/render/events")
+    async def render_events():
+        """Server-sent events: the render's progress every tenth of a second until it ends."""
+        from fastapi.responses import StreamingResponse
+
+        async def events():
+            while True:
+                state = job.get("state")
+                bar = job.get("bar")
+                report = {"state": state, "done": bar.done if bar else 0, "total": job.get("total", 0),
+                          "file": job.get("file"), "error": job.get("error")}
+                yield f"data: {json.dumps(report)}\n\n"
+                if state != "running":
+                    return
+                await asyncio.sleep(0.1)
+
+        return StreamingResponse(events(), media_type="text/event-stream", headers={"Cache-Control": "no-store"})
 
     @app.get("/api/samples")
     async def samples(object: str, track: str, n: int = 200):  # noqa: A002 - the protocol's name
@@ -160,12 +229,21 @@ def create_app(document: Document, token: str, host: str = "127.0.0.1", port: in
         try:
             scene = compiled(document.revision)
             obj = next(o for o in scene.objects if o.id == object)
-            channel = obj.tracks[track]
-        except (StopIteration, KeyError):
+            channel = obj.tracks["position"].path_motion.speed if track == SPEED else obj.tracks[track]
+        except (StopIteration, KeyError, AttributeError):
             return refuse(404, f"no track {object}.{track}")
         times = np.linspace(0.0, scene.duration, n)
-        return {"revision": document.revision, "times": times.tolist(), "values": np.asarray(channel(times)).tolist(),
-                "keys": np.asarray(channel.times).tolist()}
+        keys = np.asarray(channel.times, dtype=float)
+        at_keys = np.asarray(channel(keys), dtype=float)
+        out = {"revision": document.revision, "times": times.tolist(), "values": np.asarray(channel(times)).tolist(),
+               "keys": keys.tolist(), "key_values": at_keys.tolist()}
+        handles = getattr(channel, "handles", None)
+        values = getattr(channel, "values", None)
+        # Bézier handles, where the track's own values are what it shows (not a color in another space)
+        if handles is not None and values is not None and np.allclose(values.reshape(at_keys.shape), at_keys):
+            lx, ly, rx, ry = (np.asarray(h, dtype=float).reshape(at_keys.shape) for h in handles)
+            out["handles"] = {"left": [lx.tolist(), ly.tolist()], "right": [rx.tolist(), ry.tolist()]}
+        return out
 
     @app.get("/api/frame")
     async def frame(t: float = 0.0, scale: float = 1.0):
@@ -208,4 +286,14 @@ def create_app(document: Document, token: str, host: str = "127.0.0.1", port: in
             sockets.discard(socket)
 
     app.state.document = document
+    app.state.job = job
     return app
+
+
+def _Tally(total: int):
+    """A progress bar that writes nowhere: the page reads how far it got."""
+    import io
+
+    from ..outputs.render import Progress
+
+    return Progress(total, stream=io.StringIO())
