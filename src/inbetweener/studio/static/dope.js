@@ -4,7 +4,7 @@
 // as one server drag (begin, updates, commit; Escape cancels).  Ctrl+C / Ctrl+V copy and paste keys at
 // the playhead keeping their spacing, Delete deletes them; Ctrl+wheel zooms about the cursor, the wheel
 // pans, Home frames all.  Key times come from the server's state; nothing is evaluated here.
-import {LEFT, RIGHT, timeAxis} from "/static/timeaxis.js";
+import {LEFT, RIGHT, timeAxis, typing} from "/static/timeaxis.js";
 
 export function dopeSheet(canvas, studio) {
   const ctx = canvas.getContext("2d");
@@ -147,7 +147,7 @@ export function dopeSheet(canvas, studio) {
   }
 
   addEventListener("keydown", async (e) => {
-    if (e.target instanceof HTMLInputElement || e.target instanceof HTMLSelectElement) return;
+    if (typing(e)) return;
     const ctrl = e.ctrlKey || e.metaKey;
     if (e.key === "Escape" && drag && drag.moved) { drag = null; await studio.dragCancel(); draw(); }
     if (ctrl && e.key === "a") { e.preventDefault(); select(keys().map(ref)); }

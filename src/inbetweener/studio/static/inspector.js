@@ -33,11 +33,16 @@ function choice(options, current, onChange, name) {
 const isColor = (v) => typeof v === "string" && /^#[0-9a-f]{6}$/i.test(v);
 
 export function inspector(panel, studio) {
+  let problem = {where: null, text: ""};  // the last refused change, shown beside its field (the panel is rebuilt after each edit)
+  async function send(op, where = "inspector") {
+    problem = {where: null, text: ""};
+    if (!(await studio.edit(op))) { problem = {where, text: studio.error()}; show(); }
+  }
+
   function show() {
     const sel = studio.selection();
     panel.replaceChildren();
-    const error = el("div", {className: "error", id: "inspector-error"});
-    const send = async (op) => { error.textContent = ""; if (!(await studio.edit(op))) error.textContent = studio.error(); };
+    const error = el("div", {className: "error", id: "inspector-error", textContent: problem.where === "inspector" ? problem.text : ""});
     if (!sel.length) { panel.append(el("p", {className: "hint", textContent: "Select a key to edit it."})); return; }
     const ref = sel[0], spec = studio.trackSpec(ref.object, ref.track), k = spec && spec.keys[ref.index];
     if (!k) return;
@@ -68,11 +73,8 @@ export function inspector(panel, studio) {
         k.interpolation || "", (v) => send({op: "set_interpolation", key: ref, interpolation: v || null}), "interpolation")));
     }
     const easeText = el("input", {type: "text", name: "ease-text", value: k.ease || "", placeholder: "any CSS easing", size: 18});
-    const easeError = el("div", {className: "error", id: "ease-error"});
-    const setEase = async (v) => {
-      easeError.textContent = "";
-      if (!(await studio.edit({op: "set_ease", key: ref, ease: v || null}))) easeError.textContent = studio.error();
-    };
+    const easeError = el("div", {className: "error", id: "ease-error", textContent: problem.where === "ease" ? problem.text : ""});
+    const setEase = (v) => send({op: "set_ease", key: ref, ease: v || null}, "ease");
     easeText.addEventListener("change", () => setEase(easeText.value.trim()));
     panel.append(row("easing", choice([["", "(none)"], ...choices.ease.map((n) => [n, n])], choices.ease.includes(k.ease) ? k.ease : "",
       setEase, "ease")));

@@ -7,13 +7,14 @@ import {dopeSheet} from "/static/dope.js";
 import {graphEditor} from "/static/graph.js";
 import {inspector} from "/static/inspector.js";
 import {pathEditor} from "/static/paths.js";
+import {typing} from "/static/timeaxis.js";
 
 const token = new URLSearchParams(location.search).get("token") || "";
 const api = (path, init = {}) => fetch(path, {...init, headers: {...(init.headers || {}), "X-Studio-Token": token}});
 const $ = (id) => document.getElementById(id);
 const view = $("viewport"), bar = $("timeline"), label = $("time"), status = $("status");
 let doc = {revision: 0, objects: {}, document: {}}, choices = {interpolation: [], ease: [], handle: [], params: {}};
-let duration = 1, fps = 30, playhead = 0, playing = false, pending = 0, span = null, lastError = "", dragging = false;
+let duration = 1, fps = 30, playhead = 0, playing = false, pending = 0, span = null, lastError = "", problem = "", dragging = false;
 
 function byId(objects, out = {}) {
   for (const o of objects || []) { out[o.id] = o; byId(o.children, out); }
@@ -34,7 +35,7 @@ async function refresh() {
   if (!Number($("range-out").value) || Number($("range-out").value) > lastFrame()) $("range-out").value = lastFrame();
   // the viewport keeps the canvas's size before its first frame arrives: nothing below it jumps
   if (canvasSpec().width && canvasSpec().height) { view.width = canvasSpec().width; view.height = canvasSpec().height; }
-  status.textContent = `revision ${s.revision}${s.dirty ? " · unsaved" : ""}`;
+  status.textContent = `revision ${s.revision}${s.dirty ? " · unsaved" : ""}${problem ? ` · ${problem}` : ""}`;
   dope.refresh();
   graph.refresh();
   paths.refresh();
@@ -45,7 +46,8 @@ async function refresh() {
 const post = async (path, body = {}) => {
   const r = await api(path, {method: "POST", headers: {"Content-Type": "application/json"}, body: JSON.stringify(body)});
   const answer = await r.json();
-  if (!r.ok) { lastError = answer.error; status.textContent = `${r.status}: ${answer.error}`; return null; }
+  if (!r.ok) { lastError = answer.error; problem = `${r.status}: ${answer.error}`; status.textContent = problem; return null; }
+  problem = "";  // the last refusal is shown until something succeeds
   doc = {...doc, ...answer};
   return answer;
 };
@@ -99,7 +101,7 @@ function autosave() {
 addEventListener("keydown", (e) => {
   const ctrl = e.ctrlKey || e.metaKey;
   if (ctrl && e.key.toLowerCase() === "s") { e.preventDefault(); save(); return; }
-  if (e.target instanceof HTMLInputElement || e.target instanceof HTMLSelectElement) return;
+  if (typing(e)) return;
   if (e.key === " ") { e.preventDefault(); toggle(); }
   if (ctrl && e.key.toLowerCase() === "z") { e.preventDefault(); send(e.shiftKey ? "/api/redo" : "/api/undo").then(refresh).then(autosave); }
   if (e.key === "ArrowRight" || e.key === "ArrowLeft") { e.preventDefault(); seek(playhead + (e.key === "ArrowRight" ? 1 : -1) / fps); }

@@ -28,3 +28,7 @@ export function timeAxis(canvas, studio, left = LEFT, right = RIGHT) {
   }, {passive: false});
   return {x, time, at, page};
 }
+
+// keys typed into a field belong to the field; elsewhere (a checkbox, a button, a canvas) they are shortcuts
+export const typing = (e) => e.target instanceof HTMLSelectElement || e.target instanceof HTMLTextAreaElement
+  || (e.target instanceof HTMLInputElement && !["checkbox", "button", "range"].includes(e.target.type));
