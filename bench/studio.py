@@ -3,8 +3,10 @@ thread, a keep-alive client): with a 100-track scene, a drag update sent until t
 curve is received (update + samples of the dragged track), and a key edit until the new viewport
 frame at 720p is received (edit + frame).  Targets (issue "The studio"): p95 <= 50 ms and <= 150 ms.
 The peer, printed beside them: the same work called directly in Python (no HTTP), so that the
-server's own overhead shows.  The page's own frame rate with 5,000 keys needs the dope sheet and
-graph editor, which do not exist yet.  Run: `.venv/bin/python bench/studio.py` (about a minute).
+server's own overhead shows.  Then the page itself in Debian's headless Chromium with 5,000 keys
+(50 tracks of 100), all selected, dragged in the dope sheet for three seconds: its frame rate from
+requestAnimationFrame timestamps (target >= 30 frames/s), beside the same page's idle rate (the peer:
+what the browser gives a page doing nothing).  Run: `.venv/bin/python bench/studio.py` (about a minute).
 """
 
 from __future__ import annotations
@@ -35,6 +37,86 @@ def scene(tracks: int = 100) -> dict:
                         "tracks": {"position": {"keys": keys, "interpolation": "bezier"},
                                    "opacity": {"keys": [{"t": 0, "v": 1}, {"t": 4, "v": 0.3}], "interpolation": "natural"}}})
     return {"inbetweener": 1, "canvas": {"width": 1280, "height": 720, "fps": 30, "duration": 4}, "objects": objects}
+
+
+def many_keys(tracks: int = 50, keys: int = 100) -> dict:
+    rng = np.random.default_rng(2)
+    objects = [{"id": f"o{k}", "shape": {"kind": "ellipse", "width": 12},
+                "tracks": {"position": {"interpolation": "bezier", "keys": [
+                    {"t": round(float(t), 6), "v": [float(x) for x in rng.uniform(0, 600, 2)]} for t in np.linspace(0, 10, keys)]}}}
+               for k in range(tracks)]
+    return {"inbetweener": 1, "canvas": {"width": 640, "height": 360, "fps": 30, "duration": 10}, "objects": objects}
+
+
+def serve(doc):
+    """A uvicorn server for ``doc`` in a thread of this process; returns (server, port)."""
+    import uvicorn
+
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    server = uvicorn.Server(uvicorn.Config(create_app(doc, TOKEN, port=port), host="127.0.0.1", port=port,
+                                           log_level="warning", lifespan="off"))
+    threading.Thread(target=server.run, daemon=True).start()
+    while not server.started:
+        time.sleep(0.02)
+    return server, port
+
+
+FPS = """async (seconds) => {  // requestAnimationFrame timestamps for a while: frames per second and the longest gap
+  const stamps = [];
+  await new Promise((done) => { const tick = (t) => { stamps.push(t); if (t - stamps[0] < seconds * 1000) requestAnimationFrame(tick); else done(); };
+                                 requestAnimationFrame(tick); });
+  const gaps = stamps.slice(1).map((t, i) => t - stamps[i]);
+  return [(stamps.length - 1) / ((stamps.at(-1) - stamps[0]) / 1000), Math.max(...gaps)];
+}"""
+
+
+def page_fps(seconds: float = 3.0, rounds: int = 2) -> None:
+    from playwright.sync_api import sync_playwright
+
+    with tempfile.TemporaryDirectory() as tmp:
+        path = os.path.join(tmp, "scene.json")
+        with open(path, "w") as f:
+            json.dump(many_keys(), f)
+        doc = Document(path)
+        server, port = serve(doc)
+        with sync_playwright() as pw:
+            browser = pw.chromium.launch(executable_path="/usr/bin/chromium", args=["--headless", "--no-sandbox", "--disable-gpu"])
+            page = browser.new_page(viewport={"width": 1400, "height": 1600})
+            page.goto(f"http://127.0.0.1:{port}/?token={TOKEN}")
+            page.wait_for_function("() => window.studio && window.studio.keyAt('o49', 'position', 99)")
+            page.mouse.click(5, 5)
+            page.keyboard.press("Control+a")
+            page.wait_for_function("() => window.studio.state().selection.length === 5000 && window.studio.keyAt('o0', 'position', 50).graph")
+            idle, dragging, applied = [], [], []
+            for _ in range(rounds):  # cases in turn: the idle page, then a drag of all 5,000 keys
+                idle.append(page.evaluate(FPS, seconds))
+                x, y = page.evaluate("() => window.studio.keyAt('o0', 'position', 50).dope")
+                page.mouse.move(x, y)
+                page.mouse.down()
+                revision = doc.revision
+                measuring = page.evaluate_handle(f"() => ({FPS})({seconds})")
+                start = time.perf_counter()
+                k = 0
+                while time.perf_counter() - start < seconds + 0.2:  # a mouse event every ~16 ms, back and forth
+                    k += 1
+                    page.mouse.move(x + 120 * np.sin(k / 15), y)
+                    time.sleep(0.016)
+                dragging.append(measuring.json_value())
+                applied.append(doc.revision - revision)
+                page.mouse.up()
+                page.evaluate("() => window.studio.idle()")
+                page.keyboard.press("Control+z")
+                page.evaluate("() => window.studio.idle()")
+            browser.close()
+        server.should_exit = True
+    best_idle = max(idle)
+    best = max(dragging)
+    print("studio page in headless Chromium, 5,000 keys (50 tracks of 100), all selected, graph showing all 50 curves")
+    print(f"  dragging in the dope sheet: {best[0]:5.1f} frames/s, longest frame {best[1]:.0f} ms (target >= 30 frames/s); "
+          f"the idle page {best_idle[0]:.1f} frames/s; ratio {best[0] / best_idle[0]:.2f}; "
+          f"{min(applied)} drag updates applied by the server in {seconds:g} s")
 
 
 def main(rounds: int = 60) -> None:
@@ -112,3 +194,4 @@ def main(rounds: int = 60) -> None:
 
 if __name__ == "__main__":
     main()
+    page_fps()

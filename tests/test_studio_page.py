@@ -229,8 +229,8 @@ def test_copy_paste_keeps_spacing_delete_zoom_and_frame_all(studio):
     keys = doc.doc["objects"][0]["tracks"]["position"]["keys"]
     assert [k["t"] for k in keys] == [0, 0.25, 1, 1.25, 2]  # the pair's spacing, from the playhead
     assert [keys[1]["v"], keys[3]["v"]] == [[100, 50], [150, 20]]
-    assert page.evaluate("() => window.studio.state().selection") == [
-        {"object": "ball", "track": "position", "index": 1}, {"object": "ball", "track": "position", "index": 3}]
+    # the pasted keys are the selection (picked again once the page has the new document)
+    page.wait_for_function("() => JSON.stringify(window.studio.state().selection.map((s) => s.index)) === '[1,3]'")
     page.keyboard.press("Delete")
     settle(page)
     page.wait_for_function("() => window.studio.state().objects.ball.position.length === 3")
@@ -340,3 +340,28 @@ def test_a_render_from_the_page_is_the_command_lines(studio, tmp_path, capsys):
     ours, theirs = frames(doc.path.with_suffix(".mp4")), frames(tmp_path / "cli.mp4")
     assert len(ours) == len(theirs) == 60
     assert all(np.array_equal(a, b) for a, b in zip(ours, theirs))
+
+
+def test_the_readme_screenshot_of_the_studio_editing_the_falling_leaves(studio):
+    """docs/studio.png is this test's picture: rewritten whenever the studio looks different."""
+    import io
+    from pathlib import Path
+
+    from PIL import Image
+
+    from inbetweener.scene.falling import falling_scene
+    from inbetweener.scene.io import dump
+
+    doc, page = studio(dump(falling_scene("leaves", count=8, seed=3, duration=4)), width=1400, height=1240)
+    assert "path.speed" in page.evaluate("() => window.studio.state().objects.leaf0")
+    page.evaluate("() => window.studio.seek(1.5)")
+    select(page, ("leaf0", "path.speed", 3), ("leaf0", "orientation", 3))
+    page.wait_for_function("() => document.getElementById('viewport').src.includes('t=1.500000') && document.getElementById('viewport').complete")
+    c = curve(page, "path.speed", "leaf0")
+    assert c["values"][0] == 0 and np.all(np.diff(c["values"]) > 0)  # a leaf's way along its path only grows
+    shot = Path(__file__).resolve().parent.parent / "docs" / "studio.png"
+    new = np.asarray(Image.open(io.BytesIO(page.screenshot())).convert("RGB"), dtype=float)
+    assert new.shape == (1240, 1400, 3) and new[60:400, 20:900].std() > 10  # the viewport shows the film, not a blank
+    old = np.asarray(Image.open(shot).convert("RGB"), dtype=float) if shot.exists() else None
+    if old is None or old.shape != new.shape or np.abs(old - new).mean() > 1.0:
+        Image.fromarray(new.astype(np.uint8)).save(shot, optimize=True)

@@ -59,22 +59,31 @@ def _track(doc: dict, oid: str, name: str) -> dict:
 
 
 def _key(doc: dict, ref: dict) -> dict:
-    keys = _track(doc, ref["object"], ref["track"])["keys"]
-    i = ref.get("index")
-    if not isinstance(i, int) or isinstance(i, bool) or not 0 <= i < len(keys):
-        raise InputError(f"key {i!r} does not exist ({len(keys)} keys)", f"{ref['object']}.{ref['track']}.keys")
-    return keys[i]
+    [(track, [i])] = _by_track(doc, [ref]).values()
+    return track["keys"][i]
+
+
+def _by_track(doc, refs) -> dict:
+    """Key references grouped by track: {(object, track): (track spec, [indices])}, every key checked
+    (each track looked up once, however many of its keys are named)."""
+    groups: dict = {}
+    for ref in refs:
+        where = (ref["object"], ref["track"])
+        if where not in groups:
+            groups[where] = (_track(doc, *where), [])
+        keys, i = groups[where][0]["keys"], ref.get("index")
+        if not isinstance(i, int) or isinstance(i, bool) or not 0 <= i < len(keys):
+            raise InputError(f"key {i!r} does not exist ({len(keys)} keys)", f"{where[0]}.{where[1]}.keys")
+        groups[where][1].append(i)
+    return groups
 
 
 def _move_keys(doc, keys, dt):
     """Shift keys in time by ``dt``; each track's keys are then sorted (a key may pass another)."""
-    touched = set()
-    for ref in keys:
-        key = _key(doc, ref)
-        key["t"] = round(float(key["t"]) + float(dt), 12)
-        touched.add((ref["object"], ref["track"]))
-    for oid, name in touched:
-        _track(doc, oid, name)["keys"].sort(key=lambda k: k["t"])
+    for track, indices in _by_track(doc, keys).values():
+        for i in set(indices):
+            track["keys"][i]["t"] = round(float(track["keys"][i]["t"]) + float(dt), 12)
+        track["keys"].sort(key=lambda k: k["t"])
 
 
 def _set_key(doc, key, **fields):
@@ -153,12 +162,8 @@ def _add_key(doc, object, track, t, v, **fields):  # noqa: A002 - the field's na
 
 
 def _delete_keys(doc, keys):
-    by_track: dict = {}
-    for ref in keys:
-        _key(doc, ref)
-        by_track.setdefault((ref["object"], ref["track"]), set()).add(ref["index"])
-    for (oid, name), gone in by_track.items():
-        track = _track(doc, oid, name)
+    for (oid, name), (track, indices) in _by_track(doc, keys).items():
+        gone = set(indices)
         track["keys"] = [k for i, k in enumerate(track["keys"]) if i not in gone]
         if not track["keys"]:
             raise InputError("a track keeps at least one key: delete the track instead", f"{oid}.{name}")

@@ -23,7 +23,7 @@ export function graphEditor(canvas, studio) {
   async function refresh() {  // the selected tracks' samples for the document as it is now (the latest request wins)
     const picked = [...new Map(studio.selection().map((s) => [id(s.object, s.track), {object: s.object, track: s.track}])).values()];
     if (picked.length) shown = picked;
-    const mine = ++seq, n = Math.max(200, Math.min(2000, canvas.width));
+    const mine = ++seq, n = Math.max(200, Math.min(600, Math.round(canvas.width / 2)));  // a sample every other pixel
     const fetched = await Promise.all(shown.map(async (s) => {
       const r = await studio.api(`/api/samples?object=${encodeURIComponent(s.object)}&track=${encodeURIComponent(s.track)}&n=${n}`);
       return r.ok ? [id(s.object, s.track), {...s, ...(await r.json())}] : null;

@@ -84,7 +84,8 @@ export function inspector(panel, studio) {
         panel.append(row(p, number(k[p] ?? spec[p] ?? choices.params[p], (v) => send({op: "set_fields", key: ref, fields: {[p]: v}}), p)));
       }
     }
-    for (const side of "v" in k ? ["left", "right"] : []) {
+    const bezier = (i) => i >= 0 && ((spec.keys[i] || {}).interpolation || spec.interpolation) === "bezier";
+    for (const side of bezier(ref.index) || bezier(ref.index - 1) ? ["left", "right"] : []) {  // handles shape Bézier segments only
       const type = ((k.handles || {})[side] || {}).type || "auto-clamped";
       panel.append(row(`${side} handle`, choice(choices.handle.map((n) => [n, n]), type,
         (v) => send({op: "set_handle_type", key: ref, side, type: v}), `handle-${side}`)));

@@ -55,6 +55,16 @@ let chain = Promise.resolve();  // one request in flight at a time, in order
 const send = (path, body) => (chain = chain.then(() => post(path, body)));
 const follow = () => { show(); graph.refresh(); paths.refresh(); };  // during a drag: the server's curve and frame
 
+// A drag's updates each carry its total change, so while one is in flight only the newest waiting
+// one matters: it replaces any other still waiting (a slow server never builds a backlog).
+let waiting = null;
+function dragUpdate(op) {
+  const queued = waiting !== null;
+  waiting = op;
+  if (!queued) chain = chain.then(() => { const latest = waiting; waiting = null; return post("/api/drag/update", {op: latest}); }).then(follow);
+  return chain;
+}
+
 async function edit(op) {  // one operation, one undo step; the page then shows the new document
   const answer = await send("/api/edit", {op, revision: doc.revision});
   await refresh();
@@ -158,7 +168,7 @@ const studio = {
   selected: () => { graph.refresh(); panel.show(); },
   edit,
   dragBegin: () => { dragging = true; return send("/api/drag/begin", {revision: doc.revision}); },
-  dragUpdate: (op) => send("/api/drag/update", {op}).then(follow),
+  dragUpdate,
   dragCommit: () => send("/api/drag/commit").then(() => { dragging = false; }).then(refresh).then(autosave),
   dragCancel: () => send("/api/drag/cancel").then(() => { dragging = false; }).then(refresh),
 };
