@@ -187,3 +187,48 @@ def test_any_edits_then_undo_all_give_back_the_original(tmp_path_factory, ops):
         doc.undo()
     assert doc.text() == original
     assert np.isfinite(bake(doc.scene(), np.linspace(0, 2, 9))["objects"]["ball"]["opacity"]).all()
+
+
+def test_a_paths_speed_curve_is_a_track_and_batches_pastes_and_shape_fields(doc):
+    doc.apply({"op": "add_track", "object": "ball", "track": "scale", "spec": {"keys": [{"t": 0, "v": 1}]}}, doc.revision)
+    speed = {"keys": [{"t": 0, "v": 0}, {"t": 1, "v": 0.2}, {"t": 2, "v": 1}], "interpolation": "linear"}
+    doc.doc["objects"][1]["path"]["speed"] = speed  # as a scene file may have it
+    doc = Document(doc.path, doc.doc)
+    assert doc.state()["objects"]["box"] == {"path.speed": [0, 1, 2]}
+    before = bake(doc.scene(), [1.0])["objects"]["box"]["position"][0]
+    doc.apply({"op": "set_value", "key": key("path.speed", 1, "box"), "value": 0.8}, doc.revision)
+    assert bake(doc.scene(), [1.0])["objects"]["box"]["position"][0] != before
+    doc.apply({"op": "delete_track", "object": "box", "track": "path.speed"}, doc.revision)
+    assert "speed" not in doc.doc["objects"][1]["path"] and doc.state()["objects"]["box"] == {}
+    # a batch is one undo step; a refused part refuses all of it
+    doc.apply({"op": "batch", "ops": [{"op": "set_value", "key": key("opacity", 0), "value": 0.5},
+                                      {"op": "move_keys", "keys": [key("opacity", 1)], "dt": -0.5}]}, doc.revision)
+    assert doc.state()["objects"]["ball"]["opacity"] == [0, 1.5]
+    with pytest.raises(InputError, match="must increase strictly"):
+        doc.apply({"op": "batch", "ops": [{"op": "set_value", "key": key("opacity", 0), "value": 0.1},
+                                          {"op": "move_keys", "keys": [key("opacity", 1)], "dt": -1.5}]}, doc.revision)
+    doc.undo()
+    assert doc.state()["objects"]["ball"]["opacity"] == [0, 2]
+    # pasted keys keep their spacing from the playhead and replace keys at their times
+    copied = [{"object": "ball", "track": "position", "key": {"t": 1, "v": [9, 9]}},
+              {"object": "ball", "track": "position", "key": {"t": 2, "v": [8, 8]}}]
+    doc.apply({"op": "paste_keys", "keys": copied, "at": 0}, doc.revision)
+    assert [(k["t"], k["v"]) for k in doc.doc["objects"][0]["tracks"]["position"]["keys"]] == [(0, [9, 9]), (1, [8, 8]), (2, [150, 20])]
+    doc.apply({"op": "set_shape", "object": "ball", "field": "width", "value": 30}, doc.revision)
+    assert doc.doc["objects"][0]["shape"]["width"] == 30
+    with pytest.raises(InputError, match="kind is chosen when the object is made"):
+        doc.apply({"op": "set_shape", "object": "ball", "field": "kind", "value": "rect"}, doc.revision)
+    with pytest.raises(InputError, match="expected a number"):
+        doc.apply({"op": "set_shape", "object": "ball", "field": "width", "value": "wide"}, doc.revision)
+
+
+def test_moving_one_of_two_aligned_handles_turns_the_other_opposite(doc):
+    k = key()
+    for side, dt, dv in (("left", -0.3, [-10, 0]), ("right", 0.2, [5, 5])):
+        doc.apply({"op": "set_handle", "key": k, "side": side, "type": "aligned", "dt": dt, "dv": dv}, doc.revision)
+    h = doc.doc["objects"][0]["tracks"]["position"]["keys"][1]["handles"]
+    # the left one keeps its reach in time (0.3) and points away from the right one
+    assert h["left"] == {"type": "aligned", "dt": pytest.approx(-0.3), "dv": [pytest.approx(-7.5), pytest.approx(-7.5)]}
+    lx, ly, rx, ry = (np.asarray(a)[1] for a in doc.scene().objects[0].tracks["position"].handles)
+    for c in range(2):  # the evaluator's handles, per component: key, left and right on one line
+        assert (lx[c] - 1) * (ry[c] - [100, 50][c]) == pytest.approx((rx[c] - 1) * (ly[c] - [100, 50][c]))

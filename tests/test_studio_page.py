@@ -365,3 +365,66 @@ def test_the_readme_screenshot_of_the_studio_editing_the_falling_leaves(studio):
     old = np.asarray(Image.open(shot).convert("RGB"), dtype=float) if shot.exists() else None
     if old is None or old.shape != new.shape or np.abs(old - new).mean() > 1.0:
         Image.fromarray(new.astype(np.uint8)).save(shot, optimize=True)
+
+
+INSPECTED = {"inbetweener": 1, "canvas": {"width": 160, "height": 90, "fps": 30, "duration": 2},
+             "camera": {"position": [0, 0, 400], "look_at": [0, 0, 0], "fov": 40},
+             "objects": [{"id": "card", "shape": {"kind": "rect", "width": 40, "height": 30, "fill": "#3366cc"},
+                          "tracks": {"fill": {"keys": [{"t": 0, "v": "#ff0000"}, {"t": 2, "v": "#0000ff"}]},
+                                     "orientation": {"keys": [{"t": 0, "euler": [0, 0, 0]}, {"t": 2, "euler": [0, 90, 0]}]}}}]}
+
+
+def test_the_inspector_edits_a_color_euler_angles_and_shape_fields_and_autosaves(studio):
+    doc, page = studio(INSPECTED)
+    card = lambda: doc.doc["objects"][0]  # noqa: E731
+    select(page, ("card", "fill", 1))
+    page.fill("#inspector input[name=color]", "#00ff80")  # the color picker
+    settle(page)
+    page.wait_for_function("() => window.studio.state().revision === 1")
+    assert card()["tracks"]["fill"]["keys"][1]["v"] == "#00ff80"
+    np.testing.assert_allclose(bake(doc.scene(), [2.0])["objects"]["card"]["fill"][0][:3], [0, 1, 128 / 255], atol=1e-6)
+    page.fill("#inspector input[name=shape-width]", "55")
+    page.press("#inspector input[name=shape-width]", "Enter")
+    settle(page)
+    page.wait_for_function("() => window.studio.state().revision === 2")
+    assert card()["shape"]["width"] == 55
+    select(page, ("card", "orientation", 1))
+    assert page.evaluate("() => document.getElementById('inspector').textContent").count("Euler angles (deg")
+    page.fill("#inspector input[name=euler-1]", "45")
+    page.press("#inspector input[name=euler-1]", "Enter")
+    settle(page)
+    page.wait_for_function("() => window.studio.state().revision === 3")
+    assert card()["tracks"]["orientation"]["keys"][1]["euler"] == [0, 45, 0]
+    assert not page.evaluate("() => document.querySelector('#inspector select[name=handle-left]')")  # no Bézier here
+    # autosave: off by default; ticked, an edit is on disk a second later
+    assert doc.dirty and not page.evaluate("() => document.getElementById('autosave').checked")
+    page.check("#autosave")
+    page.fill("#inspector input[name=time]", "1.5")
+    page.press("#inspector input[name=time]", "Enter")
+    settle(page)
+    page.wait_for_function("() => !document.getElementById('status').textContent.includes('unsaved')", timeout=5000)
+    assert [k["t"] for k in json.loads(doc.path.read_text())["objects"][0]["tracks"]["orientation"]["keys"]] == [0, 1.5]
+
+
+def test_scrubbing_updates_the_viewport_while_dragging_and_undo_survives_a_reload(studio):
+    doc, page = studio()
+    box = page.evaluate("() => { const r = document.getElementById('timeline').getBoundingClientRect(); return [r.left, r.top + r.height / 2, r.width]; }")
+    page.mouse.move(box[0] + 8, box[1])
+    page.mouse.down()
+    seen = set()
+    for k in range(1, 6):
+        page.mouse.move(box[0] + 8 + k * box[2] / 8, box[1])
+        page.wait_for_function("(s) => !s.includes(document.getElementById('viewport').getAttribute('src'))", arg=list(seen))
+        seen.add(page.evaluate("() => document.getElementById('viewport').getAttribute('src')"))
+    page.mouse.up()
+    assert len(seen) == 5  # a new frame for each position of the thumb, before it was let go
+    page.evaluate("""async (token) => fetch('/api/edit', {method: 'POST', headers: {'X-Studio-Token': token, 'Content-Type':
+        'application/json'}, body: JSON.stringify({op: {op: 'set_value', key: {object: 'ball', track: 'opacity', index: 0},
+        value: 0.3}, revision: 0})})""", TOKEN)
+    page.reload()
+    page.wait_for_function("() => window.studio && window.studio.state().revision === 1")
+    page.mouse.click(5, 5)
+    page.keyboard.press("Control+z")  # the history is the server's: the reloaded page undoes the edit
+    settle(page)
+    page.wait_for_function("() => window.studio.state().revision === 2")
+    assert doc.doc["objects"][0]["tracks"]["opacity"]["keys"][0]["v"] == 1
