@@ -428,3 +428,24 @@ def test_scrubbing_updates_the_viewport_while_dragging_and_undo_survives_a_reloa
     settle(page)
     page.wait_for_function("() => window.studio.state().revision === 2")
     assert doc.doc["objects"][0]["tracks"]["opacity"]["keys"][0]["v"] == 1
+
+
+def test_dragging_a_key_in_the_graph_and_the_interpolation_of_one_segment(studio):
+    doc, page = studio()
+    select(page, ("ball", "opacity", 1))
+    page.wait_for_function("() => window.studio.keyAt('ball', 'opacity', 1).graph")
+    g = page.evaluate("() => window.studio.keyAt('ball', 'opacity', 1).graph")
+    top = page.evaluate("() => window.studio.keyAt('ball', 'opacity', 0).graph")  # the key at 1, the other at 0
+    per_frame = page.evaluate("() => window.studio.keyAt('ball', 'opacity', 1).dope[0] - window.studio.keyAt('ball', 'opacity', 0).dope[0]") / 60
+    drag(page, g, (g[0] - 6.2 * per_frame, g[1] + 0.25 * (top[1] - g[1])), steps=10)  # up a quarter, back ~6 frames
+    page.wait_for_function("() => window.studio.state().objects.ball.opacity[1] < 2")
+    k = doc.doc["objects"][0]["tracks"]["opacity"]["keys"][1]
+    assert k["t"] == pytest.approx(2 - 6 / 30) and k["v"] == pytest.approx(0.25, abs=0.01)  # snapped to a frame
+    assert len(doc._undo) == 1
+    select(page, ("ball", "opacity", 0))
+    page.select_option("#inspector select[name=interpolation]", "step")
+    settle(page)
+    page.wait_for_function("() => window.studio.curve('ball', 'opacity').revision === window.studio.state().revision")
+    c = curve(page, "opacity")
+    t, v = np.asarray(c["times"]), np.asarray(c["values"])
+    assert np.all(v[t < k["t"] - 1e-9] == 1)  # a step segment: the first key's value until the next key
