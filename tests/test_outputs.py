@@ -69,7 +69,10 @@ def test_a_file_size_limit_stops_a_video_with_one_line(tmp_path):
 
 
 def test_a_killed_render_leaves_nothing_the_next_run_keeps(tmp_path):
-    """SIGTERM unwinds (temp file and shared memory removed); what a SIGKILL leaves, the next run removes."""
+    """SIGTERM unwinds (temp file and shared memory removed); what a SIGKILL leaves, the next run removes;
+    and the workers are fed over pipes, so no named semaphore is left in /dev/shm (multiprocessing.Pool's were)."""
+    semaphores = lambda: {p.name for p in Path("/dev/shm").glob("sem.*")}  # noqa: E731
+    before = semaphores()
     out = tmp_path / "film.mp4"
     cmd = [sys.executable, "-m", "inbetweener.cli", "demo", "leaves", "-o", str(out), "--count", "30", "--workers", "2",
            "--duration", "20", "--scale", "0.5"]
@@ -87,10 +90,15 @@ def test_a_killed_render_leaves_nothing_the_next_run_keeps(tmp_path):
         if sig == signal.SIGTERM:
             assert not left and not shm and not out.exists()
     assert left  # SIGKILL cannot be caught: the next run cleans up
+    assert semaphores() - before == set()
     from inbetweener.outputs.pool import reclaim_shared_memory
 
+    import tempfile
+
+    assert list(Path(tempfile.gettempdir()).glob(f"inbetweener-mp-{p.pid}-*"))  # the fork server's folder, left too
     reclaim_shared_memory()
     assert not list(Path("/dev/shm").glob(f"inbetweener-{p.pid}-*"))
+    assert not list(Path(tempfile.gettempdir()).glob(f"inbetweener-mp-{p.pid}-*"))
     assert main(["render", SHAPES, "-o", str(out), "--frames", "0:4", "--scale", "0.25"]) == 0
     assert out.exists() and not list(tmp_path.glob(".film.mp4.*"))
 
@@ -113,3 +121,22 @@ def test_bake_writes_to_standard_output_with_a_dash(capsys):
     assert main(["bake", BALL, "-o", "-", "--format", "csv", "--times", "0,1"]) == 0
     out = capsys.readouterr().out
     assert out.splitlines()[0].startswith("time,ball.x") and len(out.splitlines()) == 3
+
+
+def test_a_workers_error_reaches_the_caller_and_a_dead_worker_is_reported_not_waited_for():
+    import pytest
+
+    from inbetweener.outputs.pool import _Workers
+    from inbetweener.scene import load_scene
+
+    scene = load_scene(SHAPES)
+    with _Workers(2, (scene, 0.25, 1, False)) as pool:
+        w = pool.send(([0.0], "inbetweener-no-such-block"))
+        with pytest.raises(FileNotFoundError):  # raised in the worker, raised again here
+            pool.result(w)
+        w = pool.send(([0.0] * 6, "inbetweener-no-such-block"))
+        os.kill(pool.procs[w].pid, signal.SIGKILL)
+        start = time.monotonic()
+        with pytest.raises(RuntimeError, match=r"a render worker stopped \(exit code -9\)"):
+            pool.result(w)
+        assert time.monotonic() - start < 5

@@ -41,7 +41,25 @@ def _context():
     # the server is a fresh single-threaded process that imports the renderer once, then forks workers
     ctx = mp.get_context("forkserver")
     ctx.set_forkserver_preload(_PRELOAD)
+    _temp_dir()
     return ctx
+
+
+MP_PREFIX = "inbetweener-mp-"  # the fork server's folder, named with the owner's pid like the shared memory
+
+
+def _temp_dir() -> None:
+    """Give multiprocessing a folder for the fork server's socket named with this process's pid, so
+    that a later run removes what a SIGKILL left (its own are random ``pymp-XXXX``, left for good)."""
+    import atexit
+    import shutil
+    import tempfile
+    from multiprocessing import process
+
+    config = process.current_process()._config  # where multiprocessing.util.get_temp_dir looks first
+    if config.get("tempdir") is None:
+        config["tempdir"] = tempfile.mkdtemp(prefix=f"{MP_PREFIX}{os.getpid()}-")
+        atexit.register(shutil.rmtree, config["tempdir"], True)
 
 
 def warm_up() -> None:
@@ -65,13 +83,97 @@ def _frames(scene, times, workers: int, scale: float, motion_blur: int = 1, yuv:
         for batch in batches:
             yield from _render(batch)
         return
-    ctx = _context()
-    with ctx.Pool(workers, initializer=_init, initargs=(scene, scale, motion_blur, yuv)) as pool:
+    with _Workers(workers, (scene, scale, motion_blur, yuv)) as pool:
         from ..render.raster import frame_size
 
         w, h = frame_size(scene, scale)
         frame_bytes = (w // 2 * 2) * (h // 2 * 2) * 3 // 2 if yuv else w * h * 4  # to_yuv420p crops to even sizes
         yield from _through_shared_memory(pool, batches, 2 * workers, frame_bytes)
+
+
+class _Workers:
+    """Worker processes fed batches over pipes, each drawing its batches in the order sent.
+
+    Not multiprocessing.Pool: its queues are guarded by named POSIX semaphores, which a SIGKILL
+    leaves in /dev/shm for good (random names, nothing to reclaim them by).  Pipes leave nothing;
+    a worker that dies is reported, where a Pool would wait for it forever."""
+
+    def __init__(self, count: int, initargs: tuple):
+        ctx = _context()
+        self.procs, self.conns, self.load = [], [], []
+        try:
+            for _ in range(count):
+                mine, theirs = ctx.Pipe()
+                proc = ctx.Process(target=_serve, args=(theirs, initargs), daemon=True)
+                proc.start()
+                theirs.close()
+                self.procs.append(proc)
+                self.conns.append(mine)
+                self.load.append(0)
+        except BaseException:
+            self.stop(now=True)
+            raise
+
+    def send(self, task) -> int:
+        """Give ``task`` to the least busy worker; returns which, to ask for its result."""
+        w = self.load.index(min(self.load))
+        self.conns[w].send(task)
+        self.load[w] += 1
+        return w
+
+    def result(self, w: int):
+        """The result of the oldest task sent to worker ``w`` (its error raised here)."""
+        try:
+            status, value = self.conns[w].recv()
+        except (EOFError, OSError):
+            self.procs[w].join(1)
+            raise RuntimeError(f"a render worker stopped (exit code {self.procs[w].exitcode})") from None
+        self.load[w] -= 1
+        if status == "error":
+            raise value
+        return value
+
+    def stop(self, now: bool = False) -> None:
+        for conn in self.conns:
+            try:
+                if not now:
+                    conn.send(None)
+                conn.close()
+            except OSError:
+                pass
+        for proc in self.procs:
+            if now:
+                proc.terminate()
+            proc.join(5)
+            if proc.is_alive():
+                proc.kill()
+                proc.join()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, kind, *_):
+        self.stop(now=kind is not None)  # an error, or the frames no longer wanted: no waiting for the rest
+
+
+def _serve(conn, initargs) -> None:
+    """A worker's life: set up once, then draw each batch it is sent until told to stop (None)."""
+    _init(*initargs)
+    while True:
+        try:
+            task = conn.recv()
+        except EOFError:  # the parent is gone
+            return
+        if task is None:
+            return
+        try:
+            answer = ("ok", _render_into(task))
+        except Exception as e:  # noqa: BLE001 - raised again in the parent
+            answer = ("error", e)
+        try:
+            conn.send(answer)
+        except Exception:  # an error that does not pickle: its text
+            conn.send(("error", RuntimeError(repr(answer[1]))))
 
 
 _ATTACHED: dict = {}  # a worker's handles on the shared-memory slots, by name
@@ -98,16 +200,24 @@ SHM_PREFIX = "inbetweener-"  # shared-memory names carry the owner's pid, so tha
 
 
 def reclaim_shared_memory() -> int:
-    """Remove the shared-memory blocks of renders that were killed (SIGKILL leaves them in /dev/shm)."""
+    """Remove the shared-memory blocks (in /dev/shm) and fork-server folders (in the temp folder) of
+    renders that were killed: a SIGKILL leaves both.  Returns how many."""
+    import shutil
+    import tempfile
+
     from ..fileio import pid_alive
 
     gone = 0
     shm = Path("/dev/shm")
-    for block in shm.glob(f"{SHM_PREFIX}*") if shm.is_dir() else []:
-        pid = block.name[len(SHM_PREFIX):].split("-", 1)[0]
-        if pid.isdigit() and not pid_alive(int(pid)):
-            block.unlink(missing_ok=True)
-            gone += 1
+    for prefix, folder in ((SHM_PREFIX, shm), (MP_PREFIX, Path(tempfile.gettempdir()))):
+        for left in folder.glob(f"{prefix}*") if folder.is_dir() else []:
+            pid = left.name[len(prefix):].split("-", 1)[0]
+            if pid.isdigit() and not pid_alive(int(pid)):
+                if left.is_dir():
+                    shutil.rmtree(left, ignore_errors=True)
+                else:
+                    left.unlink(missing_ok=True)
+                gone += 1
     return gone
 
 
@@ -142,12 +252,12 @@ def _through_shared_memory(pool, batches, slots: int, frame_bytes: int):
         while True:
             while free and (batch := next(todo, None)) is not None:
                 k = free.popleft()
-                pending.append((k, pool.apply_async(_render_into, ((batch, blocks[k].name),))))
+                pending.append((k, pool.send((batch, blocks[k].name))))
             if not pending:
                 return
-            k, result = pending.popleft()
+            k, worker = pending.popleft()
             frames, offset = [], 0
-            for shape in result.get():
+            for shape in pool.result(worker):
                 n = int(np.prod(shape))
                 frames.append(np.frombuffer(blocks[k].buf, np.uint8, n, offset).reshape(shape).copy())
                 offset += n
