@@ -73,8 +73,9 @@ def main(rounds: int = 3) -> None:
     ceiling_rgb, ceiling = fps["PyAV/libx264 alone, from RGB frames"], fps["PyAV/libx264 alone, from yuv420p (strict)"]
     for name, f in fps.items():
         extra = f"   {f / ceiling_rgb:5.0%} of encoding from RGB, {f / ceiling:5.0%} of the strict ceiling" if "+" in name else ""
-        if name.startswith("render, 2"):
-            extra = f"   {'(not slower than 1 worker)' if f >= fps['render, 1 worker'] else '(SLOWER than 1 worker)'}"
+        if "2 workers" in name:
+            one = fps[name.replace("2 workers", "1 worker")]
+            extra += f"   2 workers / 1 worker {f / one:.2f}{'' if f >= one else ' (SLOWER)'}"
         print(f"  {name:42s} {f:6.1f} frames/s{extra}")
 
 

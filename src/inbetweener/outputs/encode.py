@@ -18,8 +18,8 @@ def to_yuv420p(img: np.ndarray) -> np.ndarray:
     import av
 
     h, w = img.shape[0] // 2 * 2, img.shape[1] // 2 * 2
-    rgb = np.ascontiguousarray(img[:h, :w, :3])
-    return av.VideoFrame.from_ndarray(rgb, format="rgb24").reformat(format="yuv420p").to_ndarray()
+    fmt = "rgba" if img.shape[2] == 4 else "rgb24"  # FFmpeg reads RGBA as it is: no copy without alpha first
+    return av.VideoFrame.from_ndarray(np.ascontiguousarray(img[:h, :w]), format=fmt).reformat(format="yuv420p").to_ndarray()
 
 
 def yuv_frame(planes: np.ndarray):

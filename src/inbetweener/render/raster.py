@@ -265,21 +265,21 @@ def _draw_object(canvas, scene, frame: _Frame, obj, flat: bool = True, shade: fl
     """The object in its parent's coordinates, then its children (sorted by z) in its own.  Cards are
     drawn with flat=False (their placement is the projective transform), a shading factor, and
     whether it is their back that faces the camera."""
+    # plain floats here, not small numpy arrays: this runs for every object of every frame
     skia = _skia()
     shape = obj.shape
-    opacity = float(np.clip(frame.get(obj, "opacity"), 0, 1))
+    opacity = min(max(float(frame.get(obj, "opacity")), 0.0), 1.0)
     rotation = float(frame.get(obj, "rotation"))
-    sc = np.broadcast_to(np.asarray(frame.get(obj, "scale"), dtype=float), (2,))
-    anchor = np.asarray(frame.get(obj, "anchor"), dtype=float)
     canvas.save()
     if flat:
-        position = np.asarray(frame.get(obj, "position"), dtype=float)
-        canvas.translate(float(position[0]), float(position[1]))
+        x, y = _pair(frame.get(obj, "position"))
+        canvas.translate(x, y)
     canvas.rotate(rotation)
     if flat:
-        canvas.scale(float(sc[0]), float(sc[1]))
-    canvas.translate(float(-anchor[0]), float(-anchor[1]))
-    children = [c for c in scene.children(obj.id) if c.shape is not None]
+        canvas.scale(*_pair(frame.get(obj, "scale")))
+    ax, ay = _pair(frame.get(obj, "anchor"))
+    canvas.translate(-ax, -ay)
+    children = _cached(scene, ("drawn children", obj.id), lambda: [c for c in scene.children(obj.id) if c.shape is not None])
     layered = bool(children) and opacity < 1
     if layered:  # the group fades as a whole: children composited together, then faded
         canvas.saveLayer(None, skia.Paint(Alphaf=opacity))
@@ -305,6 +305,13 @@ def _draw_object(canvas, scene, frame: _Frame, obj, flat: bool = True, shade: fl
     if layered:
         canvas.restore()
     canvas.restore()
+
+
+def _pair(v) -> tuple[float, float]:
+    """A number or the first two of a vector, as two floats (a scale of 2 is (2, 2))."""
+    if isinstance(v, (int, float, np.integer, np.floating)) or np.ndim(v) == 0:
+        return float(v), float(v)
+    return float(v[0]), float(v[1])
 
 
 def _path_of(obj, frame: _Frame):

@@ -129,7 +129,8 @@ def create_app(document: Document, token: str, host: str = "127.0.0.1", port: in
 
     @app.get("/api/state")
     async def state():
-        return {**document.state(), "document": document.doc, "duration": document.scene().duration, "choices": _choices()}
+        scene = document.scene()
+        return {**document.state(), "document": document.doc, "duration": scene.duration, "fps": scene.fps, "choices": _choices()}
 
     @app.post("/api/edit")
     async def edit(request: Request):

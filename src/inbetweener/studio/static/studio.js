@@ -27,8 +27,8 @@ async function refresh() {
   const s = await (await api("/api/state")).json();
   doc = s;
   choices = s.choices;
-  duration = canvasSpec().duration || s.document.duration || s.duration || 1;
-  fps = canvasSpec().fps || s.document.fps || 30;
+  duration = s.duration;  // the scene's, as the server resolved them (a duration may be left to the last key)
+  fps = s.fps;
   bar.max = duration;
   if (!span) span = {t0: 0, t1: duration};
   $("range-in").max = $("range-out").max = lastFrame();
@@ -52,7 +52,9 @@ const post = async (path, body = {}) => {
   return answer;
 };
 let chain = Promise.resolve();  // one request in flight at a time, in order
-const send = (path, body) => (chain = chain.then(() => post(path, body)));
+// a body may be a function, called when the request goes: a revision read then, not when it was queued
+const send = (path, body) => (chain = chain.then(() => post(path, typeof body === "function" ? body() : body)));
+const current = (extra = {}) => () => ({...extra, revision: doc.revision});
 const follow = () => { show(); graph.refresh(); paths.refresh(); };  // during a drag: the server's curve and frame
 
 // A drag's updates each carry its total change, so while one is in flight only the newest waiting
@@ -66,7 +68,7 @@ function dragUpdate(op) {
 }
 
 async function edit(op) {  // one operation, one undo step; the page then shows the new document
-  const answer = await send("/api/edit", {op, revision: doc.revision});
+  const answer = await send("/api/edit", current({op}));
   await refresh();
   if (answer) autosave();
   return answer;
@@ -100,7 +102,7 @@ function tick(now) {  // play the range in..out; at its end loop back, or stop
   requestAnimationFrame(tick);
 }
 
-const save = () => send("/api/save", {revision: doc.revision}).then(refresh);
+const save = () => send("/api/save", current()).then(refresh);
 let autosaving = null;
 function autosave() {
   if (!$("autosave").checked) return;
@@ -138,7 +140,7 @@ $("keep-mine").addEventListener("click", () => send("/api/overwrite").then(check
 
 $("render").addEventListener("click", async () => {
   const progress = $("render-progress"), film = $("film");
-  if (!(await send("/api/render", {revision: doc.revision}))) return;
+  if (!(await send("/api/render", current()))) return;
   progress.hidden = false; film.hidden = true;
   const events = new EventSource(`/api/render/events?token=${encodeURIComponent(token)}`);
   events.onmessage = (m) => {
@@ -167,7 +169,7 @@ const studio = {
   reselect: (moved) => dope.reselect(moved),
   selected: () => { graph.refresh(); panel.show(); },
   edit,
-  dragBegin: () => { dragging = true; return send("/api/drag/begin", {revision: doc.revision}); },
+  dragBegin: () => { dragging = true; return send("/api/drag/begin", current()); },
   dragUpdate,
   dragCommit: () => send("/api/drag/commit").then(() => { dragging = false; }).then(refresh).then(autosave),
   dragCancel: () => send("/api/drag/cancel").then(() => { dragging = false; }).then(refresh),
