@@ -126,6 +126,7 @@ def test_bake_writes_to_standard_output_with_a_dash(capsys):
 def test_a_workers_error_reaches_the_caller_and_a_dead_worker_is_reported_not_waited_for():
     import pytest
 
+    from inbetweener.errors import InputError
     from inbetweener.outputs.pool import _Workers
     from inbetweener.scene import load_scene
 
@@ -137,6 +138,33 @@ def test_a_workers_error_reaches_the_caller_and_a_dead_worker_is_reported_not_wa
         w = pool.send(([0.0] * 6, "inbetweener-no-such-block"))
         os.kill(pool.procs[w].pid, signal.SIGKILL)
         start = time.monotonic()
-        with pytest.raises(RuntimeError, match=r"a render worker stopped \(exit code -9\)"):
+        with pytest.raises(InputError, match=r"a render worker stopped \(exit code -9\)"):
             pool.result(w)
         assert time.monotonic() - start < 5
+
+
+def test_a_render_whose_worker_is_killed_stops_with_one_line_and_no_file(tmp_path):
+    def children(pid: int) -> list[int]:
+        out = []
+        for stat in Path("/proc").glob("[0-9]*/stat"):
+            try:
+                fields = stat.read_text().rsplit(")", 1)[1].split()
+            except OSError:
+                continue
+            if int(fields[1]) == pid:
+                out.append(int(stat.parent.name))
+        return out
+
+    out = tmp_path / "film.mp4"
+    p = subprocess.Popen([sys.executable, "-m", "inbetweener.cli", "demo", "leaves", "-o", str(out), "--workers", "2",
+                          "--duration", "30", "--scale", "0.5"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    workers, deadline = [], time.time() + 60
+    while len(workers) < 2 and time.time() < deadline:  # the fork server's children, once both are drawing
+        workers = [w for server in children(p.pid) for w in children(server)]
+        time.sleep(0.1)
+    time.sleep(0.5)
+    os.kill(workers[0], signal.SIGKILL)
+    _, err = p.communicate(timeout=60)
+    lines = [line for line in err.replace("\r", "\n").splitlines() if line.strip() and not line.startswith("[")]
+    assert p.returncode == 2 and lines == [lines[0]] and "a render worker stopped (exit code -9)" in lines[0], err
+    assert not out.exists() and not list(tmp_path.glob(".film.mp4.*"))

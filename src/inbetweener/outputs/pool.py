@@ -117,17 +117,26 @@ class _Workers:
     def send(self, task) -> int:
         """Give ``task`` to the least busy worker; returns which, to ask for its result."""
         w = self.load.index(min(self.load))
-        self.conns[w].send(task)
+        try:
+            self.conns[w].send(task)
+        except OSError:  # it is gone (a broken pipe), which is no fault of the output file
+            self._lost(w)
         self.load[w] += 1
         return w
+
+    def _lost(self, w: int):
+        from ..errors import InputError
+
+        self.procs[w].join(1)
+        raise InputError(f"a render worker stopped (exit code {self.procs[w].exitcode}): it was killed, "
+                         "or the machine ran out of memory", "workers")
 
     def result(self, w: int):
         """The result of the oldest task sent to worker ``w`` (its error raised here)."""
         try:
             status, value = self.conns[w].recv()
         except (EOFError, OSError):
-            self.procs[w].join(1)
-            raise RuntimeError(f"a render worker stopped (exit code {self.procs[w].exitcode})") from None
+            self._lost(w)
         self.load[w] -= 1
         if status == "error":
             raise value
