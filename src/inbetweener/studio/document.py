@@ -289,14 +289,15 @@ class Document:
         self._compiled = (new, self._check(new))  # checked, and kept: the views ask for this state next
         return new
 
-    def _based_on(self, revision) -> None:
+    def based_on(self, revision) -> None:
+        """Refuse (HTTP 409) what was based on a revision that is no longer the document's."""
         if revision != self.revision:
             raise StaleRevision(f"the edit was based on revision {revision}, the document is at {self.revision}: "
                                 "reload it", "revision")
 
     def apply(self, op: dict, revision: int) -> int:
         """Apply one operation (one undo step); returns the new revision."""
-        self._based_on(revision)
+        self.based_on(revision)
         if self._drag is not None:
             raise InputError("a drag is in progress: commit or cancel it first", "op")
         new = self._applied(self.doc, op)
@@ -316,7 +317,7 @@ class Document:
 
     def begin(self, revision: int) -> None:
         """Start a drag at the document as it is now."""
-        self._based_on(revision)
+        self.based_on(revision)
         self._drag = {"start": self.doc, "revision": self.revision}
 
     def update(self, op: dict) -> int:
@@ -380,7 +381,7 @@ class Document:
         from ..fileio import write_atomic
         from ..scene.io import dumps, parse_scene
 
-        self._based_on(revision)
+        self.based_on(revision)
         if self._fingerprint() != self._disk:
             raise StaleRevision(f"{str(self.path)!r} changed on disk since it was read: reload it or overwrite it", "file")
         text = dumps(parse_scene(self.doc, str(self.path)))

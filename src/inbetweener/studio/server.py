@@ -180,7 +180,7 @@ def create_app(document: Document, token: str, host: str = "127.0.0.1", port: in
     @app.post("/api/render")
     async def render_film(request: Request):
         def start(b):
-            document._based_on(b.get("revision"))
+            document.based_on(b.get("revision"))
             if job.get("state") == "running":
                 raise StaleRevision("a render is running: wait for it to finish", "render")
             scene = document.scene()
@@ -188,7 +188,7 @@ def create_app(document: Document, token: str, host: str = "127.0.0.1", port: in
                 raise InputError("the scene has no object with a 'shape' to draw", file=str(document.path))
             out = document.path.with_suffix(".mp4")
             job.update(state="running", done=0, total=scene.frame_count(), file=out.name, error=None,
-                       bar=_Tally(scene.frame_count()))
+                       bar=_silent_progress(scene.frame_count()))
             asyncio.get_running_loop().run_in_executor(None, _render, scene, out)
 
         return await answer(start, request)
@@ -241,7 +241,8 @@ def create_app(document: Document, token: str, host: str = "127.0.0.1", port: in
         handles = getattr(channel, "handles", None)
         values = getattr(channel, "values", None)
         # Bézier handles, where the track's own values are what it shows (not a color in another space)
-        if handles is not None and values is not None and np.allclose(values.reshape(at_keys.shape), at_keys):
+        shows_own = values is not None and values.size == at_keys.size and np.allclose(values.reshape(at_keys.shape), at_keys)
+        if handles is not None and shows_own:
             lx, ly, rx, ry = (np.asarray(h, dtype=float).reshape(at_keys.shape) for h in handles)
             out["handles"] = {"left": [lx.tolist(), ly.tolist()], "right": [rx.tolist(), ry.tolist()]}
         return out
@@ -291,7 +292,7 @@ def create_app(document: Document, token: str, host: str = "127.0.0.1", port: in
     return app
 
 
-def _Tally(total: int):
+def _silent_progress(total: int):
     """A progress bar that writes nowhere: the page reads how far it got."""
     import io
 
