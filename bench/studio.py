@@ -122,21 +122,12 @@ def page_fps(seconds: float = 3.0, rounds: int = 2) -> None:
 def main(rounds: int = 60) -> None:
     import http.client
 
-    import uvicorn
-
     with tempfile.TemporaryDirectory() as tmp:
         path = os.path.join(tmp, "scene.json")
         with open(path, "w") as f:
             json.dump(scene(), f)
         doc = Document(path)
-        with socket.socket() as s:
-            s.bind(("127.0.0.1", 0))
-            port = s.getsockname()[1]
-        server = uvicorn.Server(uvicorn.Config(create_app(doc, TOKEN, port=port), host="127.0.0.1", port=port,
-                                               log_level="warning", lifespan="off"))
-        threading.Thread(target=server.run, daemon=True).start()
-        while not server.started:
-            time.sleep(0.02)
+        server, port = serve(doc)
         conn = http.client.HTTPConnection("127.0.0.1", port)
         headers = {"X-Studio-Token": TOKEN, "Content-Type": "application/json"}
 

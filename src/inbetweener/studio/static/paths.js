@@ -20,11 +20,14 @@ export function pathEditor(svg, studio) {
       return r.ok ? (await r.json()).values : [];
     }));
     if (mine !== seq) return;
-    svg.replaceChildren();
+    // during a drag only the curves are redrawn: the points stay as the drag has them (the
+    // document's copy of them is the drag's start until it is committed)
+    for (const old of svg.querySelectorAll(drag ? "polyline" : "*")) old.remove();
     list.forEach(([oid, o], i) => {
       const line = document.createElementNS(NS, "polyline");
       line.setAttribute("points", curves[i].map((p) => p.slice(0, 2).join(",")).join(" "));
-      svg.append(line);
+      svg.prepend(line);
+      if (drag) return;
       o.path.points.forEach((p, index) => {
         const dot = document.createElementNS(NS, "circle");
         Object.entries({cx: p[0], cy: p[1], r: 6, "data-object": oid, "data-index": index}).forEach(([k, v]) => dot.setAttribute(k, v));

@@ -37,10 +37,9 @@ async function refresh() {
   if (canvasSpec().width && canvasSpec().height) { view.width = canvasSpec().width; view.height = canvasSpec().height; }
   status.textContent = `revision ${s.revision}${s.dirty ? " · unsaved" : ""}${problem ? ` · ${problem}` : ""}`;
   dope.refresh();
-  graph.refresh();
-  paths.refresh();
   panel.show();
   show();
+  await Promise.all([graph.refresh(), paths.refresh()]);  // so that idle() means the curves are in too
 }
 
 const post = async (path, body = {}) => {
@@ -52,8 +51,14 @@ const post = async (path, body = {}) => {
   return answer;
 };
 let chain = Promise.resolve();  // one request in flight at a time, in order
-// a body may be a function, called when the request goes: a revision read then, not when it was queued
-const send = (path, body) => (chain = chain.then(() => post(path, typeof body === "function" ? body() : body)));
+// A body may be a function, called when the request goes: a revision read then, not when it was
+// queued.  ``after`` (given the answer) runs in the chain too, so idle() waits for it.
+const send = (path, body = {}, after = null) => (chain = chain.then(async () => {
+  const answer = await post(path, typeof body === "function" ? body() : body);
+  if (after) await after(answer);
+  return answer;
+}));
+const refreshed = async (answer) => { await refresh(); if (answer) autosave(); };
 const current = (extra = {}) => () => ({...extra, revision: doc.revision});
 const follow = () => { show(); graph.refresh(); paths.refresh(); };  // during a drag: the server's curve and frame
 
@@ -67,12 +72,7 @@ function dragUpdate(op) {
   return chain;
 }
 
-async function edit(op) {  // one operation, one undo step; the page then shows the new document
-  const answer = await send("/api/edit", current({op}));
-  await refresh();
-  if (answer) autosave();
-  return answer;
-}
+const edit = (op) => send("/api/edit", current({op}), refreshed);  // one operation, one undo step
 
 function show() {  // the latest request wins: a stale frame is never drawn over a newer one
   const seq = ++pending;
@@ -102,7 +102,7 @@ function tick(now) {  // play the range in..out; at its end loop back, or stop
   requestAnimationFrame(tick);
 }
 
-const save = () => send("/api/save", current()).then(refresh);
+const save = () => send("/api/save", current(), refresh);
 let autosaving = null;
 function autosave() {
   if (!$("autosave").checked) return;
@@ -115,7 +115,7 @@ addEventListener("keydown", (e) => {
   if (ctrl && e.key.toLowerCase() === "s") { e.preventDefault(); save(); return; }
   if (typing(e)) return;
   if (e.key === " ") { e.preventDefault(); toggle(); }
-  if (ctrl && e.key.toLowerCase() === "z") { e.preventDefault(); send(e.shiftKey ? "/api/redo" : "/api/undo").then(refresh).then(autosave); }
+  if (ctrl && e.key.toLowerCase() === "z") { e.preventDefault(); send(e.shiftKey ? "/api/redo" : "/api/undo", {}, refreshed); }
   if (e.key === "ArrowRight" || e.key === "ArrowLeft") { e.preventDefault(); seek(playhead + (e.key === "ArrowRight" ? 1 : -1) / fps); }
 });
 
@@ -135,7 +135,7 @@ async function checkDisk() {
   if (s.disk === "reloaded") { await refresh(); status.textContent += " · reloaded from disk"; }
 }
 setInterval(checkDisk, 1000);
-$("take-disk").addEventListener("click", () => send("/api/reload").then(refresh).then(checkDisk));
+$("take-disk").addEventListener("click", () => send("/api/reload", {}, refresh).then(checkDisk));
 $("keep-mine").addEventListener("click", () => send("/api/overwrite").then(checkDisk));
 
 $("render").addEventListener("click", async () => {
@@ -171,8 +171,8 @@ const studio = {
   edit,
   dragBegin: () => { dragging = true; return send("/api/drag/begin", current()); },
   dragUpdate,
-  dragCommit: () => send("/api/drag/commit").then(() => { dragging = false; }).then(refresh).then(autosave),
-  dragCancel: () => send("/api/drag/cancel").then(() => { dragging = false; }).then(refresh),
+  dragCommit: () => send("/api/drag/commit", {}, (answer) => { dragging = false; return refreshed(answer); }),
+  dragCancel: () => send("/api/drag/cancel", {}, () => { dragging = false; return refresh(); }),
 };
 const dope = dopeSheet($("dope"), studio);
 const graph = graphEditor($("graph"), studio);
