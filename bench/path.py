@@ -27,9 +27,9 @@ N, N_PEER = 1_000_000, 2_000
 def main() -> None:
     rng = np.random.default_rng(0)
     points = np.cumsum(rng.normal(size=(201, 3)), axis=0)
-    def table(tol: float) -> float:  # a fresh path: quadrature, then the inverse table u(s), best of 3
+    def table(tol: float) -> float:  # a fresh path: quadrature, then the inverse table u(s), best of 9 (tens of ms each)
         best = float("inf")
-        for _ in range(3):
+        for _ in range(9):
             t0 = time.perf_counter()
             Path.catmull_rom(points, alpha=0.5).with_tolerance(tol).arclength.prepare()
             best = min(best, time.perf_counter() - t0)
