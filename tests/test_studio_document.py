@@ -232,3 +232,39 @@ def test_moving_one_of_two_aligned_handles_turns_the_other_opposite(doc):
     lx, ly, rx, ry = (np.asarray(a)[1] for a in doc.scene().objects[0].tracks["position"].handles)
     for c in range(2):  # the evaluator's handles, per component: key, left and right on one line
         assert (lx[c] - 1) * (ry[c] - [100, 50][c]) == pytest.approx((rx[c] - 1) * (ly[c] - [100, 50][c]))
+
+
+def test_insert_key_puts_a_key_on_the_curve_where_it_is(tmp_path):
+    scene = {"inbetweener": 1, "canvas": {"width": 200, "height": 100, "fps": 30, "duration": 2},
+             "camera": {"position": [0, 0, 400], "look_at": [0, 0, 0], "fov": 40},
+             "objects": [{"id": "card", "shape": {"kind": "rect", "width": 20, "height": 10},
+                          "tracks": {"fill": {"keys": [{"t": 0, "v": "#ff0000"}, {"t": 2, "v": "#0000ff"}], "space": "oklab"},
+                                     "opacity": {"keys": [{"t": 0, "v": 1}, {"t": 2, "v": 0}], "ease": "ease-in"},
+                                     "orientation": {"keys": [{"t": 0, "euler": [0, 0, 0]}, {"t": 2, "euler": [30, 90, 0]}]}},
+                          "path": {"points": [[0, 0, 0], [50, 50, 0], [100, 0, 0]],
+                                   "speed": {"keys": [{"t": 0, "v": 0, "tangent": 0.2}, {"t": 2, "v": 1, "tangent": 0.9}],
+                                             "interpolation": "hermite"}}},
+                         {"id": "ball", "shape": {"kind": "ellipse", "width": 10},
+                          "tracks": {"rotation": {"keys": [{"t": 0, "v": 0}, {"t": 2, "v": 270}], "angle": "deg"},
+                                     "scale": {"keys": [{"t": 0, "v": [1, 1]}, {"t": 1, "v": [2, 3]}, {"t": 2, "v": [1, 1]}],
+                                               "interpolation": "bezier"}}}]}
+    path = tmp_path / "scene.json"
+    path.write_text(json.dumps(scene))
+    doc = Document(path)
+    tracks = [("card", "fill"), ("card", "opacity"), ("card", "orientation"), ("card", "path.speed"),
+              ("ball", "rotation"), ("ball", "scale")]
+    t = 0.7
+    before = bake(doc.scene(), [t, 0.3, 1.6])["objects"]
+    doc.apply({"op": "insert_key", "tracks": [{"object": o, "track": n} for o, n in tracks], "t": t}, doc.revision)
+    after = bake(doc.scene(), [t, 0.3, 1.6])["objects"]
+    for o, n in tracks:
+        assert 0.7 in doc.state()["objects"][o][n]
+    for o in ("card", "ball"):
+        for prop, values in before[o].items():  # at the key itself: the value it had (the curve passes where it did)
+            np.testing.assert_allclose(np.asarray(after[o][prop][0]), np.asarray(values[0]), atol=1e-9, err_msg=f"{o}.{prop}")
+    doc.undo()
+    assert 0.7 not in doc.state()["objects"]["card"]["opacity"]
+    with pytest.raises(InputError, match="is not a track of values or orientations"):
+        doc.apply({"op": "insert_key", "tracks": [{"object": "card", "track": "nothing"}], "t": 1}, doc.revision)
+    with pytest.raises(InputError, match="a key's time is a number"):
+        doc.apply({"op": "insert_key", "tracks": [{"object": "card", "track": "opacity"}], "t": "soon"}, doc.revision)

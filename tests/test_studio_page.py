@@ -235,6 +235,15 @@ def test_copy_paste_keeps_spacing_delete_zoom_and_frame_all(studio):
     settle(page)
     page.wait_for_function("() => window.studio.state().objects.ball.position.length === 3")
     assert [k["t"] for k in doc.doc["objects"][0]["tracks"]["position"]["keys"]] == [0, 1, 2]
+    # I: a key at the playhead on the selected keys' tracks, on the curve (the bake there is unchanged)
+    page.mouse.click(*page.evaluate("() => window.studio.keyAt('ball', 'opacity', 0).dope"))
+    page.evaluate("() => window.studio.seek(0.5)")
+    was = bake(doc.scene(), [0.5])["objects"]["ball"]
+    page.keyboard.press("i")
+    settle(page)
+    assert doc.state()["objects"]["ball"]["opacity"] == [0, 0.5, 2]
+    assert bake(doc.scene(), [0.5])["objects"]["ball"] == was
+    assert page.evaluate("() => window.studio.state().selection") == [{"object": "ball", "track": "opacity", "index": 1}]
     # Ctrl+wheel zooms about the cursor: the key under it stays put, the others move
     a = page.evaluate("() => window.studio.keyAt('ball', 'position', 1).dope")
     b = page.evaluate("() => window.studio.keyAt('ball', 'position', 2).dope")

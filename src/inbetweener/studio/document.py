@@ -236,6 +236,47 @@ OPERATIONS = {
 }
 
 
+def channel_of(scene, oid: str, name: str):
+    """The compiled channel of an object's track (``path.speed``: its path's speed curve), or None."""
+    obj = next((o for o in scene.objects if o.id == oid), None)
+    if obj is None:
+        return None
+    if name == SPEED:
+        return getattr(obj.tracks.get("position"), "path_motion", None) and obj.tracks["position"].path_motion.speed
+    return obj.tracks.get(name)
+
+
+def _inserted(doc: dict, scene, op: dict) -> dict:
+    """``insert_key`` as the paste it amounts to: on each named track, a key at ``t`` with the value
+    the track has there now, so the curve still passes where it did (Blender's Insert Keyframe)."""
+    import numpy as np
+
+    from ..color import ColorTrack
+    from ..rotation.track import OrientationTrack
+    from ..track import Track
+
+    keys, t = [], op["t"]
+    if not isinstance(t, (int, float)) or isinstance(t, bool) or not np.isfinite(t):
+        raise InputError(f"a key's time is a number, got {t!r}", "t")
+    for ref in op["tracks"]:
+        channel = channel_of(scene, ref["object"], ref["track"])
+        if not isinstance(channel, (Track, ColorTrack, OrientationTrack)):
+            raise InputError(f"{ref['object']}.{ref['track']} is not a track of values or orientations: "
+                             "set its keys by hand", "tracks")
+        value = np.asarray(channel([float(t)]), dtype=float)[0]
+        plain = lambda x: round(float(x), 12) if np.ndim(x) == 0 else [round(float(c), 12) for c in x]  # noqa: E731
+        if isinstance(channel, OrientationTrack):
+            key = {"t": t, "quat": plain(value)}
+        else:
+            key = {"t": t, "v": plain(value)}
+            spec = _track(doc, ref["object"], ref["track"])
+            before = [k for k in spec["keys"] if k["t"] <= t] or spec["keys"][:1]
+            if (before[-1].get("interpolation") or spec.get("interpolation")) == "hermite":  # its keys carry their slope
+                key["tangent"] = plain(np.asarray(channel([float(t)], 1), dtype=float)[0])
+        keys.append({"object": ref["object"], "track": ref["track"], "key": key})
+    return {"op": "paste_keys", "keys": keys, "at": t}
+
+
 class Document:
     """A scene document being edited: ``doc`` (the scene file's JSON document), ``revision``, the
     undo history, and the file it is saved to."""
@@ -274,9 +315,14 @@ class Document:
         return self._compiled[1]
 
     def _applied(self, doc: dict, op: dict) -> dict:
+        if isinstance(op, dict) and op.get("op") == "insert_key":  # needs the curve as it is: evaluated here
+            try:
+                op = _inserted(doc, self._check(doc) if doc is not self.doc else self.scene(), op)
+            except KeyError as e:
+                raise InputError(f"the operation 'insert_key' needs {e.args[0]!r}", "op") from None
         name = op.get("op")
         if name not in OPERATIONS:
-            raise InputError(f"unknown operation {name!r}; expected one of {', '.join(OPERATIONS)}", "op")
+            raise InputError(f"unknown operation {name!r}; expected one of {', '.join([*OPERATIONS, 'insert_key'])}", "op")
         new = copy.deepcopy(doc)
         try:
             OPERATIONS[name](new, op)

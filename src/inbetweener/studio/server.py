@@ -22,7 +22,7 @@ from urllib.parse import unquote
 from fastapi import Request, WebSocket  # at the top: FastAPI reads the handlers' annotations from here
 
 from ..errors import InputError
-from .document import SPEED, Document, StaleRevision
+from .document import Document, StaleRevision, channel_of
 
 STATIC = Path(__file__).parent / "static"
 MAX_BODY = 1 << 20  # bytes of a request's JSON
@@ -227,11 +227,9 @@ def create_app(document: Document, token: str, host: str = "127.0.0.1", port: in
         import numpy as np
 
         n = max(2, min(int(n), 20_000))
-        try:
-            scene = compiled(document.revision)
-            obj = next(o for o in scene.objects if o.id == object)
-            channel = obj.tracks["position"].path_motion.speed if track == SPEED else obj.tracks[track]
-        except (StopIteration, KeyError, AttributeError):
+        scene = compiled(document.revision)
+        channel = channel_of(scene, object, track)
+        if channel is None:
             return refuse(404, f"no track {object}.{track}")
         times = np.linspace(0.0, scene.duration, n)
         keys = np.asarray(channel.times, dtype=float)

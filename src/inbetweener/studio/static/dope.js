@@ -2,8 +2,8 @@
 // (Shift adds or removes), a click on a row's name selects its keys, dragging on empty space
 // box-selects, dragging a selected key retimes the selection — snapped to frames unless Alt is held —
 // as one server drag (begin, updates, commit; Escape cancels).  Ctrl+C / Ctrl+V copy and paste keys at
-// the playhead keeping their spacing, Delete deletes them; Ctrl+wheel zooms about the cursor, the wheel
-// pans, Home frames all.  Key times come from the server's state; nothing is evaluated here.
+// the playhead keeping their spacing, Delete deletes them, I inserts a key on each of their tracks at the
+// playhead (on the curve); Ctrl+wheel zooms about the cursor, the wheel pans, Home frames all.  Key times come from the server's state; nothing is evaluated here.
 import {LEFT, RIGHT, timeAxis, typing} from "/static/timeaxis.js";
 
 export function dopeSheet(canvas, studio) {
@@ -163,6 +163,11 @@ export function dopeSheet(canvas, studio) {
     if ((e.key === "Delete" || e.key === "Backspace") && selection.length) {
       e.preventDefault();
       if (await studio.edit({op: "delete_keys", keys: selection})) select([]);
+    }
+    if (e.key.toLowerCase() === "i" && !ctrl && selection.length) {  // Insert Keyframe: on the curve, at the playhead
+      const tracks = [...new Map(selection.map((s) => [`${s.object}\u0001${s.track}`, {object: s.object, track: s.track}])).values()];
+      const t = Math.round(studio.playhead() * 1e9) / 1e9;
+      if (await studio.edit({op: "insert_key", tracks, t})) reselect(tracks.map((k) => ({...k, t})));
     }
     if (e.key === "Home") { e.preventDefault(); frameAll(); }
   });
