@@ -48,10 +48,15 @@ def many_keys(tracks: int = 50, keys: int = 100) -> dict:
     return {"inbetweener": 1, "canvas": {"width": 640, "height": 360, "fps": 30, "duration": 10}, "objects": objects}
 
 
-def serve(doc):
-    """A uvicorn server for ``doc`` in a thread of this process; returns (server, port)."""
+def serve(scene_doc: dict, folder: str):
+    """``scene_doc`` saved in ``folder``, opened as a studio document and served by uvicorn in a
+    thread of this process; returns (document, server, port)."""
     import uvicorn
 
+    path = os.path.join(folder, "scene.json")
+    with open(path, "w") as f:
+        json.dump(scene_doc, f)
+    doc = Document(path)
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
         port = s.getsockname()[1]
@@ -60,7 +65,7 @@ def serve(doc):
     threading.Thread(target=server.run, daemon=True).start()
     while not server.started:
         time.sleep(0.02)
-    return server, port
+    return doc, server, port
 
 
 FPS = """async (seconds) => {  // requestAnimationFrame timestamps for a while: frames per second and the longest gap
@@ -76,11 +81,7 @@ def page_fps(seconds: float = 3.0, rounds: int = 2) -> None:
     from playwright.sync_api import sync_playwright
 
     with tempfile.TemporaryDirectory() as tmp:
-        path = os.path.join(tmp, "scene.json")
-        with open(path, "w") as f:
-            json.dump(many_keys(), f)
-        doc = Document(path)
-        server, port = serve(doc)
+        doc, server, port = serve(many_keys(), tmp)
         with sync_playwright() as pw:
             browser = pw.chromium.launch(executable_path="/usr/bin/chromium", args=["--headless", "--no-sandbox", "--disable-gpu"])
             page = browser.new_page(viewport={"width": 1400, "height": 1600})
@@ -123,11 +124,7 @@ def main(rounds: int = 60) -> None:
     import http.client
 
     with tempfile.TemporaryDirectory() as tmp:
-        path = os.path.join(tmp, "scene.json")
-        with open(path, "w") as f:
-            json.dump(scene(), f)
-        doc = Document(path)
-        server, port = serve(doc)
+        doc, server, port = serve(scene(), tmp)
         conn = http.client.HTTPConnection("127.0.0.1", port)
         headers = {"X-Studio-Token": TOKEN, "Content-Type": "application/json"}
 
