@@ -228,3 +228,19 @@ def test_box_select_and_drag_keys_by_ten_frames_in_the_dope_sheet(chromium_page,
     assert doc.state()["objects"]["ball"]["position"] == [0, 1, 2] and len(doc._undo) == 0 and doc.revision > revision
     page.close()
     assert errors == []
+
+
+def test_the_studio_command_refuses_a_bad_port_a_busy_one_and_a_missing_folder(tmp_path, capsys):
+    path = tmp_path / "scene.json"
+    path.write_text(json.dumps(SCENE))
+    assert main(["studio", str(path), "--port", "99999", "--no-browser"]) == 2
+    assert "a port is a whole number from 1 to 65535, got '99999'" in capsys.readouterr().err
+    with socket.socket() as busy:
+        busy.bind(("127.0.0.1", 0))
+        busy.listen()
+        port = busy.getsockname()[1]
+        assert main(["studio", str(path), "--port", str(port), "--no-browser"]) == 2
+    err = capsys.readouterr().err
+    assert f"cannot listen on 127.0.0.1:{port} (Address already in use): give another --port" in err and err.count("\n") == 1
+    assert main(["studio", str(tmp_path / "nowhere" / "new.json"), "--no-browser"]) == 2
+    assert "its folder does not exist" in capsys.readouterr().err

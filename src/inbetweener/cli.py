@@ -449,7 +449,16 @@ def _cmd_studio(args) -> int:
     if args.host not in ("127.0.0.1", "localhost"):
         print(f"inbetweener: warning: the studio listens on {args.host}: anyone who can reach it and has the token "
               "can write files in the scene's folder", file=sys.stderr)
+    if not Path(args.scene).resolve().parent.is_dir():
+        raise InputError("its folder does not exist: the studio saves the scene there", file=args.scene)
     document = Document(args.scene)
+    import socket
+
+    try:  # bound here, so that a port in use is one line, before anything is printed or opened
+        listening = socket.create_server((args.host, args.port))
+    except OSError as e:
+        why = os.strerror(e.errno) if e.errno else str(e)
+        raise InputError(f"cannot listen on {args.host}:{args.port} ({why}): give another --port", "port") from None
     token = secrets.token_urlsafe(24)
     url = f"http://{args.host}:{args.port}/?token={token}"
     print(f"the studio edits {args.scene} at {url}  (Ctrl+C stops it)", flush=True)
@@ -457,11 +466,14 @@ def _cmd_studio(args) -> int:
         import webbrowser
 
         webbrowser.open(url)
-    try:  # the app needs no lifespan events; without them Ctrl+C ends the server without a traceback
-        uvicorn.run(create_app(document, token, args.host, args.port), host=args.host, port=args.port,
-                    log_level="warning", lifespan="off")
+    # the app needs no lifespan events; without them Ctrl+C ends the server without a traceback
+    config = uvicorn.Config(create_app(document, token, args.host, args.port), log_level="warning", lifespan="off")
+    try:
+        uvicorn.Server(config).run(sockets=[listening])
     except KeyboardInterrupt:
         pass
+    finally:
+        listening.close()
     print("the studio stopped" + (" (unsaved edits were not written)" if document.dirty else ""))
     return 0
 
@@ -496,6 +508,16 @@ def _cmd_render_many(args) -> int:
             outs = render_many(args.scenes, args.output, runner=cluster.run_many, **settings)
     print(f"rendered {len(outs)} scene(s) into {args.output}")
     return 0
+
+
+def _port(text: str) -> int:
+    try:
+        port = int(text)
+    except ValueError:
+        port = -1
+    if not 1 <= port <= 65535:
+        raise argparse.ArgumentTypeError(f"a port is a whole number from 1 to 65535, got {text!r}")
+    return port
 
 
 def _roi(text: str):
@@ -781,7 +803,7 @@ def build_parser() -> argparse.ArgumentParser:
                         description="Serve SCENE to a browser page: frames by the renderer, edits as operations on the "
                         "document Python owns (needs inbetweener[studio]).")
     st.add_argument("scene")
-    st.add_argument("--port", type=int, default=8765)
+    st.add_argument("--port", type=_port, default=8765)
     st.add_argument("--host", default="127.0.0.1", help="the address to listen on (default 127.0.0.1: this machine only)")
     st.add_argument("--no-browser", action="store_true", help="do not open the page")
     st.set_defaults(func=_cmd_studio)
