@@ -58,6 +58,9 @@ def test_an_edit_changes_what_bakes_and_undo_redo_walk_the_history(doc):
     ({"op": "set_value", "key": key(index=7), "value": 1}, "key 7 does not exist (3 keys)"),
     ({"op": "teleport"}, "unknown operation 'teleport'"),
     ({"op": "delete_keys", "keys": [key("opacity", 0), key("opacity", 1)]}, "a track keeps at least one key"),
+    ({"op": "insert_key", "t": 1, "tracks": 3}, "'insert_key' has a field of the wrong type"),  # were TypeErrors
+    ({"op": "insert_key", "t": 1, "tracks": [["ball"]]}, "'insert_key' has a field of the wrong type"),
+    (["not", "an", "operation"], "unknown operation None"),
 ])
 def test_a_bad_edit_is_refused_with_a_located_message_and_changes_nothing(doc, op, message):
     before, revision = doc.text(), doc.revision
@@ -268,3 +271,26 @@ def test_insert_key_puts_a_key_on_the_curve_where_it_is(tmp_path):
         doc.apply({"op": "insert_key", "tracks": [{"object": "card", "track": "nothing"}], "t": 1}, doc.revision)
     with pytest.raises(InputError, match="a key's time is a number"):
         doc.apply({"op": "insert_key", "tracks": [{"object": "card", "track": "opacity"}], "t": "soon"}, doc.revision)
+
+
+JSON = st.recursive(st.none() | st.booleans() | st.integers(-3, 3) | st.floats(-3, 3) | st.sampled_from(["ball", "position", "left", "aligned", "x"]),
+                    lambda inner: st.lists(inner, max_size=3) | st.dictionaries(st.sampled_from(
+                        ["object", "track", "index", "t", "v", "key", "keys", "dt", "dv", "type", "side", "fields", "ops", "op"]), inner, max_size=4),
+                    max_leaves=8)
+
+
+@settings(max_examples=300, deadline=None, suppress_health_check=list(HealthCheck))
+@given(st.sampled_from([*__import__("inbetweener.studio.document", fromlist=["OPERATIONS"]).OPERATIONS, "insert_key"]),
+       st.dictionaries(st.sampled_from(["key", "keys", "object", "track", "index", "t", "v", "value", "dt", "dv", "side",
+                                        "type", "fields", "ops", "at", "tracks", "point", "field", "spec", "interpolation", "ease"]),
+                       JSON, max_size=5))
+def test_any_operation_with_any_fields_is_applied_or_refused_with_a_located_message(tmp_path_factory, name, fields):
+    path = tmp_path_factory.mktemp("fuzz") / "scene.json"
+    path.write_text(json.dumps(SCENE))
+    doc = Document(path)
+    before = doc.text()
+    try:
+        doc.apply({**fields, "op": name}, doc.revision)
+    except InputError as e:
+        assert "\n" not in str(e) and len(str(e)) < 400
+        assert doc.text() == before

@@ -315,20 +315,17 @@ class Document:
         return self._compiled[1]
 
     def _applied(self, doc: dict, op: dict) -> dict:
-        if isinstance(op, dict) and op.get("op") == "insert_key":  # needs the curve as it is: evaluated here
-            try:
-                op = _inserted(doc, self._check(doc) if doc is not self.doc else self.scene(), op)
-            except KeyError as e:
-                raise InputError(f"the operation 'insert_key' needs {e.args[0]!r}", "op") from None
-        name = op.get("op")
-        if name not in OPERATIONS:
+        name = op.get("op") if isinstance(op, dict) else None
+        if name not in OPERATIONS and name != "insert_key":
             raise InputError(f"unknown operation {name!r}; expected one of {', '.join([*OPERATIONS, 'insert_key'])}", "op")
         new = copy.deepcopy(doc)
         try:
-            OPERATIONS[name](new, op)
+            if name == "insert_key":  # it needs the curve as it is: evaluated here, then pasted
+                op = _inserted(doc, self._check(doc) if doc is not self.doc else self.scene(), op)
+            OPERATIONS[op["op"]](new, op)
         except KeyError as e:
             raise InputError(f"the operation {name!r} needs {e.args[0]!r}", "op") from None
-        except (TypeError, ValueError) as e:
+        except (TypeError, ValueError, AttributeError) as e:
             if isinstance(e, InputError):
                 raise
             raise InputError(f"the operation {name!r} has a field of the wrong type ({e})", "op") from None
