@@ -292,6 +292,13 @@ def test_render_outputs_and_ranges_are_checked(tmp_path, capsys, args, message):
     assert not any(tmp_path.iterdir())
 
 
+@pytest.mark.parametrize("command", [["demo", "leaves", "--duration", "0.2"], ["render-many", str(SHAPES)]])
+def test_every_command_that_draws_refuses_zero_workers(tmp_path, capsys, command):
+    code = main([*command, "-o", str(tmp_path / "out"), "--workers", "0"])  # demo took it, and ran
+    err = capsys.readouterr().err
+    assert code == 2 and "--workers: expected a whole number of at least 1, got '0'" in err and not any(tmp_path.iterdir())
+
+
 def test_render_to_a_png_draws_one_frame_and_says_which(tmp_path, capsys):
     assert main(["render", str(SHAPES), "-o", str(tmp_path / "x.png")]) == 0
     assert "wrote frame 0 (t = 0 s)" in capsys.readouterr().out and (tmp_path / "x.png").exists()

@@ -646,6 +646,13 @@ def _cmd_demo(args) -> int:
     return 0
 
 
+def _drawing_flags(p, workers: str = "worker processes (default: the cores)", scale: str = "resolution scale (default 1)") -> None:
+    """--workers, --scale and --motion-blur, one definition for every command that draws frames."""
+    p.add_argument("--workers", type=_count, default=None, help=workers)
+    p.add_argument("--scale", type=_positive, default=1.0, help=scale)
+    p.add_argument("--motion-blur", type=_samples, default=1, metavar="N", help="average N sub-frame renders per frame (default 1: none)")
+
+
 def _cluster_flags(p) -> None:
     p.add_argument("--scheduler", metavar="ADDRESS", help="render on a Dask cluster: tcp://HOST:8786, or local:N for N local "
                    "worker processes (needs inbetweener[distributed])")
@@ -756,12 +763,10 @@ def build_parser() -> argparse.ArgumentParser:
                         description="Render a scene's shapes: .png (with --frame), a folder or name_%%04d.png, .gif, .mp4 or .webm.")
     rd.add_argument("scene")
     rd.add_argument("-o", "--output")
-    rd.add_argument("--workers", type=_count, default=None, help="worker processes (default: the cores)")
+    _drawing_flags(rd)
     rd.add_argument("--frames", type=_frame_range, help="A:B, the frames to render (B excluded; A: to the end)")
     rd.add_argument("--frame", type=int, help="render only frame K (a .png output without it is frame 0)")
-    rd.add_argument("--scale", type=_positive, default=1.0, help="resolution scale (default 1)")
     rd.add_argument("--resume", action="store_true", help="skip the frames a sequence, or the chunks a chunked video, already has")
-    rd.add_argument("--motion-blur", type=_samples, default=1, metavar="N", help="average N sub-frame renders per frame (default 1: none)")
     _cluster_flags(rd)
     rd.add_argument("--chunk-frames", type=_count, metavar="N", help="render in chunks of N frames (default with --scheduler: 240); "
                     "a video is encoded as segments joined by stream copy")
@@ -799,11 +804,11 @@ def build_parser() -> argparse.ArgumentParser:
                     help="the largest error, in each track's units (rotations: radians; default 1e-3)")
     sm.set_defaults(func=_cmd_simplify)
 
-    st = sub.add_parser("studio", help="edit a scene in the browser (first step: the viewport and the edit API)",
+    st = sub.add_parser("studio", help="edit a scene in the browser: viewport, dope sheet, graph editor, inspector",
                         description="Serve SCENE to a browser page: frames by the renderer, edits as operations on the "
                         "document Python owns (needs inbetweener[studio]).")
     st.add_argument("scene")
-    st.add_argument("--port", type=_port, default=8765)
+    st.add_argument("--port", type=_port, default=8765, help="the port to listen on (default 8765)")
     st.add_argument("--host", default="127.0.0.1", help="the address to listen on (default 127.0.0.1: this machine only)")
     st.add_argument("--no-browser", action="store_true", help="do not open the page")
     st.set_defaults(func=_cmd_studio)
@@ -819,9 +824,7 @@ def build_parser() -> argparse.ArgumentParser:
     rm.add_argument("scenes", nargs="+")
     rm.add_argument("-o", "--output", required=True, help="the output folder")
     rm.add_argument("--format", choices=FORMATS, default="mp4", help="the outputs' format (default mp4)")
-    rm.add_argument("--scale", type=_positive, default=1.0, help="resolution scale (default 1)")
-    rm.add_argument("--motion-blur", type=_samples, default=1, metavar="N", help="sub-frame samples per frame (default 1)")
-    rm.add_argument("--workers", type=_count, default=None, help="without --scheduler: worker processes (default: the cores)")
+    _drawing_flags(rm, workers="without --scheduler: worker processes (default: the cores)")
     _cluster_flags(rm)
     rm.set_defaults(func=_cmd_render_many)
 
@@ -860,9 +863,7 @@ def build_parser() -> argparse.ArgumentParser:
     d.add_argument("--seed", type=_seeds, default=range(7, 8), help="the random seed (default 7), or A..B: with "
                    "--save-scene FOLDER, the scenes of seeds A to B (for render-many)")
     d.add_argument("--duration", type=_positive, default=6.0, help="seconds (default 6)")
-    d.add_argument("--workers", type=int, default=None, help="worker processes (default: the cores)")
-    d.add_argument("--scale", type=_positive, default=1.0, help="resolution scale of the 1280x720 film (default 1)")
-    d.add_argument("--motion-blur", type=_samples, default=1, metavar="N", help="sub-frame samples per frame (default 1)")
+    _drawing_flags(d, scale="resolution scale of the 1280x720 film (default 1)")
     d.set_defaults(func=_cmd_demo)
     return p
 
