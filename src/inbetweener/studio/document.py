@@ -361,31 +361,34 @@ class Document:
     def begin(self, revision: int) -> None:
         """Start a drag at the document as it is now."""
         self.based_on(revision)
-        self._drag = {"start": self.doc, "revision": self.revision}
+        self._drag = self.doc  # the document as the drag found it
 
     def update(self, op: dict) -> int:
         """The drag so far: ``op`` is its total change from where it began.  The document shows it
         (and its revision grows, so that views follow), but the history does not, yet."""
-        if self._drag is None:
-            raise InputError("no drag in progress", "op")
-        self.doc = self._applied(self._drag["start"], op)
+        self.doc = self._applied(self._drag_start(), op)
         self.revision += 1
         return self.revision
 
+    def _drag_start(self, end: bool = False) -> dict:
+        """The document as the drag in progress found it (``end``: and the drag is over)."""
+        start = self._drag
+        if start is None:
+            raise InputError("no drag in progress", "op")
+        if end:
+            self._drag = None
+        return start
+
     def commit(self) -> int:
         """End the drag: one undo step back to where it began."""
-        if self._drag is None:
-            raise InputError("no drag in progress", "op")
-        start, self._drag = self._drag["start"], None
+        start = self._drag_start(end=True)
         if self.doc is not start:
             self._remember(start)
         return self.revision
 
     def cancel(self) -> int:
         """Abandon the drag: the document as it was, no history entry."""
-        if self._drag is None:
-            raise InputError("no drag in progress", "op")
-        start, self._drag = self._drag["start"], None
+        start = self._drag_start(end=True)
         if self.doc is not start:
             self.doc = start
             self.revision += 1
