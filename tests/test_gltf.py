@@ -158,24 +158,14 @@ def _mutations():
     return st.lists(st.tuples(st.integers(0, 10**6), junk), min_size=1, max_size=4)
 
 
-def _leaves(node, path=()):
-    """Every (path, value) inside a JSON document."""
-    if isinstance(node, dict):
-        for k, v in node.items():
-            yield from _leaves(v, path + (k,))
-    elif isinstance(node, list):
-        for i, v in enumerate(node):
-            yield from _leaves(v, path + (i,))
-    yield path, node
-
-
 def test_the_gltf_reader_never_crashes_on_mutated_files(tmp_path):
     """Random edits anywhere in a .gltf document: a located error or a scene, never a traceback."""
     from hypothesis import HealthCheck, given, settings
+    from scenes import document_paths
 
     sample_file(tmp_path / "s.gltf")
     original = json.loads((tmp_path / "s.gltf").read_text())
-    spots = [p for p, _ in _leaves(original) if p and not (p[0] == "buffers" and p[-1] == "uri")]
+    spots = [p for p, _ in document_paths(original) if p and not (p[0] == "buffers" and p[-1] == "uri")]
 
     @settings(max_examples=int(os.environ.get("FUZZ_EXAMPLES", 150)), deadline=None, suppress_health_check=list(HealthCheck))
     @given(_mutations())

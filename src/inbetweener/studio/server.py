@@ -187,8 +187,7 @@ def create_app(document: Document, token: str, host: str = "127.0.0.1", port: in
             if not any(o.shape for o in scene.objects):
                 raise InputError("the scene has no object with a 'shape' to draw", file=str(document.path))
             out = document.path.with_suffix(".mp4")
-            job.update(state="running", done=0, total=scene.frame_count(), file=out.name, error=None,
-                       bar=_silent_progress(scene.frame_count()))
+            job.update(state="running", file=out.name, error=None, bar=_silent_progress(scene.frame_count()))
             asyncio.get_running_loop().run_in_executor(None, _render, scene, out)
 
         return await answer(start, request)
@@ -213,7 +212,7 @@ def create_app(document: Document, token: str, host: str = "127.0.0.1", port: in
             while True:
                 state = job.get("state")
                 bar = job.get("bar")
-                report = {"state": state, "done": bar.done if bar else 0, "total": job.get("total", 0),
+                report = {"state": state, "done": bar.done if bar else 0, "total": bar.total if bar else 0,
                           "file": job.get("file"), "error": job.get("error")}
                 yield f"data: {json.dumps(report)}\n\n"
                 if state != "running":
