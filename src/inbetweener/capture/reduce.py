@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..curves.piecewise import HERMITE_POWER
 from ..errors import InputError
 from ..track import Handle, Key, Track
 
@@ -48,12 +49,14 @@ def _hermite_fit(times, values, key_times) -> tuple[np.ndarray, np.ndarray]:
     i = np.clip(np.searchsorted(key_times, times, side="right") - 1, 0, K - 2)
     h = key_times[i + 1] - key_times[i]
     u = (times - key_times[i]) / h
+    # the Hermite basis functions of (p0, p1, m0, m1) at each sample: powers of u times the power matrix
+    h00, h01, h10, h11 = (np.stack([np.ones_like(u), u, u**2, u**3], axis=-1) @ HERMITE_POWER).T
     basis = np.zeros((len(times), 2 * K))
     rows = np.arange(len(times))
-    basis[rows, i] = 2 * u**3 - 3 * u**2 + 1
-    basis[rows, i + 1] = -2 * u**3 + 3 * u**2
-    basis[rows, K + i] = h * (u**3 - 2 * u**2 + u)
-    basis[rows, K + i + 1] = h * (u**3 - u**2)
+    basis[rows, i] = h00
+    basis[rows, i + 1] = h01
+    basis[rows, K + i] = h * h10
+    basis[rows, K + i + 1] = h * h11
     x = np.linalg.lstsq(basis, values, rcond=None)[0]
     return np.hstack([x[:K], x[K:]]), basis @ x
 

@@ -14,6 +14,7 @@ import numpy as np
 
 from ..channels.protocol import check_order
 from ..channels.segments import SegmentEasing, finite_times, segment_coordinates, with_nan
+from ..curves.piecewise import hermite_coeffs, horner, horner_du
 from ..errors import InputError
 from ..track import CYCLIC, Key, Track, extrapolation_pair, map_cyclic_time
 from . import convert
@@ -100,6 +101,8 @@ class OrientationTrack:
             if d.shape != (2, t.size, 4) or not np.all(np.isfinite(d)):
                 raise InputError(f"expected (in, out) tangents of 4 numbers per key, got shape {list(d.shape)}", "keys")
             self.tangents = d
+            dt = np.diff(t)[:, None]  # each segment's Hermite cubic, built once: (in, out) tangents are per time
+            self._cubic_coeffs = hermite_coeffs(self.raw[:-1], self.raw[1:], dt * d[1][:-1], dt * d[0][1:])
         elif tangents is not None:
             raise InputError("tangents apply to the 'cubic' interpolation", "interpolation")
         self.bspline_fit = bspline_fit
@@ -223,16 +226,11 @@ class OrientationTrack:
     def _cubic(self, i: np.ndarray, u: np.ndarray, slope: bool = False):
         """glTF's cubic spline: p(u) = h00 v_k + h10 Δt b_k + h01 v_k+1 + h11 Δt a_k+1, then p / |p|;
         ``slope``: also dp/du."""
-        v, (a, b) = self.raw, self.tangents
-        dt = np.diff(self.times)[i][:, None]
-        uu = u[:, None]
-        h = [2 * uu**3 - 3 * uu**2 + 1, uu**3 - 2 * uu**2 + uu, -2 * uu**3 + 3 * uu**2, uu**3 - uu**2]
-        p = h[0] * v[i] + h[1] * dt * b[i] + h[2] * v[i + 1] + h[3] * dt * a[i + 1]
+        p = horner(self._cubic_coeffs, i, u)
         size = np.linalg.norm(p, axis=-1, keepdims=True)
         if not slope:
             return p / size
-        dh = [6 * uu**2 - 6 * uu, 3 * uu**2 - 4 * uu + 1, -6 * uu**2 + 6 * uu, 3 * uu**2 - 2 * uu]
-        dp = dh[0] * v[i] + dh[1] * dt * b[i] + dh[2] * v[i + 1] + dh[3] * dt * a[i + 1]
+        dp = horner_du(self._cubic_coeffs, i, u)
         return p / size, dp / size - p * (np.einsum("ij,ij->i", p, dp)[:, None] / size**3)
 
     def angular_velocity(self, times) -> np.ndarray:
