@@ -106,7 +106,7 @@ def write_frames(out: str | Path, images: list[np.ndarray], fps: float) -> None:
         write_atomic(out, gif_bytes(images, fps))
     elif suffix in (".mp4", ".webm"):
         rgb = [im[..., :3] if im.ndim == 3 else np.repeat(im[..., None], 3, axis=-1) for im in images]
-        write_video(out, rgb, fps=fps, codec="libx264" if suffix == ".mp4" else "libvpx-vp9")
+        write_video(out, rgb, fps=fps, codec=CODECS[suffix[1:]])
     else:
         for k, im in enumerate(images):
             write_atomic(out / f"frame_{k + 1:04d}.png", png_bytes(im))
