@@ -83,8 +83,9 @@ def _run(scene, task: Task, workers: int, step):
             raise InputError(f"missing asset {path!r} on {socket.gethostname()} ({where}): put it on a path every "
                              "worker sees")
     plan = task.plan
-    shared = task.target is not None and _sees(task.target, task.token)
     frames = draw(scene, plan, list(task.indices), workers, step)
+    if plan.kind == "gif":
+        return list(frames)  # one palette for the whole film: the client makes the GIF
     if plan.kind in VIDEO:
         import io
 
@@ -95,18 +96,21 @@ def _run(scene, task: Task, workers: int, step):
                      keyint=plan.chunk_frames, profile=plan.settings["profile"], container_format=plan.kind,
                      metadata=segment_metadata(plan, task.start, task.stop, scene.fps))
         data = buf.getvalue()
-        if shared:
-            write_atomic(task.target, data)
-            return None
-        return data
-    if plan.kind == "gif":
-        return list(frames)
-    files = [png_bytes(img) for img in frames]
-    if shared:
-        for i, data in zip(task.indices, files):
-            write_atomic(task.target % i, data)
+    else:
+        data = [png_bytes(img) for img in frames]
+    if task.target is not None and _sees(task.target, task.token):
+        _store(task, plan.kind, data)
         return None
-    return files
+    return data
+
+
+def _store(task: Task, kind: str, data) -> None:
+    """A task's result written where it belongs: each PNG at its frame's name, a segment at its path."""
+    if kind == "sequence":
+        for i, png in zip(task.indices, data):
+            write_atomic(task.target % i, png)
+    else:
+        write_atomic(task.target, data)
 
 
 @contextmanager
@@ -177,15 +181,10 @@ def render_chunked(scene, output: str, chunk_frames: int = CHUNK_FRAMES, frames:
         for start, result in run(scene, tasks, bar):
             if isinstance(result, InputError):
                 raise result
-            task = by_start[start]
             if kind == "gif":
                 results[start] = result
             elif result is not None:
-                if kind == "sequence":
-                    for i, data in zip(task.indices, result):
-                        write_atomic(pattern % i, data)
-                else:
-                    write_atomic(task.target, result)
+                _store(by_start[start], kind, result)
     if kind == "gif":
         from .encode import gif_bytes
 
