@@ -8,6 +8,7 @@ import json
 import os
 import socket
 import tempfile
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
@@ -184,19 +185,28 @@ def pid_alive(pid: int) -> bool:
 def write_atomic(path: str | Path, data: str | bytes, durable: bool = False) -> None:
     """Write ``data`` to ``path`` so that no half-written file is ever left behind; ``durable``: the
     bytes reach the disk before the name does (a saved document survives a crash)."""
-    path = output_target(path)
     try:
         raw = data.encode("utf-8") if isinstance(data, str) else data
     except UnicodeEncodeError as e:
         raise InputError(f"cannot encode {e.object[e.start:e.end]!r} for {str(path)!r} (an id or text that is not valid "
                          "Unicode)", "output") from None
-    tmp = temporary_beside(path)
-    try:
+    with atomic_file(path) as tmp:
         with open(tmp, "wb") as f:
             f.write(raw)
             if durable:
                 f.flush()
                 os.fsync(f.fileno())
+
+
+@contextmanager
+def atomic_file(path: str | Path, suffix: str = ""):
+    """A temporary file's name beside ``path``, for a writer that wants a file name of its own (an
+    encoder: ``suffix`` tells it the format); when the block ends it becomes ``path`` by a rename, and
+    if the block fails it is removed — no half-written output is ever left.  Errors name ``path``."""
+    path = output_target(path)
+    tmp = temporary_beside(path, suffix)
+    try:
+        yield tmp
         os.chmod(tmp, 0o666 & ~_umask())  # mkstemp makes 0600 files; outputs get the usual mode
         os.replace(tmp, path)
     except OSError as e:  # a full disk, a file-size limit, a folder that turned read-only

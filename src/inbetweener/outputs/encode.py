@@ -6,7 +6,6 @@ Every file is written under a temporary name and renamed when complete.
 from __future__ import annotations
 
 import io
-import os
 from pathlib import Path
 
 import numpy as np
@@ -151,20 +150,10 @@ BITEXACT = {"fflags": "+bitexact"}  # no library version strings, and Matroska's
 
 def _video(out: Path, stream, fps: float, codec: str, bar, alpha: bool = False) -> None:
     """Encode frames with PyAV into a temp file beside ``out``, then rename."""
-    from ..errors import InputError
-    from ..fileio import output_target, temporary_beside
+    from ..fileio import atomic_file
 
-    output_target(out)
-    tmp = temporary_beside(out, out.suffix)
-    try:
+    with atomic_file(out, out.suffix) as tmp:  # FFmpeg reports a full disk or a size limit as OSError too
         encode_video(tmp, stream, fps, codec, bar, alpha)
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, out)
-    except OSError as e:  # a full disk, a file-size limit (FFmpeg reports them as OSError too)
-        raise InputError(f"cannot write {str(out)!r}: {e.strerror or e}", "output") from None
-    finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
 
 
 def encode_video(target, stream, fps: float, codec: str, bar=None, alpha: bool = False, keyint: int | None = None,

@@ -10,7 +10,6 @@ frame is decoded or encoded again.
 from __future__ import annotations
 
 import json
-import os
 from dataclasses import dataclass
 from fractions import Fraction
 from pathlib import Path
@@ -105,35 +104,25 @@ def join_segments(segments: list[Segment], out: str | Path) -> int:
     bytes, their timestamps move by the segment's place in the film.  Returns the number of frames."""
     import av
 
-    from ..fileio import output_target, temporary_beside
+    from ..fileio import atomic_file
 
     segs = check_segments(segments)
-    out = output_target(out)
     rate = Fraction(segs[0].fps).limit_denominator(1000)
     frame = Fraction(1) / rate
-    tmp = temporary_beside(out, out.suffix)
-    try:
-        with av.open(tmp, mode="w", container_options=BITEXACT) as dst:
-            vout = None
-            for s in segs:
-                with av.open(s.path) as src:
-                    vin = src.streams.video[0]
-                    if vout is None:
-                        vout = dst.add_stream_from_template(vin)
-                        if vin.metadata.get("alpha_mode") == "1":  # VP9 with alpha: the muxer marks it by pixel format
-                            vout.codec_context.pix_fmt = "yuva420p"
-                    tb = vin.time_base
-                    for p in src.demux(vin):
-                        if p.dts is None:  # the demuxer's end-of-stream marker
-                            continue
-                        pts, dts = (round(v * tb / frame) + s.start - s.film[0] for v in (p.pts, p.dts))
-                        p.stream, p.time_base, p.pts, p.dts, p.duration = vout, frame, pts, dts, 1
-                        dst.mux(p)
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, out)
-    except OSError as e:
-        raise InputError(f"cannot write {str(out)!r}: {e.strerror or e}", "output") from None
-    finally:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
+    with atomic_file(out, Path(out).suffix) as tmp, av.open(tmp, mode="w", container_options=BITEXACT) as dst:
+        vout = None
+        for s in segs:
+            with av.open(s.path) as src:
+                vin = src.streams.video[0]
+                if vout is None:
+                    vout = dst.add_stream_from_template(vin)
+                    if vin.metadata.get("alpha_mode") == "1":  # VP9 with alpha: the muxer marks it by pixel format
+                        vout.codec_context.pix_fmt = "yuva420p"
+                tb = vin.time_base
+                for p in src.demux(vin):
+                    if p.dts is None:  # the demuxer's end-of-stream marker
+                        continue
+                    pts, dts = (round(v * tb / frame) + s.start - s.film[0] for v in (p.pts, p.dts))
+                    p.stream, p.time_base, p.pts, p.dts, p.duration = vout, frame, pts, dts, 1
+                    dst.mux(p)
     return segs[-1].stop - segs[0].start
