@@ -506,3 +506,14 @@ def test_an_unreachable_scheduler_is_a_one_line_error(scene_file, tmp_path, caps
     err = capsys.readouterr().err
     assert f"cannot reach the scheduler at {address!r}" in err and len(err.strip().splitlines()) == 1
     assert not (tmp_path / "f.mp4").exists()
+
+
+def test_a_worker_with_other_versions_is_refused_by_name(cluster2, monkeypatch):
+    import inbetweener
+
+    installed = inbetweener.__version__
+    cluster2._check_versions()  # the same installation everywhere: nothing to say
+    monkeypatch.setattr(inbetweener, "__version__", "0.0.0-here")  # the client's only: the workers keep theirs
+    with pytest.raises(InputError, match=rf"the worker tcp://127\.0\.0\.1:\d+ has inbetweener {re.escape(installed)} "
+                                         r"\(here 0\.0\.0-here\): install the same versions on every worker"):
+        cluster2._check_versions()

@@ -68,7 +68,7 @@ class Cluster:
         from .outputs.plan import version_difference, versions
 
         mine = versions()
-        for worker, theirs in self.client.run(_versions).items():
+        for worker, theirs in self.client.run(versions).items():  # a module-level function: run by reference
             differs = version_difference(mine, theirs)
             if differs:
                 raise InputError(f"the worker {worker} has {differs}: install the same versions on every worker", "scheduler")
@@ -198,12 +198,6 @@ class _Watch:
             return
         note = "  ".join(f"{w.rsplit(':', 1)[-1]}: {s}:{s + self.sizes[s]}" for w, s in sorted(self.on.items()))
         self.bar.update(sum(self.done.values()), note)
-
-
-def _versions():
-    from .outputs.plan import versions
-
-    return versions()
 
 
 def shipped(scene) -> tuple:
