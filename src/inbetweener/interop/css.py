@@ -73,9 +73,15 @@ def keyframes(tr, prop: str, duration: float, fps: float, tolerance: float):
             return frames, "linear()", None
         return frames, True, None
 
-    times, values, worst = resample_track(tr, duration, fps, tolerance)
-    frames = [{"offset": float(a / duration), "easing": "linear", prop: _value_css(prop, v)} for a, v in zip(times, values)]
+    frames, worst = _resampled(tr, duration, fps, tolerance, prop, lambda v: _value_css(prop, v))
     return frames, False, worst
+
+
+def _resampled(tr, duration: float, fps: float, tolerance: float, key: str, css):
+    """(keyframes with linear easing at the straight pieces of :func:`.resample_track`, worst error);
+    ``key``: the keyframes' property name, ``css``: a value's text."""
+    times, values, worst = resample_track(tr, duration, fps, tolerance)
+    return [{"offset": float(a / duration), "easing": "linear", key: css(v)} for a, v in zip(times, values)], worst
 
 
 def _linear_easing(tr, i: int, fps: float, tolerance: float) -> str | None:
@@ -177,9 +183,6 @@ def plan(scene, tolerance: float = 1e-4):
                          "objects")
     duration, fps = scene.duration, scene.fps
     animations, report = [], []
-    children: dict = {}
-    for o in scene.objects:
-        children.setdefault(o.parent, []).append(o)
     ids = {o.id: f"o{k}" for k, o in enumerate(scene.objects)}
 
     def element(o) -> str:
@@ -201,8 +204,7 @@ def plan(scene, tolerance: float = 1e-4):
             else:
                 style.append(f"{prop}: {_value_css(prop, v)}")
         if motion is not None:  # after the motion path, as ours: the static scale, then the anchor
-            sc = np.broadcast_to(np.asarray(getattr(shape, "scale", 1.0) or 1.0, float).reshape(-1), (2,)) \
-                if np.size(getattr(shape, "scale", 1.0) or 1.0) == 1 else np.asarray(shape.scale, float)
+            sc = np.broadcast_to(np.asarray(getattr(shape, "scale", 1.0) or 1.0, float).reshape(-1), (2,))
             an = np.asarray(getattr(shape, "anchor", (0, 0)) or (0, 0), float)
             style.append(f"transform: scale({_n(sc[0])}, {_n(sc[1])}) translate({_n(-an[0])}px, {_n(-an[1])}px)")
         if shape is not None and shape.kind != "group":
@@ -218,7 +220,7 @@ def plan(scene, tolerance: float = 1e-4):
         elif shape is not None and shape.kind == "text":
             inner = f'<text text-anchor="middle" font-family="DejaVu Sans, sans-serif" font-size="{_n(shape.size)}">' \
                     f"{html.escape(str(shape.text))}</text>"
-        kids = "".join(element(c) for c in sorted(children.get(o.id, []), key=lambda c: float(getattr(c.shape, "z", 0) or 0)))
+        kids = "".join(element(c) for c in sorted(scene.children(o.id), key=lambda c: float(getattr(c.shape, "z", 0) or 0)))
         return f'<g id="{ids[o.id]}" data-object="{html.escape(o.id)}" style="{"; ".join(style)}">{inner}{kids}</g>'
 
     motions = {o.id: m for o in scene.objects if (m := _motion_path(o)) is not None}
@@ -226,10 +228,8 @@ def plan(scene, tolerance: float = 1e-4):
         motion = motions.get(o.id)
         if motion is not None:
             tr = motion[1]
-            progress = _Distance(tr.path, tr.path_motion)
-            times, values, worst = resample_track(progress, duration, fps, tolerance)
-            frames = [{"offset": float(a / duration), "easing": "linear", "offsetDistance": f"{_n(v[0])}px"}
-                      for a, v in zip(times, values)]
+            frames, worst = _resampled(_Distance(tr.path, tr.path_motion), duration, fps, tolerance, "offsetDistance",
+                                       lambda v: f"{_n(v[0])}px")
             animations.append({"id": ids[o.id], "object": o.id, "track": "position", "property": "offset-distance",
                                "keyframes": frames})
             report.append((o.id, "position", "offset-path", len(frames), worst))
@@ -237,9 +237,7 @@ def plan(scene, tolerance: float = 1e-4):
             if motion is not None and name == "position":
                 continue
             if motion is not None and name == "rotation":  # after the motion path's translation, as ours
-                times, values, worst = resample_track(tr, duration, fps, tolerance)
-                frames = [{"offset": float(a / duration), "easing": "linear", "offsetRotate": f"{_n(v[0])}deg"}
-                          for a, v in zip(times, values)]
+                frames, worst = _resampled(tr, duration, fps, tolerance, "offsetRotate", lambda v: f"{_n(v[0])}deg")
                 animations.append({"id": ids[o.id], "object": o.id, "track": name, "property": "offset-rotate",
                                    "keyframes": frames})
                 report.append((o.id, name, "offset-rotate", len(frames), worst))
@@ -253,7 +251,7 @@ def plan(scene, tolerance: float = 1e-4):
             how = exact if isinstance(exact, str) else "exact" if exact else "resampled"
             report.append((o.id, name, how, len(frames), worst))
     w, h = scene.canvas.width, scene.canvas.height
-    top = "".join(element(o) for o in children.get(None, []))
+    top = "".join(element(o) for o in scene.children(None))
     svg = (f'<svg xmlns="http://www.w3.org/2000/svg" width="{_n(w)}" height="{_n(h)}" viewBox="0 0 {_n(w)} {_n(h)}">'
            f"{top}</svg>")
     return svg, animations, report

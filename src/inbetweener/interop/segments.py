@@ -28,7 +28,7 @@ def standard_easing(tr, i: int):
             parse(ease)
         except InputError:
             return None
-        if ease.startswith(("cubic-bezier", "steps", "ease", "linear")) or ease in ("ease", "ease-in", "ease-out", "ease-in-out"):
+        if ease.startswith(("cubic-bezier", "steps", "ease", "linear")):  # the keywords ease, ease-in ... included
             return ease  # a CSS easing, which CSS applies as we do
         return None
     if ease is not None or tr.value_shape != ():
