@@ -403,7 +403,7 @@ def linear_stops(points: list[tuple[float, float | None]]) -> Callable[[np.ndarr
     return f
 
 
-_KEYWORDS = {
+CSS_KEYWORDS = {  # the CSS easing keywords' cubic-bezier() control points
     "ease": (0.25, 0.1, 0.25, 1.0),
     "ease-in": (0.42, 0.0, 1.0, 1.0),
     "ease-out": (0.0, 0.0, 0.58, 1.0),
@@ -411,7 +411,7 @@ _KEYWORDS = {
 }
 
 
-PRESETS = ("linear", *_KEYWORDS, "step-start", "step-end",
+PRESETS = ("linear", *CSS_KEYWORDS, "step-start", "step-end",
            *(f"{family}-{direction}" for family in PENNER_FAMILIES for direction in _DIRECTIONS))
 """The easings a menu offers: the CSS keywords and the Penner families in each direction."""
 
@@ -427,8 +427,8 @@ def _parse_css(text: str) -> Callable[[np.ndarray], np.ndarray]:
     s = text.strip().lower()
     if s == "linear":
         return lambda x: np.array(x, dtype=float, copy=True)
-    if s in _KEYWORDS:
-        return cubic_bezier(*_KEYWORDS[s])
+    if s in CSS_KEYWORDS:
+        return cubic_bezier(*CSS_KEYWORDS[s])
     if s == "step-start":
         return steps(1, "jump-start")
     if s == "step-end":

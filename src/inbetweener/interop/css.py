@@ -26,7 +26,7 @@ import numpy as np
 
 from ..errors import InputError
 from .resample import resample, resample_track
-from .segments import _n, keyed, standard_easing
+from .segments import _n, keyed, require_flat, standard_easing
 
 PROPERTIES = {"position": "translate", "rotation": "rotate", "scale": "scale", "anchor": "transform",
               "opacity": "opacity", "fill": "fill", "stroke": "stroke"}
@@ -171,16 +171,10 @@ def _color(value) -> str | None:
 def plan(scene, tolerance: float = 1e-4):
     """(svg markup, animations [{id, property, keyframes}], report [(object, track, how, keys, worst)])."""
     from ..render.raster import shape_path
-    from ..scene.compile import is_card
 
     if not tolerance > 0:
         raise InputError(f"the tolerance must be positive, got {tolerance!r}", "tolerance")
-    cards = [o.id for o in scene.objects if o.shape is not None and is_card(o)]
-    if cards or scene.camera is not None:
-        raise InputError(f"the scene is 3-D (object {cards[0]!r} is a card seen through the camera); CSS and the Web "
-                         "Animations API place elements in the page's plane: export it as glTF" if cards else
-                         "the scene has a camera (3-D); CSS places elements in the page's plane: export it as glTF",
-                         "objects")
+    require_flat(scene, "CSS and the Web Animations API place elements in the page's plane")
     duration, fps = scene.duration, scene.fps
     animations, report = [], []
     ids = {o.id: f"o{k}" for k, o in enumerate(scene.objects)}

@@ -18,13 +18,16 @@ import re
 
 import numpy as np
 
+from ..easing import CSS_KEYWORDS
 from ..errors import InputError
 from .resample import resample_track
-from .segments import keyed, standard_easing
+from .segments import keyed, require_flat, standard_easing
 
 VERSION = "5.7.0"
-NAMED = {"ease": (0.25, 0.1, 0.25, 1.0), "ease-in": (0.42, 0.0, 1.0, 1.0), "ease-out": (0.0, 0.0, 0.58, 1.0),
-         "ease-in-out": (0.42, 0.0, 0.58, 1.0), "linear": (0.0, 0.0, 1.0, 1.0)}
+NAMED = {**CSS_KEYWORDS, "linear": (0.0, 0.0, 1.0, 1.0)}
+# a shape group's own transform, which ours never moves (the layer's ks places it)
+_UNMOVED = {"ty": "tr", "p": {"a": 0, "k": [0, 0]}, "a": {"a": 0, "k": [0, 0]}, "s": {"a": 0, "k": [100, 100]},
+            "r": {"a": 0, "k": 0}, "o": {"a": 0, "k": 100}}
 _BEZIER = re.compile(r"^cubic-bezier\(([^,]+),([^,]+),([^,]+),([^)]+)\)$")
 
 
@@ -91,6 +94,11 @@ def _keyframes(tr, prop: str, fps: float, duration: float, tolerance: float):
     keys[-1].pop("o")
     keys[-1].pop("i")
     return {"a": 1, "k": keys}, False, worst
+
+
+def _fate(prop: dict, exact: bool, worst) -> tuple:
+    """How a track went into an animated property, for the report: (how, keys, worst error)."""
+    return "exact" if exact else "resampled", len(prop["k"]) if prop["a"] else 1, worst
 
 
 def _contours(path) -> list[dict]:
@@ -161,7 +169,7 @@ def _faded(own, groups, fps, duration, tolerance):
             k["s"] = [v * constant for v in k["s"]]
         if not prop["a"]:
             prop["k"] = prop["k"] * constant
-        return prop, ("exact" if exact else "resampled", len(prop["k"]) if prop["a"] else 1, worst)
+        return prop, _fate(prop, exact, worst)
     prop, _, worst = _keyframes(_Product([own, *moving, constant]), "o", fps, duration, tolerance)
     return prop, ("resampled", len(prop["k"]), worst)
 
@@ -215,26 +223,20 @@ def _background(scene, frames: float) -> dict:
         paint = {"ty": "fl", "nm": "background", "c": {"a": 0, "k": [float(x) for x in c[:4]]},
                  "o": {"a": 0, "k": float(c[3] * 100) if len(c) > 3 else 100.0}, "r": 1}
     rect = {"ty": "rc", "nm": "canvas", "p": {"a": 0, "k": [w / 2, h / 2]}, "s": {"a": 0, "k": [w, h]}, "r": {"a": 0, "k": 0}}
-    tr = {"ty": "tr", "p": {"a": 0, "k": [0, 0]}, "a": {"a": 0, "k": [0, 0]}, "s": {"a": 0, "k": [100, 100]},
-          "r": {"a": 0, "k": 0}, "o": {"a": 0, "k": 100}}
     return {"ddd": 0, "ind": 0, "ty": 4, "nm": "background", "sr": 1, "ip": 0, "op": frames, "st": 0, "bm": 0, "ao": 0,
             "ks": {"p": _static([0.0, 0.0, 0.0]), "a": _static([0.0, 0.0, 0.0]), "s": _static([100.0, 100.0, 100.0]),
                    "r": _static([0.0]), "o": _static([100.0])},
-            "shapes": [{"ty": "gr", "nm": "background", "it": [rect, paint, tr]}]}
+            "shapes": [{"ty": "gr", "nm": "background", "it": [rect, paint, _UNMOVED]}]}
 
 
 def export_lottie(scene, tolerance: float = 1e-4) -> tuple[dict, list]:
     """The Lottie document of a 2-D ``scene`` and a report: (object, track, how, keys, worst error)."""
     from ..color import parse_color
     from ..render.raster import shape_path, text_path
-    from ..scene.compile import is_card
 
     if not tolerance > 0:
         raise InputError(f"the tolerance must be positive, got {tolerance!r}", "tolerance")
-    cards = [o.id for o in scene.objects if o.shape is not None and is_card(o)]
-    if cards or scene.camera is not None:
-        what = f"object {cards[0]!r} is a card seen through the camera" if cards else "it has a camera"
-        raise InputError(f"the scene is 3-D ({what}); Lottie layers lie in one plane: export it as glTF", "objects")
+    require_flat(scene, "Lottie layers lie in one plane")
     fps, duration = scene.fps, scene.duration
     frames = float(round(duration * fps))
     index = {o.id: k + 1 for k, o in enumerate(scene.objects)}
@@ -263,7 +265,7 @@ def export_lottie(scene, tolerance: float = 1e-4) -> tuple[dict, list]:
                     report.append((o.id, "opacity", how[0], how[1], how[2]))
             elif name in o.tracks:
                 ks[key], exact, worst = _keyframes(o.tracks[name], key, fps, duration, tolerance)
-                report.append((o.id, name, "exact" if exact else "resampled", len(ks[key]["k"]) if ks[key]["a"] else 1, worst))
+                report.append((o.id, name, *_fate(ks[key], exact, worst)))
             else:
                 default = {"p": (0, 0), "a": (0, 0), "s": 1.0, "r": 0.0, "o": 1.0}[key]
                 value = getattr(shape, name, None) if shape is not None else None
@@ -279,7 +281,7 @@ def export_lottie(scene, tolerance: float = 1e-4) -> tuple[dict, list]:
             for paint, ty in (("fill", "fl"), ("stroke", "st")):
                 if paint in o.tracks:
                     color, exact, worst = _keyframes(o.tracks[paint], "c", fps, duration, tolerance)
-                    report.append((o.id, paint, "exact" if exact else "resampled", len(color["k"]) if color["a"] else 1, worst))
+                    report.append((o.id, paint, *_fate(color, exact, worst)))
                 elif getattr(shape, paint, None) is not None:
                     color = {"a": 0, "k": _lottie_value("c", parse_color(getattr(shape, paint)))}
                 else:
@@ -290,8 +292,7 @@ def export_lottie(scene, tolerance: float = 1e-4) -> tuple[dict, list]:
                 else:
                     item.update(w={"a": 0, "k": float(shape.stroke_width)}, lc=1, lj=1, ml=4)  # butt, miter 4: skia's
                 items.append(item)
-        items.append({"ty": "tr", "p": {"a": 0, "k": [0, 0]}, "a": {"a": 0, "k": [0, 0]}, "s": {"a": 0, "k": [100, 100]},
-                      "r": {"a": 0, "k": 0}, "o": {"a": 0, "k": 100}})
+        items.append(_UNMOVED)
         for name in o.tracks:
             if name not in props and name not in ("fill", "stroke"):
                 report.append((o.id, name, "not in Lottie", len(getattr(o.tracks[name], "times", [])), None))

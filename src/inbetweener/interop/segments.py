@@ -63,3 +63,14 @@ def keyed(tr):
         return None
     return inner, inner.values if values is None else values
 
+
+
+def require_flat(scene, why: str) -> None:
+    """Refuse a 3-D scene (a card seen through the camera, or a camera) for a format whose elements
+    lie in one plane: ``why`` says so in the format's words."""
+    from ..scene.compile import is_card
+
+    cards = [o.id for o in scene.objects if o.shape is not None and is_card(o)]
+    if cards or scene.camera is not None:
+        what = f"object {cards[0]!r} is a card seen through the camera" if cards else "it has a camera"
+        raise InputError(f"the scene is 3-D ({what}); {why}: export it as glTF", "objects")
