@@ -184,10 +184,10 @@ def import_gltf(path: str | Path, animation: str | int | None = None, fps: float
     k = _pick(clips, animation)
     warnings: list[str] = []
     try:
-        tracks, end = _tracks(doc, _Buffers(doc, path), k, warnings)
+        nodes = _nodes(doc)
+        tracks, end = _tracks(doc, nodes, _Buffers(doc, path), k, warnings)
     except InputError as e:
         raise e.at(file=str(path)) from None
-    nodes = _nodes(doc)
     names = _node_ids(nodes)
     parents = {c: p for p, n in enumerate(nodes) for c in (n.children or [])}
     keep = set()
@@ -265,15 +265,15 @@ def _node_ids(nodes) -> list[str]:
     return out
 
 
-def _tracks(doc, buffers: _Buffers, k: int, warnings: list[str]) -> tuple[dict, float]:
-    """The tracks of animation ``k`` by node index, and the clip's last key time."""
+def _tracks(doc, nodes: list, buffers: _Buffers, k: int, warnings: list[str]) -> tuple[dict, float]:
+    """The tracks of animation ``k`` by node index (``nodes``: the checked :func:`_nodes`), and the
+    clip's last key time."""
     import pygltflib
 
     anim = doc.animations[k]
     where = f"animations[{k}]"
     out: dict = {}
     end = 0.0
-    nodes = _nodes(doc)
     channels = anim.channels if isinstance(anim.channels, list) else []
     for c, channel in enumerate(channels):
         cwhere = f"{where}.channels[{c}]"
