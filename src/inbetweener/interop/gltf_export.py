@@ -29,6 +29,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InputError
+from .gltf import SUFFIXES
 from .resample import MAX_TURN, resample, resample_track
 
 TOLERANCE = 1e-4  # of the track's range (rotations: radians)
@@ -150,11 +151,7 @@ def _angle_channel(tr, duration, fps, tol):
         if modes == {"step"}:
             return "STEP", t, _wxyz_to_xyzw(quat(a)), True, None
         # split each segment so that no piece turns more than 90°
-        pieces = np.maximum(1, np.ceil(np.abs(np.diff(a)) / 90.0 - 1e-12)).astype(int) if len(t) > 1 else []
-        times = [t[0]]
-        for k, p in enumerate(pieces):
-            times.extend(t[k] + (t[k + 1] - t[k]) * np.arange(1, p + 1) / p)
-        times = np.asarray(times)
+        times = _split(t, np.abs(np.diff(a)) / 90.0)
         return "LINEAR", times, _wxyz_to_xyzw(quat(tr(times))), True, None
     times, values, worst = resample(lambda s: quat(tr(s)), 0.0, duration, fps, tol, tr.times, rotation=True)
     return "LINEAR", times, _wxyz_to_xyzw(values), False, worst
@@ -181,14 +178,19 @@ def _orientation_channel(tr, duration, fps, tol):
 
         q = tr.keys  # canonical: each segment the short way, as glTF's LINEAR
         turns = 2 * np.arccos(np.clip(np.abs(np.sum(q[1:] * q[:-1], axis=1)), 0, 1))
-        pieces = np.maximum(1, np.ceil(turns / MAX_TURN - 1e-12)).astype(int)
-        times = [tr.times[0]]
-        for k, p in enumerate(pieces):
-            times.extend(tr.times[k] + (tr.times[k + 1] - tr.times[k]) * np.arange(1, p + 1) / p)
-        times = np.asarray(times)
+        times = _split(tr.times, turns / MAX_TURN)
         return "LINEAR", times, _wxyz_to_xyzw(qt.canonicalize(tr(times))), True, None
     times, values, worst = resample(tr, 0.0, duration, fps, tol, tr.times, rotation=True)
     return "LINEAR", times, _wxyz_to_xyzw(values), False, worst
+
+
+def _split(t: np.ndarray, quarters: np.ndarray) -> np.ndarray:
+    """Key times with each interval cut into equal pieces, ``ceil(quarters)`` of them (at least one):
+    rotations of at most 90° each, which a player slerps the way we do."""
+    times = [t[0]]
+    for k, p in enumerate(np.maximum(1, np.ceil(np.asarray(quarters) - 1e-12)).astype(int)):
+        times.extend(t[k] + (t[k + 1] - t[k]) * np.arange(1, p + 1) / p)
+    return np.asarray(times)
 
 
 def _wxyz_to_xyzw(q):
@@ -365,7 +367,7 @@ def export_gltf(scene, output, tolerance: float = TOLERANCE) -> list[Line]:
     from ..fileio import write_atomic
 
     out = Path(output)
-    if out.suffix.lower() not in (".glb", ".gltf"):
+    if out.suffix.lower() not in SUFFIXES:
         raise InputError(f"a glTF export is .glb or .gltf, not {out.suffix or 'a folder'!r}", "output")
     nodes, channels, report = plan(scene, tolerance)
     if not nodes:
