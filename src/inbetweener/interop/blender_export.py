@@ -21,11 +21,11 @@ import re
 
 import numpy as np
 
+from ..easing import PENNER_FAMILIES
 from ..errors import InputError
 from .resample import resample, resample_track
 
 FORMAT = "inbetweener-blender"
-PENNER = ("sine", "quad", "cubic", "quart", "quint", "expo", "circ", "back", "elastic", "bounce")
 DIRECTIONS = {"-in": "EASE_IN", "-out": "EASE_OUT", "-in-out": "EASE_IN_OUT", "": "AUTO"}
 CYCLES = {"cycle": "REPEAT", "cycle-offset": "REPEAT_OFFSET", "ping-pong": "MIRROR"}
 SMOOTHING = {"none": "NONE", "continuous-acceleration": "CONT_ACCEL"}
@@ -36,7 +36,7 @@ def _penner(ease):
     """(Blender interpolation, easing) of a Penner ease name, or None."""
     if not isinstance(ease, str):
         return None
-    for fam in PENNER:
+    for fam in PENNER_FAMILIES:
         for suffix, direction in DIRECTIONS.items():
             if ease == fam + suffix:
                 return fam.upper(), direction

@@ -20,6 +20,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import InputError
+from ..rotation.quaternion import from_xyzw
 
 SUFFIXES = (".gltf", ".glb")
 PATHS = ("translation", "rotation", "scale", "weights")
@@ -356,6 +357,6 @@ def _rotation(times, triples, interp: str, where: str, warnings: list[str]) -> d
                         f"to {size.max():.4g}): normalized")
 
     def wxyz(q):
-        return [float(q[3]), float(q[0]), float(q[1]), float(q[2])]
+        return [float(c) for c in from_xyzw(q)]
 
     return {"type": "orientation", "keys": _keys(times, triples, interp, "quat", wxyz), "interpolation": ROTATION_MODES[interp]}

@@ -29,6 +29,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import InputError
+from ..rotation.quaternion import to_xyzw as _xyzw  # glTF's order
 from .gltf import SUFFIXES
 from .resample import MAX_TURN, resample, resample_track
 
@@ -149,12 +150,12 @@ def _angle_channel(tr, duration, fps, tol):
     if plain and modes <= {"step", "linear"} and len(modes) == 1:
         t, a = tr.times, tr.values[:, 0]
         if modes == {"step"}:
-            return "STEP", t, _wxyz_to_xyzw(quat(a)), True, None
+            return "STEP", t, _xyzw(quat(a)), True, None
         # split each segment so that no piece turns more than 90°
         times = _split(t, np.abs(np.diff(a)) / 90.0)
-        return "LINEAR", times, _wxyz_to_xyzw(quat(tr(times))), True, None
+        return "LINEAR", times, _xyzw(quat(tr(times))), True, None
     times, values, worst = resample(lambda s: quat(tr(s)), 0.0, duration, fps, tol, tr.times, rotation=True)
-    return "LINEAR", times, _wxyz_to_xyzw(values), False, worst
+    return "LINEAR", times, _xyzw(values), False, worst
 
 
 def _orientation_channel(tr, duration, fps, tol):
@@ -163,25 +164,25 @@ def _orientation_channel(tr, duration, fps, tol):
 
     if not isinstance(tr, OrientationTrack):  # a heading along a path: sampled
         times, values, worst = resample(tr, 0.0, duration, fps, tol, np.asarray(tr.times), rotation=True)
-        return "LINEAR", times, _wxyz_to_xyzw(values), False, worst
+        return "LINEAR", times, _xyzw(values), False, worst
     plain = not tr._easing and all(e == "constant" for e in tr.extrapolation) and tr._spins is None
     if plain and len(tr.times) == 1:
-        return "STEP", tr.times, _wxyz_to_xyzw(tr.keys), True, None
+        return "STEP", tr.times, _xyzw(tr.keys), True, None
     if plain and tr.interpolation == "step":
-        return "STEP", tr.times, _wxyz_to_xyzw(tr.keys), True, None
+        return "STEP", tr.times, _xyzw(tr.keys), True, None
     if plain and tr.interpolation == "cubic":
         a, b = tr.tangents
         v = np.stack([a, tr.raw, b], axis=1)
-        return "CUBICSPLINE", tr.times, v[..., [1, 2, 3, 0]], True, None
+        return "CUBICSPLINE", tr.times, _xyzw(v), True, None
     if plain and tr.interpolation == "slerp":
         from ..rotation import quaternion as qt
 
         q = tr.keys  # canonical: each segment the short way, as glTF's LINEAR
-        turns = 2 * np.arccos(np.clip(np.abs(np.sum(q[1:] * q[:-1], axis=1)), 0, 1))
+        turns = qt.angle_between(q[:-1], q[1:])
         times = _split(tr.times, turns / MAX_TURN)
-        return "LINEAR", times, _wxyz_to_xyzw(qt.canonicalize(tr(times))), True, None
+        return "LINEAR", times, _xyzw(qt.canonicalize(tr(times))), True, None
     times, values, worst = resample(tr, 0.0, duration, fps, tol, tr.times, rotation=True)
-    return "LINEAR", times, _wxyz_to_xyzw(values), False, worst
+    return "LINEAR", times, _xyzw(values), False, worst
 
 
 def _split(t: np.ndarray, quarters: np.ndarray) -> np.ndarray:
@@ -191,10 +192,6 @@ def _split(t: np.ndarray, quarters: np.ndarray) -> np.ndarray:
     for k, p in enumerate(np.maximum(1, np.ceil(np.asarray(quarters) - 1e-12)).astype(int)):
         times.extend(t[k] + (t[k + 1] - t[k]) * np.arange(1, p + 1) / p)
     return np.asarray(times)
-
-
-def _wxyz_to_xyzw(q):
-    return np.asarray(q)[..., [1, 2, 3, 0]]
 
 
 # --------------------------------------------------------------------------- the scene
@@ -265,7 +262,7 @@ def plan(scene, tolerance: float = TOLERANCE) -> tuple[list[dict], list[Channel]
             nodes[node]["scale"] = [float(s[0]), float(s[1]), 1.0]
         if card and static.get("orientation") is not None:  # (w, x, y, z)
             q = np.asarray(static["orientation"], float)
-            nodes[node]["rotation"] = [float(x) for x in _wxyz_to_xyzw(q / np.linalg.norm(q))]
+            nodes[node]["rotation"] = [float(x) for x in _xyzw(q / np.linalg.norm(q))]
         spin = node
         if card and ("rotation" in tracks or float(static.get("rotation", 0.0) or 0.0) != 0.0):
             spin = add({"name": f"{obj.id}/spin"}, node)
@@ -342,9 +339,9 @@ def _camera(scene, nodes, channels, report, tolerance, add) -> None:
         keys = np.unique(np.concatenate([np.asarray(cam[k].times) for k in ("position", "look_at") if callable(cam[k])]))
         times, values, worst = resample(rotation, 0.0, duration, fps, tolerance, keys, rotation=True)
         _add(channels, report, nodes, "camera", "look_at", node, "rotation",
-             ("LINEAR", times, _wxyz_to_xyzw(values), False, worst), len(keys))
+             ("LINEAR", times, _xyzw(values), False, worst), len(keys))
     else:
-        nodes[node]["rotation"] = [float(x) for x in _wxyz_to_xyzw(rotation(t0)[0])]
+        nodes[node]["rotation"] = [float(x) for x in _xyzw(rotation(t0)[0])]
     if callable(cam["fov"]):
         result = _value_channel(cam["fov"], np.array([[math.pi / 180]]), np.zeros(1), duration, fps, tolerance)
         _add(channels, report, nodes, "camera", "fov", None, "pointer", result, len(cam["fov"].times),

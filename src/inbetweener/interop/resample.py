@@ -25,8 +25,7 @@ def resample(f, t0: float, t1: float, fps: float, tol: float, keys: np.ndarray, 
 
     knots = frame_knots(t0, t1, fps, keys)
     if rotation:
-        def err(a, b):
-            return 2 * np.arccos(np.clip(np.abs(np.sum(a * b, axis=-1)), 0, 1))
+        err = qt.angle_between
 
         def between(a, b, u):
             from ..rotation.interpolate import slerp

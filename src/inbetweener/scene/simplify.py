@@ -67,6 +67,7 @@ def _value_track(spec: dict, tr, fps: float, tolerance: float):
 
 
 def _orientation_track(spec: dict, tr, fps: float, tolerance: float):
+    from ..rotation import quaternion as qt
     from ..rotation.track import OrientationTrack
 
     t = _samples(tr, fps)
@@ -74,8 +75,7 @@ def _orientation_track(spec: dict, tr, fps: float, tolerance: float):
     check = _check(t)
     truth = tr(check)
 
-    def angle(a, b):
-        return 2 * np.arccos(np.clip(np.abs(np.sum(a * b, axis=-1)), 0, 1))
+    angle = qt.angle_between
 
     best = None
     # slerp through some of the samples, or glTF's cubic on the components: values and slopes fitted
