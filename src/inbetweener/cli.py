@@ -359,11 +359,8 @@ def _export_gltf(args) -> int:
 
     scene = load_scene(args.scene)
     report = export_gltf(scene, args.output, args.tolerance)
-    width = max([len(f"{r.object}.{r.track}") for r in report] + [5])
-    for r in report:
-        error = "" if r.error is None else f"  worst error {r.error:.3g}"
-        keys = f"{r.keys_before} -> {r.keys_after} keys" if r.keys_after else f"{r.keys_before} keys"
-        print(f"  {f'{r.object}.{r.track}':<{width}}  {r.how:<17s} {keys}{error}")
+    _print_report([(r.object, r.track, r.how, (r.keys_before, r.keys_after) if r.keys_after else r.keys_before, r.error)
+                   for r in report], how_width=17)
     print(f"wrote {args.output}")
     return 0
 
@@ -413,11 +410,14 @@ def _export_lottie(args) -> int:
     return 0
 
 
-def _print_report(report) -> None:
+def _print_report(report, how_width: int = 12) -> None:
+    """What became of each track, a line each: (object, track, how, keys — a count or (before, after) —,
+    worst error or None)."""
     width = max([len(f"{o}.{t}") for o, t, *_ in report] + [5])
     for oid, name, how, keys, worst in report:
         error = "" if worst is None else f"  worst error {worst:.3g}"
-        print(f"  {f'{oid}.{name}':<{width}}  {how:<12s} {keys} keys{error}")
+        count = f"{keys[0]} -> {keys[1]} keys" if isinstance(keys, tuple) else f"{keys} keys"
+        print(f"  {f'{oid}.{name}':<{width}}  {how:<{how_width}s} {count}{error}")
 
 
 def _export_blender(args) -> int:
