@@ -91,12 +91,12 @@ def test_a_killed_render_leaves_nothing_the_next_run_keeps(tmp_path):
             assert not left and not shm and not out.exists()
     assert left  # SIGKILL cannot be caught: the next run cleans up
     assert semaphores() - before == set()
-    from inbetweener.outputs.pool import reclaim_shared_memory
+    from inbetweener.outputs.pool import reclaim_leftovers
 
     import tempfile
 
     assert list(Path(tempfile.gettempdir()).glob(f"inbetweener-mp-{p.pid}-*"))  # the fork server's folder, left too
-    reclaim_shared_memory()
+    reclaim_leftovers()
     assert not list(Path("/dev/shm").glob(f"inbetweener-{p.pid}-*"))
     assert not list(Path(tempfile.gettempdir()).glob(f"inbetweener-mp-{p.pid}-*"))
     assert main(["render", SHAPES, "-o", str(out), "--frames", "0:4", "--scale", "0.25"]) == 0

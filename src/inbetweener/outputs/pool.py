@@ -208,7 +208,7 @@ def _render_into(task) -> list:
 SHM_PREFIX = "inbetweener-"  # shared-memory names carry the owner's pid, so that a later run can reclaim them
 
 
-def reclaim_shared_memory() -> int:
+def reclaim_leftovers() -> int:
     """Remove the shared-memory blocks (in /dev/shm) and fork-server folders (in the temp folder) of
     renders that were killed: a SIGKILL leaves both.  Returns how many."""
     import shutil
@@ -250,7 +250,7 @@ def _through_shared_memory(pool, batches, slots: int, frame_bytes: int):
     from collections import deque
     from multiprocessing import shared_memory
 
-    reclaim_shared_memory()
+    reclaim_leftovers()
     blocks = [shared_memory.SharedMemory(create=True, size=frame_bytes * _BATCH, name=f"{SHM_PREFIX}{os.getpid()}-{k}-{os.urandom(3).hex()}")
               for k in range(min(slots, len(batches)))]
     _LIVE.update(blocks)
