@@ -122,14 +122,14 @@ def _paste_keys(doc, keys, at):
     if not keys:
         raise InputError("nothing to paste", "keys")
     start = min(float(k["key"]["t"]) for k in keys)
-    touched = set()
+    touched = {}
     for item in keys:
         track = _track(doc, item["object"], item["track"])
         new = {**item["key"], "t": round(float(at) + float(item["key"]["t"]) - start, 12)}
         track["keys"] = [k for k in track["keys"] if abs(float(k["t"]) - new["t"]) > 1e-9] + [new]
-        touched.add((item["object"], item["track"]))
-    for oid, name in touched:
-        _track(doc, oid, name)["keys"].sort(key=lambda k: k["t"])
+        touched[id(track)] = track
+    for track in touched.values():
+        track["keys"].sort(key=lambda k: k["t"])
 
 
 def _set_shape(doc, object, field, value):  # noqa: A002
