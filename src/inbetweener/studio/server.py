@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import asyncio
 import json
-from functools import lru_cache
+from collections import OrderedDict
 from pathlib import Path
 from urllib.parse import unquote
 
@@ -26,6 +26,7 @@ from .document import Document, StaleRevision, channel_of
 
 STATIC = Path(__file__).parent / "static"
 MAX_BODY = 1 << 20  # bytes of a request's JSON
+FRAMES_KEPT = 256  # viewport frames cached, by revision, time and scale
 
 
 def _choices() -> dict:
@@ -226,7 +227,7 @@ def create_app(document: Document, token: str, host: str = "127.0.0.1", port: in
         import numpy as np
 
         n = max(2, min(int(n), 20_000))
-        scene = compiled(document.revision)
+        scene = document.scene()
         channel = channel_of(scene, object, track)
         if channel is None:
             return refuse(404, f"no track {object}.{track}")
@@ -244,27 +245,21 @@ def create_app(document: Document, token: str, host: str = "127.0.0.1", port: in
             out["handles"] = {"left": [lx.tolist(), ly.tolist()], "right": [rx.tolist(), ry.tolist()]}
         return out
 
+    frames: OrderedDict = OrderedDict()  # (revision, t, scale) -> PNG, the most recently used last
+
     @app.get("/api/frame")
     async def frame(t: float = 0.0, scale: float = 1.0):
         if not 0 < scale <= 4:
             return refuse(400, "scale is in (0, 4]")
-        png = await asyncio.to_thread(_frame_png, document.revision, round(float(t), 9), float(scale))
+        key = (document.revision, round(float(t), 9), float(scale))
+        png = frames.get(key)
+        if png is None:  # the scene of that revision, taken with it: an edit meanwhile cannot slip into its frame
+            png = frames[key] = await asyncio.to_thread(_frame_png, document.scene(), key[1], key[2])
+            if len(frames) > FRAMES_KEPT:
+                frames.popitem(last=False)
+        else:
+            frames.move_to_end(key)
         return Response(png, media_type="image/png", headers={"Cache-Control": "no-store"})
-
-    def compiled(revision: int):
-        return document.scene()
-
-    @lru_cache(maxsize=256)
-    def _frame_png(revision: int, t: float, scale: float) -> bytes:
-        import io
-
-        from PIL import Image
-
-        from ..render.raster import draw_frames
-
-        buf = io.BytesIO()  # the fastest PNG compression: the same pixels, ~5x quicker than the default
-        Image.fromarray(draw_frames(compiled(revision), [t], scale)[0]).save(buf, format="PNG", compress_level=1)
-        return buf.getvalue()
 
     @app.websocket("/api/ws")
     async def ws(socket: WebSocket):
@@ -287,6 +282,19 @@ def create_app(document: Document, token: str, host: str = "127.0.0.1", port: in
     app.state.document = document
     app.state.job = job
     return app
+
+
+def _frame_png(scene, t: float, scale: float) -> bytes:
+    """The frame of ``scene`` at ``t`` as PNG bytes, by the renderer of ``inbetweener render``."""
+    import io
+
+    from PIL import Image
+
+    from ..render.raster import draw_frames
+
+    buf = io.BytesIO()  # the fastest PNG compression: the same pixels, ~5x quicker than the default
+    Image.fromarray(draw_frames(scene, [t], scale)[0]).save(buf, format="PNG", compress_level=1)
+    return buf.getvalue()
 
 
 def _silent_progress(total: int):
