@@ -4,12 +4,12 @@
 // as one server drag (begin, updates, commit; Escape cancels).  Ctrl+C / Ctrl+V copy and paste keys at
 // the playhead keeping their spacing, Delete deletes them, I inserts a key on each of their tracks at the
 // playhead (on the curve); Ctrl+wheel zooms about the cursor, the wheel pans, Home frames all.  Key times come from the server's state; nothing is evaluated here.
-import {LEFT, RIGHT, timeAxis, typing} from "/static/timeaxis.js";
+import {LEFT, RIGHT, oncePerFrame, timeAxis, typing} from "/static/timeaxis.js";
 
 export function dopeSheet(canvas, studio) {
   const ctx = canvas.getContext("2d");
   const ROW = 22, TOP = 8;
-  let rows = [], selection = [], box = null, drag = null, clipboard = [], queued = false;
+  let rows = [], selection = [], box = null, drag = null, clipboard = [];
 
   const {x, time, at, page} = timeAxis(canvas, studio, LEFT, RIGHT);
   const same = (a, b) => a.object === b.object && a.track === b.track && a.index === b.index;
@@ -33,11 +33,7 @@ export function dopeSheet(canvas, studio) {
     return out;
   }
 
-  function draw() {  // at most once per animation frame, however many events asked for it
-    if (queued) return;
-    queued = true;
-    requestAnimationFrame(() => { queued = false; paint(); });
-  }
+  const draw = oncePerFrame(paint);
 
   function paint() {
     ctx.clearRect(0, 0, canvas.width, canvas.height);

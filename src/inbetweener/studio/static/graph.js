@@ -4,7 +4,7 @@
 // only draws them and sends operations.  Dragging a key moves it in time (snapped to frames unless Alt)
 // and value; dragging a handle sets it — an auto handle becomes aligned and a vector one free, as in
 // Blender; Shift drags finely (a tenth).  A whole drag is one server drag: one undo step, Escape cancels.
-import {LEFT, RIGHT, timeAxis} from "/static/timeaxis.js";
+import {LEFT, RIGHT, oncePerFrame, timeAxis} from "/static/timeaxis.js";
 
 const COLORS = ["#ff6b6b", "#6bd66b", "#6b9bff", "#e6d36b"];
 const TOP = 12, BOTTOM = 12, AUTO = ["auto", "auto-clamped"];
@@ -14,7 +14,7 @@ const columns = (rows) => rows.map((r) => (Array.isArray(r) ? r : [r]));  // n x
 export function graphEditor(canvas, studio) {
   const ctx = canvas.getContext("2d");
   const {x, time, at, page} = timeAxis(canvas, studio, LEFT, RIGHT);
-  let shown = [], curves = new Map(), range = {v0: 0, v1: 1}, drag = null, queued = false, seq = 0;
+  let shown = [], curves = new Map(), range = {v0: 0, v1: 1}, drag = null, seq = 0;
 
   const y = (v) => TOP + (1 - (v - range.v0) / (range.v1 - range.v0)) * (canvas.height - TOP - BOTTOM);
   const value = (py) => range.v0 + (1 - (py - TOP) / (canvas.height - TOP - BOTTOM)) * (range.v1 - range.v0);
@@ -47,11 +47,7 @@ export function graphEditor(canvas, studio) {
     range = {v0: lo - pad, v1: hi + pad};
   }
 
-  function draw() {
-    if (queued) return;
-    queued = true;
-    requestAnimationFrame(() => { queued = false; paint(); });
-  }
+  const draw = oncePerFrame(paint);
 
   // where a key or handle is drawn now: the server's position, or the drag's own while it waits for the server
   function keyPoint(c, i, comp) {

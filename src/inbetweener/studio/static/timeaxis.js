@@ -1,6 +1,7 @@
 // The time axis the dope sheet and the graph editor share: the studio's view (t0, t1) across a
 // canvas's width, the mouse in canvas pixels, and the wheel — Ctrl+wheel zooms keeping the time under
-// the cursor fixed, the wheel alone pans.
+// the cursor fixed, the wheel alone pans — and the little they both need besides: a draw coalesced to one
+// paint per animation frame, and whether a key press belongs to a text field.
 export const LEFT = 160, RIGHT = 12;  // margins: the names of rows (or the value axis), and a little room
 
 export function timeAxis(canvas, studio, left = LEFT, right = RIGHT) {
@@ -32,3 +33,13 @@ export function timeAxis(canvas, studio, left = LEFT, right = RIGHT) {
 // keys typed into a field belong to the field; elsewhere (a checkbox, a button, a canvas) they are shortcuts
 export const typing = (e) => e.target instanceof HTMLSelectElement || e.target instanceof HTMLTextAreaElement
   || (e.target instanceof HTMLInputElement && !["checkbox", "button", "range"].includes(e.target.type));
+
+// a canvas's draw(): paint at most once per animation frame, however many events ask for it
+export function oncePerFrame(paint) {
+  let queued = false;
+  return () => {
+    if (queued) return;
+    queued = true;
+    requestAnimationFrame(() => { queued = false; paint(); });
+  };
+}
