@@ -17,6 +17,7 @@ import time
 import zlib
 
 from .errors import InputError
+from .lru import LRU
 
 TOPIC = "inbetweener-progress"
 WAIT_FOR_WORKERS = 60.0  # seconds to wait for a first worker to join
@@ -213,7 +214,7 @@ def shipped(scene) -> tuple:
     return "document", zlib.compress(dumps(scene).encode()), str(Path(scene.base).resolve())
 
 
-_SCENES: dict = {}  # a worker's compiled scenes, by their shipped form's digest
+_SCENES = LRU(4)  # a worker's compiled scenes, by their shipped form's digest
 
 
 def _unship(payload):
@@ -221,17 +222,16 @@ def _unship(payload):
     import json
 
     key = hashlib.sha256(payload[1] + "".join(payload[2:]).encode()).hexdigest()
-    if key not in _SCENES:
+    scene = _SCENES.get(key)
+    if scene is None:
         if payload[0] == "pickle":
             scene = pickle.loads(zlib.decompress(payload[1]))
         else:
             from .scene import load_scene
 
             scene = load_scene(json.loads(zlib.decompress(payload[1])), base=payload[2])
-        while len(_SCENES) >= 4:
-            _SCENES.pop(next(iter(_SCENES)))
-        _SCENES[key] = scene
-    return _SCENES[key]
+        _SCENES.put(key, scene)
+    return scene
 
 
 def _chunk(payload, task):

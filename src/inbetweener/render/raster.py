@@ -11,7 +11,6 @@ among the top-level flat objects.  A group with opacity < 1 is composited as one
 
 from __future__ import annotations
 
-from collections import OrderedDict
 from functools import lru_cache
 from pathlib import Path
 
@@ -19,6 +18,7 @@ import numpy as np
 
 from ..color import is_gradient, parse_color
 from ..errors import InputError
+from ..lru import LRU
 from ..rotation.convert import to_matrix
 from ..curves.piecewise import power_to_bernstein
 from ..scene.compile import is_card
@@ -120,19 +120,16 @@ def _paint(value, opacity: float, shade: float = 1.0, **kw):
     return skia.Paint(Color4f=skia.Color4f(*_rgba(value, opacity, shade)), AntiAlias=True, **kw)
 
 
-_CACHE: OrderedDict = OrderedDict()  # (id(key object), extra) -> (key object, value), least recently used first
-_CACHE_SIZE = 512  # the key objects are kept alive (so an id is never reused while cached), so the cache is bounded
+# (id(key object), extra) -> (key object, value); the key objects are kept alive (so an id is never
+# reused while cached), so the cache is bounded
+_CACHE = LRU(512)
 
 
 def _cached(key_object, extra, make):
     key = (id(key_object), extra)
     hit = _CACHE.get(key)
     if hit is None or hit[0] is not key_object:
-        hit = _CACHE[key] = (key_object, make())
-        if len(_CACHE) > _CACHE_SIZE:
-            _CACHE.popitem(last=False)
-    else:
-        _CACHE.move_to_end(key)
+        hit = _CACHE.put(key, (key_object, make()))
     return hit[1]
 
 

@@ -10,8 +10,6 @@ not decode) is checked here, so that everything that can fail fails at load.
 
 from __future__ import annotations
 
-from collections import OrderedDict
-
 import math
 from dataclasses import dataclass, field
 from functools import cached_property
@@ -23,6 +21,7 @@ import numpy as np
 from .. import model as m
 from ..channels.segments import check_leaving
 from ..errors import InputError
+from ..lru import LRU
 
 
 MAX_FRAMES = 1_000_000  # frames of one render or bake (9 h at 30 fps)
@@ -122,8 +121,7 @@ def is_card(obj: SceneObject) -> bool:
     return len(obj.shape.position) == 3
 
 
-_TRACKS: OrderedDict = OrderedDict()  # compiled tracks by their document: see _reused_track
-_TRACKS_SIZE = 4096
+_TRACKS = LRU(4096)  # compiled tracks by their document: see _reused_track
 
 
 def _reused_track(spec, base: Path, color: bool):
@@ -136,13 +134,7 @@ def _reused_track(spec, base: Path, color: bool):
 
     key = (spec.model_dump_json(), str(base), color, registry.version())
     hit = _TRACKS.get(key)
-    if hit is None:
-        hit = _TRACKS[key] = build_track(spec, base, color=color)
-        if len(_TRACKS) > _TRACKS_SIZE:
-            _TRACKS.popitem(last=False)
-    else:
-        _TRACKS.move_to_end(key)
-    return hit
+    return hit if hit is not None else _TRACKS.put(key, build_track(spec, base, color=color))
 
 
 def _object(o: m.SceneObject, path: str, parent: str | None, base: Path, scene_duration: float,

@@ -15,13 +15,13 @@ from __future__ import annotations
 
 import asyncio
 import json
-from collections import OrderedDict
 from pathlib import Path
 from urllib.parse import unquote
 
 from fastapi import Request, WebSocket  # at the top: FastAPI reads the handlers' annotations from here
 
 from ..errors import InputError
+from ..lru import LRU
 from .document import Document, StaleRevision, channel_of
 
 STATIC = Path(__file__).parent / "static"
@@ -245,7 +245,7 @@ def create_app(document: Document, token: str, host: str = "127.0.0.1", port: in
             out["handles"] = {"left": [lx.tolist(), ly.tolist()], "right": [rx.tolist(), ry.tolist()]}
         return out
 
-    frames: OrderedDict = OrderedDict()  # (revision, t, scale) -> PNG, the most recently used last
+    frames = LRU(FRAMES_KEPT)  # (revision, t, scale) -> PNG
 
     @app.get("/api/frame")
     async def frame(t: float = 0.0, scale: float = 1.0):
@@ -254,11 +254,7 @@ def create_app(document: Document, token: str, host: str = "127.0.0.1", port: in
         key = (document.revision, round(float(t), 9), float(scale))
         png = frames.get(key)
         if png is None:  # the scene of that revision, taken with it: an edit meanwhile cannot slip into its frame
-            png = frames[key] = await asyncio.to_thread(_frame_png, document.scene(), key[1], key[2])
-            if len(frames) > FRAMES_KEPT:
-                frames.popitem(last=False)
-        else:
-            frames.move_to_end(key)
+            png = frames.put(key, await asyncio.to_thread(_frame_png, document.scene(), key[1], key[2]))
         return Response(png, media_type="image/png", headers={"Cache-Control": "no-store"})
 
     @app.websocket("/api/ws")
