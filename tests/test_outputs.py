@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import errno
 import os
+import pickle
 import signal
 import subprocess
 import sys
@@ -131,7 +132,7 @@ def test_a_workers_error_reaches_the_caller_and_a_dead_worker_is_reported_not_wa
     from inbetweener.scene import load_scene
 
     scene = load_scene(SHAPES)
-    with _Workers(2, (scene, 0.25, 1, False)) as pool:
+    with _Workers(2, pickle.dumps((scene, 0.25, 1, False))) as pool:
         w = pool.send(([0.0], "inbetweener-no-such-block"))
         with pytest.raises(FileNotFoundError):  # raised in the worker, raised again here
             pool.result(w)

@@ -127,6 +127,30 @@ def test_arc_length_properties(points, alpha):
     np.testing.assert_allclose(gaps, path.length / 199, atol=1e-8 * path.length)
 
 
+def test_tables_built_together_are_the_tables_built_alone():
+    """prepare_all joins the paths' segments into one quadrature: each path gets the table it builds
+    alone (the same nodes), to its own tolerance, 2-D and 3-D, arcs and lines, zero-length pieces."""
+    from inbetweener.path.arclength import prepare_all
+
+    tols = [1e-9, 1e-11, 1e-7]
+    walks = [np.cumsum(np.random.default_rng(n).normal(size=(n, 3)) * 50, axis=0) for n in (2, 5, 30)]
+    fresh = lambda: [Path.from_svg(d).with_tolerance(tols[i % 3]) for i, d in enumerate(SVG_SAMPLES)] + [  # noqa: E731
+        Path.catmull_rom(w, 0.5).with_tolerance(tols[len(w) % 3]) for w in walks]
+    alone, together = fresh(), fresh()
+    together[1].arclength  # one already has its quadrature: its table is built from it
+    prepare_all(together)
+    for a, b in zip(alone, together):
+        assert b._arclength._table is not None
+        a.arclength.prepare()
+        assert b.length == pytest.approx(a.length, rel=1e-13)
+        np.testing.assert_array_equal(b.arclength.s0.shape, a.arclength.s0.shape)
+        s = np.linspace(0, a.length, 2001)
+        np.testing.assert_allclose(b.parameter_at(s), a.parameter_at(s), rtol=0, atol=1e-12 * a.n_segments)
+        np.testing.assert_allclose(b.arc_length(b.parameter_at(s)), s, rtol=0, atol=b.arclength_tol * b.length)
+    with pytest.raises(InputError, match=r"^objects\[1\]\.path: the path has zero length"):
+        prepare_all([Path.polyline([[0, 0], [1, 1]]), Path.polyline([[1, 1], [1, 1]])], ["objects[0].path", "objects[1].path"])
+
+
 def test_forward_difference_table_is_close_but_not_exact():
     path = Path.from_svg("M 0 0 Q 1 2 2 0")
     table = ArcLengthTable(path, samples_per_segment=200)

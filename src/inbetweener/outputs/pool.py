@@ -31,7 +31,7 @@ def _render(times):
 _BATCH = 6  # frames per task: the tracks are evaluated once per batch, as arrays
 
 
-_PRELOAD = ["inbetweener.render.raster", "inbetweener.outputs.pool", "inbetweener.scene", "av"]
+_PRELOAD = ["inbetweener.render.raster", "inbetweener.outputs.pool", "inbetweener.scene", "av", "skia"]
 
 
 def _context():
@@ -78,17 +78,68 @@ def _frames(scene, times, workers: int, scale: float, motion_blur: int = 1, yuv:
     ``times[0]``; batches end at the same frames as a render of the whole film's."""
     cuts = [0] + list(range(-first % _BATCH or _BATCH, len(times), _BATCH)) + [len(times)]
     batches = [times[a:b] for a, b in zip(cuts, cuts[1:]) if b > a]
+    initargs = (scene, scale, motion_blur, yuv)
     if workers <= 1:
-        _init(scene, scale, motion_blur, yuv)
+        _init(*initargs)
         for batch in batches:
             yield from _render(batch)
         return
-    with _Workers(workers, (scene, scale, motion_blur, yuv)) as pool:
-        from ..render.raster import frame_size
+    # the workers take ~0.2 s to start (the scene unpickled, the drawing warmed up): this process
+    # draws the first batches meanwhile, so that the consumer (an encoder) never waits for them
+    starting = _Starting(workers, initargs)
+    try:
+        _init(*initargs)
+        k = 0
+        while k < len(batches) and not starting.ready():
+            yield from _render(batches[k])
+            k += 1
+        pool = starting.pool()
+    except BaseException:
+        starting.discard()
+        raise
+    with pool:
+        if k < len(batches):
+            from ..render.raster import frame_size
 
-        w, h = frame_size(scene, scale)
-        frame_bytes = (w // 2 * 2) * (h // 2 * 2) * 3 // 2 if yuv else w * h * 4  # to_yuv420p crops to even sizes
-        yield from _through_shared_memory(pool, batches, 2 * workers, frame_bytes)
+            w, h = frame_size(scene, scale)
+            frame_bytes = (w // 2 * 2) * (h // 2 * 2) * 3 // 2 if yuv else w * h * 4  # to_yuv420p crops to even sizes
+            yield from _through_shared_memory(pool, batches[k:], 2 * workers, frame_bytes)
+
+
+class _Starting:
+    """Worker processes being started by a background thread."""
+
+    def __init__(self, count: int, initargs: tuple):
+        import pickle
+        import threading
+
+        self._pool = self._error = None
+        # pickled here, before this process draws: drawing fills caches inside the scene
+        setup = pickle.dumps(initargs, pickle.HIGHEST_PROTOCOL)
+        self._thread = threading.Thread(target=self._start, args=(count, setup), daemon=True)
+        self._thread.start()
+
+    def _start(self, count, setup) -> None:
+        try:
+            self._pool = _Workers(count, setup)
+        except BaseException as e:  # noqa: BLE001 - raised again by pool()
+            self._error = e
+
+    def ready(self) -> bool:
+        return not self._thread.is_alive()
+
+    def pool(self) -> "_Workers":
+        """The started workers (waiting for them), or the error that stopped their start."""
+        self._thread.join()
+        if self._error is not None:
+            raise self._error
+        return self._pool
+
+    def discard(self) -> None:
+        """The frames are no longer wanted: stop the workers once they are up."""
+        self._thread.join()
+        if self._pool is not None:
+            self._pool.stop(now=True)
 
 
 class _Workers:
@@ -98,18 +149,26 @@ class _Workers:
     leaves in /dev/shm for good (random names, nothing to reclaim them by).  Pipes leave nothing;
     a worker that dies is reported, where a Pool would wait for it forever."""
 
-    def __init__(self, count: int, initargs: tuple):
+    def __init__(self, count: int, setup: bytes):
+        """``setup``: the pickled arguments of :func:`_init`, sent to each worker once all have started
+        (not as their arguments: a start waits while the new process reads them), so that they
+        unpickle the scene side by side."""
         ctx = _context()
         self.procs, self.conns, self.load = [], [], []
         try:
             for _ in range(count):
                 mine, theirs = ctx.Pipe()
-                proc = ctx.Process(target=_serve, args=(theirs, initargs), daemon=True)
+                proc = ctx.Process(target=_serve, args=(theirs,), daemon=True)
                 proc.start()
                 theirs.close()
                 self.procs.append(proc)
                 self.conns.append(mine)
                 self.load.append(0)
+            for w in range(count):
+                try:
+                    self.conns[w].send_bytes(setup)
+                except OSError:
+                    self._lost(w)
         except BaseException:
             self.stop(now=True)
             raise
@@ -165,9 +224,13 @@ class _Workers:
         self.stop(now=kind is not None)  # an error, or the frames no longer wanted: no waiting for the rest
 
 
-def _serve(conn, initargs) -> None:
-    """A worker's life: set up once, then draw each batch it is sent until told to stop (None)."""
-    _init(*initargs)
+def _serve(conn) -> None:
+    """A worker's life: set up once (the first message), then draw each batch it is sent until told
+    to stop (None)."""
+    try:
+        _init(*conn.recv())
+    except EOFError:  # the parent is gone
+        return
     while True:
         try:
             task = conn.recv()

@@ -24,49 +24,27 @@ class ArcLength:
     """Exact arc-length parameterization of a :class:`~inbetweener.path.Path`."""
 
     def __init__(self, path, tol: float = 1e-11, max_rounds: int = 40):
-        self.path = path
-        n = path.n_segments
-        # intervals as (segment, v0, v1)
-        seg = np.arange(n)
-        v0 = np.zeros(n)
-        v1 = np.ones(n)
-        done_seg, done_v0, done_v1, done_len = [], [], [], []
-        scale = None
-        for rnd in range(max_rounds):
-            whole = self._gl(seg, v0, v1)
-            mid = (v0 + v1) / 2
-            halves = self._gl(seg, v0, mid) + self._gl(seg, mid, v1)
-            if scale is None:  # the whole path's length sets the tolerance, once
-                scale = max(float(np.sum(halves)), 1e-300)
-            # the error budget is shared by parameter width; rounding (~1e-15 of a piece) always passes
-            ok = np.abs(whole - halves) <= np.maximum(1e-3 * tol * scale * (v1 - v0), 1e-14 * np.abs(halves))
-            if rnd == max_rounds - 1:
-                ok[:] = True
-            for lst, val in ((done_seg, seg[ok]), (done_v0, v0[ok]), (done_v1, v1[ok]), (done_len, halves[ok])):
-                lst.append(val)
-            if ok.all():
-                break
-            seg, v0, v1 = (np.concatenate([a[~ok], a[~ok]]) for a in (seg, v0, v1))
-            m = len(seg) // 2
-            mids = (v0 + v1) / 2
-            v1[:m] = mids[:m]
-            v0[m:] = mids[m:]
-        seg, v0, v1, lengths = (np.concatenate(x) for x in (done_seg, done_v0, done_v1, done_len))
-        order = np.lexsort((v0, seg))
-        seg, v0, v1, lengths = seg[order], v0[order], v1[order], lengths[order]
+        self.path, self._tol = path, tol
+        self._finish(*_quadrature(path, np.zeros(path.n_segments, np.intp), np.array([tol]), max_rounds))
+
+    def _finish(self, seg, v0, v1, lengths) -> None:
         self.length = float(lengths.sum())
         if self.length <= 0:
             raise InputError("the path has zero length")
         # distances along the quadrature intervals answer s(u) now; the inverse table u(s), which
         # costs most, is built when a distance is first turned into a parameter
         self._set_intervals(seg, v0, v1, lengths)
-        self._pending = (tol,)
         self._table = None
 
     def _set_intervals(self, seg, v0, v1, lengths) -> None:
         self.seg, self.v0, self.v1, self.lengths = seg, v0, v1, lengths
         self.s0 = np.concatenate([[0.0], np.cumsum(lengths)[:-1]])
         self.u0 = seg + v0
+
+    def _set_table(self, seg, v0, v1, lengths, c) -> None:
+        self._set_intervals(seg, v0, v1, lengths)
+        c[-1] = seg + v0  # the global parameter u = segment + v
+        self._table = Piecewise(c, np.concatenate([self.s0, [self.length]]))
 
     def prepare(self) -> "ArcLength":
         """Build the inverse table now (before the path is handed to render workers by pickle)."""
@@ -76,84 +54,16 @@ class ArcLength:
     @property
     def _inverse(self):
         if self._table is None:
-            self._refine_inverse(self.seg, self.v0, self.v1, self.lengths, *self._pending)
+            n = self.path.n_segments
+            self._set_table(*_inverse_pieces(self.path, self.seg, self.v0, self.v1, self.lengths,
+                                             np.full(n, self._tol * self.length)))
         return self._table
 
-    # ------------------------------------------------------------------ quadrature
     def _gl(self, seg, a, b) -> np.ndarray:
-        """Σ_j w_j |p'(v_j)| (b - a)/2 over 10 Gauss–Legendre nodes, for many intervals at once."""
-        if len(seg) == 0:
-            return np.zeros(0)
-        nodes = np.repeat(seg, ORDER)
-        return gauss_legendre(lambda v: self._speed(nodes, v.ravel()).reshape(v.shape), a, b)
+        return _gl(self.path, seg, a, b)
 
     def _speed(self, seg, v) -> np.ndarray:
-        return np.linalg.norm(self.path.evaluate_segment(seg, v, 1), axis=-1)
-
-    # ------------------------------------------------------------------ the inverse table
-    def _refine_inverse(self, seg, v0, v1, lengths, tol):
-        """The inverse table: pieces checked where they are new only (a piece's check is its own), the
-        bad ones split at their parameter midpoint with exact lengths for both halves."""
-        length = self.length
-        done = []
-        for rnd in range(60):
-            keep = lengths > 0  # zero-length pieces carry no distance: skipped, never divided by
-            seg, v0, v1, lengths = seg[keep], v0[keep], v1[keep], lengths[keep]
-            c = self._pieces(seg, v0, v1, lengths)
-            # check each piece at a quarter, half and three quarters of its s-range (near a
-            # point of zero speed the inverse is sqrt-like, and the middle alone can pass)
-            bad = np.zeros(len(lengths), bool)
-            for frac in (0.25, 0.5, 0.75):
-                sm = frac * lengths
-                v_at = c[0]
-                for row in c[1:]:  # Horner, highest power first
-                    v_at = v_at * sm + row
-                exact = self._gl(seg, v0, np.clip(v_at, v0, v1))
-                # checked to 0.7 of the tolerance: between the checked points the error may be a little larger
-                bad |= np.abs(exact - sm) > np.maximum(0.7 * tol * length, 1e-14 * lengths)
-            if rnd == 59:
-                bad[:] = False
-            done.append((seg[~bad], v0[~bad], v1[~bad], lengths[~bad], c[:, ~bad]))
-            if not bad.any():
-                break
-            mid = (v0[bad] + v1[bad]) / 2
-            left, right = self._gl(seg[bad], v0[bad], mid), self._gl(seg[bad], mid, v1[bad])
-            seg, v0, v1 = np.tile(seg[bad], 2), np.concatenate([v0[bad], mid]), np.concatenate([mid, v1[bad]])
-            lengths = np.concatenate([left, right])
-        seg, v0, v1, lengths = (np.concatenate([d[j] for d in done]) for j in range(4))
-        c = np.concatenate([d[4] for d in done], axis=1)
-        order = np.lexsort((v0, seg))
-        seg, v0, v1, lengths, c = seg[order], v0[order], v1[order], lengths[order], c[:, order]
-        self._set_intervals(seg, v0, v1, lengths)
-        c[-1] = seg + v0  # the global parameter u = segment + v
-        self._table = Piecewise(c, np.concatenate([self.s0, [length]]))
-
-    def _pieces(self, seg, v0, v1, h) -> np.ndarray:
-        """Power coefficients (6, n), highest first, of v(s) on each piece, s from the piece's start:
-        quintic Hermite with v, dv/ds = 1/|p'| and d²v/ds² = -(p'·p'')/|p'|⁴ at both ends (Hermite
-        interpolation of the inverse function, exact to fifth order); where the speed vanishes at an
-        end, a cubic with slopes limited to three secants, as Fritsch and Carlson keep it monotone."""
-        d1a, d1b = self.path.evaluate_segment(seg, v0, 1), self.path.evaluate_segment(seg, v1, 1)
-        d2a, d2b = self.path.evaluate_segment(seg, v0, 2), self.path.evaluate_segment(seg, v1, 2)
-        sp0, sp1 = np.linalg.norm(d1a, axis=-1), np.linalg.norm(d1b, axis=-1)
-        du = v1 - v0
-        secant = du / h
-        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-            m0, m1 = 1 / sp0, 1 / sp1
-            a0 = -np.einsum("ij,ij->i", d1a, d2a) / sp0**4
-            a1 = -np.einsum("ij,ij->i", d1b, d2b) / sp1**4
-            d0 = du - m0 * h - a0 * h * h / 2
-            dd1 = m1 - m0 - a0 * h
-            dd2 = a1 - a0
-            quintic = np.stack([(12 * d0 - 6 * dd1 * h + dd2 * h * h) / (2 * h**5),
-                                (-30 * d0 + 14 * dd1 * h - 2 * dd2 * h * h) / (2 * h**4),
-                                (20 * d0 - 8 * dd1 * h + dd2 * h * h) / (2 * h**3), a0 / 2, m0, v0])
-            lm0 = np.minimum(np.where(sp0 > 0, m0, np.inf), 3 * secant)
-            lm1 = np.minimum(np.where(sp1 > 0, m1, np.inf), 3 * secant)
-            cubic = np.stack([np.zeros_like(h), np.zeros_like(h), (lm0 + lm1 - 2 * secant) / h**2,
-                              (3 * secant - 2 * lm0 - lm1) / h, lm0, v0])
-        smooth = np.isfinite(quintic).all(axis=0) & (sp0 * secant > 1e-9) & (sp1 * secant > 1e-9)
-        return np.where(smooth[None], quintic, cubic)
+        return _speed(self.path, seg, v)
 
     # ------------------------------------------------------------------ queries
     def u_of_s(self, s, exact: bool = False) -> np.ndarray:
@@ -194,6 +104,150 @@ class ArcLength:
     def du_ds(self, s) -> np.ndarray:
         """du/ds of the tabulated inverse (what ``u_of_s`` follows); exactly 1/|p'(u)| at the nodes."""
         return self._inverse(np.clip(np.asarray(s, dtype=float), 0.0, self.length), 1)
+
+
+def prepare_all(paths, where: list[str] | None = None) -> None:
+    """Build the arc-length tables of many paths in one pass over all their segments, each to its own
+    tolerance: the tables they would build one by one, without numpy's per-call cost once per path
+    (a scene's 60 short paths build ~15x faster).  ``where``: each path's place, for errors."""
+    from .curve import Path
+
+    todo = [k for k, p in enumerate(paths) if p._arclength is None]
+    for k in range(len(paths)):
+        if paths[k]._arclength is not None:
+            paths[k]._arclength.prepare()
+    for dim in {paths[k].dim for k in todo}:
+        places = [k for k in todo if paths[k].dim == dim]
+        group = [paths[k] for k in places]
+        joined = Path.joined(group)
+        counts = [p.n_segments for p in group]
+        owner = np.repeat(np.arange(len(group)), counts)
+        tol = np.array([p.arclength_tol for p in group])
+        seg, v0, v1, lengths = _quadrature(joined, owner, tol)
+        length = np.bincount(owner[seg], lengths, minlength=len(group))
+        pieces = _inverse_pieces(joined, seg, v0, v1, lengths, (tol * length)[owner])
+        first = np.concatenate([[0], np.cumsum(counts)])
+        cuts = [np.searchsorted(a[0], first) for a in ((seg,), pieces)]
+        for k, path in enumerate(group):
+            a, b = cuts[0][k], cuts[0][k + 1]
+            table = ArcLength.__new__(ArcLength)
+            table.path, table._tol = path, path.arclength_tol
+            try:
+                table._finish(seg[a:b] - first[k], v0[a:b], v1[a:b], lengths[a:b])
+            except InputError as e:
+                raise e if where is None else e.at(where[places[k]]) from None
+            a, b = cuts[1][k], cuts[1][k + 1]
+            table._set_table(pieces[0][a:b] - first[k], *(x[..., a:b] for x in pieces[1:]))
+            path._arclength = table
+
+
+# ---------------------------------------------------------------------- kernels over many intervals
+# ``owner[i]`` is the path that segment i belongs to: the same kernels build one path's table, or the
+# tables of many paths joined into one (see :func:`prepare_all`), each to its own tolerance.
+
+def _gl(path, seg, a, b) -> np.ndarray:
+    """Σ_j w_j |p'(v_j)| (b - a)/2 over 10 Gauss–Legendre nodes, for many intervals at once."""
+    if len(seg) == 0:
+        return np.zeros(0)
+    nodes = np.repeat(seg, ORDER)
+    return gauss_legendre(lambda v: _speed(path, nodes, v.ravel()).reshape(v.shape), a, b)
+
+
+def _speed(path, seg, v) -> np.ndarray:
+    return np.linalg.norm(path.evaluate_segment(seg, v, 1), axis=-1)
+
+
+def _by_segment(arrays):
+    """The intervals (seg, v0, v1, ...) ordered along the path."""
+    order = np.lexsort((arrays[1], arrays[0]))
+    return [a[..., order] for a in arrays]
+
+
+def _quadrature(path, owner, tol, max_rounds: int = 40):
+    """Adaptive Gauss–Legendre quadrature of the speed: intervals halved until the whole and its
+    halves agree to ``tol[owner]`` of their path's length (shared by parameter width); returns
+    (seg, v0, v1, lengths)."""
+    seg = np.arange(path.n_segments)
+    v0, v1 = np.zeros(len(seg)), np.ones(len(seg))
+    done = []
+    budget = None
+    for rnd in range(max_rounds):
+        whole = _gl(path, seg, v0, v1)
+        mid = (v0 + v1) / 2
+        halves = _gl(path, seg, v0, mid) + _gl(path, seg, mid, v1)
+        if budget is None:  # each path's whole length sets its tolerance, once
+            budget = (tol * np.maximum(np.bincount(owner, halves), 1e-300))[owner]
+        # rounding (~1e-15 of a piece) always passes
+        ok = np.abs(whole - halves) <= np.maximum(1e-3 * budget[seg] * (v1 - v0), 1e-14 * np.abs(halves))
+        if rnd == max_rounds - 1:
+            ok[:] = True
+        done.append((seg[ok], v0[ok], v1[ok], halves[ok]))
+        if ok.all():
+            break
+        seg, v0, v1 = (np.concatenate([a[~ok], a[~ok]]) for a in (seg, v0, v1))
+        m = len(seg) // 2
+        mids = (v0 + v1) / 2
+        v1[:m] = mids[:m]
+        v0[m:] = mids[m:]
+    return _by_segment([np.concatenate([d[j] for d in done]) for j in range(4)])
+
+
+def _inverse_pieces(path, seg, v0, v1, lengths, tol_of_segment):
+    """The inverse table's pieces (seg, v0, v1, lengths, coefficients), ordered along the path: each
+    piece checked where it is new only, the bad ones split at their parameter midpoint with exact
+    lengths for both halves, until v(s) is within ``tol_of_segment`` (a distance) everywhere checked."""
+    done = []
+    for rnd in range(60):
+        keep = lengths > 0  # zero-length pieces carry no distance: skipped, never divided by
+        seg, v0, v1, lengths = seg[keep], v0[keep], v1[keep], lengths[keep]
+        c = _pieces(path, seg, v0, v1, lengths)
+        # check each piece at a quarter, half and three quarters of its s-range (near a point of
+        # zero speed the inverse is sqrt-like, and the middle alone can pass), the three at once
+        sm = np.array([[0.25], [0.5], [0.75]]) * lengths
+        v_at = c[0]
+        for row in c[1:]:  # Horner, highest power first
+            v_at = v_at * sm + row
+        exact = _gl(path, np.tile(seg, 3), np.tile(v0, 3), np.clip(v_at, v0, v1).ravel()).reshape(3, -1)
+        # checked to 0.7 of the tolerance: between the checked points the error may be a little larger
+        bad = (np.abs(exact - sm) > np.maximum(0.7 * tol_of_segment[seg], 1e-14 * lengths)).any(axis=0)
+        if rnd == 59:
+            bad[:] = False
+        done.append((seg[~bad], v0[~bad], v1[~bad], lengths[~bad], c[:, ~bad]))
+        if not bad.any():
+            break
+        mid = (v0[bad] + v1[bad]) / 2
+        halves = _gl(path, np.tile(seg[bad], 2), np.concatenate([v0[bad], mid]), np.concatenate([mid, v1[bad]]))
+        seg, v0, v1 = np.tile(seg[bad], 2), np.concatenate([v0[bad], mid]), np.concatenate([mid, v1[bad]])
+        lengths = halves
+    return _by_segment([np.concatenate([d[j] for d in done], axis=-1) for j in range(5)])
+
+
+def _pieces(path, seg, v0, v1, h) -> np.ndarray:
+    """Power coefficients (6, n), highest first, of v(s) on each piece, s from the piece's start:
+    quintic Hermite with v, dv/ds = 1/|p'| and d²v/ds² = -(p'·p'')/|p'|⁴ at both ends (Hermite
+    interpolation of the inverse function, exact to fifth order); where the speed vanishes at an
+    end, a cubic with slopes limited to three secants, as Fritsch and Carlson keep it monotone."""
+    d1a, d1b = path.evaluate_segment(seg, v0, 1), path.evaluate_segment(seg, v1, 1)
+    d2a, d2b = path.evaluate_segment(seg, v0, 2), path.evaluate_segment(seg, v1, 2)
+    sp0, sp1 = np.linalg.norm(d1a, axis=-1), np.linalg.norm(d1b, axis=-1)
+    du = v1 - v0
+    secant = du / h
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        m0, m1 = 1 / sp0, 1 / sp1
+        a0 = -np.einsum("ij,ij->i", d1a, d2a) / sp0**4
+        a1 = -np.einsum("ij,ij->i", d1b, d2b) / sp1**4
+        d0 = du - m0 * h - a0 * h * h / 2
+        dd1 = m1 - m0 - a0 * h
+        dd2 = a1 - a0
+        quintic = np.stack([(12 * d0 - 6 * dd1 * h + dd2 * h * h) / (2 * h**5),
+                            (-30 * d0 + 14 * dd1 * h - 2 * dd2 * h * h) / (2 * h**4),
+                            (20 * d0 - 8 * dd1 * h + dd2 * h * h) / (2 * h**3), a0 / 2, m0, v0])
+        lm0 = np.minimum(np.where(sp0 > 0, m0, np.inf), 3 * secant)
+        lm1 = np.minimum(np.where(sp1 > 0, m1, np.inf), 3 * secant)
+        cubic = np.stack([np.zeros_like(h), np.zeros_like(h), (lm0 + lm1 - 2 * secant) / h**2,
+                          (3 * secant - 2 * lm0 - lm1) / h, lm0, v0])
+    smooth = np.isfinite(quintic).all(axis=0) & (sp0 * secant > 1e-9) & (sp1 * secant > 1e-9)
+    return np.where(smooth[None], quintic, cubic)
 
 
 class ArcLengthTable:

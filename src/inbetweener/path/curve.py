@@ -205,6 +205,15 @@ class Path:
         return p
 
     @classmethod
+    def joined(cls, paths: list["Path"]) -> "Path":
+        """One path of the segments of ``paths`` (of one dimension) in turn, each a subpath."""
+        segments, breaks = [], []
+        for p in paths:
+            breaks.append(len(segments))
+            segments += [p._arcs[i] if p._is_arc[i] else p._poly[:, i] for i in range(p.n_segments)]
+        return cls(segments, paths[0].dim, breaks)
+
+    @classmethod
     def polyline(cls, points) -> "Path":
         p = cls._points(points)
         return cls([bernstein_to_power(p[i : i + 2]) for i in range(len(p) - 1)], p.shape[1])

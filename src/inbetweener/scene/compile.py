@@ -87,13 +87,18 @@ def _at(e: InputError, path: str) -> InputError:
 
 def compile_scene(model: m.Scene, base: str | Path = ".", source: str | None = None) -> Scene:
     """The channels of every object of ``model`` (asset paths relative to ``base``)."""
+    from ..path.arclength import prepare_all
+
     base = Path(base)
     fps = model.frame_rate
     duration = model.duration or (model.canvas.duration if model.canvas else None)
     objects: list[SceneObject] = []
     last_key = [0.0]
+    curves: dict[str, object] = {}  # the paths objects move along, by their place in the document
     for i, o in enumerate(model.objects):
-        _object(o, f"objects[{i}]", None, base, float(duration or 1.0), objects, last_key)
+        _object(o, f"objects[{i}]", None, base, float(duration or 1.0), objects, last_key, curves)
+    # their arc-length tables, all at once: render workers receive them by pickle
+    prepare_all(list(curves.values()), list(curves))
     if duration is None:
         duration = max(last_key[0], 1.0 / fps)
     canvas = model.canvas or m.Canvas()
@@ -138,7 +143,7 @@ def _reused_track(spec, base: Path, color: bool):
 
 
 def _object(o: m.SceneObject, path: str, parent: str | None, base: Path, scene_duration: float,
-            objects: list, last_key: list) -> None:
+            objects: list, last_key: list, curves: dict) -> None:
     """Compile one object (and, depth first, its children) and append it to ``objects``."""
     tracks = {}
     for tname, spec in o.tracks.items():
@@ -158,6 +163,7 @@ def _object(o: m.SceneObject, path: str, parent: str | None, base: Path, scene_d
             if cname in tracks:
                 raise InputError(f"the path makes '{cname}'; the object also has a '{cname}' track", f"{path}.tracks.{cname}")
         tracks.update(channels)
+        curves[ppath] = channels["position"].path
     shape = o.shape
     if shape is None and o.draws():  # a data object (nothing below it draws) stays shapeless
         shape = m.shapes.Group(kind="group")
@@ -165,7 +171,7 @@ def _object(o: m.SceneObject, path: str, parent: str | None, base: Path, scene_d
         shape = _shape(shape, f"{path}.shape", tracks, base)
     objects.append(SceneObject(o.id, tracks, shape, parent))
     for j, child in enumerate(o.children):
-        _object(child, f"{path}.children[{j}]", o.id, base, scene_duration, objects, last_key)
+        _object(child, f"{path}.children[{j}]", o.id, base, scene_duration, objects, last_key, curves)
 
 
 def _asset(name: str, where: str, base: Path) -> str:
@@ -362,8 +368,7 @@ def build_path(spec: m.PathSpec, duration: float = 1.0) -> dict:
             curve = Curve.bezier(spec.points, 3 if spec.curve == "bezier" else 2)
     except InputError as e:
         raise e.at("svg" if spec.svg is not None else "points") from None
-    curve = curve.with_tolerance(1e-9)  # far below a pixel
-    curve.arclength.prepare()  # once, here: render workers receive the table by pickle
+    curve = curve.with_tolerance(1e-9)  # far below a pixel; the table is built by compile_scene, with the others
     if spec.velocity is not None:
         try:
             vtrack = build_value_track(spec.velocity)
