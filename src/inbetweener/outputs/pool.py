@@ -21,11 +21,11 @@ def _init(scene, scale, motion_blur=1, yuv=False):
 
 
 def _render(times):
-    from ..render.raster import draw_frames
+    from ..render.raster import iter_frames
 
     scene, scale, motion_blur, yuv = _SCENE
-    frames = draw_frames(scene, times, scale, motion_blur)
-    return [to_yuv420p(f) for f in frames] if yuv else frames
+    frames = iter_frames(scene, times, scale, motion_blur)
+    return [to_yuv420p(f) for f in frames] if yuv else list(frames)
 
 
 _BATCH = 6  # frames per task: the tracks are evaluated once per batch, as arrays

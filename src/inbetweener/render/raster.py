@@ -384,14 +384,19 @@ def draw_frame(scene, t: float, scale: float = 1.0, motion_blur: int = 1, shutte
 
 def draw_frames(scene, times, scale: float = 1.0, motion_blur: int = 1, shutter: float = 0.5) -> list[np.ndarray]:
     """draw_frame at each of ``times``; the tracks are evaluated once for all of them."""
+    return list(iter_frames(scene, times, scale, motion_blur, shutter))
+
+
+def iter_frames(scene, times, scale: float = 1.0, motion_blur: int = 1, shutter: float = 0.5):
+    """draw_frames one frame at a time: a caller that converts each frame (to yuv420p) and lets it go
+    draws the next one into the same memory, not into fresh pages."""
     n = max(1, int(motion_blur))
     offsets = ((np.arange(n) + 0.5) / n - 0.5) * shutter / scene.fps if n > 1 else np.zeros(1)
     sub = (np.asarray(times, dtype=float)[:, None] + offsets).ravel()
     frames = _Frame.at(scene, sub)
-    out = []
     for k in range(len(times)):
         if n == 1:
-            out.append(_draw(scene, frames[k], scale))
+            yield _draw(scene, frames[k], scale)
             continue
         acc = None
         for frame in frames[k * n:(k + 1) * n]:
@@ -401,8 +406,7 @@ def draw_frames(scene, times, scale: float = 1.0, motion_blur: int = 1, shutter:
         acc /= n
         alpha = acc[..., 3:]
         acc[..., :3] = np.where(alpha > 0, acc[..., :3] * 255.0 / np.maximum(alpha, 1e-9), 0)
-        out.append(np.clip(np.round(acc), 0, 255).astype(np.uint8))
-    return out
+        yield np.clip(np.round(acc), 0, 255).astype(np.uint8)
 
 
 def _split_cards(scene) -> tuple[list, list]:
@@ -434,6 +438,8 @@ def _draw(scene, frame: _Frame, scale: float) -> np.ndarray:
             canvas.restore()
     surface.flushAndSubmit()
     del canvas, surface
+    if not _cached(scene.canvas.background, "transparent", lambda: transparent(scene)):
+        return pixels  # drawn over an opaque background (source-over only), every pixel stays opaque
     alpha = pixels[..., 3]
     if (alpha < 255).any():  # a background that is not opaque: back to straight alpha where it shows
         seen = (alpha > 0) & (alpha < 255)
