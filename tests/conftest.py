@@ -12,6 +12,23 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 
+# Render workers start only when the drawing is what the output waits for (outputs.pool._Balance);
+# tests of the workers themselves have them start after the first batch and take over at once.
+WORKERS_AT_ONCE = ("import inbetweener.outputs.pool as p; p._Balance.drawing_is_slower = lambda self, d, w: True; "
+                   "p._Starting.ready = lambda self: (self._thread.join(), True)[1]; ")
+
+
+@pytest.fixture
+def workers_at_once():
+    """Render workers that draw every batch after the first (see WORKERS_AT_ONCE)."""
+    from inbetweener.outputs import pool
+
+    mp = pytest.MonkeyPatch()
+    mp.setattr(pool._Balance, "drawing_is_slower", lambda self, drawing, waiting: True)
+    mp.setattr(pool._Starting, "ready", lambda self: (self._thread.join(), True)[1])
+    yield
+    mp.undo()
+
 
 def _blender_python() -> Path:
     return Path(os.environ.get("INBETWEENER_BLENDER_PYTHON", ROOT / ".venv-blender" / "bin" / "python"))

@@ -11,6 +11,8 @@ import sys
 import time
 from pathlib import Path
 
+from conftest import WORKERS_AT_ONCE
+import numpy as np
 from PIL import Image
 
 from inbetweener.cli import main
@@ -75,8 +77,8 @@ def test_a_killed_render_leaves_nothing_the_next_run_keeps(tmp_path):
     semaphores = lambda: {p.name for p in Path("/dev/shm").glob("sem.*")}  # noqa: E731
     before = semaphores()
     out = tmp_path / "film.mp4"
-    cmd = [sys.executable, "-m", "inbetweener.cli", "demo", "leaves", "-o", str(out), "--count", "30", "--workers", "2",
-           "--duration", "20", "--scale", "0.5"]
+    cmd = [sys.executable, "-c", WORKERS_AT_ONCE + "import sys; from inbetweener.cli import main; sys.exit(main())", "demo", "leaves", "-o", str(out),
+           "--count", "30", "--workers", "2", "--duration", "20", "--scale", "0.5"]
     for sig in (signal.SIGTERM, signal.SIGKILL):
         p = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
         deadline = time.time() + 60
@@ -157,8 +159,9 @@ def test_a_render_whose_worker_is_killed_stops_with_one_line_and_no_file(tmp_pat
         return out
 
     out = tmp_path / "film.mp4"
-    p = subprocess.Popen([sys.executable, "-m", "inbetweener.cli", "demo", "leaves", "-o", str(out), "--workers", "2",
-                          "--duration", "30", "--scale", "0.5"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    p = subprocess.Popen([sys.executable, "-c", WORKERS_AT_ONCE + "import sys; from inbetweener.cli import main; sys.exit(main())", "demo", "leaves",
+                          "-o", str(out), "--workers", "2", "--duration", "30", "--scale", "0.5"],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     workers, deadline = [], time.time() + 60
     while len(workers) < 2 and time.time() < deadline:  # the fork server's children, once both are drawing
         workers = [w for server in children(p.pid) for w in children(server)]
@@ -169,3 +172,43 @@ def test_a_render_whose_worker_is_killed_stops_with_one_line_and_no_file(tmp_pat
     lines = [line for line in err.replace("\r", "\n").splitlines() if line.strip() and not line.startswith("[")]
     assert p.returncode == 2 and lines == [lines[0]] and "a render worker stopped (exit code -9)" in lines[0], err
     assert not out.exists() and not list(tmp_path.glob(".film.mp4.*"))
+
+
+def test_workers_start_only_when_the_drawing_is_what_the_output_waits_for(monkeypatch):
+    """An output slower than one drawing thread (an encoder, here a sleep) gets its frames from this
+    process alone; a fast one gets worker processes, and the same frames."""
+    from inbetweener.outputs import pool
+    from inbetweener.scene import load_scene
+
+    scene = load_scene(SHAPES)
+    times = [i / scene.fps for i in range(60)]
+    started = []
+    real = pool._Starting.__init__
+    monkeypatch.setattr(pool._Starting, "__init__", lambda self, *a: (started.append(1), real(self, *a))[1])
+    alone = []
+    for f in pool._frames(scene, times, 1, 0.25):
+        alone.append(f)
+    assert not started
+    slow = []
+    for f in pool._frames(scene, times, 2, 0.25):
+        time.sleep(0.03)  # a consumer much slower than drawing a frame of 135 x 240
+        slow.append(f)
+    assert not started
+    handed = []
+    real_shm = pool._through_shared_memory
+    monkeypatch.setattr(pool, "_through_shared_memory", lambda p, batches, *a: (handed.append(len(batches)), real_shm(p, batches, *a))[1])
+    monkeypatch.setattr(pool._Starting, "ready", lambda self: (self._thread.join(), True)[1])  # at once, not when up
+    fast = list(pool._frames(scene, times, 2, 0.25))
+    assert started == [1] and handed == [6]  # decided after batches 1-3 (batch 0 not counted): the workers draw the other 6
+    assert all(np.array_equal(a, b) and np.array_equal(a, c) for a, b, c in zip(alone, slow, fast))
+
+
+def test_the_balance_counts_the_last_batches_after_the_first():
+    from inbetweener.outputs.pool import _Balance
+
+    b = _Balance()
+    assert not b.drawing_is_slower(1.0, 0.0)  # the first batch fills caches: not counted
+    assert [b.drawing_is_slower(0.1, w) for w in (0.0, 0.01, 0.1)] == [False, False, False]  # 0.11 of 0.3 waited
+    assert b.drawing_is_slower(0.1, 0.0) is False  # (0.01 + 0.1 + 0) / 0.3 > 0.25
+    assert b.drawing_is_slower(0.1, 0.0) is False
+    assert b.drawing_is_slower(0.1, 0.0) is True  # the last three: no waiting

@@ -34,7 +34,7 @@ def test_shapes_land_where_their_tracks_say():
     assert np.abs(img[5, 5, :3].astype(float) - [0xF4, 0xEF, 0xE6]).max() <= 1  # background
 
 
-def test_workers_do_not_change_the_output(tmp_path):
+def test_workers_do_not_change_the_output(tmp_path, workers_at_once):
     for w in (1, 2):
         assert main(["render", str(SHAPES), "-o", str(tmp_path / f"seq{w}"), "--workers", str(w), "--frames", "0:8"]) == 0
     a = sorted((tmp_path / "seq1").glob("frame_*"))
@@ -137,7 +137,7 @@ def test_the_prefetching_thread_stops_with_its_consumer():
         list(_prefetch(broken()))
 
 
-def test_a_render_loads_the_scene_once_and_workers_get_it_by_pickle(tmp_path, monkeypatch):
+def test_a_render_loads_the_scene_once_and_workers_get_it_by_pickle(tmp_path, monkeypatch, workers_at_once):
     """The file is read once, by the command; the workers are handed the loaded scene (a worker that
     read the file again would fail here: it is gone before they start)."""
     import inbetweener.scene.io as loader

@@ -134,7 +134,7 @@ def test_cards_scene_matches_its_golden_frame(t, blur):
     assert err.mean() < 0.5 and np.percentile(err, 99.9) < 64
 
 
-def test_the_leaves_film_and_its_saved_scene_give_the_same_frames(tmp_path):
+def test_the_leaves_film_and_its_saved_scene_give_the_same_frames(tmp_path, workers_at_once):
     args = ["--count", "12", "--duration", "0.3", "--scale", "0.25", "--workers", "1"]
     assert main(["demo", "leaves", "-o", str(tmp_path / "a"), "--save-scene", str(tmp_path / "leaves.json"), *args[:-2]]) == 0
     assert main(["render", str(tmp_path / "leaves.json"), "-o", str(tmp_path / "b"), "--scale", "0.25", "--workers", "2"]) == 0
@@ -201,7 +201,7 @@ def test_an_animated_camera_moves_the_view():
         assert abs((xs.min() + xs.max() + 1) / 2 - centre) <= 0.5
 
 
-def test_resume_after_an_interruption_gives_the_full_sequence(tmp_path):
+def test_resume_after_an_interruption_gives_the_full_sequence(tmp_path, workers_at_once):
     full, cut = tmp_path / "full", tmp_path / "cut"
     assert main(["render", str(CARDS), "-o", str(full), "--frames", "0:6", "--scale", "0.25", "--workers", "1"]) == 0
     assert main(["render", str(CARDS), "-o", str(cut), "--frames", "0:2", "--scale", "0.25", "--workers", "1"]) == 0
@@ -221,7 +221,7 @@ def test_broken_assets_and_morphs_are_reported_when_the_scene_loads(tmp_path):
         load_scene({"inbetweener": 1, "objects": [wrong]})
 
 
-def test_video_is_the_same_for_any_number_of_workers(tmp_path):
+def test_video_is_the_same_for_any_number_of_workers(tmp_path, workers_at_once):
     """Byte for byte, repeatedly.  At 240x134 this once failed about two runs in three, for two reasons:
     PyAV's from_ndarray leaves the frames' row padding uninitialised and libx264 reads it
     (outputs.encode.yuv_frame), and x264's macroblock-tree is not reproducible when the picture ends

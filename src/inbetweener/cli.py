@@ -646,7 +646,7 @@ def _cmd_demo(args) -> int:
     return 0
 
 
-def _drawing_flags(p, workers: str = "worker processes (default: the cores)", scale: str = "resolution scale (default 1)") -> None:
+def _drawing_flags(p, workers: str = "up to N worker processes, started when drawing is what the output waits for (default: the cores)", scale: str = "resolution scale (default 1)") -> None:
     """--workers, --scale and --motion-blur, one definition for every command that draws frames."""
     p.add_argument("--workers", type=_count, default=None, help=workers)
     p.add_argument("--scale", type=_positive, default=1.0, help=scale)
@@ -824,7 +824,7 @@ def build_parser() -> argparse.ArgumentParser:
     rm.add_argument("scenes", nargs="+")
     rm.add_argument("-o", "--output", required=True, help="the output folder")
     rm.add_argument("--format", choices=FORMATS, default="mp4", help="the outputs' format (default mp4)")
-    _drawing_flags(rm, workers="without --scheduler: worker processes (default: the cores)")
+    _drawing_flags(rm, workers="without --scheduler: up to N worker processes (default: the cores)")
     _cluster_flags(rm)
     rm.set_defaults(func=_cmd_render_many)
 

@@ -6,6 +6,7 @@ memory (RGBA, or yuv420p planes), so that the output is the same for any number 
 from __future__ import annotations
 
 import os
+import time
 from pathlib import Path
 
 import numpy as np
@@ -73,29 +74,36 @@ def warm_up() -> None:
 
 
 def _frames(scene, times, workers: int, scale: float, motion_blur: int = 1, yuv: bool = False, first: int = 0):
-    """Frames in order (RGBA, or yuv420p planes), rendered by ``workers`` processes (1: in this process);
-    they come back through shared memory, not by pickle.  ``first``: the film's frame number of
-    ``times[0]``; batches end at the same frames as a render of the whole film's."""
+    """Frames in order (RGBA, or yuv420p planes), drawn in this process, and by up to ``workers``
+    processes when one is not enough; theirs come back through shared memory, not by pickle.
+    ``first``: the film's frame number of ``times[0]``; batches end at the same frames as a render
+    of the whole film's."""
     cuts = [0] + list(range(-first % _BATCH or _BATCH, len(times), _BATCH)) + [len(times)]
     batches = [times[a:b] for a, b in zip(cuts, cuts[1:]) if b > a]
     initargs = (scene, scale, motion_blur, yuv)
-    if workers <= 1:
-        _init(*initargs)
-        for batch in batches:
-            yield from _render(batch)
-        return
-    # the workers take ~0.2 s to start (the scene unpickled, the drawing warmed up): this process
-    # draws the first batches meanwhile, so that the consumer (an encoder) never waits for them
-    starting = _Starting(workers, initargs)
+    # this process draws, and the worker processes are started only when the drawing is what the
+    # consumer waits for: an encoder that is slower than one drawing thread (libx264 on two cores)
+    # gains nothing from them but their start and their share of the cores.  While they start
+    # (~0.2 s: the scene unpickled, the drawing warmed up) this process goes on drawing.
+    _init(*initargs)
+    balance = _Balance()
+    starting = None
+    k = 0
     try:
-        _init(*initargs)
-        k = 0
-        while k < len(batches) and not starting.ready():
-            yield from _render(batches[k])
+        while k < len(batches) and not (starting is not None and starting.ready()):
+            t0 = time.perf_counter()
+            frames = _render(batches[k])
+            t1 = time.perf_counter()
+            yield from frames
             k += 1
+            if workers > 1 and starting is None and balance.drawing_is_slower(t1 - t0, time.perf_counter() - t1):
+                starting = _Starting(workers, initargs)
+        if starting is None:
+            return
         pool = starting.pool()
     except BaseException:
-        starting.discard()
+        if starting is not None:
+            starting.discard()
         raise
     with pool:
         if k < len(batches):
@@ -104,6 +112,30 @@ def _frames(scene, times, workers: int, scale: float, motion_blur: int = 1, yuv:
             w, h = frame_size(scene, scale)
             frame_bytes = (w // 2 * 2) * (h // 2 * 2) * 3 // 2 if yuv else w * h * 4  # to_yuv420p crops to even sizes
             yield from _through_shared_memory(pool, batches[k:], 2 * workers, frame_bytes)
+
+
+class _Balance:
+    """Whether the drawing is the bottleneck, from the last few batches drawn here: the time spent
+    drawing them against the time their consumer kept this thread waiting (an encoder behind, or a
+    full queue).  The first batch (caches being filled) is not counted."""
+
+    WINDOW = 3
+    WAIT_SHARE = 0.25  # the consumer waited less than this share of the drawing time: more drawing helps
+
+    def __init__(self):
+        from collections import deque
+
+        self.seen = 0
+        self.draw: deque = deque(maxlen=self.WINDOW)
+        self.wait: deque = deque(maxlen=self.WINDOW)
+
+    def drawing_is_slower(self, drawing: float, waiting: float) -> bool:
+        self.seen += 1
+        if self.seen == 1:
+            return False
+        self.draw.append(drawing)
+        self.wait.append(waiting)
+        return len(self.draw) == self.WINDOW and sum(self.wait) < self.WAIT_SHARE * sum(self.draw)
 
 
 class _Starting:

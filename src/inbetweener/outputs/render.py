@@ -54,8 +54,10 @@ def keeps_alpha(kind: str, scene) -> bool:
 def render(scene, output: str, workers: int = 1, frames: tuple[int, int] | None = None,
            frame: int | None = None, scale: float = 1.0, resume: bool = False, progress: "bool | Progress" = True,
            motion_blur: int = 1) -> int:
-    """Render a loaded ``scene`` to ``output``; returns the number of frames.  ``progress``: a bar on
-    stderr (True), none, or a :class:`Progress` of one's own to watch (the studio's render button)."""
+    """Render a loaded ``scene`` to ``output``; returns the number of frames.  ``workers``: at most
+    that many worker processes, started when the drawing is slower than the output (see
+    :func:`.pool._frames`).  ``progress``: a bar on stderr (True), none, or a :class:`Progress` of
+    one's own to watch (the studio's render button)."""
     times_all = scene.frame_times()
     out = Path(output)
     kind, pattern = output_kind(out)
