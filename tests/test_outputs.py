@@ -199,7 +199,7 @@ def test_workers_start_only_when_the_drawing_is_what_the_output_waits_for(monkey
     monkeypatch.setattr(pool, "_through_shared_memory", lambda p, batches, *a: (handed.append(len(batches)), real_shm(p, batches, *a))[1])
     monkeypatch.setattr(pool._Starting, "ready", lambda self: (self._thread.join(), True)[1])  # at once, not when up
     fast = list(pool._frames(scene, times, 2, 0.25))
-    assert started == [1] and handed == [6]  # decided after batches 1-3 (batch 0 not counted): the workers draw the other 6
+    assert started == [1] and handed == [5]  # decided after batches 1-4 (batch 0 not counted): the workers draw the other 5
     assert all(np.array_equal(a, b) and np.array_equal(a, c) for a, b, c in zip(alone, slow, fast))
 
 
@@ -208,7 +208,10 @@ def test_the_balance_counts_the_last_batches_after_the_first():
 
     b = _Balance()
     assert not b.drawing_is_slower(1.0, 0.0)  # the first batch fills caches: not counted
-    assert [b.drawing_is_slower(0.1, w) for w in (0.0, 0.01, 0.1)] == [False, False, False]  # 0.11 of 0.3 waited
-    assert b.drawing_is_slower(0.1, 0.0) is False  # (0.01 + 0.1 + 0) / 0.3 > 0.25
-    assert b.drawing_is_slower(0.1, 0.0) is False
-    assert b.drawing_is_slower(0.1, 0.0) is True  # the last three: no waiting
+    assert [b.drawing_is_slower(0.1, w) for w in (0.0, 0.01, 0.05, 0.0)] == [False, False, False, False]  # 0.06 of 0.4 waited
+    assert b.drawing_is_slower(0.1, 0.0) is False  # the last four: (0.01 + 0.05) / 0.4 waited, more than 0.1
+    assert b.drawing_is_slower(0.1, 0.0) is False  # 0.05 of 0.4
+    assert b.drawing_is_slower(0.1, 0.03) is True  # 0.03 of 0.4, less than a tenth: the drawing holds the consumer up
+    video = _Balance(settle=10)  # an encoder's look-ahead: its first batches are taken fast, not counted
+    assert not any(video.drawing_is_slower(0.1, 0.0) for _ in range(13))
+    assert video.drawing_is_slower(0.1, 0.0)

@@ -21,6 +21,7 @@ from pathlib import Path
 
 from ..errors import InputError
 from ..fileio import write_atomic
+from .encode import LOOKAHEAD
 from .plan import CHUNK_FRAMES, Plan, assets, make_plan, version_difference, versions
 
 VIDEO = ("mp4", "webm")
@@ -53,7 +54,8 @@ def draw(scene, plan: Plan, indices, workers: int = 1, step=None):
     alpha = keeps_alpha(plan.kind, scene)
     times = scene.frame_times()
     stream = _frames(scene, [float(times[i]) for i in indices], workers, plan.settings["scale"],
-                     plan.settings["motion_blur"], yuv=plan.kind in VIDEO and not alpha, first=indices[0] if indices else 0)
+                     plan.settings["motion_blur"], yuv=plan.kind in VIDEO and not alpha, first=indices[0] if indices else 0,
+                     settle=LOOKAHEAD if plan.kind in VIDEO else 0)
     for img in stream:
         yield img
         if step:

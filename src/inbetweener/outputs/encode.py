@@ -117,6 +117,7 @@ def write_video(out, frames, fps: float, codec: str = "libx264") -> None:
 
 
 CODECS = {"mp4": "libx264", "webm": "libvpx-vp9"}
+LOOKAHEAD = 60  # frames an encoder takes before it works at its pace: x264's rc-lookahead (40) and frame threads
 PROFILES = ("crf", "constant-qp")  # the encoder's rate control: x264's default CRF 23, or a constant QP (for tests)
 
 

@@ -73,20 +73,22 @@ def warm_up() -> None:
     threading.Thread(target=forkserver.ensure_running, daemon=True).start()
 
 
-def _frames(scene, times, workers: int, scale: float, motion_blur: int = 1, yuv: bool = False, first: int = 0):
+def _frames(scene, times, workers: int, scale: float, motion_blur: int = 1, yuv: bool = False, first: int = 0,
+            settle: int = 0):
     """Frames in order (RGBA, or yuv420p planes), drawn in this process, and by up to ``workers``
     processes when one is not enough; theirs come back through shared memory, not by pickle.
     ``first``: the film's frame number of ``times[0]``; batches end at the same frames as a render
-    of the whole film's."""
+    of the whole film's.  ``settle``: frames the consumer takes faster than it will (an encoder's
+    look-ahead), not counted when choosing."""
     cuts = [0] + list(range(-first % _BATCH or _BATCH, len(times), _BATCH)) + [len(times)]
     batches = [times[a:b] for a, b in zip(cuts, cuts[1:]) if b > a]
     initargs = (scene, scale, motion_blur, yuv)
-    # this process draws, and the worker processes are started only when the drawing is what the
-    # consumer waits for: an encoder that is slower than one drawing thread (libx264 on two cores)
+    # this process draws, and the worker processes are started only when the drawing is clearly what
+    # the consumer waits for: an encoder that is slower than one drawing thread (libx264 on two cores)
     # gains nothing from them but their start and their share of the cores.  While they start
     # (~0.2 s: the scene unpickled, the drawing warmed up) this process goes on drawing.
     _init(*initargs)
-    balance = _Balance()
+    balance = _Balance(-(-settle // _BATCH))
     starting = None
     k = 0
     try:
@@ -117,21 +119,21 @@ def _frames(scene, times, workers: int, scale: float, motion_blur: int = 1, yuv:
 class _Balance:
     """Whether the drawing is the bottleneck, from the last few batches drawn here: the time spent
     drawing them against the time their consumer kept this thread waiting (an encoder behind, or a
-    full queue).  The first batch (caches being filled) is not counted."""
+    full queue).  The first batch (caches being filled) is not counted, nor the first ``settle``."""
 
-    WINDOW = 3
-    WAIT_SHARE = 0.25  # the consumer waited less than this share of the drawing time: more drawing helps
+    WINDOW = 4
+    WAIT_SHARE = 0.1  # the consumer waited less than this share of the drawing time: more drawing helps
 
-    def __init__(self):
+    def __init__(self, settle: int = 0):
         from collections import deque
 
-        self.seen = 0
+        self.seen, self.settle = 0, max(1, settle)
         self.draw: deque = deque(maxlen=self.WINDOW)
         self.wait: deque = deque(maxlen=self.WINDOW)
 
     def drawing_is_slower(self, drawing: float, waiting: float) -> bool:
         self.seen += 1
-        if self.seen == 1:
+        if self.seen <= self.settle:
             return False
         self.draw.append(drawing)
         self.wait.append(waiting)
