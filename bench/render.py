@@ -2,6 +2,8 @@
 plus H.264 encoding, with 1 and 2 worker processes, against the ceiling: PyAV/libx264 encoding the
 same frames, already in memory, encoded the plain way (from_ndarray, encode, mux): from the RGB
 frames, and (strict) from frames already converted to yuv420p, as our workers hand them over.  Target: rendering plus encoding at least 60% of the ceiling.
+"2 workers" is at most two: they start when the drawing is what the output waits for (outputs.pool),
+which for libx264 on two cores it is not, so there the two video cases run the same way.
 Run: `.venv/bin/python bench/render.py` (about two minutes on 2 cores).
 """
 
@@ -63,19 +65,22 @@ def main(rounds: int = 3) -> None:
                 [str(Path(sys.executable).parent / "inbetweener"), "demo", "leaves", "-o", os.path.join(tmp, "cli.mp4"),
                  "--duration", str(SECONDS)], check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL),
         }
-        best = dict.fromkeys(cases, float("inf"))
+        took: dict = {name: [] for name in cases}
         for _ in range(rounds):
             for name, run in cases.items():
                 t0 = time.perf_counter()
                 run()
-                best[name] = min(best[name], time.perf_counter() - t0)
-    fps = {name: n / t for name, t in best.items()}
+                took[name].append(time.perf_counter() - t0)
+    fps = {name: n / min(t) for name, t in took.items()}
     ceiling_rgb, ceiling = fps["PyAV/libx264 alone, from RGB frames"], fps["PyAV/libx264 alone, from yuv420p (strict)"]
     for name, f in fps.items():
         extra = f"   {f / ceiling_rgb:5.0%} of encoding from RGB, {f / ceiling:5.0%} of the strict ceiling" if "+" in name else ""
         if "2 workers" in name:
-            one = fps[name.replace("2 workers", "1 worker")]
-            extra += f"   2 workers / 1 worker {f / one:.2f}{'' if f >= one else ' (SLOWER)'}"
+            one_name = name.replace("2 workers", "1 worker")
+            one = fps[one_name]
+            spread = max(took[one_name]) / min(took[one_name]) - 1  # how far one case's rounds differ: the noise
+            verdict = "" if f >= one else " (SLOWER)" if f < one / (1 + spread) else f" (within the rounds' spread, {spread:.0%})"
+            extra += f"   2 workers / 1 worker {f / one:.2f}{verdict}"
         print(f"  {name:42s} {f:6.1f} frames/s{extra}")
 
 

@@ -338,9 +338,11 @@ def _card_transforms(frame: _Frame, cards: list) -> list:
     positions = np.stack(list(positions)).astype(float)
     quats = np.array([[1.0, 0, 0, 0] if q is None else q for q in (frame.get(o, "orientation") for o in cards)], dtype=float)
     R = to_matrix(quats)
-    scales = np.array([np.broadcast_to(np.asarray(frame.get(o, "scale"), dtype=float), (2,)) for o in cards])
+    scales = np.array([_pair(frame.get(o, "scale")) for o in cards])
     H = cam.card_homography(K, V, eye, positions, R, scales)  # (C, 3, 3)
-    corners = np.array([_corners(o, frame) for o in cards])  # (C, 4, 3): the outline's bounding box
+    l, t, r, b = np.array([_bounds(_path_of(o, frame)) for o in cards]).T
+    one = np.ones_like(l)
+    corners = np.stack([np.stack(c, axis=-1) for c in ((l, t, one), (r, t, one), (l, b, one), (r, b, one))], axis=1)  # (C, 4, 3)
     w = np.einsum("cij,ckj->cki", H, corners)[..., 2]
     depth = (positions - eye) @ V[2]
     to_camera = eye - positions
@@ -362,11 +364,6 @@ def _card_position(obj, frame: _Frame):
     if frame.has(obj, "position") or "position" in obj.shape.model_fields_set:
         return frame.get(obj, "position")
     return (0.0, 0.0, 0.0)
-
-
-def _corners(obj, frame: _Frame) -> np.ndarray:
-    l, t, r, b = _bounds(_path_of(obj, frame))
-    return np.array([[l, t, 1.0], [r, t, 1.0], [l, b, 1.0], [r, b, 1.0]])
 
 
 def _bounds(path) -> tuple:
