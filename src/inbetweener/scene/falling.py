@@ -20,6 +20,7 @@ import numpy as np
 from .. import model as m
 from ..model import SCENE_VERSION
 from ..path import Path
+from ..path.arclength import measure_all
 
 KINDS = ("leaves", "petals")
 CAMERA_Z, FOV = 1000.0, 40.0
@@ -68,14 +69,19 @@ def petal_outline(size: float, n: int = 48) -> np.ndarray:
     return np.c_[x, y] * size
 
 
-def swing_speed(points: np.ndarray, times: np.ndarray, slow: float = 0.45) -> list[m.Key]:
-    """Speed-curve keys (progress 0 -> 1 by arc length) reaching each path key at its time, with the
-    speed there ``slow`` times the mean of the two segments beside it (monotone: 0 < slow < 3)."""
-    path = Path.catmull_rom(points, 0.5).with_tolerance(1e-9)  # the keys are rounded to 1e-6 anyway
-    s = path.arc_length(np.arange(len(points), dtype=float)) / path.length
-    secant = np.gradient(s, times)  # central differences inside, one-sided at the ends
-    return [m.Key(t=round(float(t), 4), v=round(float(v), 6), tangent=round(float(slow * d), 6))
-            for t, v, d in zip(times, s, secant)]
+def swing_speeds(points: list[np.ndarray], times: list[np.ndarray], slow: float = 0.45) -> list[list[m.Key]]:
+    """For each path (its key points and times), speed-curve keys (progress 0 -> 1 by arc length)
+    reaching each path key at its time, with the speed there ``slow`` times the mean of the two
+    segments beside it (monotone: 0 < slow < 3); the paths measured together (measure_all)."""
+    paths = [Path.catmull_rom(p, 0.5).with_tolerance(1e-9) for p in points]  # the keys are rounded to 1e-6 anyway
+    measure_all(paths)
+    out = []
+    for path, p, tt in zip(paths, points, times):
+        s = path.arc_length(np.arange(len(p), dtype=float)) / path.length
+        secant = np.gradient(s, tt)  # central differences inside, one-sided at the ends
+        out.append([m.Key(t=round(float(t), 4), v=round(float(v), 6), tangent=round(float(slow * d), 6))
+                    for t, v, d in zip(tt, s, secant)])
+    return out
 
 
 def _mix(hex_color: str, toward: float, amount: float) -> str:
@@ -96,7 +102,7 @@ def falling_scene(kind: str = "leaves", count: int | None = None, seed: int = 7,
     rng = np.random.default_rng(seed)
     tan = np.tan(np.radians(FOV / 2))
     aspect = width / height
-    objects = []
+    leaves = []
     for i in range(count):
         z = float(rng.uniform(-700, 350))
         half_h = (CAMERA_Z - z) * tan  # the visible half-height at this depth
@@ -129,17 +135,19 @@ def falling_scene(kind: str = "leaves", count: int | None = None, seed: int = 7,
         else:
             outline = petal_outline(size)
             children = []
-        objects.append(m.SceneObject(
-            id=f"{kind[:-1] if kind == 'petals' else 'leaf'}{i}",
-            shape=m.shapes.Polygon(kind="polygon", points=_round(outline, 2), fill=color, back=_mix(color, 255, 0.35),
-                                   shade=style["shade"]),
-            path=m.PathSpec(points=_round(points, 2), curve="catmull-rom", alpha=0.5, progress="normalized",
-                            speed=m.ValueTrack(interpolation="hermite", keys=swing_speed(np.round(points, 2), times))),
-            tracks={"orientation": m.OrientationTrack(interpolation="squad", order="YXZ", keys=[
-                m.OrientationKey(t=round(float(t), 4), euler=_round([yw, pt, rl], 1))
-                for t, yw, pt, rl in zip(times, yaw, pitch, roll)])},
-            **({"children": children} if children else {}),
-        ))
+        leaves.append((i, outline, color, points, times, yaw, pitch, roll, children))
+    speeds = swing_speeds([np.round(leaf[3], 2) for leaf in leaves], [leaf[4] for leaf in leaves])
+    objects = [m.SceneObject(
+        id=f"{kind[:-1] if kind == 'petals' else 'leaf'}{i}",
+        shape=m.shapes.Polygon(kind="polygon", points=_round(outline, 2), fill=color, back=_mix(color, 255, 0.35),
+                               shade=style["shade"]),
+        path=m.PathSpec(points=_round(points, 2), curve="catmull-rom", alpha=0.5, progress="normalized",
+                        speed=m.ValueTrack(interpolation="hermite", keys=speed)),
+        tracks={"orientation": m.OrientationTrack(interpolation="squad", order="YXZ", keys=[
+            m.OrientationKey(t=round(float(t), 4), euler=_round([yw, pt, rl], 1))
+            for t, yw, pt, rl in zip(times, yaw, pitch, roll)])},
+        **({"children": children} if children else {}),
+    ) for (i, outline, color, points, times, yaw, pitch, roll, children), speed in zip(leaves, speeds)]
     return m.Scene(
         inbetweener=SCENE_VERSION, name=f"falling {kind} (seed {seed})",
         canvas=m.Canvas(width=width, height=height, background=style["background"]),
