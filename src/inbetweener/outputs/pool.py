@@ -1,6 +1,8 @@
-"""The worker pool that draws frames: worker processes receive the loaded scene by pickle (the
-file is read once, by the caller) and draw batches of frames, handed back in order through shared
-memory (RGBA, or yuv420p planes), so that the output is the same for any number of workers.
+"""Drawing a film's frames: in batches, in this process, and in worker processes when the drawing
+is what the output waits for.  Workers receive the loaded scene by pickle (the file is read once,
+by the caller) and hand their batches back in order through shared memory (RGBA, or yuv420p
+planes); the batches are the same wherever they are drawn, so the output is the same for any
+number of workers.
 """
 
 from __future__ import annotations
@@ -148,7 +150,8 @@ class _Starting:
         import threading
 
         self._pool = self._error = None
-        # pickled here, before this process draws: drawing fills caches inside the scene
+        # pickled here, between two batches drawn by this thread: drawing fills caches inside the
+        # scene, and a pickle taken meanwhile by the starting thread saw them change
         setup = pickle.dumps(initargs, pickle.HIGHEST_PROTOCOL)
         self._thread = threading.Thread(target=self._start, args=(count, setup), daemon=True)
         self._thread.start()

@@ -59,12 +59,6 @@ class ArcLength:
                                              np.full(n, self._tol * self.length)))
         return self._table
 
-    def _gl(self, seg, a, b) -> np.ndarray:
-        return _gl(self.path, seg, a, b)
-
-    def _speed(self, seg, v) -> np.ndarray:
-        return _speed(self.path, seg, v)
-
     # ------------------------------------------------------------------ queries
     def u_of_s(self, s, exact: bool = False) -> np.ndarray:
         """Curve parameter at distance s (clamped to [0, length])."""
@@ -78,10 +72,10 @@ class ArcLength:
         seg, lo, hi = self.seg[k], self.v0[k], self.v1[k]
         v = np.clip(u - seg, lo, hi)
         for _ in range(50):  # Newton on A(v) - s, bracketed by [lo, hi]
-            f = self.s0[k] + self._gl(seg, self.v0[k], v) - s
+            f = self.s0[k] + _gl(self.path, seg, self.v0[k], v) - s
             lo = np.where(f < 0, v, lo)
             hi = np.where(f > 0, v, hi)
-            sp = self._speed(seg, v)
+            sp = _speed(self.path, seg, v)
             with np.errstate(divide="ignore", invalid="ignore"):
                 nv = v - f / sp
             nv = np.where((nv > lo) & (nv < hi), nv, (lo + hi) / 2)
@@ -99,7 +93,7 @@ class ArcLength:
         k = np.clip(np.searchsorted(self.u0, u, side="right") - 1, 0, len(self.u0) - 1)
         seg = self.seg[k]
         v = np.clip(u - seg, self.v0[k], self.v1[k])
-        return (self.s0[k] + self._gl(seg, self.v0[k], v)).reshape(shape)
+        return (self.s0[k] + _gl(self.path, seg, self.v0[k], v)).reshape(shape)
 
     def du_ds(self, s) -> np.ndarray:
         """du/ds of the tabulated inverse (what ``u_of_s`` follows); exactly 1/|p'(u)| at the nodes."""
@@ -132,8 +126,8 @@ def prepare_all(paths, where: list[str] | None = None) -> None:
     todo = [p for p in paths if p._arclength._table is None]
     for group, joined, owner, first in _joined(todo):
         tables = [p._arclength for p in group]
-        seg, v0, v1, lengths = (np.concatenate([getattr(t, name) + (first[k] if name == "seg" else 0) for k, t in enumerate(tables)])
-                                for name in ("seg", "v0", "v1", "lengths"))
+        seg = np.concatenate([t.seg + first[k] for k, t in enumerate(tables)])  # numbered in the joined path
+        v0, v1, lengths = (np.concatenate([getattr(t, name) for t in tables]) for name in ("v0", "v1", "lengths"))
         budget = np.array([t._tol * t.length for t in tables])[owner]
         pieces = _inverse_pieces(joined, seg, v0, v1, lengths, budget)
         cuts = np.searchsorted(pieces[0], first)
