@@ -42,13 +42,13 @@ def plain_pyav(path, frames, fps, fmt):
             container.mux(packet)
 
 
-def main(rounds: int = 3) -> None:
+def main(rounds: int = 4) -> None:
     doc = falling_scene("leaves", duration=SECONDS)
     scene = load_scene(doc)
     times = [float(t) for t in scene.frame_times()]
     n = len(times)
     print(f"falling leaves, {len(doc.objects)} cards, 1280x720, {n} frames ({os.cpu_count()} cores), "
-          f"best of {rounds} rounds, the cases taken in turn")
+          f"best of {rounds} rounds, the cases taken in turn, every other round backwards")
     frames = list(_frames(scene, times, 1, 1.0))
     rgb = [f[..., :3].copy() for f in frames]
     planes = [to_yuv420p(f) for f in frames]
@@ -66,10 +66,11 @@ def main(rounds: int = 3) -> None:
                  "--duration", str(SECONDS)], check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL),
         }
         took: dict = {name: [] for name in cases}
-        for _ in range(rounds):
-            for name, run in cases.items():
+        names = list(cases)
+        for r in range(rounds):
+            for name in names if r % 2 == 0 else names[::-1]:  # every other round backwards: no case always follows another
                 t0 = time.perf_counter()
-                run()
+                cases[name]()
                 took[name].append(time.perf_counter() - t0)
     fps = {name: n / min(t) for name, t in took.items()}
     ceiling_rgb, ceiling = fps["PyAV/libx264 alone, from RGB frames"], fps["PyAV/libx264 alone, from yuv420p (strict)"]
