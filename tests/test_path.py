@@ -127,6 +127,20 @@ def test_arc_length_properties(points, alpha):
     np.testing.assert_allclose(gaps, path.length / 199, atol=1e-8 * path.length)
 
 
+@settings(max_examples=40, deadline=None)
+@given(rng_points, st.sampled_from([0.0, 0.5]), st.sampled_from([1e-7, 1e-9, 1e-11]))
+def test_the_inverse_table_keeps_its_tolerance(points, alpha, tol):
+    """u(s) from the table lands where the exact arc length is s, to the table's tolerance of the
+    length, however the pieces were split (uniform Catmull-Rom makes cusps and loops)."""
+    p = np.array(points)
+    if np.min(np.linalg.norm(np.diff(p, axis=0), axis=1)) < 1e-3:
+        return
+    path = Path.catmull_rom(p, alpha).with_tolerance(tol)
+    s = np.linspace(0, path.length, 4001)
+    err = np.abs(path.arc_length(path.parameter_at(s)) - s).max()
+    assert err <= tol * path.length
+
+
 def test_tables_built_together_are_the_tables_built_alone():
     """prepare_all joins the paths' segments into one quadrature: each path gets the table it builds
     alone (the same nodes), to its own tolerance, 2-D and 3-D, arcs and lines, zero-length pieces."""

@@ -121,7 +121,7 @@ def measure_all(paths, where: list[str] | None = None) -> None:
 
 def prepare_all(paths, where: list[str] | None = None) -> None:
     """Build the arc-length tables of many paths, measured and tabulated in one pass over all their
-    segments (see :func:`measure_all`): the falling leaves' 60 paths in 72 ms instead of 130 one by one."""
+    segments (see :func:`measure_all`): the falling leaves' 60 paths in ~55 ms instead of ~90 one by one."""
     measure_all(paths, where)
     todo = [p for p in paths if p._arclength._table is None]
     for group, joined, owner, first in _joined(todo):
@@ -200,8 +200,10 @@ def _quadrature(path, owner, tol, max_rounds: int = 40):
 
 def _inverse_pieces(path, seg, v0, v1, lengths, tol_of_segment):
     """The inverse table's pieces (seg, v0, v1, lengths, coefficients), ordered along the path: each
-    piece checked where it is new only, the bad ones split at their parameter midpoint with exact
-    lengths for both halves, until v(s) is within ``tol_of_segment`` (a distance) everywhere checked."""
+    piece checked where it is new only, the bad ones split into equal parameter parts with exact
+    lengths for each, until v(s) is within ``tol_of_segment`` (a distance) everywhere checked.  A
+    quintic's error shrinks as h⁶, so a piece off by e splits at once into about (e / tol)^(1/6)
+    parts rather than being halved again and again."""
     done = []
     for rnd in range(60):
         keep = lengths > 0  # zero-length pieces carry no distance: skipped, never divided by
@@ -215,16 +217,23 @@ def _inverse_pieces(path, seg, v0, v1, lengths, tol_of_segment):
             v_at = v_at * sm + row
         exact = _gl(path, np.tile(seg, 3), np.tile(v0, 3), np.clip(v_at, v0, v1).ravel()).reshape(3, -1)
         # checked to 0.7 of the tolerance: between the checked points the error may be a little larger
-        bad = (np.abs(exact - sm) > np.maximum(0.7 * tol_of_segment[seg], 1e-14 * lengths)).any(axis=0)
+        allowed = np.maximum(0.7 * tol_of_segment[seg], 1e-14 * lengths)
+        error = np.abs(exact - sm).max(axis=0)
+        bad = error > allowed
         if rnd == 59:
             bad[:] = False
         done.append((seg[~bad], v0[~bad], v1[~bad], lengths[~bad], c[:, ~bad]))
         if not bad.any():
             break
-        mid = (v0[bad] + v1[bad]) / 2
-        halves = _gl(path, np.tile(seg[bad], 2), np.concatenate([v0[bad], mid]), np.concatenate([mid, v1[bad]]))
-        seg, v0, v1 = np.tile(seg[bad], 2), np.concatenate([v0[bad], mid]), np.concatenate([mid, v1[bad]])
-        lengths = halves
+        with np.errstate(divide="ignore", invalid="ignore"):
+            parts = np.clip(np.ceil(1.25 * (error[bad] / allowed[bad]) ** (1 / 6)), 2, 16).astype(np.intp)
+        parts[~np.isfinite(error[bad])] = 2
+        whose = np.repeat(np.flatnonzero(bad), parts)
+        j = np.arange(len(whose)) - np.repeat(np.cumsum(parts) - parts, parts)  # 0 .. parts-1 within each piece
+        m = np.repeat(parts, parts)
+        a, w = v0[whose], v1[whose] - v0[whose]
+        seg, v0, v1 = seg[whose], a + w * j / m, np.where(j + 1 == m, v1[whose], a + w * (j + 1) / m)
+        lengths = _gl(path, seg, v0, v1)
     return _by_segment([np.concatenate([d[j] for d in done], axis=-1) for j in range(5)])
 
 
