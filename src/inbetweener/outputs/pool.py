@@ -376,9 +376,11 @@ def _through_shared_memory(pool, batches, slots: int, frame_bytes: int):
         release_shared_memory(blocks)
 
 
-def _prefetch(stream, depth: int = 4):
+def _prefetch(stream, depth: int = 2 * _BATCH):
     """The items of ``stream``, produced by a background thread up to ``depth`` ahead: drawing (skia)
-    and encoding (libx264) both release the GIL, so the two overlap even in one process.  If the
+    and encoding (libx264) both release the GIL, so the two overlap even in one process.  Frames are
+    drawn a batch at a time: two batches of room let the encoder take one while the next is drawn
+    (4 frames of room left it waiting at each batch: 2-12% slower).  If the
     consumer stops early (an error while encoding), the producer stops too and closes ``stream``
     (which shuts its worker pool down)."""
     import queue
