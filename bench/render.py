@@ -74,8 +74,12 @@ def main(rounds: int = 4) -> None:
                 took[name].append(time.perf_counter() - t0)
     fps = {name: n / min(t) for name, t in took.items()}
     ceiling_rgb, ceiling = fps["PyAV/libx264 alone, from RGB frames"], fps["PyAV/libx264 alone, from yuv420p (strict)"]
+    peer = "PyAV/libx264 alone, from RGB frames"
     for name, f in fps.items():
         extra = f"   {f / ceiling_rgb:5.0%} of encoding from RGB, {f / ceiling:5.0%} of the strict ceiling" if "+" in name else ""
+        if "the CLI" in name:  # the same round's peer, run seconds apart: less of the machine's drift
+            shares = sorted(p / c for p, c in zip(took[peer], took[name]))
+            extra += f"   (round by round: median {shares[len(shares) // 2]:.0%}, {shares[0]:.0%}-{shares[-1]:.0%})"
         if "2 workers" in name:
             one_name = name.replace("2 workers", "1 worker")
             one = fps[one_name]
