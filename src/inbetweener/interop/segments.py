@@ -64,7 +64,6 @@ def keyed(tr):
     return inner, inner.values if values is None else values
 
 
-
 def require_flat(scene, why: str) -> None:
     """Refuse a 3-D scene (a card seen through the camera, or a camera) for a format whose elements
     lie in one plane: ``why`` says so in the format's words."""

@@ -286,10 +286,10 @@ def _frame_png(scene, t: float, scale: float) -> bytes:
 
     from PIL import Image
 
-    from ..render.raster import draw_frames
+    from ..render.raster import draw_frame
 
     buf = io.BytesIO()  # the fastest PNG compression: the same pixels, ~5x quicker than the default
-    Image.fromarray(draw_frames(scene, [t], scale)[0]).save(buf, format="PNG", compress_level=1)
+    Image.fromarray(draw_frame(scene, t, scale)).save(buf, format="PNG", compress_level=1)
     return buf.getvalue()
 
 
