@@ -269,7 +269,7 @@ def _workers(args, warm: bool = True) -> int:
 
 
 def _cmd_render(args) -> int:
-    from .outputs.render import frame_indices, output_kind, render
+    from .outputs.render import frame_indices, output_kind, render, require_drawable
     from .scene import load_scene
 
     if (args.output is None) == (args.segment_out is None):
@@ -279,8 +279,7 @@ def _cmd_render(args) -> int:
         raise InputError("--segment-out renders one chunk here: give it --frames A:B, not --frame or --scheduler", "output")
     workers = _workers(args, warm=args.frame is None and args.scheduler is None)  # starts while the scene loads
     scene = load_scene(args.scene)
-    if not any(obj.shape for obj in scene.objects):
-        raise InputError("the scene has no object with a 'shape' to draw", file=args.scene)
+    require_drawable(scene, args.scene)
     settings = dict(scale=args.scale, motion_blur=args.motion_blur)
     if args.segment_out is not None:
         from .outputs.chunked import CHUNK_FRAMES, render_segment

@@ -44,6 +44,12 @@ class Progress:
             self.stream.flush()
 
 
+def require_drawable(scene, file: str) -> None:
+    """Refuse a scene that has nothing to draw (no object with a shape): its film would be blank."""
+    if not any(obj.shape for obj in scene.objects):
+        raise InputError("the scene has no object with a 'shape' to draw", file=file)
+
+
 def keeps_alpha(kind: str, scene) -> bool:
     """Whether a ``kind`` output keeps the scene's transparency: VP9 does (yuva420p); H.264 has none."""
     from ..render.raster import transparent

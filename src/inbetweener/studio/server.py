@@ -180,13 +180,14 @@ def create_app(document: Document, token: str, host: str = "127.0.0.1", port: in
 
     @app.post("/api/render")
     async def render_film(request: Request):
+        from ..outputs.render import require_drawable
+
         def start(b):
             document.based_on(b.get("revision"))
             if job.get("state") == "running":
                 raise StaleRevision("a render is running: wait for it to finish", "render")
             scene = document.scene()
-            if not any(o.shape for o in scene.objects):
-                raise InputError("the scene has no object with a 'shape' to draw", file=str(document.path))
+            require_drawable(scene, str(document.path))
             out = document.path.with_suffix(".mp4")
             job.update(state="running", file=out.name, error=None, bar=_silent_progress(scene.frame_count()))
             asyncio.get_running_loop().run_in_executor(None, _render, scene, out)
