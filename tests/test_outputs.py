@@ -138,7 +138,9 @@ def test_a_workers_error_reaches_the_caller_and_a_dead_worker_is_reported_not_wa
         w = pool.send(([0.0], "inbetweener-no-such-block"))
         with pytest.raises(FileNotFoundError):  # raised in the worker, raised again here
             pool.result(w)
-        w = pool.send(([0.0] * 6, "inbetweener-no-such-block"))
+        # a long task (500 frames, a second or so), so that the kill lands while it draws: six frames
+        # were sometimes drawn, and their error answered, before the kill on a loaded machine
+        w = pool.send(([0.0] * 500, "inbetweener-no-such-block"))
         os.kill(pool.procs[w].pid, signal.SIGKILL)
         start = time.monotonic()
         with pytest.raises(InputError, match=r"a render worker stopped \(exit code -9\)"):
