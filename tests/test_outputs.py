@@ -13,6 +13,7 @@ from pathlib import Path
 
 from conftest import WORKERS_AT_ONCE
 import numpy as np
+from hypothesis import given, settings, strategies as st
 from PIL import Image
 
 from inbetweener.cli import main
@@ -135,12 +136,12 @@ def test_a_workers_error_reaches_the_caller_and_a_dead_worker_is_reported_not_wa
 
     scene = load_scene(SHAPES)
     with _Workers(2, pickle.dumps((scene, 0.25, 1, False))) as pool:
-        w = pool.send(([0.0], "inbetweener-no-such-block"))
+        w = pool.send((((0.0,), 0, 1), "inbetweener-no-such-block"))  # a task: (window, a, b)
         with pytest.raises(FileNotFoundError):  # raised in the worker, raised again here
             pool.result(w)
         # a long task (500 frames, a second or so), so that the kill lands while it draws: six frames
         # were sometimes drawn, and their error answered, before the kill on a loaded machine
-        w = pool.send(([0.0] * 500, "inbetweener-no-such-block"))
+        w = pool.send((((0.0,) * 500, 0, 500), "inbetweener-no-such-block"))
         os.kill(pool.procs[w].pid, signal.SIGKILL)
         start = time.monotonic()
         with pytest.raises(InputError, match=r"a render worker stopped \(exit code -9\)"):
@@ -217,3 +218,28 @@ def test_the_balance_counts_the_last_batches_after_the_first():
     video = _Balance(settle=10)  # an encoder's look-ahead: its first batches are taken fast, not counted
     assert not any(video.drawing_is_slower(0.1, 0.0) for _ in range(13))
     assert video.drawing_is_slower(0.1, 0.0)
+
+
+@settings(max_examples=200, deadline=None)
+@given(first=st.integers(0, 150), n=st.integers(1, 100))
+def test_a_part_of_a_film_is_cut_into_batches_and_windows_as_the_whole_film_is(first, n):
+    """A chunk of a film (frames first .. first + n) evaluates each of its frames over the same times
+    (its window, clipped to the chunk) and draws it in the same batch (clipped) as a render of the
+    whole film: the tasks cover its frames once, in order."""
+    from inbetweener.outputs.pool import _tasks
+
+    film = [i / 30 for i in range(first + n + 40)]
+
+    def cut(tasks, first):  # film frame -> (window start, window end, batch start, batch end), film frames
+        out = {}
+        for window, a, b in tasks:
+            w0 = film.index(window[0])
+            assert window == tuple(film[w0:w0 + len(window)]) and 0 <= a < b <= len(window)
+            out.update({w0 + j: (w0, w0 + len(window), w0 + a, w0 + b) for j in range(a, b)})
+        return out
+
+    whole, part = cut(_tasks(film), 0), cut(_tasks(film[first:first + n], first), first)
+    assert list(part) == list(range(first, first + n))
+    for frame, (w0, w1, b0, b1) in part.items():
+        W0, W1, B0, B1 = whole[frame]
+        assert (w0, w1, b0, b1) == (max(W0, first), min(W1, first + n), max(B0, first), min(B1, first + n))

@@ -61,6 +61,32 @@ def test_video_gif_and_resume(tmp_path, capsys):
     assert "wrote 2 frame(s)" in capsys.readouterr().out
 
 
+def test_video_frames_convert_to_yuv420p_as_ffmpeg_does_with_each_blocks_chroma_from_its_mean_color():
+    from inbetweener.outputs.encode import to_yuv420p
+
+    rng = np.random.default_rng(3)
+    tiles = np.repeat(np.repeat(rng.integers(0, 256, (9, 11, 3), dtype=np.uint8), 16, 0), 16, 1)  # flat 16 x 16 tiles
+    for img in (tiles, np.concatenate([tiles, np.full(tiles.shape[:2] + (1,), 255, np.uint8)], axis=-1)):
+        fmt = "rgb24" if img.shape[2] == 3 else "rgba"
+        ffmpeg = av.VideoFrame.from_ndarray(img, format=fmt).reformat(format="yuv420p").to_ndarray().astype(int)
+        ours = to_yuv420p(img)
+        h, w = img.shape[:2]
+        for k, (a, b, step) in enumerate(zip(_planes(ffmpeg, h, w), _planes(ours, h, w), (16, 8, 8))):
+            centre = slice(step // 2, None, step)  # FFmpeg filters chroma across a tile's edge: compare inside
+            assert np.abs(a - b)[centre, centre].max() <= 1, "YUV"[k]
+    # a 2 x 2 block of red and blue pixels has the chroma of their mean, purple; each pixel keeps its luma
+    block = np.array([[[255, 0, 0], [0, 0, 255]]] * 2, np.uint8)
+    purple = np.full((2, 2, 3), [128, 0, 128], np.uint8)
+    mixed, flat = to_yuv420p(np.tile(block, (2, 2, 1))), to_yuv420p(np.tile(purple, (2, 2, 1)))
+    assert np.abs(mixed[4:].astype(int) - flat[4:]).max() <= 1
+    assert mixed[0, 0] > mixed[0, 1] + 40  # red is brighter than blue
+    assert to_yuv420p(np.zeros((7, 9, 4), np.uint8)).shape == (9, 8)  # cropped to even sizes: 6 x 8
+
+
+def _planes(p, h, w):
+    return p[:h], p[h:h + h // 4].reshape(h // 2, w // 2), p[h + h // 4:].reshape(h // 2, w // 2)
+
+
 @pytest.mark.parametrize(
     "change, args, message",
     [

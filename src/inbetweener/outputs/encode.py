@@ -12,13 +12,20 @@ import numpy as np
 
 
 def to_yuv420p(img: np.ndarray) -> np.ndarray:
-    """An RGB(A) uint8 frame (cropped to even size) as FFmpeg's yuv420p planes, (3H/2, W) uint8 —
-    FFmpeg's own conversion, so the video is the same wherever it runs; done by the render workers."""
-    import av
+    """An RGB(A) uint8 frame (cropped to even size) as yuv420p planes, (3H/2, W) uint8, done by the
+    render workers: BT.601 at limited range, as FFmpeg converts by default (within 1 of it on flat
+    color), each pixel's luma and each 2×2 block's chroma from the block's mean color.  OpenCV's,
+    in a third of FFmpeg's time; its own 4:2:0 chroma takes one pixel of the four, which shows as
+    colored jaggies along edges."""
+    import cv2
 
     h, w = img.shape[0] // 2 * 2, img.shape[1] // 2 * 2
-    fmt = "rgba" if img.shape[2] == 4 else "rgb24"  # FFmpeg reads RGBA as it is: no copy without alpha first
-    return av.VideoFrame.from_ndarray(np.ascontiguousarray(img[:h, :w]), format=fmt).reformat(format="yuv420p").to_ndarray()
+    img = img[:h, :w]
+    code = cv2.COLOR_RGBA2YUV_I420 if img.shape[2] == 4 else cv2.COLOR_RGB2YUV_I420
+    planes = cv2.cvtColor(img, code)
+    mean = cv2.resize(img, (w // 2, h // 2), interpolation=cv2.INTER_AREA)  # each block's mean color
+    planes[h:] = cv2.cvtColor(cv2.resize(mean, (w, h), interpolation=cv2.INTER_NEAREST), code)[h:]
+    return planes
 
 
 def yuv_frame(planes: np.ndarray):

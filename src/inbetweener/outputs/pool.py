@@ -16,22 +16,55 @@ import numpy as np
 from .encode import to_yuv420p
 
 _SCENE = None
+_EVALUATED: tuple = (None, None)  # this process's last evaluation window: its key and its frames
 
 
 def _init(scene, scale, motion_blur=1, yuv=False):
-    global _SCENE
+    global _SCENE, _EVALUATED
     _SCENE = (scene, scale, motion_blur, yuv)
+    _EVALUATED = (None, None)
 
 
-def _render(times):
-    from ..render.raster import iter_frames
+def _render(task):
+    """A batch's frames (RGBA, or yuv420p planes).  ``task`` is (window, a, b): the times of the
+    batch's evaluation window and the batch's place in it.  A window's tracks are evaluated once for
+    all its batches by each process that draws one of them, over the same times wherever that is:
+    numpy's results may differ in the last bit with the length of the arrays, and a frame must be
+    the same whichever process draws it."""
+    from ..render.raster import draw_evaluated, evaluate_frames
 
+    global _EVALUATED
     scene, scale, motion_blur, yuv = _SCENE
-    frames = iter_frames(scene, times, scale, motion_blur)
+    window, a, b = task
+    key = (id(scene), motion_blur, window)
+    if _EVALUATED[0] != key:
+        _EVALUATED = (key, evaluate_frames(scene, window, motion_blur))
+    frames = (draw_evaluated(scene, sub, scale) for sub in _EVALUATED[1][a:b])
     return [to_yuv420p(f) for f in frames] if yuv else list(frames)
 
 
-_BATCH = 6  # frames per task: the tracks are evaluated once per batch, as arrays
+_BATCH = 6  # frames per task: what a worker draws and hands back at once
+# frames whose tracks are evaluated together, five batches: evaluating 30 frames costs little more
+# than 6 (numpy's cost is mostly per call), 0.6 ms a frame for the falling leaves instead of 2.3
+_WINDOW = 30
+
+
+def _tasks(times, first: int = 0) -> list[tuple]:
+    """``times`` as tasks (window, a, b) for :func:`_render`: batches end at film frames that are
+    multiples of _BATCH and windows at multiples of _WINDOW (``first``: the film's frame number of
+    times[0]), so that a part of a film is cut as the whole film is."""
+    n = len(times)
+    cuts = [0] + list(range(-first % _BATCH or _BATCH, n, _BATCH)) + [n]
+    tasks, start, stop, window = [], 0, 0, ()
+    for a, b in zip(cuts, cuts[1:]):
+        if b <= a:
+            continue
+        if a >= stop:  # the batch opens a new window (_WINDOW is a multiple of _BATCH)
+            film = (first + a) // _WINDOW * _WINDOW
+            start, stop = max(0, film - first), min(n, film + _WINDOW - first)
+            window = tuple(float(t) for t in times[start:stop])
+        tasks.append((window, a - start, b - start))
+    return tasks
 
 
 _PRELOAD = ["inbetweener.render.raster", "inbetweener.outputs.pool", "inbetweener.scene", "av", "skia"]
@@ -82,8 +115,7 @@ def _frames(scene, times, workers: int, scale: float, motion_blur: int = 1, yuv:
     ``first``: the film's frame number of ``times[0]``; batches end at the same frames as a render
     of the whole film's.  ``settle``: frames the consumer takes faster than it will (an encoder's
     look-ahead), not counted when choosing."""
-    cuts = [0] + list(range(-first % _BATCH or _BATCH, len(times), _BATCH)) + [len(times)]
-    batches = [times[a:b] for a, b in zip(cuts, cuts[1:]) if b > a]
+    batches = _tasks(times, first)
     initargs = (scene, scale, motion_blur, yuv)
     # this process draws, and the worker processes are started only when the drawing is clearly what
     # the consumer waits for: an encoder that is slower than one drawing thread (libx264 on two cores)
@@ -293,8 +325,8 @@ def _render_into(task) -> list:
     pickled); returns their shapes."""
     from multiprocessing import shared_memory
 
-    times, name = task
-    frames = _render(times)
+    batch, name = task
+    frames = _render(batch)
     if name not in _ATTACHED:
         _ATTACHED[name] = shared_memory.SharedMemory(name=name)
     buf = _ATTACHED[name].buf

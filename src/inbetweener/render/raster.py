@@ -387,23 +387,34 @@ def draw_frames(scene, times, scale: float = 1.0, motion_blur: int = 1, shutter:
 def iter_frames(scene, times, scale: float = 1.0, motion_blur: int = 1, shutter: float = 0.5):
     """draw_frames one frame at a time: a caller that converts each frame (to yuv420p) and lets it go
     draws the next one into the same memory, not into fresh pages."""
+    for sub in evaluate_frames(scene, times, motion_blur, shutter):
+        yield draw_evaluated(scene, sub, scale)
+
+
+def evaluate_frames(scene, times, motion_blur: int = 1, shutter: float = 0.5) -> list[list[_Frame]]:
+    """Every channel evaluated once over all ``times`` (array in, array out): for each time, its
+    sub-frames to draw (one, or with motion_blur = N > 1 N spread over ``shutter`` frames centred on it)."""
     n = max(1, int(motion_blur))
     offsets = ((np.arange(n) + 0.5) / n - 0.5) * shutter / scene.fps if n > 1 else np.zeros(1)
     sub = (np.asarray(times, dtype=float)[:, None] + offsets).ravel()
     frames = _Frame.at(scene, sub)
-    for k in range(len(times)):
-        if n == 1:
-            yield _draw(scene, frames[k], scale)
-            continue
-        acc = None
-        for frame in frames[k * n:(k + 1) * n]:
-            img = _draw(scene, frame, scale).astype(np.float64)
-            img[..., :3] *= img[..., 3:] / 255.0  # average premultiplied colors
-            acc = img if acc is None else acc + img
-        acc /= n
-        alpha = acc[..., 3:]
-        acc[..., :3] = np.where(alpha > 0, acc[..., :3] * 255.0 / np.maximum(alpha, 1e-9), 0)
-        yield np.clip(np.round(acc), 0, 255).astype(np.uint8)
+    return [frames[k * n:(k + 1) * n] for k in range(len(times))]
+
+
+def draw_evaluated(scene, sub: list[_Frame], scale: float = 1.0) -> np.ndarray:
+    """One frame from its evaluated sub-frames (see :func:`evaluate_frames`): drawn, or the mean of
+    their drawings (premultiplied) for motion blur."""
+    if len(sub) == 1:
+        return _draw(scene, sub[0], scale)
+    acc = None
+    for frame in sub:
+        img = _draw(scene, frame, scale).astype(np.float64)
+        img[..., :3] *= img[..., 3:] / 255.0  # average premultiplied colors
+        acc = img if acc is None else acc + img
+    acc /= len(sub)
+    alpha = acc[..., 3:]
+    acc[..., :3] = np.where(alpha > 0, acc[..., :3] * 255.0 / np.maximum(alpha, 1e-9), 0)
+    return np.clip(np.round(acc), 0, 255).astype(np.uint8)
 
 
 def _split_cards(scene) -> tuple[list, list]:
