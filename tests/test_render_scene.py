@@ -83,6 +83,31 @@ def test_cards_behind_the_camera_are_not_drawn_and_cards_need_a_camera():
         draw_frame(_scene([behind]), 0)
 
 
+def test_cards_placed_for_many_frames_at_once_land_as_one_frame_alone_and_a_flat_position_is_refused():
+    """Cards are placed for all the frames evaluated together (a render's window of frames): each
+    frame equals the frame drawn alone, with a moving camera, a scale track and a card turning
+    away from it; a card's position of two numbers is a one-line error."""
+    from inbetweener.render.raster import draw_frames
+
+    card = {"id": "c", "shape": {"kind": "rect", "width": 60, "height": 40, "fill": "#ff0000", "back": "#0000ff"},
+            "tracks": {"position": {"keys": [{"t": 0, "v": [-40, 0, 0]}, {"t": 1, "v": [40, 10, -50]}]},
+                       "scale": {"keys": [{"t": 0, "v": [1, 1]}, {"t": 1, "v": [2, 0.5]}]},
+                       "orientation": {"keys": [{"t": 0, "euler": [0, 0, 0]}, {"t": 1, "euler": [170, 30, 0]}]}}}
+    still = {"id": "s", "shape": {"kind": "ellipse", "width": 30, "fill": "#00ff00", "position": [0, 20, 20]}}
+    camera = {"position": {"keys": [{"t": 0, "v": [0, 0, 200]}, {"t": 1, "v": [30, 20, 180]}]}, "fov": 60}
+    shrinking = {"id": "d", "shape": {"kind": "star", "sides": 5, "radius": 20, "fill": "#ffff00", "position": [50, -20, 10]},
+                 "tracks": {"scale": {"keys": [{"t": 0, "v": 1.5}, {"t": 1, "v": 0.5}]}}}
+    scene = _scene([card, still, shrinking], camera=camera)
+    times = [k / 10 for k in range(10)]
+    together = draw_frames(scene, times)
+    alone = [draw_frame(scene, t) for t in times]
+    assert all(np.abs(a.astype(int) - b).max() <= 1 for a, b in zip(together, alone))
+    assert len({a.tobytes() for a in together}) == 10  # the card moves from frame to frame
+    flat = {**card, "tracks": {**card["tracks"], "position": {"keys": [{"t": 0, "v": [0, 0]}, {"t": 1, "v": [10, 0]}]}}}
+    with pytest.raises(InputError, match=r"object 'c': a card's position must be \[x, y, z\]"):
+        draw_frames(_scene([flat], camera=camera), times)
+
+
 def test_a_child_moves_with_its_parent():
     arm = {"id": "arm", "shape": {"kind": "group", "position": [100, 50]},
            "tracks": {"rotation": {"keys": [{"t": 0, "v": 0}, {"t": 1, "v": 90}]}},

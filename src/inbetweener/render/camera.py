@@ -48,11 +48,13 @@ def project(points, K, V, eye) -> tuple[np.ndarray, np.ndarray]:
 
 def card_homography(K, V, eye, position, R, scale=(1.0, 1.0)) -> np.ndarray:
     """The 3x3 matrix taking a card's local (x, y, 1) to homogeneous canvas pixels; with positions
-    (..., 3), rotations (..., 3, 3) and scales (..., 2) it gives (..., 3, 3), one per card."""
+    (..., 3), rotations (..., 3, 3) and scales (..., 2) it gives (..., 3, 3), one per card (and K,
+    V, eye may be stacked too: one camera per frame)."""
     position, R = np.asarray(position, dtype=float), np.asarray(R, dtype=float)
     scale = np.broadcast_to(np.asarray(scale, dtype=float), position.shape[:-1] + (2,))
     VR = V @ R  # (..., 3, 3): the card's axes in camera coordinates
-    M = np.stack([VR[..., :, 0] * scale[..., :1], -VR[..., :, 1] * scale[..., 1:], (position - eye) @ V.T], axis=-1)
+    offset = np.einsum("...ij,...j->...i", V, position - eye)
+    M = np.stack([VR[..., :, 0] * scale[..., :1], -VR[..., :, 1] * scale[..., 1:], offset], axis=-1)
     return K @ M
 
 

@@ -229,8 +229,9 @@ class _Frame:
     """Frame ``i`` of a batch: the baked arrays of every property (see
     :func:`inbetweener.scene.bake_batch`), read at row i, and the camera if there is one."""
 
-    def __init__(self, scene, t: float, batch: dict, i: int, camera: dict | None):
+    def __init__(self, scene, t: float, batch: dict, i: int, camera: dict | None, window: dict):
         self.t, self.batch, self.i = t, batch, i
+        self.window = window  # shared by the frames evaluated together: {"frames": [...]}, and what is computed for all of them
         self.paths: dict = {}  # skia paths by object id, see _path_of
         self.camera = None
         if camera is not None:
@@ -247,7 +248,9 @@ class _Frame:
         tt = np.asarray(times, dtype=float)
         batch = bake_batch(scene, tt)
         camera = bake_camera(scene, tt)
-        return [_Frame(scene, float(t), batch, i, camera) for i, t in enumerate(tt)]
+        window: dict = {}
+        window["frames"] = [_Frame(scene, float(t), batch, i, camera, window) for i, t in enumerate(tt)]
+        return window["frames"]
 
     def has(self, obj, name: str) -> bool:
         return name in self.batch[obj.id]
@@ -323,47 +326,82 @@ def _path_of(obj, frame: _Frame):
 
 
 def _card_transforms(frame: _Frame, cards: list) -> list:
-    """For each card, all at once: its homography (skia.Matrix), depth, shading factor and whether its
-    back faces the camera; None for a card any of which is behind the camera."""
+    """For each card: its homography (skia.Matrix), depth, shading factor and whether its back faces
+    the camera; None for a card any of which is behind the camera.  Computed for all the frames
+    evaluated with this one at once (see :func:`_place_cards`)."""
+    placed = frame.window.get("cards")
+    if placed is None:
+        placed = frame.window["cards"] = _place_cards(frame.window["frames"], cards)
+    return placed[frame.i]
+
+
+def _place_cards(frames: list[_Frame], cards: list) -> list[list]:
+    """:func:`_card_transforms` of every frame of ``frames`` (one evaluation), as arrays (frames, cards, ...)."""
     skia = _skia()
     if not cards:
-        return []
-    if frame.camera is None:
+        return [[] for _ in frames]
+    if frames[0].camera is None:
         raise InputError(f"object {cards[0].id!r} is a card in 3-D (a 3-D position or an orientation); the scene needs a 'camera'")
-    K, V, eye = frame.camera
-    positions = np.array([np.asarray(_card_position(o, frame), dtype=float) for o in cards], dtype=object)
-    bad = [o.id for o, p in zip(cards, positions) if np.shape(p) != (3,)]
-    if bad:
-        raise InputError(f"object {bad[0]!r}: a card's position must be [x, y, z]")
-    positions = np.stack(list(positions)).astype(float)
-    quats = np.array([[1.0, 0, 0, 0] if q is None else q for q in (frame.get(o, "orientation") for o in cards)], dtype=float)
-    R = to_matrix(quats)
-    scales = np.array([_pair(frame.get(o, "scale")) for o in cards])
-    H = cam.card_homography(K, V, eye, positions, R, scales)  # (C, 3, 3)
-    l, t, r, b = np.array([_bounds(_path_of(o, frame)) for o in cards]).T
+    T = len(frames)
+    K, V, eye = (np.stack([f.camera[j] for f in frames]) for j in range(3))  # (T, 3, 3), (T, 3, 3), (T, 3)
+    K, V, eye = K[:, None], V[:, None], eye[:, None]  # against (T, C, ...)
+    positions = np.stack([_card_positions(o, frames) for o in cards], axis=1)  # (T, C, 3)
+    R = to_matrix(np.stack([_card_quaternions(o, frames) for o in cards], axis=1))
+    scales = np.stack([_card_scales(o, frames) for o in cards], axis=1)
+    H = cam.card_homography(K, V, eye, positions, R, scales)  # (T, C, 3, 3)
+    l, t, r, b = np.moveaxis(np.stack([_card_bounds(o, frames) for o in cards], axis=1), -1, 0)  # each (T, C)
     one = np.ones_like(l)
-    corners = np.stack([np.stack(c, axis=-1) for c in ((l, t, one), (r, t, one), (l, b, one), (r, b, one))], axis=1)  # (C, 4, 3)
-    w = np.einsum("cij,ckj->cki", H, corners)[..., 2]
-    depth = (positions - eye) @ V[2]
+    corners = np.stack([np.stack(c, axis=-1) for c in ((l, t, one), (r, t, one), (l, b, one), (r, b, one))], axis=-2)  # (T, C, 4, 3)
+    w = np.einsum("...ij,...kj->...ki", H, corners)[..., 2]
+    depth = np.einsum("...j,...j->...", positions - eye, V[..., 2, :])
     to_camera = eye - positions
-    facing = np.einsum("ci,ci->c", cam.card_normal(R), to_camera) / np.maximum(np.linalg.norm(to_camera, axis=1), 1e-12)
+    facing = np.einsum("...i,...i->...", cam.card_normal(R), to_camera) / np.maximum(np.linalg.norm(to_camera, axis=-1), 1e-12)
     strength = np.array([float(o.shape.shade) for o in cards])
     shade = 1 - strength + strength * np.abs(facing)
-    out = []
-    for k in range(len(cards)):
-        if (w[k] <= 1e-6 * K[0, 0]).any():  # some of the card is behind the camera
-            out.append(None)
-            continue
-        m = H[k] / H[k, 2, 2] if abs(H[k, 2, 2]) > 1e-12 else H[k]
-        out.append((skia.Matrix.MakeAll(*m.ravel().tolist()), float(depth[k]), float(shade[k]), bool(facing[k] < 0)))
-    return out
+    behind = (w <= 1e-6 * K[..., 0, 0, None]).any(axis=-1)  # some of the card is behind the camera
+    scale22 = H[..., 2, 2, None, None]
+    m = np.where(np.abs(scale22) > 1e-12, H / np.where(scale22 == 0, 1.0, scale22), H).reshape(T, len(cards), 9).tolist()
+    depth, shade, back, behind = depth.tolist(), shade.tolist(), (facing < 0).tolist(), behind.tolist()
+    return [[None if behind[i][k] else (skia.Matrix.MakeAll(*m[i][k]), depth[i][k], shade[i][k], back[i][k])
+             for k in range(len(cards))] for i in range(T)]
 
 
-def _card_position(obj, frame: _Frame):
-    """A card's position: its track's or its shape's; the origin of the world where neither gives one."""
-    if frame.has(obj, "position") or "position" in obj.shape.model_fields_set:
-        return frame.get(obj, "position")
-    return (0.0, 0.0, 0.0)
+def _card_positions(obj, frames: list[_Frame]) -> np.ndarray:
+    """A card's position at every frame, (T, 3): its track's or its shape's; the origin of the world
+    where neither gives one."""
+    f, T = frames[0], len(frames)
+    if f.has(obj, "position"):
+        p = np.asarray(f.batch[obj.id]["position"], dtype=float)
+        ok = p.shape == (T, 3)
+    else:
+        p = np.asarray(f.get(obj, "position") if "position" in obj.shape.model_fields_set else (0.0, 0.0, 0.0), dtype=float)
+        ok = p.shape == (3,)
+    if not ok:
+        raise InputError(f"object {obj.id!r}: a card's position must be [x, y, z]")
+    return np.broadcast_to(p, (T, 3))
+
+
+def _card_quaternions(obj, frames: list[_Frame]) -> np.ndarray:
+    """A card's orientation at every frame, (T, 4) quaternions; none is the identity."""
+    f = frames[0]
+    q = f.batch[obj.id]["orientation"] if f.has(obj, "orientation") else f.get(obj, "orientation")
+    return np.broadcast_to(np.asarray([1.0, 0, 0, 0] if q is None else q, dtype=float), (len(frames), 4))
+
+
+def _card_scales(obj, frames: list[_Frame]) -> np.ndarray:
+    """A card's scale at every frame as (sx, sy), (T, 2): a number scales both (see :func:`_pair`)."""
+    f = frames[0]
+    if not f.has(obj, "scale"):
+        return np.broadcast_to(np.array(_pair(f.get(obj, "scale"))), (len(frames), 2))
+    v = np.asarray(f.batch[obj.id]["scale"], dtype=float).reshape(len(frames), -1)
+    return v[:, [0, 0]] if v.shape[1] == 1 else v[:, :2]
+
+
+def _card_bounds(obj, frames: list[_Frame]) -> np.ndarray:
+    """The card's outline's bounds (left, top, right, bottom) at every frame, (T, 4): once for a static shape."""
+    if frames[0].has(obj, "outline") or frames[0].has(obj, "morph"):
+        return np.array([_bounds(_path_of(obj, f)) for f in frames])
+    return np.broadcast_to(np.array(_bounds(_path_of(obj, frames[0]))), (len(frames), 4))
 
 
 def _bounds(path) -> tuple:
