@@ -119,6 +119,24 @@ def test_keyed_turns_do_not_vanish():
     assert np.linalg.norm(short.angular_velocity([0.5])[0]) < np.radians(60)
 
 
+def test_euler_keys_converted_together_equal_keys_converted_one_by_one():
+    """A track whose keys are all Euler angles of its order converts them in one call; one key with
+    an order of its own makes the keys convert one by one: the same track, keyed turns and all."""
+    from inbetweener import rotation as rot
+
+    def track(keys, order=None):
+        spec = {"keys": keys, **({"order": order} if order else {})}
+        return load_scene({"inbetweener": 1, "objects": [{"id": "o", "tracks": {"r": spec}}]}).objects[0].tracks["r"]
+
+    keys = [{"t": i, "euler": [37 * i, 10 + 5 * i, -20 * i]} for i in range(6)] + [{"t": 6, "euler": [545, 35, -100]}]
+    together, one_by_one = track(keys), track([{**keys[0], "order": "YXZ"}] + keys[1:])
+    t = np.linspace(0, 6, 61)
+    assert rot.angle_between(together(t), one_by_one(t)).max() < 1e-12
+    np.testing.assert_allclose(together.angular_velocity(t), one_by_one.angular_velocity(t), atol=1e-9)
+    with pytest.raises(InputError, match=r"keys\[0\]\.euler: .*meaningless Euler order 'XXZ'"):
+        track(keys, order="XXZ")
+
+
 @pytest.mark.parametrize(
     "keys, message",
     [

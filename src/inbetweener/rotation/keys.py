@@ -47,6 +47,15 @@ def key_quaternion(k: Mapping[str, Any], order: str, degrees: bool, path: str) -
         raise InputError(f"expected numbers, got {k[form]!r}", f"{path}.{form}") from None
 
 
+def euler_keys(angles, order: str, degrees: bool) -> tuple[np.ndarray, list]:
+    """:func:`key_quaternion` of many Euler keys of one order at once, (N, 3) angles: their
+    quaternions (N, 4) and turn descriptions, converted in one call (a track's keys are usually all
+    Euler angles)."""
+    a = np.asarray(angles, dtype=float)
+    rad = np.radians(a) if degrees else a
+    return convert.from_euler(a, order, degrees=degrees), [("euler", order, r) for r in rad]
+
+
 def keyed_spins(turns: list) -> np.ndarray:
     """Per segment, the rotation vector the keys turn by as keyed (NaN where they do not say): the
     ``spins`` of an OrientationTrack, from the turn descriptions :func:`key_quaternion` returns."""

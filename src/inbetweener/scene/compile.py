@@ -291,15 +291,22 @@ def build_value_track(spec: m.ValueTrack, color: bool = False):
 
 def build_orientation_track(spec: m.OrientationTrack):
     """An orientation track: keys as Euler angles, quaternions, matrices or axis–angle."""
-    from ..rotation.keys import key_quaternion, keyed_spins
+    from ..rotation.keys import euler_keys, key_quaternion, keyed_spins
     from ..rotation.track import OrientationTrack
 
-    times, quats, turns = [], [], []
-    for i, k in enumerate(spec.keys):
-        times.append(float(k.t))
-        q, turn = key_quaternion(k.dump(), spec.order, spec.degrees, f"keys[{i}]")
-        quats.append(q)
-        turns.append(turn)
+    times = [float(k.t) for k in spec.keys]
+    quats = turns = None
+    if all(k.euler is not None and k.order is None and k.degrees is None for k in spec.keys):
+        try:
+            quats, turns = euler_keys([k.euler for k in spec.keys], spec.order, spec.degrees)
+        except InputError:  # said again below, with the key it is about
+            quats = None
+    if quats is None:
+        quats, turns = [], []
+        for i, k in enumerate(spec.keys):
+            q, turn = key_quaternion(k.dump(), spec.order, spec.degrees, f"keys[{i}]")
+            quats.append(q)
+            turns.append(turn)
     spins = keyed_spins(turns)
     check_leaving(len(spec.keys), spec.keys[-1].ease, None)
     eases = [k.ease if k.ease is not None else spec.ease for k in spec.keys]
