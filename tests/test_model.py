@@ -155,3 +155,19 @@ def test_models_are_frozen():
     with pytest.raises(Exception):
         model.fps = 3
     assert isinstance(model, SceneModel)
+
+
+@pytest.mark.parametrize("value, where, message", [
+    ([1, float("nan"), 3], "[1]", "expected a finite number"),
+    ([1, 2, float("inf")], "[2]", "expected a finite number"),
+    ([0, True, 2], "[1]", "expected a number, got a boolean"),
+    ([1, 2e12], "[1]", "2e+12 is beyond the largest number"),
+    ([[1, 2], [3, "4"]], "[1][1]", "expected a number, got a string"),
+    ([[1, 2], [3, 4, 5]], "[1]", "the lists are not all the same shape"),
+])
+def test_a_bad_number_in_a_list_value_is_named_by_its_place(value, where, message):
+    """Lists of plain numbers are checked in one pass; whatever fails it is found and named."""
+    doc = {"inbetweener": 1, "objects": [{"id": "a", "tracks": {"x": {"keys": [{"t": 0, "v": [0, 0, 0]}, {"t": 1, "v": value}]}}}]}
+    with pytest.raises(InputError) as e:
+        load_scene(doc)
+    assert str(e.value).startswith(f"objects[0].tracks.x.keys[1].v{where}: {message}"), str(e.value)

@@ -75,12 +75,19 @@ def get(name: str, kind: str = "value", path: str = "interpolation") -> Interpol
 
 
 def fields(where: str, kind: str = "value") -> dict[str, tuple[Any, Any]]:
-    """Every field that the modes of ``kind`` read from a key (``where="key"``) or a track, by name."""
+    """Every field that the modes of ``kind`` read from a key (``where="key"``) or a track, by name
+    (made once per version of the registry: every key of a scene asks; do not change the dict)."""
     _builtins()
-    out: dict[str, tuple[Any, Any]] = {}
-    for mode in _REGISTRY[kind].values():
-        out.update(mode.key_fields if where == "key" else mode.track_fields)
-    return out
+    made = _FIELDS.get((where, kind))
+    if made is None or made[0] != _VERSION[0]:
+        out: dict[str, tuple[Any, Any]] = {}
+        for mode in _REGISTRY[kind].values():
+            out.update(mode.key_fields if where == "key" else mode.track_fields)
+        made = _FIELDS[(where, kind)] = (_VERSION[0], out)
+    return made[1]
+
+
+_FIELDS: dict = {}  # (where, kind) -> (registry version, fields)
 
 
 _LOADED = [False]

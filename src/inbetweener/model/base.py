@@ -8,6 +8,9 @@ from ..errors import InputError
 from .fields import kind_of
 
 
+_FIELD_NAMES: dict = {}  # (model class, fields version) -> field names
+
+
 class Model(BaseModel):
     """A frozen pydantic model whose fields are checked by the types of :mod:`.fields`.
 
@@ -22,12 +25,22 @@ class Model(BaseModel):
     nullable: ClassVar[frozenset] = frozenset()  # fields where null means something (no fill); elsewhere leave a field out
 
     @classmethod
-    def field_names(cls) -> set[str]:
-        return {f.alias or name for name, f in cls.model_fields.items()} | set(cls.extra_fields())
+    def field_names(cls) -> frozenset[str]:
+        """The fields a file may give (made once per class, and again when ``fields_version`` changes)."""
+        key = (cls, cls.fields_version())
+        names = _FIELD_NAMES.get(key)
+        if names is None:
+            names = _FIELD_NAMES[key] = frozenset({f.alias or name for name, f in cls.model_fields.items()} | set(cls.extra_fields()))
+        return names
 
     @classmethod
     def extra_fields(cls) -> dict:
         return {}
+
+    @classmethod
+    def fields_version(cls) -> int:
+        """Changes when :meth:`extra_fields` may have (a mode registered)."""
+        return 0
 
     @model_validator(mode="before")
     @classmethod

@@ -73,12 +73,22 @@ def check_value(x: Any) -> Any:
     raise InputError(f"expected a number, a list of numbers, a string or a boolean, got {kind_of(x)}")
 
 
+_PLAIN = (int, float)  # exactly: a bool is not a number here
+
+
 def _array(x: list, depth: int, count: list) -> tuple:
     """The shape of a nested list of numbers (every number finite), else a located error."""
     if depth > 8:
         raise InputError("lists nested more than 8 deep")
     if not x:
         raise InputError("expected a non-empty list")
+    # the usual value, a list of plain numbers, checked in one pass (a NaN, an infinity or a number
+    # too large fails the comparison: the loop below says which)
+    if all(type(v) in _PLAIN for v in x) and all(abs(v) <= MAX_MAGNITUDE for v in x):
+        count[0] += len(x)
+        if count[0] > MAX_ITEMS:
+            raise InputError(f"more than {MAX_ITEMS} numbers in one value")
+        return (len(x),)
     shapes = set()
     for i, item in enumerate(x):
         try:

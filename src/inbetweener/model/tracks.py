@@ -66,8 +66,12 @@ class _Registered(Model):
 
     @classmethod
     def extra_fields(cls) -> dict:
-        own = set(cls.model_fields)
+        own = cls.model_fields
         return {k: v for k, v in registry.fields(cls.where, cls.channel).items() if k not in own}
+
+    @classmethod
+    def fields_version(cls) -> int:
+        return registry.version()
 
     @model_validator(mode="before")
     @classmethod
