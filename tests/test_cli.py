@@ -330,3 +330,22 @@ def test_bake_writes_the_camera_and_rotations_in_the_form_asked(tmp_path, capsys
                                m.ravel(), atol=1e-12)
     assert main(["bake", str(scene), "--rotation", "euler:XXY"]) == 2
     assert "--rotation: " in capsys.readouterr().err
+
+
+def test_the_command_skips_the_interpreters_teardown_but_flushes_its_output_and_runs_its_exit_handlers(tmp_path):
+    """The console script ends with os._exit after the exit handlers: all of a long output still
+    arrives through a pipe, the exit codes are main's, and a render's fork-server folder (removed by
+    an exit handler) is gone."""
+    import os
+
+    exe = str(Path(sys.executable).parent / "inbetweener")
+    baked = subprocess.run([exe, "bake", BALL], capture_output=True, text=True)
+    assert baked.returncode == 0 and len(json.loads(baked.stdout)["times"]) == 60
+    missing = subprocess.run([exe, "bake", str(tmp_path / "none.json")], capture_output=True, text=True)
+    assert missing.returncode == 2 and missing.stderr.count("\n") == 1 and "none.json" in missing.stderr
+    env = {**os.environ, "TMPDIR": str(tmp_path)}
+    shapes = str(ROOT / "examples" / "shapes.json")
+    drawn = subprocess.run([exe, "render", shapes, "-o", str(tmp_path / "f.gif"), "--frames", "0:12", "--scale", "0.25",
+                            "--workers", "2"], env=env, capture_output=True, text=True)
+    assert drawn.returncode == 0 and (tmp_path / "f.gif").stat().st_size > 0, drawn.stderr
+    assert not list(tmp_path.glob("inbetweener-mp-*")) and not list(tmp_path.glob("pymp-*"))

@@ -149,6 +149,19 @@ def test_a_workers_error_reaches_the_caller_and_a_dead_worker_is_reported_not_wa
         assert time.monotonic() - start < 5
 
 
+def test_a_worker_whose_parent_stops_listening_ends_quietly():
+    """The parent stops listening (a worker died, the render stops): a worker with an answer to send
+    ends with exit code 0, not with a traceback on the user's terminal."""
+    from inbetweener.outputs.pool import _Workers
+    from inbetweener.scene import load_scene
+
+    pool = _Workers(1, pickle.dumps((load_scene(SHAPES), 0.25, 1, False)))
+    pool.conns[0].send((((0.0,) * 60, 0, 60), "inbetweener-no-such-block"))  # answered with an error, to nobody
+    pool.conns[0].close()
+    pool.procs[0].join(60)
+    assert pool.procs[0].exitcode == 0
+
+
 def test_a_render_whose_worker_is_killed_stops_with_one_line_and_no_file(tmp_path):
     def children(pid: int) -> list[int]:
         out = []

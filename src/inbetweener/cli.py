@@ -909,5 +909,26 @@ def main(argv: list[str] | None = None) -> int:
         return 0
 
 
+def entry() -> None:
+    """The ``inbetweener`` command: :func:`main`, then its exit without the interpreter's teardown.
+    That teardown frees every module and object one by one (numpy, pydantic, skia, PyAV, OpenCV:
+    ~0.1 s of every command), where the system frees a process at once.  The exit handlers run
+    (temporary folders, multiprocessing), output is flushed; a thread still at work gets the usual
+    exit, which waits for it."""
+    import atexit
+    import threading
+
+    code = main()
+    if any(not t.daemon for t in threading.enumerate() if t is not threading.main_thread()):
+        sys.exit(code)
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            stream.flush()
+        except (OSError, ValueError):  # a closed pipe (| head) or stream: nothing more to say
+            pass
+    atexit._run_exitfuncs()
+    os._exit(code)
+
+
 if __name__ == "__main__":
-    sys.exit(main())
+    entry()

@@ -296,14 +296,17 @@ class _Workers:
 def _serve(conn) -> None:
     """A worker's life: set up once (the first message), then draw each batch it is sent until told
     to stop (None)."""
+    # the parent gone, or no longer listening (it stops its workers when one dies): this worker ends
+    # quietly, not with a traceback on the user's terminal
+    gone = (EOFError, OSError)
     try:
         _init(*conn.recv())
-    except EOFError:  # the parent is gone
+    except gone:
         return
     while True:
         try:
             task = conn.recv()
-        except EOFError:  # the parent is gone
+        except gone:
             return
         if task is None:
             return
@@ -312,9 +315,14 @@ def _serve(conn) -> None:
         except Exception as e:  # noqa: BLE001 - raised again in the parent
             answer = ("error", e)
         try:
-            conn.send(answer)
-        except Exception:  # an error that does not pickle: its text
-            conn.send(("error", RuntimeError(repr(answer[1]))))
+            try:
+                conn.send(answer)
+            except gone:
+                raise
+            except Exception:  # an error that does not pickle: its text
+                conn.send(("error", RuntimeError(repr(answer[1]))))
+        except gone:
+            return
 
 
 _ATTACHED: dict = {}  # a worker's handles on the shared-memory slots, by name
