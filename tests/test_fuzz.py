@@ -77,6 +77,11 @@ FOUND = [
 ]
 
 
+FOUND.append(  # a color track's key of three lists of two numbers: a ValueError from np.concatenate
+    ("ball.json", {"inbetweener": 1, "objects": [{"id": "ball", "tracks": {"tint": {"space": "oklch", "hue": "shorter", "keys": [
+        {"t": 0, "v": "#ff0000"}, {"t": 2, "v": [[0, 0], [0, 0], [0, 0]]}]}}}]}))
+
+
 @pytest.mark.parametrize("name, doc", FOUND)
 def test_what_the_fuzzer_found(name, doc):
     _run(name, doc)

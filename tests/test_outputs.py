@@ -256,3 +256,32 @@ def test_a_part_of_a_film_is_cut_into_batches_and_windows_as_the_whole_film_is(f
     for frame, (w0, w1, b0, b1) in part.items():
         W0, W1, B0, B1 = whole[frame]
         assert (w0, w1, b0, b1) == (max(W0, first), min(W1, first + n), max(B0, first), min(B1, first + n))
+
+
+def test_a_sequence_written_by_threads_holds_the_frames_in_order_and_a_full_disk_stops_it_with_one_line(tmp_path, capsys, monkeypatch):
+    """PNG sequences are compressed by a few threads: each file is still its frame, and an error in
+    one of them (here a full disk at the sixth rename) is one line, with only whole files left."""
+    import inbetweener.fileio as fileio
+    from inbetweener.outputs.encode import png_bytes
+    from inbetweener.render.raster import draw_frames
+    from inbetweener.scene import load_scene
+
+    out = tmp_path / "seq"
+    assert main(["render", SHAPES, "-o", str(out), "--frames", "0:12", "--scale", "0.25", "--workers", "1"]) == 0
+    scene = load_scene(SHAPES)
+    for i, frame in enumerate(draw_frames(scene, scene.frame_times()[:12], 0.25)):
+        assert (out / f"frame_{i:04d}.png").read_bytes() == png_bytes(frame), i
+    real_replace, renames = os.replace, []
+
+    def fills_up(src, dst):
+        renames.append(dst)
+        if len(renames) > 6:
+            raise OSError(errno.ENOSPC, "No space left on device")
+        return real_replace(src, dst)
+
+    monkeypatch.setattr(fileio.os, "replace", fills_up)
+    capsys.readouterr()
+    _one_line(capsys, main(["render", SHAPES, "-o", str(tmp_path / "full"), "--frames", "0:30", "--scale", "0.25", "--workers", "1"]),
+              "No space left on device")
+    left = sorted(p.name for p in (tmp_path / "full").iterdir())
+    assert len(left) == 6 and left[0] == ".inbetweener-render.json" and all(n.startswith("frame_") for n in left[1:]), left

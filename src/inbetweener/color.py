@@ -90,7 +90,9 @@ def parse_color(value: Any) -> np.ndarray:
         try:
             arr = np.asarray(value, dtype=float)
         except (TypeError, ValueError):
-            raise InputError(f"malformed color {value!r}: expected numbers") from None
+            arr = None
+        if arr is None or arr.ndim != 1:
+            raise InputError(f"malformed color {str(value)[:80]}: expected 3 or 4 numbers") from None
         if not np.all(np.isfinite(arr)):
             raise InputError(f"malformed color {value!r}: channels must be finite")
         return np.concatenate([arr, [1.0] * (4 - len(arr))])

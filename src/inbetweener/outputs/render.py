@@ -6,6 +6,7 @@ sequence resumes with ``resume=True``.
 
 from __future__ import annotations
 
+import os
 import re
 import sys
 import time
@@ -83,10 +84,7 @@ def render(scene, output: str, workers: int = 1, frames: tuple[int, int] | None 
         if kind == "png":
             write_atomic(out, png_bytes(next(stream)))
         elif kind == "sequence":
-            for i, img in zip(indices, stream):
-                write_atomic(pattern % i, png_bytes(img))
-                if bar:
-                    bar.step()
+            _write_sequence(pattern, indices, stream, bar)
         elif kind == "gif":
             images = []
             for img in stream:
@@ -99,6 +97,32 @@ def render(scene, output: str, workers: int = 1, frames: tuple[int, int] | None 
     finally:
         release_shared_memory()  # however the render ends (a signal, a full disk)
     return len(indices)
+
+
+def _write_sequence(pattern: str, indices: list[int], frames, bar, threads: int | None = None) -> None:
+    """Each frame as its own PNG file (written atomically), compressed by up to ``threads`` threads
+    (default: the cores): zlib releases the GIL, and one thread compressing 720p frames (~45 ms
+    each) was what a sequence waited for.  An error stops the rest; the files already written stay,
+    each whole (``--resume`` keeps them)."""
+    from collections import deque
+    from concurrent.futures import ThreadPoolExecutor
+
+    threads = threads or min(os.cpu_count() or 1, 8)
+    pool = ThreadPoolExecutor(threads, thread_name_prefix="png")
+    pending: deque = deque()
+    try:
+        for i, img in zip(indices, frames):
+            pending.append(pool.submit(lambda path, img: write_atomic(path, png_bytes(img)), pattern % i, img))
+            while len(pending) > 2 * threads or (pending and pending[0].done()):
+                pending.popleft().result()
+                if bar:
+                    bar.step()
+        while pending:
+            pending.popleft().result()
+            if bar:
+                bar.step()
+    finally:
+        pool.shutdown(wait=True, cancel_futures=True)
 
 
 def _resumable(scene, pattern: str, indices: list[int], scale: float, motion_blur: int, resume: bool) -> list[int]:
