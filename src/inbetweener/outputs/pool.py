@@ -315,14 +315,14 @@ def _serve(conn) -> None:
         except Exception as e:  # noqa: BLE001 - raised again in the parent
             answer = ("error", e)
         try:
-            try:
-                conn.send(answer)
-            except gone:
-                raise
-            except Exception:  # an error that does not pickle: its text
-                conn.send(("error", RuntimeError(repr(answer[1]))))
+            conn.send(answer)
         except gone:
             return
+        except Exception:  # an error that does not pickle (nothing was sent): its text
+            try:
+                conn.send(("error", RuntimeError(repr(answer[1]))))
+            except gone:
+                return
 
 
 _ATTACHED: dict = {}  # a worker's handles on the shared-memory slots, by name
