@@ -309,9 +309,9 @@ def _draw_object(canvas, scene, frame: _Frame, obj, flat: bool = True, shade: fl
 
 def _pair(v) -> tuple[float, float]:
     """A number or the first two of a vector, as two floats (a scale of 2 is (2, 2))."""
-    if isinstance(v, (int, float, np.integer, np.floating)) or np.ndim(v) == 0:
-        return float(v), float(v)
-    return float(v[0]), float(v[1])
+    if isinstance(v, (list, tuple)) or (isinstance(v, np.ndarray) and v.ndim):  # the usual: no np.ndim per call
+        return float(v[0]), float(v[1])
+    return float(v), float(v)
 
 
 def _path_of(obj, frame: _Frame):
