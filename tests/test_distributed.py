@@ -307,8 +307,9 @@ def test_a_chunk_that_keeps_killing_workers_stops_the_render_by_name(scene, scra
     bad = dataclasses.replace(scene, objects=(poisoned, *scene.objects[1:]), model=None)
     out = tmp_path / "film.mp4"
     with dask.config.set({"distributed.scheduler.allowed-failures": 2}), Cluster("local:2") as c:
-        with pytest.raises(InputError, match=r"frames 16:32 killed every worker that ran it") as e:
-            render_chunked(bad, str(out), chunk_frames=CHUNK, scale=SCALE, runner=c.run, progress=False)
+        # chunks of 30 frames, one evaluation window each: frame 20 is evaluated by the first chunk alone
+        with pytest.raises(InputError, match=r"frames 0:30 killed every worker that ran it") as e:
+            render_chunked(bad, str(out), chunk_frames=30, scale=SCALE, runner=c.run, progress=False)
     assert "wrote no file" in str(e.value)
     assert not out.exists() and not any(tmp_path.glob("*.inb*"))
 

@@ -236,26 +236,35 @@ def test_the_balance_counts_the_last_batches_after_the_first():
 @settings(max_examples=200, deadline=None)
 @given(first=st.integers(0, 150), n=st.integers(1, 100))
 def test_a_part_of_a_film_is_cut_into_batches_and_windows_as_the_whole_film_is(first, n):
-    """A chunk of a film (frames first .. first + n) evaluates each of its frames over the same times
-    (its window, clipped to the chunk) and draws it in the same batch (clipped) as a render of the
-    whole film: the tasks cover its frames once, in order."""
+    """A part of a film (frames first .. first + n: a chunk, --frames A:B) draws each frame in the
+    batch of the whole film's render (clipped to the part), its tracks evaluated over the very times
+    the whole film's render evaluates them at (its window, whole); without the film's times, over
+    the window clipped to the part.  The tasks cover the part's frames once, in order."""
+    import pytest
+
     from inbetweener.outputs.pool import _tasks
 
     film = [i / 30 for i in range(first + n + 40)]
 
-    def cut(tasks, first):  # film frame -> (window start, window end, batch start, batch end), film frames
+    def cut(tasks, first, n):  # frame -> (window's first and last film frame + 1, batch's), and the window
         out = {}
         for window, a, b in tasks:
             w0 = film.index(window[0])
             assert window == tuple(film[w0:w0 + len(window)]) and 0 <= a < b <= len(window)
-            out.update({w0 + j: (w0, w0 + len(window), w0 + a, w0 + b) for j in range(a, b)})
+            out.update({w0 + k: ((w0, w0 + len(window), w0 + a, w0 + b), window) for k in range(a, b)})
+        assert list(out) == list(range(first, first + n))
         return out
 
-    whole, part = cut(_tasks(film), 0), cut(_tasks(film[first:first + n], first), first)
-    assert list(part) == list(range(first, first + n))
-    for frame, (w0, w1, b0, b1) in part.items():
-        W0, W1, B0, B1 = whole[frame]
+    whole = cut(_tasks(film), 0, len(film))
+    part = film[first:first + n]
+    for frame, ((w0, w1, b0, b1), window) in cut(_tasks(part, first, film), first, n).items():
+        (W0, W1, B0, B1), full = whole[frame]
+        assert window == full and (b0, b1) == (max(B0, first), min(B1, first + n))
+    for frame, ((w0, w1, b0, b1), window) in cut(_tasks(part, first), first, n).items():
+        (W0, W1, B0, B1), _ = whole[frame]
         assert (w0, w1, b0, b1) == (max(W0, first), min(W1, first + n), max(B0, first), min(B1, first + n))
+    with pytest.raises(ValueError):
+        _tasks(part, first + 1, film)  # times that are not the film's frames first, first + 1, ...
 
 
 def test_a_sequence_written_by_threads_holds_the_frames_in_order_and_a_full_disk_stops_it_with_one_line(tmp_path, capsys, monkeypatch):

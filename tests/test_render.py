@@ -43,6 +43,16 @@ def test_workers_do_not_change_the_output(tmp_path, workers_at_once):
     assert all(x.read_bytes() == y.read_bytes() for x, y in zip(a, b))
 
 
+def test_a_range_of_frames_is_drawn_as_the_whole_film_draws_them(tmp_path):
+    """--frames A:B evaluates each frame's tracks over the times the whole film's render does (its
+    window of frames, whole): the same PNG bytes, frame for frame."""
+    assert main(["render", str(SHAPES), "-o", str(tmp_path / "all"), "--scale", "0.25"]) == 0
+    assert main(["render", str(SHAPES), "-o", str(tmp_path / "part"), "--scale", "0.25", "--frames", "7:41"]) == 0
+    part = sorted((tmp_path / "part").glob("frame_*.png"))
+    assert [p.name for p in part] == [f"frame_{i:04d}.png" for i in range(7, 41)]
+    assert all(p.read_bytes() == (tmp_path / "all" / p.name).read_bytes() for p in part)
+
+
 def test_video_gif_and_resume(tmp_path, capsys):
     out = tmp_path / "clip.mp4"
     assert main(["render", str(SHAPES), "-o", str(out), "--frames", "0:10"]) == 0

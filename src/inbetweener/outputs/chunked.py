@@ -48,14 +48,14 @@ class Task:
 
 def draw(scene, plan: Plan, indices, workers: int = 1, step=None):
     """The frames ``indices`` of ``plan``'s scene, in order (yuv420p planes for an opaque video)."""
-    from .pool import _frames
+    from .pool import _frames, consecutive
     from .render import keeps_alpha
 
     alpha = keeps_alpha(plan.kind, scene)
     times = scene.frame_times()
     stream = _frames(scene, [float(times[i]) for i in indices], workers, plan.settings["scale"],
                      plan.settings["motion_blur"], yuv=plan.kind in VIDEO and not alpha, first=indices[0] if indices else 0,
-                     settle=LOOKAHEAD if plan.kind in VIDEO else 0)
+                     settle=LOOKAHEAD if plan.kind in VIDEO else 0, film=times if consecutive(indices) else None)
     for img in stream:
         yield img
         if step:

@@ -49,22 +49,38 @@ _BATCH = 6  # frames per task: what a worker draws and hands back at once
 _WINDOW = 30
 
 
-def _tasks(times, first: int = 0) -> list[tuple]:
+def _tasks(times, first: int = 0, film=None) -> list[tuple]:
     """``times`` as tasks (window, a, b) for :func:`_render`: batches end at film frames that are
     multiples of _BATCH and windows at multiples of _WINDOW (``first``: the film's frame number of
-    times[0]), so that a part of a film is cut as the whole film is."""
+    times[0]), so that a part of a film is cut as the whole film is.  ``film``: the whole film's frame
+    times, of which ``times`` are frames first, first + 1, ...; then every window is the film's,
+    evaluated whole even where the part begins or ends inside it, and each frame is the very frame
+    a render of the whole film draws (else a window is clipped to the part)."""
     n = len(times)
+    if film is not None and [float(t) for t in film[first:first + n]] != [float(t) for t in times]:
+        raise ValueError("the times are not the film's frames first, first + 1, ...")
     cuts = [0] + list(range(-first % _BATCH or _BATCH, n, _BATCH)) + [n]
     tasks, start, stop, window = [], 0, 0, ()
     for a, b in zip(cuts, cuts[1:]):
         if b <= a:
             continue
         if a >= stop:  # the batch opens a new window (_WINDOW is a multiple of _BATCH)
-            film = (first + a) // _WINDOW * _WINDOW
-            start, stop = max(0, film - first), min(n, film + _WINDOW - first)
-            window = tuple(float(t) for t in times[start:stop])
+            lo = (first + a) // _WINDOW * _WINDOW  # film frames lo .. hi - 1
+            if film is not None:
+                hi = min(len(film), lo + _WINDOW)
+                window = tuple(float(t) for t in film[lo:hi])
+            else:
+                lo, hi = max(lo, first), min(first + n, lo + _WINDOW)
+                window = tuple(float(t) for t in times[lo - first:hi - first])
+            start, stop = lo - first, hi - first  # where the window lies in ``times`` (it may start before)
         tasks.append((window, a - start, b - start))
     return tasks
+
+
+def consecutive(indices) -> bool:
+    """Whether ``indices`` are the frames a, a + 1, ..., b - 1 (a part of a film, not the scattered
+    frames a resume still needs): then they are drawn as the whole film draws them (``film``)."""
+    return len(indices) > 0 and list(indices) == list(range(indices[0], indices[0] + len(indices)))
 
 
 _PRELOAD = ["inbetweener.render.raster", "inbetweener.outputs.pool", "inbetweener.scene", "av", "skia"]
@@ -109,13 +125,13 @@ def warm_up() -> None:
 
 
 def _frames(scene, times, workers: int, scale: float, motion_blur: int = 1, yuv: bool = False, first: int = 0,
-            settle: int = 0):
+            settle: int = 0, film=None):
     """Frames in order (RGBA, or yuv420p planes), drawn in this process, and by up to ``workers``
     processes when one is not enough; theirs come back through shared memory, not by pickle.
     ``first``: the film's frame number of ``times[0]``; batches end at the same frames as a render
-    of the whole film's.  ``settle``: frames the consumer takes faster than it will (an encoder's
+    of the whole film's, and with ``film`` (the film's frame times) the frames are its (see :func:`_tasks`).  ``settle``: frames the consumer takes faster than it will (an encoder's
     look-ahead), not counted when choosing."""
-    batches = _tasks(times, first)
+    batches = _tasks(times, first, film)
     initargs = (scene, scale, motion_blur, yuv)
     # this process draws, and the worker processes are started only when the drawing is clearly what
     # the consumer waits for: an encoder that is slower than one drawing thread (libx264 on two cores)

@@ -15,7 +15,7 @@ from pathlib import Path
 from ..errors import InputError
 from ..fileio import write_atomic
 from .encode import CODECS, LOOKAHEAD, _video, gif_bytes, png_bytes
-from .pool import _frames, _prefetch, release_shared_memory
+from .pool import _frames, _prefetch, consecutive, release_shared_memory
 
 
 class Progress:
@@ -79,7 +79,9 @@ def render(scene, output: str, workers: int = 1, frames: tuple[int, int] | None 
     alpha = keeps_alpha(kind, scene)
     yuv = kind in ("mp4", "webm") and not alpha  # the drawing side converts, the encoder only encodes
     frame_size(scene, scale)  # a frame larger than a render may draw is refused before any work
-    stream = _frames(scene, times, workers, scale, motion_blur, yuv, settle=LOOKAHEAD if kind in CODECS else 0)
+    part = consecutive(indices)  # --frames A:B draws its frames as the whole film does
+    stream = _frames(scene, times, workers, scale, motion_blur, yuv, first=indices[0] if part else 0,
+                     settle=LOOKAHEAD if kind in CODECS else 0, film=times_all if part else None)
     try:
         if kind == "png":
             write_atomic(out, png_bytes(next(stream)))
