@@ -214,9 +214,12 @@ def test_workers_start_only_when_the_drawing_is_what_the_output_waits_for(monkey
     real_shm = pool._through_shared_memory
     monkeypatch.setattr(pool, "_through_shared_memory", lambda p, batches, *a: (handed.append(len(batches)), real_shm(p, batches, *a))[1])
     monkeypatch.setattr(pool._Starting, "ready", lambda self: (self._thread.join(), True)[1])  # at once, not when up
+    tiny = list(pool._frames(scene, times, 2, 0.25))  # 60 small frames: less drawing left than workers are worth
+    assert not started
+    monkeypatch.setattr(pool._Balance, "WORTH", 0.0)  # as if the film were long
     fast = list(pool._frames(scene, times, 2, 0.25))
     assert started == [1] and handed == [5]  # decided after batches 1-4 (batch 0 not counted): the workers draw the other 5
-    assert all(np.array_equal(a, b) and np.array_equal(a, c) for a, b, c in zip(alone, slow, fast))
+    assert all(np.array_equal(a, b) and np.array_equal(a, c) and np.array_equal(a, d) for a, b, c, d in zip(alone, slow, fast, tiny))
 
 
 def test_the_balance_counts_the_last_batches_after_the_first():
@@ -228,6 +231,8 @@ def test_the_balance_counts_the_last_batches_after_the_first():
     assert b.drawing_is_slower(0.1, 0.0) is False  # the last four: (0.01 + 0.05) / 0.4 waited, more than 0.1
     assert b.drawing_is_slower(0.1, 0.0) is False  # 0.05 of 0.4
     assert b.drawing_is_slower(0.1, 0.03) is True  # 0.03 of 0.4, less than a tenth: the drawing holds the consumer up
+    assert b.worth_it(10) and not b.worth_it(9)  # 0.1 s a batch: ten batches left are the second of drawing workers need
+    assert not _Balance().worth_it(100)  # nothing drawn yet: no pace to judge by
     video = _Balance(settle=10)  # an encoder's look-ahead: its first batches are taken fast, not counted
     assert not any(video.drawing_is_slower(0.1, 0.0) for _ in range(13))
     assert video.drawing_is_slower(0.1, 0.0)

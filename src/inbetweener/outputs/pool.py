@@ -148,7 +148,8 @@ def _frames(scene, times, workers: int, scale: float, motion_blur: int = 1, yuv:
             t1 = time.perf_counter()
             yield from frames
             k += 1
-            if workers > 1 and starting is None and balance.drawing_is_slower(t1 - t0, time.perf_counter() - t1):
+            if (workers > 1 and starting is None and balance.drawing_is_slower(t1 - t0, time.perf_counter() - t1)
+                    and balance.worth_it(len(batches) - k)):
                 starting = _Starting(workers, initargs)
         if starting is None:
             return
@@ -173,6 +174,10 @@ class _Balance:
 
     WINDOW = 4
     WAIT_SHARE = 0.1  # the consumer waited less than this share of the drawing time: more drawing helps
+    # seconds of drawing left, at the pace of the last batches, below which workers do not pay off:
+    # their start (~0.2 s) and the copy of each frame back; a 180-frame film drawn at 4 ms a frame
+    # (0.7 s) gained nothing from two (0.96 of this thread alone)
+    WORTH = 1.0
 
     def __init__(self, settle: int = 0):
         from collections import deque
@@ -188,6 +193,10 @@ class _Balance:
         self.draw.append(drawing)
         self.wait.append(waiting)
         return len(self.draw) == self.WINDOW and sum(self.wait) < self.WAIT_SHARE * sum(self.draw)
+
+    def worth_it(self, left: int) -> bool:
+        """Whether ``left`` more batches, at the pace of the last few, are enough drawing to start workers for."""
+        return bool(self.draw) and left * sum(self.draw) / len(self.draw) >= self.WORTH
 
 
 class _Starting:
