@@ -56,7 +56,9 @@ def main(rounds: int = 4) -> None:
         cases = {
             "PyAV/libx264 alone, from RGB frames": lambda: plain_pyav(os.path.join(tmp, "a.mp4"), rgb, scene.fps, "rgb24"),
             "PyAV/libx264 alone, from yuv420p (strict)": lambda: plain_pyav(os.path.join(tmp, "b.mp4"), planes, scene.fps, "yuv420p"),
-            "render, 1 worker": lambda: list(_frames(scene, times, 1, 1.0)),
+            # both render cases let each frame go, as an encoder does (a list of 180 RGBA frames would
+            # time the page faults of 660 MB, in one case and not the other)
+            "render, 1 worker": lambda: [None for _ in _frames(scene, times, 1, 1.0)],
             "render, 2 workers": lambda: [None for _ in _frames(scene, times, 2, 1.0)],
             "render + encode, 1 worker": lambda: render(scene, os.path.join(tmp, "w1.mp4"), workers=1, progress=False),
             "render + encode, 2 workers": lambda: render(scene, os.path.join(tmp, "w2.mp4"), workers=2, progress=False),
