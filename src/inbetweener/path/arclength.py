@@ -24,10 +24,11 @@ class ArcLength:
     """Exact arc-length parameterization of a :class:`~inbetweener.path.Path`."""
 
     def __init__(self, path, tol: float = 1e-11, max_rounds: int = 40):
-        self.path, self._tol = path, tol
-        self._finish(*_quadrature(path, np.zeros(path.n_segments, np.intp), np.array([tol]), max_rounds))
+        self._measured(path, tol, *_quadrature(path, np.zeros(path.n_segments, np.intp), np.array([tol]), max_rounds))
 
-    def _finish(self, seg, v0, v1, lengths) -> None:
+    def _measured(self, path, tol: float, seg, v0, v1, lengths) -> None:
+        """The path measured to ``tol``: its quadrature intervals and their lengths (alone, or by :func:`measure_all`)."""
+        self.path, self._tol = path, tol
         self.length = float(lengths.sum())
         if self.length <= 0:
             raise InputError("the path has zero length")
@@ -111,9 +112,8 @@ def measure_all(paths, where: list[str] | None = None) -> None:
         for k, path in enumerate(group):
             a, b = cuts[k], cuts[k + 1]
             measured = ArcLength.__new__(ArcLength)
-            measured.path, measured._tol = path, path.arclength_tol
             try:
-                measured._finish(seg[a:b] - first[k], v0[a:b], v1[a:b], lengths[a:b])
+                measured._measured(path, path.arclength_tol, seg[a:b] - first[k], v0[a:b], v1[a:b], lengths[a:b])
             except InputError as e:
                 raise e if where is None else e.at(where[next(i for i, p in enumerate(paths) if p is path)]) from None
             path._arclength = measured
