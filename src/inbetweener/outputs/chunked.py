@@ -21,7 +21,6 @@ from pathlib import Path
 
 from ..errors import InputError
 from ..fileio import write_atomic
-from .encode import LOOKAHEAD
 from .plan import CHUNK_FRAMES, Plan, assets, make_plan, version_difference, versions
 
 VIDEO = ("mp4", "webm")
@@ -48,14 +47,12 @@ class Task:
 
 def draw(scene, plan: Plan, indices, workers: int = 1, step=None):
     """The frames ``indices`` of ``plan``'s scene, in order (yuv420p planes for an opaque video)."""
-    from .pool import _frames, consecutive
+    from .pool import film_frames
     from .render import keeps_alpha
 
     alpha = keeps_alpha(plan.kind, scene)
-    times = scene.frame_times()
-    stream = _frames(scene, [float(times[i]) for i in indices], workers, plan.settings["scale"],
-                     plan.settings["motion_blur"], yuv=plan.kind in VIDEO and not alpha, first=indices[0] if indices else 0,
-                     settle=LOOKAHEAD if plan.kind in VIDEO else 0, film=times if consecutive(indices) else None)
+    stream = film_frames(scene, list(indices), workers, plan.settings["scale"], plan.settings["motion_blur"],
+                         yuv=plan.kind in VIDEO and not alpha, video=plan.kind in VIDEO)
     for img in stream:
         yield img
         if step:

@@ -13,7 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .encode import to_yuv420p
+from .encode import LOOKAHEAD, to_yuv420p
 
 _SCENE = None
 _EVALUATED: tuple = (None, None)  # this process's last evaluation window: its key and its frames
@@ -77,10 +77,21 @@ def _tasks(times, first: int = 0, film=None) -> list[tuple]:
     return tasks
 
 
-def consecutive(indices) -> bool:
+def _consecutive(indices) -> bool:
     """Whether ``indices`` are the frames a, a + 1, ..., b - 1 (a part of a film, not the scattered
     frames a resume still needs): then they are drawn as the whole film draws them (``film``)."""
     return len(indices) > 0 and list(indices) == list(range(indices[0], indices[0] + len(indices)))
+
+
+def film_frames(scene, indices, workers: int, scale: float, motion_blur: int = 1, yuv: bool = False,
+                video: bool = False):
+    """The film's frames ``indices``, in order, through :func:`_frames`: frames a, a + 1, ... are
+    drawn as the whole film draws them; ``video``: for an encoder, whose look-ahead is not counted
+    when choosing workers.  One definition for a render and for a cluster's chunk."""
+    film = scene.frame_times()
+    return _frames(scene, [float(film[i]) for i in indices], workers, scale, motion_blur, yuv,
+                   first=indices[0] if len(indices) else 0, settle=LOOKAHEAD if video else 0,
+                   film=film if _consecutive(indices) else None)
 
 
 _PRELOAD = ["inbetweener.render.raster", "inbetweener.outputs.pool", "inbetweener.scene", "av", "skia"]
@@ -129,7 +140,8 @@ def _frames(scene, times, workers: int, scale: float, motion_blur: int = 1, yuv:
     """Frames in order (RGBA, or yuv420p planes), drawn in this process, and by up to ``workers``
     processes when one is not enough; theirs come back through shared memory, not by pickle.
     ``first``: the film's frame number of ``times[0]``; batches end at the same frames as a render
-    of the whole film's, and with ``film`` (the film's frame times) the frames are its (see :func:`_tasks`).  ``settle``: frames the consumer takes faster than it will (an encoder's
+    of the whole film's, and with ``film`` (the film's frame times) the frames are its (see
+    :func:`_tasks`).  ``settle``: frames the consumer takes faster than it will (an encoder's
     look-ahead), not counted when choosing."""
     batches = _tasks(times, first, film)
     initargs = (scene, scale, motion_blur, yuv)

@@ -14,8 +14,8 @@ from pathlib import Path
 
 from ..errors import InputError
 from ..fileio import write_atomic
-from .encode import CODECS, LOOKAHEAD, _video, gif_bytes, png_bytes
-from .pool import _frames, _prefetch, consecutive, release_shared_memory
+from .encode import CODECS, _video, gif_bytes, png_bytes
+from .pool import _prefetch, film_frames, release_shared_memory
 
 
 class Progress:
@@ -63,25 +63,21 @@ def render(scene, output: str, workers: int = 1, frames: tuple[int, int] | None 
            motion_blur: int = 1) -> int:
     """Render a loaded ``scene`` to ``output``; returns the number of frames.  ``workers``: at most
     that many worker processes, started when the drawing is slower than the output (see
-    :func:`.pool._frames`).  ``progress``: a bar on stderr (True), none, or a :class:`Progress` of
+    :func:`.pool.film_frames`).  ``progress``: a bar on stderr (True), none, or a :class:`Progress` of
     one's own to watch (the studio's render button)."""
-    times_all = scene.frame_times()
     out = Path(output)
     kind, pattern = output_kind(out)
-    indices = frame_indices(len(times_all), frame, frames, single=kind == "png")
+    indices = frame_indices(scene.frame_count(), frame, frames, single=kind == "png")
     if kind == "sequence":
         indices = _resumable(scene, pattern, indices, scale, motion_blur, resume)
     bar = progress if isinstance(progress, Progress) else Progress(len(indices)) if progress and indices else None
-    times = [float(times_all[i]) for i in indices]
-    workers = min(workers, max(len(times) // 4, 1))
+    workers = min(workers, max(len(indices) // 4, 1))
     from ..render.raster import frame_size
 
     alpha = keeps_alpha(kind, scene)
     yuv = kind in ("mp4", "webm") and not alpha  # the drawing side converts, the encoder only encodes
     frame_size(scene, scale)  # a frame larger than a render may draw is refused before any work
-    part = consecutive(indices)  # --frames A:B draws its frames as the whole film does
-    stream = _frames(scene, times, workers, scale, motion_blur, yuv, first=indices[0] if part else 0,
-                     settle=LOOKAHEAD if kind in CODECS else 0, film=times_all if part else None)
+    stream = film_frames(scene, indices, workers, scale, motion_blur, yuv, video=kind in CODECS)
     try:
         if kind == "png":
             write_atomic(out, png_bytes(next(stream)))
@@ -112,17 +108,19 @@ def _write_sequence(pattern: str, indices: list[int], frames, bar, threads: int 
     threads = threads or min(os.cpu_count() or 1, 8)
     pool = ThreadPoolExecutor(threads, thread_name_prefix="png")
     pending: deque = deque()
+
+    def finish_oldest():  # in order, so that the bar counts whole files and an error surfaces here
+        pending.popleft().result()
+        if bar:
+            bar.step()
+
     try:
         for i, img in zip(indices, frames):
             pending.append(pool.submit(lambda path, img: write_atomic(path, png_bytes(img)), pattern % i, img))
             while len(pending) > 2 * threads or (pending and pending[0].done()):
-                pending.popleft().result()
-                if bar:
-                    bar.step()
+                finish_oldest()
         while pending:
-            pending.popleft().result()
-            if bar:
-                bar.step()
+            finish_oldest()
     finally:
         pool.shutdown(wait=True, cancel_futures=True)
 
