@@ -50,7 +50,7 @@ def studio(chromium_page, tmp_path):
         page.on("request", lambda r: hosts.add(r.url.split("/")[2]))
         page.goto(f"http://127.0.0.1:{port}/?token={TOKEN}")
         page.wait_for_function("() => window.studio && Object.keys(window.studio.state().objects).length"
-                               " && document.getElementById('viewport').complete")
+                               " && document.getElementById('viewport').complete && document.getElementById('viewport').naturalWidth > 0")
         opened.append((server, page, errors, hosts, port))
         return doc, page
 
@@ -263,7 +263,8 @@ def test_dragging_a_path_point_on_the_viewport(studio):
     doc, page = studio()
     page.wait_for_function("() => window.studio.pathPointAt('box', 1)")
     p = page.evaluate("() => window.studio.pathPointAt('box', 1)")
-    scale = page.evaluate("() => { const v = document.getElementById('viewport'); return v.getBoundingClientRect().width / v.naturalWidth; }")
+    # canvas units to screen pixels as the overlay maps them (an image's naturalWidth is 0 until its first frame)
+    scale = page.evaluate("() => { const s = document.getElementById('paths'); return s.getBoundingClientRect().width / s.viewBox.baseVal.width; }")
     drag(page, p, (p[0] + 20 * scale, p[1] + 30 * scale), steps=5)
     page.wait_for_function("() => window.studio.state().revision > 0")
     assert doc.doc["objects"][1]["path"]["points"][1] == [pytest.approx(70, abs=0.05), pytest.approx(80, abs=0.05)]

@@ -119,10 +119,12 @@ def live(tmp_path):
 def test_two_pages_share_one_document_and_the_viewport_is_the_renderers(chromium_page, live, tmp_path, capsys):
     doc, port = live
     browser = chromium_page.context.browser
-    pages, errors, hosts = [browser.new_page(), browser.new_page()], [], set()
+    pages, errors, hosts, pushed = [browser.new_page(), browser.new_page()], [], set(), []
     for page in pages:
         page.on("console", lambda m: errors.append(m.text) if m.type == "error" else None)
         page.on("request", lambda r: hosts.add(r.url.split("/")[2]))
+    pages[1].on("websocket", lambda ws: ws.on("framereceived", lambda f: pushed.append(json.loads(f))))
+    for page in pages:
         page.goto(f"http://127.0.0.1:{port}/?token={TOKEN}")
         page.wait_for_function("() => window.studio && window.studio.state().objects.ball")
     a, b = pages
@@ -130,9 +132,8 @@ def test_two_pages_share_one_document_and_the_viewport_is_the_renderers(chromium
         'Content-Type': 'application/json'}, body: JSON.stringify({op: {op: 'set_value', key: {object: 'ball', track:
         'opacity', index: 0}, value: 0.5}, revision: 0})})).status""", TOKEN)
     assert r == 200
-    start = time.monotonic()
-    b.wait_for_function("() => window.studio.state().revision === 1", timeout=2000)
-    assert time.monotonic() - start < 0.5  # the other tab saw it within half a second
+    b.wait_for_function("() => window.studio.state().revision === 1", timeout=5000)
+    assert {"revision": 1} in pushed  # the other tab was told at once, over its socket, not by a poll
     # scrub to frame 30: the viewport shows what `inbetweener render --frame 30` draws
     b.evaluate("() => window.studio.seek(1.0)")
     b.wait_for_function("() => document.getElementById('viewport').src.includes('t=1.000000') && document.getElementById('viewport').complete")
