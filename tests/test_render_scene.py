@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import json
+import subprocess
+import sys
 from pathlib import Path
 
 import av
@@ -137,6 +139,18 @@ def test_text_uses_the_bundled_font():
     # DejaVu Sans: "Hi" at 40 px is about 38 px wide and 29 px tall (cap height), centred on (100, 50)
     assert 33 <= xs.max() - xs.min() <= 42 and 26 <= ys.max() - ys.min() <= 31
     assert abs((xs.max() + xs.min()) / 2 - 100) <= 1.5 and abs((ys.max() + ys.min()) / 2 - 50) <= 1.5
+
+
+def test_text_prints_nothing_of_the_systems_font_configuration(tmp_path):
+    """A text frame in a fresh process writes only its own line: the bundled font is read without the
+    system's fontconfig (skia's bundled one warned of "unknown element reset-dirs" on Debian's files)."""
+    scene = tmp_path / "text.json"
+    scene.write_text(json.dumps({"inbetweener": 1, "duration": 1, "fps": 10, "canvas": {"width": 200, "height": 100},
+                                 "objects": [{"id": "t", "shape": {"kind": "text", "text": "Hi", "size": 40, "position": [100, 50]}}]}))
+    r = subprocess.run([sys.executable, "-c", "import sys; from inbetweener.cli import main; sys.exit(main())",
+                        "render", str(scene), "-o", str(tmp_path / "t.png")], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0 and r.stdout.splitlines() == [f"wrote frame 0 (t = 0 s) to {tmp_path / 't.png'}"], r
+    assert r.stderr == ""
 
 
 def test_motion_blur_smears_over_the_shutter():

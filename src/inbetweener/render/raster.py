@@ -36,7 +36,9 @@ def _skia():
 @lru_cache(maxsize=1)
 def typeface():
     """The bundled DejaVu Sans, so that text renders the same on every machine."""
-    return _skia().Typeface.MakeFromFile(str(FONT))
+    # through a font manager of no system fonts: skia's default one starts its bundled fontconfig,
+    # which reads the system's configuration and warns on newer syntax ("unknown element reset-dirs")
+    return _skia().FontMgr.New_Custom_Empty().makeFromFile(str(FONT))
 
 
 def _points(skia, pts):
