@@ -127,6 +127,28 @@ def test_bake_writes_to_standard_output_with_a_dash(capsys):
     assert out.splitlines()[0].startswith("time,ball.x") and len(out.splitlines()) == 3
 
 
+def test_a_dash_is_one_png_frame_from_render_and_refused_where_there_is_no_standard_output_form(tmp_path, capsys):
+    """``render -o -`` pipes one PNG frame (the file's bytes; its line on stderr), refused on a terminal;
+    other commands refuse '-' rather than write a file or a folder named '-'."""
+    cmd = [sys.executable, "-c", "import sys; from inbetweener.cli import main; sys.exit(main())", "render", SHAPES, "--frame", "5"]
+    piped = subprocess.run([*cmd, "-o", "-"], capture_output=True, timeout=120, cwd=tmp_path)
+    assert main(["render", SHAPES, "--frame", "5", "-o", str(tmp_path / "f.png")]) == 0
+    assert piped.returncode == 0 and piped.stdout == (tmp_path / "f.png").read_bytes()
+    assert piped.stderr.decode().splitlines() == ["wrote frame 5 (t = 0.166667 s) to standard output"]
+    capsys.readouterr()
+    for argv in (["simplify", BALL], ["render-many", BALL], ["plot", BALL], ["export", BALL], ["demo", "leaves"]):
+        _one_line(capsys, main([*argv, "-o", "-"]), f"'-' (standard output) is not an output of {argv[0]}: name a file")
+    _one_line(capsys, main(["render", SHAPES, "-o", "-", "--frames", "0:5"]), "holds one frame, not 5")
+    assert not Path("-").exists() and not (tmp_path / "-").exists()
+    leader, follower = os.openpty()
+    try:
+        tty = subprocess.run([*cmd, "-o", "-"], stdout=follower, stderr=subprocess.PIPE, text=True, timeout=120)
+    finally:
+        os.close(follower)
+        os.close(leader)
+    assert tty.returncode == 2 and "standard output is a terminal" in tty.stderr, tty
+
+
 def test_a_workers_error_reaches_the_caller_and_a_dead_worker_is_reported_not_waited_for():
     import pytest
 

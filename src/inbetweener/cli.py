@@ -309,7 +309,8 @@ def _cmd_render(args) -> int:
     n = render(scene, args.output, workers=workers, frames=args.frames, frame=args.frame, resume=args.resume, **settings)
     if output_kind(Path(args.output))[0] == "png":
         k = frame_indices(scene.frame_count(), args.frame, args.frames, single=True)[0]
-        print(f"wrote frame {k} (t = {k / scene.fps:.6g} s) to {args.output}")
+        where = "standard output" if args.output == "-" else args.output
+        print(f"wrote frame {k} (t = {k / scene.fps:.6g} s) to {where}", file=sys.stderr if args.output == "-" else sys.stdout)
     else:
         print(f"wrote {n} frame(s) to {args.output}")
     return 0
@@ -686,7 +687,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     pl = sub.add_parser("plot", help="draw the curves of a scene", description="Draw one panel per track: curve, keys, Bézier handles.")
     pl.add_argument("scene")
-    pl.add_argument("-o", "--output", required=True, help="PNG file to write")
+    pl.add_argument("-o", "--output", required=True, help="the figure to write: .png, .svg, .pdf or .jpg")
     pl.set_defaults(func=_cmd_plot)
 
     ib = sub.add_parser(
@@ -709,7 +710,7 @@ def build_parser() -> argparse.ArgumentParser:
         "euler, matrix, slerp, squad and bspline interpolation, and print each one's max/min angular-speed ratio.",
     )
     r.add_argument("source", metavar="SCENE|KEYS", help="a scene with an orientation track, or a JSON/YAML list of orientation keys")
-    r.add_argument("-o", "--output", required=True, help="PNG file to write")
+    r.add_argument("-o", "--output", required=True, help="the figure to write: .png, .svg, .pdf or .jpg")
     r.add_argument("--track", help="OBJECT.TRACK, when the scene has several orientation tracks")
     r.add_argument("--order", default="YXZ", help="Euler order for the euler method and for euler keys (default YXZ)")
     r.set_defaults(func=_cmd_rotations)
@@ -721,7 +722,7 @@ def build_parser() -> argparse.ArgumentParser:
         "and print the max/min speed of the motion under each.",
     )
     pa.add_argument("scene")
-    pa.add_argument("-o", "--output", required=True, help="PNG file to write")
+    pa.add_argument("-o", "--output", required=True, help="the figure to write: .png, .svg, .pdf or .jpg")
     pa.add_argument("--object", help="the object whose path to draw (default: the first with one)")
     pa.add_argument("-n", "--samples", type=int, default=24, help="samples per side (default 24)")
     pa.set_defaults(func=_cmd_path)
@@ -735,7 +736,7 @@ def build_parser() -> argparse.ArgumentParser:
     ms.add_argument("a", metavar="A")
     ms.add_argument("b", metavar="B")
     ms.add_argument("-n", type=int, default=4, help="number of in-betweens (default 4)")
-    ms.add_argument("-o", "--output", required=True, help="PNG file to write")
+    ms.add_argument("-o", "--output", required=True, help="the figure to write: .png, .svg, .pdf or .jpg")
     ms.add_argument("--method", default="linear,intrinsic,arap", help="comma-separated: linear, intrinsic, arap")
     ms.add_argument("--match", choices=("index", "auto"), default=None, help="vertex correspondence (default: by index when counts agree)")
     ms.add_argument("--path", metavar="ID", help="in an .svg file, the <path> with this id (default: the first)")
@@ -761,7 +762,7 @@ def build_parser() -> argparse.ArgumentParser:
     rd = sub.add_parser("render", help="render a scene to images or video",
                         description="Render a scene's shapes: .png (with --frame), a folder or name_%%04d.png, .gif, .mp4 or .webm.")
     rd.add_argument("scene")
-    rd.add_argument("-o", "--output")
+    rd.add_argument("-o", "--output", help="the frame or film to write ('-': one PNG frame to standard output)")
     _drawing_flags(rd)
     rd.add_argument("--frames", type=_frame_range, help="A:B, the frames to render (B excluded; A: to the end)")
     rd.add_argument("--frame", type=int, help="render only frame K (a .png output without it is frame 0)")
@@ -881,6 +882,21 @@ def _as_flags(e: InputError) -> InputError:
     return e
 
 
+STANDARD_OUTPUT = {"bake": "JSON or CSV", "render": "one PNG frame"}  # what '-o -' writes, where a format allows it
+
+
+def _check_standard_output(args) -> None:
+    """``-o -`` is standard output where the command has a form for it, never a file or folder named '-';
+    binary data is not written to a terminal."""
+    if getattr(args, "output", None) != "-":
+        return
+    if args.command not in STANDARD_OUTPUT:
+        raise InputError(f"'-' (standard output) is not an output of {args.command}: name a file; standard output takes "
+                         + ", ".join(f"{what} from {cmd}" for cmd, what in STANDARD_OUTPUT.items()), "output")
+    if args.command == "render" and sys.stdout.isatty():
+        raise InputError("standard output is a terminal: send the PNG to a file or a pipe (> frame.png, | display)", "output")
+
+
 def main(argv: list[str] | None = None) -> int:
     # this process uses no pydantic plugins: skip their discovery (a scan of every installed
     # package's metadata, ~15 ms of each command's start-up)
@@ -901,6 +917,7 @@ def main(argv: list[str] | None = None) -> int:
     except SystemExit as e:  # a bad argument (one line already printed), --help or --version
         return int(e.code or 0)
     try:
+        _check_standard_output(args)
         return args.func(args)
     except InputError as e:
         print(f"inbetweener: error: {_as_flags(e)}", file=sys.stderr)

@@ -79,7 +79,10 @@ def render(scene, output: str, workers: int = 1, frames: tuple[int, int] | None 
     frame_size(scene, scale)  # a frame larger than a render may draw is refused before any work
     stream = film_frames(scene, indices, workers, scale, motion_blur, yuv, video=kind in CODECS)
     try:
-        if kind == "png":
+        if kind == "png" and output == "-":
+            sys.stdout.buffer.write(png_bytes(next(stream)))
+            sys.stdout.buffer.flush()
+        elif kind == "png":
             write_atomic(out, png_bytes(next(stream)))
         elif kind == "sequence":
             _write_sequence(pattern, indices, stream, bar)
@@ -173,8 +176,10 @@ VIDEO_SUFFIXES = {".png": "png", ".gif": "gif", ".mp4": "mp4", ".webm": "webm"}
 
 
 def output_kind(out: Path) -> tuple[str, str | None]:
-    """What ``out`` asks for: ``png`` (one frame), ``sequence`` (a folder, or a name with one ``%d`` /
+    """What ``out`` asks for: ``png`` (one frame; ``-``: to standard output), ``sequence`` (a folder, or a name with one ``%d`` /
     ``%04d`` field, ``%%`` for a percent sign), ``gif``, ``mp4`` or ``webm``; and the sequence's pattern."""
+    if str(out) == "-":  # standard output: one PNG frame
+        return "png", None
     fields = [f for f in _FIELD.findall(out.name) if f != "%%"]
     suffix = out.suffix.lower()
     if fields and fields != ["%"] * len(fields):
