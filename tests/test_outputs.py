@@ -38,8 +38,15 @@ def test_outputs_that_are_not_regular_files_are_refused(tmp_path, capsys):
     (tmp_path / "link.json").symlink_to(target)
     _one_line(capsys, main(["bake", BALL, "-o", str(tmp_path / "link.json")]), "is a symlink")
     assert target.read_text() == "keep" and (tmp_path / "link.json").is_symlink()
+    for name in ("link", "plain"):  # no extension: a folder of frames, which a file or symlink there is not
+        (tmp_path / "link").symlink_to(tmp_path / "nowhere") if name == "link" else (tmp_path / name).write_text("keep")
+        _one_line(capsys, main(["render", SHAPES, "-o", str(tmp_path / name)]), "is there and is not a folder")
+    assert (tmp_path / "plain").read_text() == "keep" and (tmp_path / "link").is_symlink()
     (tmp_path / "file.txt").write_text("x")
-    _one_line(capsys, main(["bake", BALL, "-o", str(tmp_path / "file.txt" / "out.json")]), "cannot make the folder of")
+    _one_line(capsys, main(["bake", BALL, "-o", str(tmp_path / "file.txt" / "sub" / "out.json")]),
+              f"cannot write {str(tmp_path / 'file.txt' / 'sub' / 'out.json')!r}: {str(tmp_path / 'file.txt')!r} is there and is not a folder")
+    frog, prince = (str(ROOT / "examples" / "assets" / f"{n}.png") for n in ("frog", "prince"))
+    _one_line(capsys, main(["morph", frog, prince, "--fit", "-o", str(tmp_path / "plain")]), f"{str(tmp_path / 'plain')!r} is there and is not a folder")
 
 
 def test_a_full_disk_and_an_unencodable_id_are_one_line_errors(tmp_path, capsys, monkeypatch):

@@ -131,6 +131,9 @@ def output_target(path: str | Path) -> Path:
     if path.is_symlink() or (path.exists() and not path.is_file()):
         what = "a symlink" if path.is_symlink() else "a folder" if path.is_dir() else "not a regular file"
         raise InputError(f"the output {str(path)!r} is {what}; outputs are written as regular files", "output")
+    above = next((p for p in path.parents if p.exists() or p.is_symlink()), None)
+    if above is not None and not above.is_dir():
+        raise InputError(f"cannot write {str(path)!r}: {str(above)!r} is there and is not a folder", "output")
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
     except OSError as e:

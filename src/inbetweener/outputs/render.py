@@ -139,6 +139,9 @@ def _resumable(scene, pattern: str, indices: list[int], scale: float, motion_blu
     from ..scene.io import dumps
 
     folder = Path(pattern).parent
+    if (folder.exists() or folder.is_symlink()) and not folder.is_dir():
+        raise InputError(f"the output {str(folder)!r} is there and is not a folder: a name without an extension is a folder "
+                         "of frames; name a file with its extension (.png, .gif, .mp4, .webm)", "output")
     settings = {"scale": scale, "motion_blur": motion_blur,
                 "scene": hashlib.sha256(dumps(scene).encode()).hexdigest() if scene.model is not None else None}
     record = folder / ".inbetweener-render.json"
