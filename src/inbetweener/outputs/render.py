@@ -79,7 +79,7 @@ def render(scene, output: str, workers: int = 1, frames: tuple[int, int] | None 
     frame_size(scene, scale)  # a frame larger than a render may draw is refused before any work
     stream = film_frames(scene, indices, workers, scale, motion_blur, yuv, video=kind in CODECS)
     try:
-        if kind == "png" and output == "-":
+        if kind == "png" and str(output) == "-":
             sys.stdout.buffer.write(png_bytes(next(stream)))
             sys.stdout.buffer.flush()
         elif kind == "png":
