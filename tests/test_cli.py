@@ -131,9 +131,19 @@ def test_bad_input_one_line_exit_2_no_output(tmp_path, capsys, name, text, messa
         (["inbetween", "1,2", "3", "-n", "2"], "A has 2 components but B has 1"),
         (["inbetween", "1", "2", "-n", "2", "--ease", "wobble"], "--ease: unknown easing 'wobble'"),
         (["frobnicate"], "invalid choice"),
+        (["bake", BALL, "--times", "0,,1"], "(item 2: '')"),  # a number left out is a typo, not a time fewer
+        # counts that would make a command hang or fill the memory are refused before any work
+        (["inbetween", "1", "2", "-n", "0"], "argument -n: expected a whole number of at least 1, got '0'"),
+        (["inbetween", "1", "2", "-n", "100000000"], "argument -n: expected at most 1,000,000, got 100000000"),
+        (["path", str(ROOT / "examples" / "peach.json"), "-o", "p.png", "-n", "1"], "-n/--samples: expected a whole number of at least 2"),
+        (["path", str(ROOT / "examples" / "peach.json"), "-o", "p.png", "-n", "100000"], "-n/--samples: expected at most 10,000"),
+        (["morph-shapes", "star", "sword", "-n", "101", "-o", "m.png"], "argument -n: expected at most 100, got 101"),
+        (["morph", "a.png", "b.png", "-n", "20000", "-o", "m.gif"], "argument -n: expected at most 10,000, got 20000"),
+        (["demo", "leaves", "--count", "100000"], "argument --count: expected at most 5,000, got 100000"),
     ],
 )
-def test_bad_arguments_are_one_line(capsys, args, message):
+def test_bad_arguments_are_one_line(capsys, tmp_path, monkeypatch, args, message):
+    monkeypatch.chdir(tmp_path)  # the outputs named are refused before they are written: none appears here
     try:
         code = main(args)
     except SystemExit as e:  # argparse's own errors
@@ -141,6 +151,7 @@ def test_bad_arguments_are_one_line(capsys, args, message):
     _, err = capsys.readouterr()
     assert code == 2
     assert len(err.strip().splitlines()) == 1 and message in err
+    assert list(tmp_path.iterdir()) == []
 
 
 def test_bake_matches_the_library(capsys):

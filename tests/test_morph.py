@@ -430,7 +430,7 @@ def test_morph_shapes_reads_svg_files(tmp_path, capsys):
     assert main(["morph-shapes", str(svg), "star", "-n", "2", "-o", str(tmp_path / "s.png"), "--method", "linear"]) == 0
     for n in ("0", "-2"):
         assert main(["morph-shapes", "star", "sword", "-n", n, "-o", str(tmp_path / "x.png")]) == 2
-        assert "-n must be at least 1" in capsys.readouterr().err
+        assert f"argument -n: expected a whole number of at least 1, got '{n}'" in capsys.readouterr().err
     assert main(["morph-shapes", "star", str(svg), "--path", "nope", "-o", str(tmp_path / "x.png")]) == 2
     assert "no <path> with id 'nope'" in capsys.readouterr().err
     tri_json = tmp_path / "tri.json"

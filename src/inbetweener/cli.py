@@ -24,13 +24,25 @@ class _Parser(argparse.ArgumentParser):
 
 
 def _times(text: str) -> np.ndarray:
+    items = text.split(",")
+    shown = text if len(text) <= 60 else text[:57] + "..."
     try:
-        vals = [float(x) for x in text.split(",") if x.strip()]
+        vals = [float(x) for x in items]
     except ValueError:
-        raise argparse.ArgumentTypeError(f"expected comma-separated numbers, got {text!r}") from None
-    if not vals or not np.all(np.isfinite(vals)):
-        raise argparse.ArgumentTypeError(f"expected finite comma-separated numbers, got {text!r}")
+        bad = next(i for i, x in enumerate(items) if not _is_float(x))
+        raise argparse.ArgumentTypeError(f"expected comma-separated numbers, got {shown!r} (item {bad + 1}: "
+                                         f"{items[bad][:20]!r})") from None
+    if not np.all(np.isfinite(vals)):
+        raise argparse.ArgumentTypeError(f"expected finite comma-separated numbers, got {shown!r}")
     return np.array(vals)
+
+
+def _is_float(text: str) -> bool:
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
 
 
 def _positive(text: str) -> float:
@@ -43,23 +55,30 @@ def _positive(text: str) -> float:
     return v
 
 
-def _count(text: str, most: int | None = None) -> int:
+def _count(text: str, most: int | None = None, least: int = 1) -> int:
     try:
         n = int(text)
     except ValueError:
-        n = 0
-    if n < 1:
-        raise argparse.ArgumentTypeError(f"expected a whole number of at least 1, got {text[:40]!r}")
+        n = least - 1
+    if n < least:
+        raise argparse.ArgumentTypeError(f"expected a whole number of at least {least}, got {text[:40]!r}")
     if most is not None and n > most:
-        raise argparse.ArgumentTypeError(f"expected at most {most}, got {n}")
+        raise argparse.ArgumentTypeError(f"expected at most {most:,}, got {n}")
     return n
 
 
+def _counts(least: int, most: int):
+    """An argument type: a whole number from ``least`` to ``most``."""
+    return lambda text: _count(text, most, least)
+
+
+# how much one command may be asked to draw or print, so that no typo makes it hang
 MAX_MOTION_BLUR = 64  # sub-frames per frame
-
-
-def _samples(text: str) -> int:
-    return _count(text, MAX_MOTION_BLUR)
+MAX_INBETWEENS = 1_000_000  # printed by `inbetween` (a scene's most frames)
+MAX_IMAGE_INBETWEENS = 10_000  # images made by `morph`, each held until written
+MAX_STRIP = 100  # in-betweens drawn side by side by `morph-shapes`
+MAX_PATH_SAMPLES = 10_000  # dots per side in `path`'s figure
+MAX_CARDS = 5_000  # leaves or petals in a demo film (each a path measured to 1e-9, drawn every frame)
 
 
 def demo_scene_path() -> Path:
@@ -109,8 +128,6 @@ def _cmd_inbetween(args) -> int:
     from .color import to_hex
     from .track import inbetweens
 
-    if args.n < 0:
-        raise InputError(f"-n must be >= 0, got {args.n}")
     a, a_color = _parse_value(args.a)
     b, b_color = _parse_value(args.b)
     if a_color != b_color:
@@ -190,8 +207,6 @@ def _cmd_morph_shapes(args) -> int:
     for m in methods:
         if m not in METHODS:
             raise InputError(f"--method: unknown shape blending method {m!r}; expected one of {', '.join(METHODS)}")
-    if args.n < 1:
-        raise InputError(f"-n must be at least 1, got {args.n}")
     a, b = read_outline(args.a, args.path), read_outline(args.b, args.path)
     report = plot_strip(a, b, args.n, methods, args.output, match=args.match)
     for m, r in report.items():
@@ -215,8 +230,6 @@ def _cmd_morph(args) -> int:
     out = Path(args.output)
     if out.suffix.lower() not in ("", ".gif", ".mp4", ".webm"):  # before any work is done
         raise InputError(f"unsupported output {out.suffix!r}: a folder of PNG frames, .gif, .mp4 or .webm")
-    if args.n < 1:
-        raise InputError(f"-n must be at least 1, got {args.n}")
     src, dst = matched_pair(read_image(args.src), read_image(args.dst), args.fit, args.dst)
     lines = read_correspondences(args.lines, "lines", src.shape) if args.lines else None
     points = read_correspondences(args.points, "points", src.shape) if args.points else None
@@ -650,7 +663,7 @@ def _drawing_flags(p, workers: str = "up to N worker processes, started when dra
     """--workers, --scale and --motion-blur, one definition for every command that draws frames."""
     p.add_argument("--workers", type=_count, default=None, help=workers)
     p.add_argument("--scale", type=_positive, default=1.0, help=scale)
-    p.add_argument("--motion-blur", type=_samples, default=1, metavar="N", help="average N sub-frame renders per frame (default 1: none)")
+    p.add_argument("--motion-blur", type=_counts(1, MAX_MOTION_BLUR), default=1, metavar="N", help="average N sub-frame renders per frame (default 1: none)")
 
 
 def _cluster_flags(p) -> None:
@@ -697,7 +710,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     ib.add_argument("a", metavar="A")
     ib.add_argument("b", metavar="B")
-    ib.add_argument("-n", type=int, required=True, help="number of in-betweens")
+    ib.add_argument("-n", type=_counts(1, MAX_INBETWEENS), required=True, help="number of in-betweens")
     ib.add_argument("--interp", default="linear", choices=MODES, help="interpolation (default: linear)")
     ib.add_argument("--ease", default=None, help="easing of the parameter, e.g. ease-in-out or back-out")
     ib.add_argument("--space", default="srgb", help="color space for colors (default: srgb)")
@@ -724,7 +737,7 @@ def build_parser() -> argparse.ArgumentParser:
     pa.add_argument("scene")
     pa.add_argument("-o", "--output", required=True, help="the figure to write: .png, .svg, .pdf or .jpg")
     pa.add_argument("--object", help="the object whose path to draw (default: the first with one)")
-    pa.add_argument("-n", "--samples", type=int, default=24, help="samples per side (default 24)")
+    pa.add_argument("-n", "--samples", type=_counts(2, MAX_PATH_SAMPLES), default=24, help="samples per side (default 24)")
     pa.set_defaults(func=_cmd_path)
 
     ms = sub.add_parser(
@@ -735,7 +748,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     ms.add_argument("a", metavar="A")
     ms.add_argument("b", metavar="B")
-    ms.add_argument("-n", type=int, default=4, help="number of in-betweens (default 4)")
+    ms.add_argument("-n", type=_counts(1, MAX_STRIP), default=4, help="number of in-betweens (default 4)")
     ms.add_argument("-o", "--output", required=True, help="the figure to write: .png, .svg, .pdf or .jpg")
     ms.add_argument("--method", default="linear,intrinsic,arap", help="comma-separated: linear, intrinsic, arap")
     ms.add_argument("--match", choices=("index", "auto"), default=None, help="vertex correspondence (default: by index when counts agree)")
@@ -749,7 +762,7 @@ def build_parser() -> argparse.ArgumentParser:
     mo.add_argument("--method", choices=("dissolve", "field", "mesh"), default="dissolve")
     mo.add_argument("--lines", help="JSON/YAML file: {'lines': [[[[x1,y1],[x2,y2]], [[x1',y1'],[x2',y2']]], ...]}")
     mo.add_argument("--points", help="JSON/YAML file: {'points': [[[x,y],[x',y']], ...]}")
-    mo.add_argument("-n", type=int, default=4, help="number of in-betweens (default 4)")
+    mo.add_argument("-n", type=_counts(1, MAX_IMAGE_INBETWEENS), default=4, help="number of in-betweens (default 4)")
     mo.add_argument("--fit", action="store_true", help="resize DST to SRC's size")
     mo.add_argument("--linear-light", action="store_true", help="dissolve in linear light instead of sRGB")
     mo.add_argument("--show-features", metavar="PNG", help="also draw the line or point pairs over both images")
@@ -859,7 +872,7 @@ def build_parser() -> argparse.ArgumentParser:
     d.add_argument("--save-scene", metavar="JSON", help="also write the generated scene, which `inbetweener render` turns into "
                    "the same film (with a range of seeds: a folder)")
     d.add_argument("--contact-sheet", metavar="PNG", help="also write a contact sheet of 8 frames")
-    d.add_argument("--count", type=_count, default=None, help="how many leaves or petals (default 60 / 80)")
+    d.add_argument("--count", type=_counts(1, MAX_CARDS), default=None, help="how many leaves or petals (default 60 / 80)")
     d.add_argument("--seed", type=_seeds, default=range(7, 8), help="the random seed (default 7), or A..B: with "
                    "--save-scene FOLDER, the scenes of seeds A to B (for render-many)")
     d.add_argument("--duration", type=_positive, default=6.0, help="seconds (default 6)")
