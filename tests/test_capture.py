@@ -98,7 +98,8 @@ def test_track_command_writes_keys_that_reconstruct_the_path(leaf_video, tmp_pat
 
 @pytest.mark.parametrize("args, message", [
     (["--color", "#zz"], "--color: malformed color"),
-    ([], "either --roi x,y,w,h or --color"),
+    ([], "give what to follow: one of --roi x,y,w,h or --color HEX"),
+    (["--roi", "1,1,5,5", "--color", "#fff"], "one of --roi x,y,w,h or --color HEX, not both"),
     (["--roi", "300,200,80,80"], "is not a box inside the 320x240 video"),
 ])
 def test_bad_track_input(leaf_video, tmp_path, capsys, args, message):
@@ -110,7 +111,8 @@ def test_bad_track_input(leaf_video, tmp_path, capsys, args, message):
 def test_unreadable_video(tmp_path, capsys):
     (tmp_path / "bad.mp4").write_bytes(b"not a video")
     assert main(["track", str(tmp_path / "bad.mp4"), "-o", str(tmp_path / "k.json"), "--color", "#fff"]) == 2
-    assert "bad.mp4: cannot read the video" in capsys.readouterr().err
+    err = capsys.readouterr().err
+    assert "bad.mp4: cannot read the video: Invalid data found when processing input" in err and "Errno" not in err
 
 
 def test_track_picks_the_interpolator_that_needs_fewest_keys_and_writes_into_a_scene(leaf_video, tmp_path, capsys):

@@ -127,6 +127,17 @@ def test_broken_files_are_one_line_errors_at_their_element(tmp_path, capsys, edi
     assert expected in capsys.readouterr().err
 
 
+def test_a_glb_cut_short_says_so(tmp_path, capsys):
+    sample_file(tmp_path / "s.glb")
+    data = (tmp_path / "s.glb").read_bytes()
+    for n in (len(data) // 2, 8):  # a download stopped halfway; a header cut off
+        (tmp_path / "cut.glb").write_bytes(data[:n])
+        assert main(["import", str(tmp_path / "cut.glb"), "-o", str(tmp_path / "out.json")]) == 2
+        err = capsys.readouterr().err
+        assert f"cut.glb: the .glb is cut short: {n:,} bytes of the {len(data) if n > 12 else 12:,} its header gives" in err, err
+    assert not (tmp_path / "out.json").exists()
+
+
 def test_rotations_that_are_not_unit_length_are_normalized_and_said_so(tmp_path, capsys):
     import pygltflib as g
 

@@ -573,7 +573,8 @@ def _cmd_track(args) -> int:
     from .scene import save_scene
 
     if (args.roi is None) == (args.color is None):
-        raise InputError("give what to follow: either --roi x,y,w,h or --color HEX")
+        raise InputError("give what to follow: one of --roi x,y,w,h or --color HEX"
+                         + (", not both" if args.roi is not None else ""))
     args.object_given, args.object = args.object is not None, args.object or "tracked"
     frames, fps = read_video(args.video)
     times = np.arange(len(frames)) / fps

@@ -24,7 +24,7 @@ def read_video(path: str) -> tuple[list[np.ndarray], float]:
     except FileNotFoundError:
         raise InputError("no such video file", file=str(path)) from None
     except av.error.FFmpegError as e:
-        raise InputError(f"cannot read the video: {e}", file=str(path)) from None
+        raise InputError(f"cannot read the video: {e.strerror or e}", file=str(path)) from None  # FFmpeg's words, not its error number
     if not frames:
         raise InputError("the video has no frames", file=str(path))
     if fps <= 0:
