@@ -55,9 +55,7 @@ class ArcLength:
     @property
     def _inverse(self):
         if self._table is None:
-            n = self.path.n_segments
-            self._set_table(*_inverse_pieces(self.path, self.seg, self.v0, self.v1, self.lengths,
-                                             np.full(n, self._tol * self.length)))
+            _tabulate([self])
         return self._table
 
     # ------------------------------------------------------------------ queries
@@ -123,15 +121,21 @@ def prepare_all(paths, where: list[str] | None = None) -> None:
     """Build the arc-length tables of many paths, measured and tabulated in one pass over all their
     segments (see :func:`measure_all`): the falling leaves' 60 paths in ~55 ms instead of ~90 one by one."""
     measure_all(paths, where)
-    todo = [p for p in paths if p._arclength._table is None]
-    for group, joined, owner, first in _joined(todo):
-        tables = [p._arclength for p in group]
-        seg = np.concatenate([t.seg + first[k] for k, t in enumerate(tables)])  # numbered in the joined path
-        v0, v1, lengths = (np.concatenate([getattr(t, name) for t in tables]) for name in ("v0", "v1", "lengths"))
-        budget = np.array([t._tol * t.length for t in tables])[owner]
+    _tabulate([p._arclength for p in paths if p._arclength._table is None])
+
+
+def _tabulate(tables: list[ArcLength]) -> None:
+    """Build the inverse tables of measured paths in one pass over all their segments, each to its own
+    tolerance (one path alone: over its own segments)."""
+    of = {id(t.path): t for t in tables}
+    for group, joined, owner, first in _joined([t.path for t in tables]):
+        mine = [of[id(p)] for p in group]
+        seg = np.concatenate([t.seg + first[k] for k, t in enumerate(mine)])  # numbered in the joined path
+        v0, v1, lengths = (np.concatenate([getattr(t, name) for t in mine]) for name in ("v0", "v1", "lengths"))
+        budget = np.array([t._tol * t.length for t in mine])[owner]
         pieces = _inverse_pieces(joined, seg, v0, v1, lengths, budget)
         cuts = np.searchsorted(pieces[0], first)
-        for k, table in enumerate(tables):
+        for k, table in enumerate(mine):
             a, b = cuts[k], cuts[k + 1]
             table._set_table(pieces[0][a:b] - first[k], *(x[..., a:b] for x in pieces[1:]))
 
@@ -144,7 +148,8 @@ def _joined(paths):
     for dim in sorted({p.dim for p in paths}):
         group = [p for p in paths if p.dim == dim]
         counts = [p.n_segments for p in group]
-        yield group, Path.joined(group), np.repeat(np.arange(len(group)), counts), np.concatenate([[0], np.cumsum(counts)])
+        joined = group[0] if len(group) == 1 else Path.joined(group)
+        yield group, joined, np.repeat(np.arange(len(group)), counts), np.concatenate([[0], np.cumsum(counts)])
 
 
 # ---------------------------------------------------------------------- kernels over many intervals
