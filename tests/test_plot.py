@@ -117,3 +117,24 @@ def test_shape_figures_use_the_renderers_y_down(tmp_path, monkeypatch):
     morph.plot_strip(EXAMPLES["star"](), EXAMPLES["sword"](), 2, ["linear"], tmp_path / "b.png")
     axes = [ax for fig in seen for ax in fig.axes if ax.get_aspect() == 1.0]
     assert axes and all(ax.yaxis_inverted() for ax in axes)
+
+
+def test_components_are_named_as_bake_names_them_and_shape_times_sit_inside_their_panel(tmp_path, monkeypatch):
+    """A 2-D value's legend reads x, y (bake's CSV columns), not [0], [1]; the times over a shape
+    track's outlines are inside its panel (they overlapped the panel's title above it)."""
+    import inbetweener.figures.curves as curves
+
+    seen = []
+    monkeypatch.setattr(curves, "save_figure", lambda fig, *a, **k: seen.append(fig))
+    plot_scene(load_scene(ROOT / "examples" / "shapes.json"), tmp_path / "a.png")
+    fig = seen[0]
+    by_title = {ax.get_title(loc="left"): ax for ax in fig.axes}
+    assert by_title["ball.position"].get_legend_handles_labels()[1] == ["x", "y"]
+    shape = by_title["blade.outline"]
+    fig.canvas.draw()
+    box = shape.get_window_extent()
+    times = [t for t in shape.texts if t.get_text().startswith("t=")]
+    assert len(times) == 7
+    for t in times:
+        e = t.get_window_extent()
+        assert box.x0 <= e.x0 and e.x1 <= box.x1 and box.y0 <= e.y0 and e.y1 <= box.y1, (t.get_text(), e, box)

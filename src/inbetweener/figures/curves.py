@@ -10,6 +10,7 @@ from ..color import ColorTrack
 from ..errors import InputError
 from ..path.motion import Channel
 from ..rotation.track import OrientationTrack
+from ..scene.bake import component_names
 from ..scene.compile import Scene
 from .figure import canvas_axes, pyplot, save_figure
 
@@ -52,8 +53,9 @@ def _image_panel(ax, tr, t):
 def _value_panel(ax, tr, t):
     v = np.asarray(tr(t), dtype=float).reshape(len(t), -1)
     keys_v = tr.values
+    names = component_names(tr) or [f"[{d}]" for d in range(v.shape[1])]  # as bake's CSV columns name them
     for d in range(v.shape[1]):
-        line, = ax.plot(t, v[:, d], lw=1.6, label=f"[{d}]" if v.shape[1] > 1 else None)
+        line, = ax.plot(t, v[:, d], lw=1.6, label=names[d] if v.shape[1] > 1 else None)
         ax.plot(tr.times, keys_v[:, d], "o", ms=5, color=line.get_color(), mec="black", mew=0.6)
         handles = getattr(tr, "handles", None)
         if handles is not None:
@@ -78,7 +80,8 @@ def _color_panel(ax, tr: ColorTrack, t):
     ax.plot(t, rgba[:, 3], color="black", lw=0.8, ls="--")
     ax.plot(tr.times, np.full(len(tr.times), 0.5), "o", ms=6, mfc="white", mec="black")
     ax.set_ylim(0, 1)
-    ax.text(0.99, 0.04, f"{tr.space}, hue {tr.hue}", transform=ax.transAxes, ha="right", fontsize=8, color="0.2")
+    ax.text(0.99, 0.04, f"{tr.space}, hue {tr.hue}", transform=ax.transAxes, ha="right", fontsize=8, color="0.2",
+            bbox=dict(boxstyle="round,pad=0.2", facecolor="white", edgecolor="none", alpha=0.8))  # legible on any color
 
 
 def _orientation_panel(ax, tr: OrientationTrack, t):
@@ -96,13 +99,15 @@ def _shape_panel(ax, tr, t):
     times = np.linspace(t[0], t[-1], 7)
     outlines = tr(times)
     width = np.ptp(outlines[..., 0]) * 1.25 + 1e-9
+    top, bottom = outlines[..., 1].min(), outlines[..., 1].max()  # y down: the top is the least y
+    span = bottom - top + 1e-9
     for k, (tk, poly) in enumerate(zip(times, outlines)):
         closed = np.vstack([poly, poly[:1]]) + [k * width, 0]
         ax.fill(closed[:, 0], closed[:, 1], color=plt_color(k / 6), alpha=0.6)
         ax.plot(closed[:, 0], closed[:, 1], color="black", lw=0.6)
-        ax.text(k * width + poly[:, 0].mean(), outlines[..., 1].min() - 0.1 * np.ptp(outlines[..., 1]), f"t={tk:.3g}",
-                ha="center", va="bottom", fontsize=7)
+        ax.text(k * width + poly[:, 0].mean(), top - 0.06 * span, f"t={tk:.3g}", ha="center", va="bottom", fontsize=7)
     canvas_axes(ax)
+    ax.set_ylim(bottom + 0.08 * span, top - 0.3 * span)  # room above the outlines for their times, inside the panel
     ax.set_xticks([])
     ax.text(0.99, 0.04, f"shape, {tr.method}", transform=ax.transAxes, ha="right", fontsize=8, color="0.3")
 
@@ -114,7 +119,7 @@ def plt_color(x: float):
 def _sampled_panel(ax, tr, t):
     """A channel computed from time (an object on a path): its components, no keys."""
     v = np.asarray(tr(t), dtype=float).reshape(len(t), -1)
-    labels = "wxyz" if tr.kind == "orientation" else "xyz"
+    labels = component_names(tr) or [f"[{d}]" for d in range(v.shape[1])]
     for d in range(v.shape[1]):
         ax.plot(t, v[:, d], lw=1.4, label=labels[d] if v.shape[1] > 1 else None)
     if v.shape[1] > 1:

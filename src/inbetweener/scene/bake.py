@@ -35,7 +35,7 @@ def _as_rotation(q: np.ndarray, form: str, order: str | None) -> np.ndarray:
     return convert.to_matrix(q) if form == "matrix" else q
 
 
-def _component_names(channel, rotation: str = "quat") -> list[str] | None:
+def component_names(channel, rotation: str = "quat") -> list[str] | None:
     """r,g,b,a for colors; w,x,y,z for quaternions (the Euler order's axes, or m00..m22 for matrices);
     x,y(,z) for points; None: numbered."""
     if channel.kind == "color":
@@ -109,7 +109,7 @@ def to_csv(baked: dict, scene: Scene, rotation: str = "quat") -> str:
             columns.append((label, flat.tolist()))
             continue
         flat = flat.reshape(len(data), -1)
-        names = _component_names(track, rotation) if track is not None else list("xyz")
+        names = component_names(track, rotation) if track is not None else list("xyz")
         for j in range(flat.shape[1]):
             columns.append((f"{label}.{names[j] if names else j}", flat[:, j].tolist()))
     buf = io.StringIO()
