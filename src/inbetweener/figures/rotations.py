@@ -70,12 +70,14 @@ def plot_rotations(times, keys, path: str | Path, euler_order: str = "YXZ", axis
     ax2.scatter(k[:, 0], k[:, 1], k[:, 2], color="black", s=18, depthshade=False)
     for tk in times:
         ax1.axvline(tk, color="0.8", lw=0.8, zorder=0)
-    ax1.set_xlabel("time")
-    ax1.set_ylabel("angular speed (°/time unit)")
+    ax1.set_xlabel("time (s)")
+    ax1.set_ylabel("angular speed (°/s)")
     ax1.set_title("angular speed: constant within a segment only for slerp", fontsize=10)
     ax1.legend(fontsize=8)
     ax1.grid(alpha=0.3)
     ax2.set_title(f"path of the body axis {tuple(axis)} on the unit sphere", fontsize=10)
     ax2.set_box_aspect((1, 1, 1))
+    for ticks in (ax2.set_xticks, ax2.set_yticks, ax2.set_zticks):  # the default eight per axis run into each other
+        ticks([-1, 0, 1])
     save_figure(fig, path, title)
     return ratios
