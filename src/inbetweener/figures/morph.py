@@ -29,10 +29,9 @@ def plot_strip(a, b, n: int, methods, path: str | Path, match=None) -> dict[str,
             canvas_axes(ax)
             ax.set_xticks([])
             ax.set_yticks([])
-            if c == 0:
-                ax.set_ylabel(m, fontsize=10)
-        axes[r, -1].set_title(f"area {report[m]['area_change']:.1%}" + ("  crossing!" if report[m]["self_intersects"] else ""),
-                              fontsize=8)
+            if c == 0:  # the method, and what the command prints of it
+                crossing = "\ncrosses itself" if report[m]["self_intersects"] else ""
+                ax.set_ylabel(f"{m}\nworst area change {report[m]['area_change']:.1%}{crossing}", fontsize=9)
     save_figure(fig, path)
     return report
 
