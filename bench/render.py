@@ -48,7 +48,7 @@ def main(rounds: int = 4) -> None:
     times = [float(t) for t in scene.frame_times()]
     n = len(times)
     print(f"falling leaves, {len(doc.objects)} cards, 1280x720, {n} frames ({os.cpu_count()} cores), "
-          f"best of {rounds} rounds, the cases taken in turn, every other round backwards")
+          f"best of {rounds} rounds (a render alone: 3 takes a round), the cases taken in turn, every other round backwards")
     frames = list(_frames(scene, times, 1, 1.0))
     rgb = [f[..., :3].copy() for f in frames]
     planes = [to_yuv420p(f) for f in frames]
@@ -71,9 +71,11 @@ def main(rounds: int = 4) -> None:
         names = list(cases)
         for r in range(rounds):
             for name in names if r % 2 == 0 else names[::-1]:  # every other round backwards: no case always follows another
-                t0 = time.perf_counter()
-                cases[name]()
-                took[name].append(time.perf_counter() - t0)
+                # a render alone takes ~0.7 s, where a burst of the machine's other load weighs most: three takes a round
+                for _ in range(3 if name.startswith("render, ") else 1):
+                    t0 = time.perf_counter()
+                    cases[name]()
+                    took[name].append(time.perf_counter() - t0)
     fps = {name: n / min(t) for name, t in took.items()}
     ceiling_rgb, ceiling = fps["PyAV/libx264 alone, from RGB frames"], fps["PyAV/libx264 alone, from yuv420p (strict)"]
     peer = "PyAV/libx264 alone, from RGB frames"
