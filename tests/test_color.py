@@ -107,6 +107,19 @@ def test_bad_color_track_input_names_the_key():
         ColorTrack([Key(0.0, "#ff0000"), Key(1.0, "#00ff00")], space="oklab", hue="longer")
 
 
+def test_a_value_that_is_no_color_says_which_key_made_the_track_a_color_track():
+    from inbetweener import load_scene
+
+    doc = {"inbetweener": 1, "objects": [{"id": "a", "tracks": {"p": {"keys": [{"t": 0, "v": [240, 220]}, {"t": 1, "v": "red"}]}}}]}
+    with pytest.raises(InputError, match=r"^objects\[0\]\.tracks\.p\.keys\[0\]\.v: malformed color \[240, 220\].*"
+                                         r"\(keys\[1\]\.v is the color 'red', which makes the track a color track\)$"):
+        load_scene(doc)
+    doc["objects"][0]["tracks"]["p"]["space"] = "oklab"  # asked for: the color space, not a key, says so
+    with pytest.raises(InputError, match=r"malformed color \[240, 220\]") as e:
+        load_scene(doc)
+    assert "makes the track" not in str(e.value)
+
+
 def test_a_color_on_a_key_bakes_exactly_in_every_space():
     from inbetweener.color import ColorTrack
     from inbetweener.track import Key

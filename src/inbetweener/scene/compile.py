@@ -284,8 +284,16 @@ def build_value_track(spec: m.ValueTrack, color: bool = False):
     params = {n: v for n, v in given.items() if n not in named}
     kwargs.update(interpolation=spec.interpolation, ease=spec.ease, back=spec.back, amplitude=spec.amplitude,
                   period=spec.period, params=params, wrap=spec.wrap, angle=spec.angle, extrapolation=extrapolation)
-    if color or spec.space is not None or spec.hue is not None or any(is_color(k.v) for k in spec.keys):
-        return ColorTrack(keys, space=spec.space or "srgb", hue=spec.hue or "shorter", **kwargs)
+    by_key = next((i for i, k in enumerate(spec.keys) if is_color(k.v)), None)
+    if color or spec.space is not None or spec.hue is not None or by_key is not None:
+        try:
+            return ColorTrack(keys, space=spec.space or "srgb", hue=spec.hue or "shorter", **kwargs)
+        except InputError as e:
+            if color or spec.space is not None or spec.hue is not None or e.path == f"keys[{by_key}].v":
+                raise
+            # a value that is no color, in a track that one key's color made a color track: say which
+            why = f"keys[{by_key}].v is the color {spec.keys[by_key].v!r}, which makes the track a color track"
+            raise InputError(f"{e.message} ({why})", e.path, e.file) from None
     return Track(keys, **kwargs)
 
 
