@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import codecs
 import csv
 import io
 import json
@@ -101,14 +102,32 @@ BAD = [
     ("syntax.json", '{"inbetweener": 1,\n "objects": [}', "line 2 column 14: JSON syntax error"),
     ("syntax.yaml", "inbetweener: 1\nobjects: [\n  {id: a\n", "YAML syntax error"),
     ("missing.json", None, "no such file"),
+    ("latin1.json", '{"inbetweener": 1, "name": "caf\xe9", "objects": []}'.encode("latin-1"),
+     "cannot read the file: not UTF-8 text (byte 0xe9 at offset 31)"),
 ]
+
+
+@pytest.mark.parametrize("encoding, suffix", [("utf-8-sig", ".json"), ("utf-8-sig", ".yaml"), ("utf-16", ".json"),
+                                              ("utf-16-be", ".yaml"), ("utf-32", ".json")])
+def test_scenes_with_a_byte_order_mark_are_read_as_editors_write_them(tmp_path, capsys, encoding, suffix):
+    """Notepad writes UTF-8 with a BOM, PowerShell UTF-16: the mark says how to read the file."""
+    text = ('{"inbetweener": 1, "name": "café", "objects": [{"id": "a", "tracks": {"v": {"keys": [{"t": 0, "v": 2}]}}}]}'
+            if suffix == ".json" else 'inbetweener: 1\nname: café\nobjects:\n  - id: a\n    tracks: {v: {keys: [{t: 0, v: 2}]}}\n')
+    data = text.encode(encoding)
+    if encoding == "utf-16-be":
+        data = codecs.BOM_UTF16_BE + data
+    (tmp_path / f"s{suffix}").write_bytes(data)
+    code, stdout, err = run(["bake", str(tmp_path / f"s{suffix}"), "--times", "0"], capsys)
+    assert code == 0 and json.loads(stdout)["objects"] == {"a": {"v": [2.0]}}, err
 
 
 @pytest.mark.parametrize("name, text, message", BAD, ids=[b[0] for b in BAD])
 @pytest.mark.parametrize("command", ["bake", "plot"])
 def test_bad_input_one_line_exit_2_no_output(tmp_path, capsys, name, text, message, command):
     scene = tmp_path / name
-    if text is not None:
+    if isinstance(text, bytes):
+        scene.write_bytes(text)
+    elif text is not None:
         scene.write_text(text)
     out = tmp_path / "out" / ("result.json" if command == "bake" else "result.png")
     code, stdout, err = run([command, str(scene), "-o", str(out)], capsys)

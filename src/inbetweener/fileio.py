@@ -3,6 +3,7 @@ file beside the target, flushed to disk, renamed when complete)."""
 
 from __future__ import annotations
 
+import codecs
 import hashlib
 import json
 import os
@@ -21,11 +22,14 @@ def read_document(path: str | Path) -> Any:
     """Parse a JSON or YAML file; syntax errors become one-line InputErrors with line and column."""
     p = Path(path)
     try:
-        text = p.read_text(encoding="utf-8")
+        text = _text(p.read_bytes())
     except FileNotFoundError:
         raise InputError("no such file", file=str(path)) from None
-    except (OSError, UnicodeDecodeError) as e:
-        raise InputError(f"cannot read the file: {e}", file=str(path)) from None
+    except OSError as e:
+        raise InputError(f"cannot read the file: {e.strerror or e}", file=str(path)) from None
+    except UnicodeDecodeError as e:
+        raise InputError(f"cannot read the file: not {e.encoding.upper()} text (byte 0x{e.object[e.start]:02x} at "
+                         f"offset {e.start:,})", file=str(path)) from None
     try:
         if p.suffix.lower() in YAML_SUFFIXES:
             doc = _yaml(text)
@@ -40,6 +44,17 @@ def read_document(path: str | Path) -> Any:
         raise InputError(f"the document is nested more than {MAX_DEPTH} levels deep", file=str(path)) from None
     except InputError as e:
         raise e.at(file=str(path)) from None
+
+
+# byte-order marks that editors write (Notepad: UTF-8's; PowerShell: UTF-16's), longest first
+_BOMS = [(codecs.BOM_UTF32_LE, "utf-32"), (codecs.BOM_UTF32_BE, "utf-32"), (codecs.BOM_UTF8, "utf-8-sig"),
+         (codecs.BOM_UTF16_LE, "utf-16"), (codecs.BOM_UTF16_BE, "utf-16")]
+
+
+def _text(data: bytes) -> str:
+    """A document's text: UTF-8, or what its byte-order mark says."""
+    encoding = next((name for bom, name in _BOMS if data.startswith(bom)), "utf-8")
+    return data.decode(encoding)
 
 
 MAX_DEPTH = 64  # levels of nesting in a document
