@@ -24,25 +24,17 @@ class _Parser(argparse.ArgumentParser):
 
 
 def _times(text: str) -> np.ndarray:
-    items = text.split(",")
     shown = text if len(text) <= 60 else text[:57] + "..."
-    try:
-        vals = [float(x) for x in items]
-    except ValueError:
-        bad = next(i for i, x in enumerate(items) if not _is_float(x))
-        raise argparse.ArgumentTypeError(f"expected comma-separated numbers, got {shown!r} (item {bad + 1}: "
-                                         f"{items[bad][:20]!r})") from None
+    vals = []
+    for i, item in enumerate(text.split(",")):
+        try:
+            vals.append(float(item))
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"expected comma-separated numbers, got {shown!r} (item {i + 1}: "
+                                             f"{item[:20]!r})") from None
     if not np.all(np.isfinite(vals)):
         raise argparse.ArgumentTypeError(f"expected finite comma-separated numbers, got {shown!r}")
     return np.array(vals)
-
-
-def _is_float(text: str) -> bool:
-    try:
-        float(text)
-    except ValueError:
-        return False
-    return True
 
 
 def _positive(text: str) -> float:
@@ -322,8 +314,9 @@ def _cmd_render(args) -> int:
     n = render(scene, args.output, workers=workers, frames=args.frames, frame=args.frame, resume=args.resume, **settings)
     if output_kind(Path(args.output))[0] == "png":
         k = frame_indices(scene.frame_count(), args.frame, args.frames, single=True)[0]
-        where = "standard output" if args.output == "-" else args.output
-        print(f"wrote frame {k} (t = {k / scene.fps:.6g} s) to {where}", file=sys.stderr if args.output == "-" else sys.stdout)
+        piped = args.output == "-"  # the frame is standard output: the line goes to stderr
+        print(f"wrote frame {k} (t = {k / scene.fps:.6g} s) to {'standard output' if piped else args.output}",
+              file=sys.stderr if piped else sys.stdout)
     else:
         print(f"wrote {n} frame(s) to {args.output}")
     return 0

@@ -51,13 +51,14 @@ def read(path: str | Path):
         data = path.read_bytes()
     except OSError as e:
         raise InputError(f"cannot read: {e.strerror or e}", file=str(path)) from None
-    if data[:4] == b"glTF":  # the binary container's 12-byte header: magic, version, total length
+    binary = data[:4] == b"glTF"
+    if binary:  # the binary container's 12-byte header: magic, version, total length
         declared = int.from_bytes(data[8:12], "little") if len(data) >= 12 else None
         if declared is None or declared > len(data):
             raise InputError(f"the .glb is cut short: {len(data):,} bytes of the {declared or 12:,} its header gives",
                              file=str(path))
     try:
-        if data[:4] == b"glTF":
+        if binary:
             doc = pygltflib.GLTF2.load_from_bytes(data)
         else:
             doc = pygltflib.GLTF2.from_json(data.decode("utf-8"))

@@ -284,12 +284,13 @@ def build_value_track(spec: m.ValueTrack, color: bool = False):
     params = {n: v for n, v in given.items() if n not in named}
     kwargs.update(interpolation=spec.interpolation, ease=spec.ease, back=spec.back, amplitude=spec.amplitude,
                   period=spec.period, params=params, wrap=spec.wrap, angle=spec.angle, extrapolation=extrapolation)
+    asked = color or spec.space is not None or spec.hue is not None  # a color track by its property or its space
     by_key = next((i for i, k in enumerate(spec.keys) if is_color(k.v)), None)
-    if color or spec.space is not None or spec.hue is not None or by_key is not None:
+    if asked or by_key is not None:
         try:
             return ColorTrack(keys, space=spec.space or "srgb", hue=spec.hue or "shorter", **kwargs)
         except InputError as e:
-            if color or spec.space is not None or spec.hue is not None or e.path == f"keys[{by_key}].v":
+            if asked or e.path == f"keys[{by_key}].v":
                 raise
             # a value that is no color, in a track that one key's color made a color track: say which
             why = f"keys[{by_key}].v is the color {spec.keys[by_key].v!r}, which makes the track a color track"
