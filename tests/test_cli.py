@@ -231,7 +231,7 @@ def test_plot_draws_every_kind_of_channel_and_refuses_an_empty_scene(tmp_path, c
     empty.write_text('{"inbetweener": 1, "objects": [{"id": "a"}]}')
     code = main(["plot", str(empty), "-o", str(tmp_path / "e.png")])
     err = capsys.readouterr().err
-    assert code == 2 and "the scene has no tracks to plot" in err and len(err.strip().splitlines()) == 1
+    assert code == 2 and f"{empty}: the scene has no tracks to plot" in err and len(err.strip().splitlines()) == 1
     assert not (tmp_path / "e.png").exists()
 
 

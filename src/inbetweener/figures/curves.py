@@ -16,12 +16,12 @@ from .figure import canvas_axes, pyplot, save_figure
 
 
 def plot_scene(scene: Scene, path: str | Path, samples: int = 600, dpi: int = 100) -> None:
-    """Draw every track of ``scene`` to a PNG at ``path`` (written atomically)."""
+    """Draw every track of ``scene`` to the figure at ``path`` (.png, .svg, .pdf or .jpg; written atomically)."""
     plt = pyplot()
 
     panels = [(obj.id, name, tr) for obj in scene.objects for name, tr in obj.tracks.items()]
     if not panels:
-        raise InputError("the scene has no tracks to plot")
+        raise InputError("the scene has no tracks to plot", file=scene.source)
     t = np.linspace(0.0, scene.duration, samples)
     fig, axes = plt.subplots(len(panels), 1, figsize=(8, 2.3 * len(panels)), squeeze=False, layout="constrained")
     for ax, (oid, name, tr) in zip(axes[:, 0], panels):
