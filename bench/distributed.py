@@ -45,7 +45,9 @@ class _Timed:
 def main(rounds: int = 3) -> None:
     scene = load_scene(falling_scene("leaves", duration=SECONDS))
     n = scene.frame_count()
-    print(f"falling leaves, 1920x1080, {n} frames, H.264 ({os.cpu_count()} cores), best of {rounds} rounds, cases in turn")
+    print(
+        f"falling leaves, 1920x1080, {n} frames, H.264 ({os.cpu_count()} cores), best of {rounds} rounds, cases in turn"
+    )
     t = time.perf_counter()
     cluster = Cluster("local:2")
     print(f"  local cluster of 2 workers started in {time.perf_counter() - t:.1f} s (not in the timings)")
@@ -56,12 +58,15 @@ def main(rounds: int = 3) -> None:
     try:
         with tempfile.TemporaryDirectory() as tmp:
             cases = {
-                "render, 2 workers (the peer)": lambda: render(scene, os.path.join(tmp, "a.mp4"), workers=2, scale=SCALE,
-                                                                progress=False),
-                "cluster, 2 workers, chunks of 100": lambda: render_chunked(scene, os.path.join(tmp, "b.mp4"), 100, scale=SCALE,
-                                                                           runner=cluster.run, progress=False),
-                "cluster, 2 workers, chunks of 240": lambda: render_chunked(scene, os.path.join(tmp, "c.mp4"), 240, scale=SCALE,
-                                                                           runner=cluster.run, progress=False),
+                "render, 2 workers (the peer)": lambda: render(
+                    scene, os.path.join(tmp, "a.mp4"), workers=2, scale=SCALE, progress=False
+                ),
+                "cluster, 2 workers, chunks of 100": lambda: render_chunked(
+                    scene, os.path.join(tmp, "b.mp4"), 100, scale=SCALE, runner=cluster.run, progress=False
+                ),
+                "cluster, 2 workers, chunks of 240": lambda: render_chunked(
+                    scene, os.path.join(tmp, "c.mp4"), 240, scale=SCALE, runner=cluster.run, progress=False
+                ),
             }
             for _ in range(rounds):
                 for name, case in cases.items():
@@ -78,8 +83,10 @@ def main(rounds: int = 3) -> None:
     for name, dt in best.items():
         line = f"  {name:<36s} {n / dt:6.1f} frames/s  {dt:6.2f} s"
         if name.startswith("cluster"):
-            line += f"  ratio {n / dt / peer:.2f}x the peer (target >= 0.8)  join {joins[name] * 1e3:.0f} ms = " \
-                    f"{joins[name] / dt:.2%} of the total (target <= 2%)"
+            line += (
+                f"  ratio {n / dt / peer:.2f}x the peer (target >= 0.8)  join {joins[name] * 1e3:.0f} ms = "
+                f"{joins[name] / dt:.2%} of the total (target <= 2%)"
+            )
         print(line)
     chunk = best["cluster, 2 workers, chunks of 100"] * 2 / 6
     print(f"  one chunk of 100 frames: {chunk:.2f} s of a worker; scheduler overhead {overhead * 1e3:.2f} ms per task")

@@ -37,8 +37,14 @@ def test_image(rng) -> np.ndarray:
         if rng.random() < 0.5:
             cv2.circle(canvas, centre, int(rng.integers(10, 90)), color, -1, lineType=cv2.LINE_AA)
         else:
-            cv2.rectangle(canvas, centre, tuple(int(c) for c in np.add(centre, rng.integers(-120, 120, 2))), color, -1,
-                          lineType=cv2.LINE_AA)
+            cv2.rectangle(
+                canvas,
+                centre,
+                tuple(int(c) for c in np.add(centre, rng.integers(-120, 120, 2))),
+                color,
+                -1,
+                lineType=cv2.LINE_AA,
+            )
     img = canvas / 255.0 + gaussian_filter(rng.normal(0, 0.08, (SIZE, SIZE, 3)), (1.2, 1.2, 0))
     return np.clip(img, 0, 1)
 
@@ -66,7 +72,9 @@ def field_warp_loop(img, lines_to, lines_from, a=1.0, b=2.0, p=0.5):
         wsum += weight
     src = X + dsum / wsum[..., None]
     coords = np.stack([src[..., 1], src[..., 0]])
-    return np.stack([map_coordinates(img[..., c], coords, order=1, mode="nearest") for c in range(img.shape[-1])], axis=-1)
+    return np.stack(
+        [map_coordinates(img[..., c], coords, order=1, mode="nearest") for c in range(img.shape[-1])], axis=-1
+    )
 
 
 def field_peer(src, dst, lines):
@@ -90,11 +98,14 @@ def mesh_peer(src, dst, points):
 def main() -> None:
     rng = np.random.default_rng(0)
     src, dst = test_image(rng), test_image(rng)
+
     # features that move by a smooth deformation (a turn, a scale and a swirl of up to ~40 px), as in a real pair
     def deform(p):
         c = p - SIZE / 2
         angle = 0.05 + 0.0002 * np.linalg.norm(c, axis=-1)
-        r = np.stack([np.cos(angle), -np.sin(angle), np.sin(angle), np.cos(angle)], axis=-1).reshape(p.shape[:-1] + (2, 2))
+        r = np.stack([np.cos(angle), -np.sin(angle), np.sin(angle), np.cos(angle)], axis=-1).reshape(
+            p.shape[:-1] + (2, 2)
+        )
         return np.clip(SIZE / 2 + 0.95 * np.einsum("...ij,...j->...i", r, c), 0, SIZE - 1)
 
     starts = rng.uniform(100, SIZE - 100, (LINES, 2))
@@ -106,15 +117,25 @@ def main() -> None:
 
     print(f"image morph, {SIZE}x{SIZE} RGB, one in-between at t = {T}")
     for label, ours, peer, peer_name in (
-        (f"field, {LINES} line pairs", lambda: image.morph(src, dst, T, "field", lines=lines),
-         lambda: field_peer(src, dst, lines), "numpy loop over lines, full resolution"),
-        (f"mesh, {POINTS} point pairs", lambda: image.morph(src, dst, T, "mesh", points=points),
-         lambda: mesh_peer(src, dst, points), "scikit-image PiecewiseAffineTransform + warp"),
+        (
+            f"field, {LINES} line pairs",
+            lambda: image.morph(src, dst, T, "field", lines=lines),
+            lambda: field_peer(src, dst, lines),
+            "numpy loop over lines, full resolution",
+        ),
+        (
+            f"mesh, {POINTS} point pairs",
+            lambda: image.morph(src, dst, T, "mesh", points=points),
+            lambda: mesh_peer(src, dst, points),
+            "scikit-image PiecewiseAffineTransform + warp",
+        ),
     ):
         t_ours, t_peer = best_times(ours, peer, 3)
         quality = psnr(ours(), peer())
-        print(f"  {label:24s} ours {t_ours * 1e3:8.1f} ms   peer {t_peer * 1e3:8.1f} ms ({peer_name})"
-              f"   speed ratio {t_peer / t_ours:6.1f}x   PSNR {quality:5.1f} dB")
+        print(
+            f"  {label:24s} ours {t_ours * 1e3:8.1f} ms   peer {t_peer * 1e3:8.1f} ms ({peer_name})"
+            f"   speed ratio {t_peer / t_ours:6.1f}x   PSNR {quality:5.1f} dB"
+        )
 
 
 if __name__ == "__main__":

@@ -27,7 +27,10 @@ N, N_PEER = 1_000_000, 2_000
 def main() -> None:
     rng = np.random.default_rng(0)
     points = np.cumsum(rng.normal(size=(201, 3)), axis=0)
-    def table(tol: float) -> float:  # a fresh path: quadrature, then the inverse table u(s), best of 9 (tens of ms each)
+
+    def table(
+        tol: float,
+    ) -> float:  # a fresh path: quadrature, then the inverse table u(s), best of 9 (tens of ms each)
         best = float("inf")
         for _ in range(9):
             t0 = time.perf_counter()
@@ -54,15 +57,23 @@ def main() -> None:
     peer_len_rel = abs(adapter.grid[-1] - length) / length
 
     print(f"curve: 200-segment 3-D centripetal Catmull-Rom, length {length:.10g}")
-    print(f"arc-length table: built in {build * 1e3:.1f} ms to 1e-11 of the length ({len(path.arclength.s0)} nodes), "
-          f"{build_scene * 1e3:.1f} ms to 1e-9 as scenes build it (target <= 20 ms)")
-    print(f"table to 1e-9 + {N:,} unit-speed samples: {(build_scene + ours) * 1e3:.1f} ms = {(build_scene + ours) / plain:.2f}x "
-          "plain evaluation (target <= 3)")
+    print(
+        f"arc-length table: built in {build * 1e3:.1f} ms to 1e-11 of the length ({len(path.arclength.s0)} nodes), "
+        f"{build_scene * 1e3:.1f} ms to 1e-9 as scenes build it (target <= 20 ms)"
+    )
+    print(
+        f"table to 1e-9 + {N:,} unit-speed samples: {(build_scene + ours) * 1e3:.1f} ms = {(build_scene + ours) / plain:.2f}x "
+        "plain evaluation (target <= 3)"
+    )
     print(f"unit-speed, {N:,} samples:      {ours * 1e3:8.1f} ms   ({N / ours / 1e6:.1f} M samples/s)")
-    print(f"plain parametric, {N:,} samples: {plain * 1e3:8.1f} ms   -> unit speed costs {ours / plain:.2f}x plain (target <= 3)")
+    print(
+        f"plain parametric, {N:,} samples: {plain * 1e3:8.1f} ms   -> unit speed costs {ours / plain:.2f}x plain (target <= 3)"
+    )
     print(f"arc-length error: {err:.2e} of the length (target < 1e-8), against adaptive quadrature")
-    print(f"splines.UnitSpeedAdapter: {N_PEER:,} samples in {peer / N * N_PEER:.2f} s -> {peer:.0f} s per {N:,} (scaled); "
-          f"ratio {peer / ours:,.0f}x (target >= 1,000); its length differs by {peer_len_rel:.1e}")
+    print(
+        f"splines.UnitSpeedAdapter: {N_PEER:,} samples in {peer / N * N_PEER:.2f} s -> {peer:.0f} s per {N:,} (scaled); "
+        f"ratio {peer / ours:,.0f}x (target >= 1,000); its length differs by {peer_len_rel:.1e}"
+    )
 
 
 if __name__ == "__main__":

@@ -47,15 +47,21 @@ def main(rounds: int = 4) -> None:
     scene = load_scene(doc)
     times = [float(t) for t in scene.frame_times()]
     n = len(times)
-    print(f"falling leaves, {len(doc.objects)} cards, 1280x720, {n} frames ({os.cpu_count()} cores), "
-          f"best of {rounds} rounds (a render alone: 3 takes a round), the cases taken in turn, every other round backwards")
+    print(
+        f"falling leaves, {len(doc.objects)} cards, 1280x720, {n} frames ({os.cpu_count()} cores), "
+        f"best of {rounds} rounds (a render alone: 3 takes a round), the cases taken in turn, every other round backwards"
+    )
     frames = list(_frames(scene, times, 1, 1.0))
     rgb = [f[..., :3].copy() for f in frames]
     planes = [to_yuv420p(f) for f in frames]
     with tempfile.TemporaryDirectory() as tmp:
         cases = {
-            "PyAV/libx264 alone, from RGB frames": lambda: plain_pyav(os.path.join(tmp, "a.mp4"), rgb, scene.fps, "rgb24"),
-            "PyAV/libx264 alone, from yuv420p (strict)": lambda: plain_pyav(os.path.join(tmp, "b.mp4"), planes, scene.fps, "yuv420p"),
+            "PyAV/libx264 alone, from RGB frames": lambda: plain_pyav(
+                os.path.join(tmp, "a.mp4"), rgb, scene.fps, "rgb24"
+            ),
+            "PyAV/libx264 alone, from yuv420p (strict)": lambda: plain_pyav(
+                os.path.join(tmp, "b.mp4"), planes, scene.fps, "yuv420p"
+            ),
             # both render cases let each frame go, as an encoder does (a list of 180 RGBA frames would
             # time the page faults of 660 MB, in one case and not the other)
             "render, 1 worker": lambda: [None for _ in _frames(scene, times, 1, 1.0)],
@@ -64,13 +70,26 @@ def main(rounds: int = 4) -> None:
             "render + encode, 2 workers": lambda: render(scene, os.path.join(tmp, "w2.mp4"), workers=2, progress=False),
             # as a user runs it: a fresh process, the scene generated, the default worker count
             "demo leaves + encode, the CLI": lambda: subprocess.run(
-                [str(Path(sys.executable).parent / "inbetweener"), "demo", "leaves", "-o", os.path.join(tmp, "cli.mp4"),
-                 "--duration", str(SECONDS)], check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL),
+                [
+                    str(Path(sys.executable).parent / "inbetweener"),
+                    "demo",
+                    "leaves",
+                    "-o",
+                    os.path.join(tmp, "cli.mp4"),
+                    "--duration",
+                    str(SECONDS),
+                ],
+                check=True,
+                stdout=subprocess.DEVNULL,
+                stderr=subprocess.DEVNULL,
+            ),
         }
         took: dict = {name: [] for name in cases}
         names = list(cases)
         for r in range(rounds):
-            for name in names if r % 2 == 0 else names[::-1]:  # every other round backwards: no case always follows another
+            for name in (
+                names if r % 2 == 0 else names[::-1]
+            ):  # every other round backwards: no case always follows another
                 # a render alone takes ~0.7 s, where a burst of the machine's other load weighs most: three takes a round
                 for _ in range(3 if name.startswith("render, ") else 1):
                     t0 = time.perf_counter()
@@ -80,7 +99,11 @@ def main(rounds: int = 4) -> None:
     ceiling_rgb, ceiling = fps["PyAV/libx264 alone, from RGB frames"], fps["PyAV/libx264 alone, from yuv420p (strict)"]
     peer = "PyAV/libx264 alone, from RGB frames"
     for name, f in fps.items():
-        extra = f"   {f / ceiling_rgb:5.0%} of encoding from RGB, {f / ceiling:5.0%} of the strict ceiling" if "+" in name else ""
+        extra = (
+            f"   {f / ceiling_rgb:5.0%} of encoding from RGB, {f / ceiling:5.0%} of the strict ceiling"
+            if "+" in name
+            else ""
+        )
         if "the CLI" in name:  # the same round's peer, run seconds apart: less of the machine's drift
             shares = sorted(p / c for p, c in zip(took[peer], took[name]))
             extra += f"   (round by round: median {shares[len(shares) // 2]:.0%}, {shares[0]:.0%}-{shares[-1]:.0%})"
@@ -88,7 +111,13 @@ def main(rounds: int = 4) -> None:
             one_name = name.replace("2 workers", "1 worker")
             one = fps[one_name]
             spread = max(took[one_name]) / min(took[one_name]) - 1  # how far one case's rounds differ: the noise
-            verdict = "" if f >= one else " (SLOWER)" if f < one / (1 + spread) else f" (within the rounds' spread, {spread:.0%})"
+            verdict = (
+                ""
+                if f >= one
+                else " (SLOWER)"
+                if f < one / (1 + spread)
+                else f" (within the rounds' spread, {spread:.0%})"
+            )
             extra += f"   2 workers / 1 worker {f / one:.2f}{verdict}"
         print(f"  {name:42s} {f:6.1f} frames/s{extra}")
 

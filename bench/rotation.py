@@ -39,8 +39,12 @@ def main() -> None:
         ("slerp", lambda: slerp(ts), "scipy Slerp", lambda: scipy_slerp(ts)),
         ("squad (C1)", lambda: squad(ts), "scipy RotationSpline", lambda: spline(ts)),
         ("bspline (C2)", lambda: bspline(ts), "scipy RotationSpline", lambda: spline(ts)),
-        ("euler->quat->matrix", lambda: rot.to_matrix(rot.from_euler(angles, "YXZ")), "scipy from_euler.as_matrix",
-         lambda: R.from_euler("YXZ", angles).as_matrix()),
+        (
+            "euler->quat->matrix",
+            lambda: rot.to_matrix(rot.from_euler(angles, "YXZ")),
+            "scipy from_euler.as_matrix",
+            lambda: R.from_euler("YXZ", angles).as_matrix(),
+        ),
     ]
     print(f"{N_KEYS} keys, {N_SAMPLES:,} samples, best of {REPEAT}; ratio = peer time / our time (> 1: we are faster)")
     print(f"{'case':22s} {'ours Msamples/s':>16s} {'peer Msamples/s':>16s} {'ratio':>7s}  peer")

@@ -33,18 +33,37 @@ def scene(tracks: int = 100) -> dict:
     objects = []
     for k in range(tracks // 2):
         keys = [{"t": float(t), "v": [float(x) for x in rng.uniform(0, 600, 2)]} for t in np.linspace(0, 4, 6)]
-        objects.append({"id": f"o{k}", "shape": {"kind": "ellipse", "width": 12, "fill": "#e4572e"},
-                        "tracks": {"position": {"keys": keys, "interpolation": "bezier"},
-                                   "opacity": {"keys": [{"t": 0, "v": 1}, {"t": 4, "v": 0.3}], "interpolation": "natural"}}})
+        objects.append(
+            {
+                "id": f"o{k}",
+                "shape": {"kind": "ellipse", "width": 12, "fill": "#e4572e"},
+                "tracks": {
+                    "position": {"keys": keys, "interpolation": "bezier"},
+                    "opacity": {"keys": [{"t": 0, "v": 1}, {"t": 4, "v": 0.3}], "interpolation": "natural"},
+                },
+            }
+        )
     return {"inbetweener": 1, "canvas": {"width": 1280, "height": 720, "fps": 30, "duration": 4}, "objects": objects}
 
 
 def many_keys(tracks: int = 50, keys: int = 100) -> dict:
     rng = np.random.default_rng(2)
-    objects = [{"id": f"o{k}", "shape": {"kind": "ellipse", "width": 12},
-                "tracks": {"position": {"interpolation": "bezier", "keys": [
-                    {"t": round(float(t), 6), "v": [float(x) for x in rng.uniform(0, 600, 2)]} for t in np.linspace(0, 10, keys)]}}}
-               for k in range(tracks)]
+    objects = [
+        {
+            "id": f"o{k}",
+            "shape": {"kind": "ellipse", "width": 12},
+            "tracks": {
+                "position": {
+                    "interpolation": "bezier",
+                    "keys": [
+                        {"t": round(float(t), 6), "v": [float(x) for x in rng.uniform(0, 600, 2)]}
+                        for t in np.linspace(0, 10, keys)
+                    ],
+                }
+            },
+        }
+        for k in range(tracks)
+    ]
     return {"inbetweener": 1, "canvas": {"width": 640, "height": 360, "fps": 30, "duration": 10}, "objects": objects}
 
 
@@ -60,8 +79,11 @@ def serve(scene_doc: dict, folder: str):
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
         port = s.getsockname()[1]
-    server = uvicorn.Server(uvicorn.Config(create_app(doc, TOKEN, port=port), host="127.0.0.1", port=port,
-                                           log_level="warning", lifespan="off"))
+    server = uvicorn.Server(
+        uvicorn.Config(
+            create_app(doc, TOKEN, port=port), host="127.0.0.1", port=port, log_level="warning", lifespan="off"
+        )
+    )
     threading.Thread(target=server.run, daemon=True).start()
     while not server.started:
         time.sleep(0.02)
@@ -83,13 +105,17 @@ def page_fps(seconds: float = 3.0, rounds: int = 2) -> None:
     with tempfile.TemporaryDirectory() as tmp:
         doc, server, port = serve(many_keys(), tmp)
         with sync_playwright() as pw:
-            browser = pw.chromium.launch(executable_path="/usr/bin/chromium", args=["--headless", "--no-sandbox", "--disable-gpu"])
+            browser = pw.chromium.launch(
+                executable_path="/usr/bin/chromium", args=["--headless", "--no-sandbox", "--disable-gpu"]
+            )
             page = browser.new_page(viewport={"width": 1400, "height": 1600})
             page.goto(f"http://127.0.0.1:{port}/?token={TOKEN}")
             page.wait_for_function("() => window.studio && window.studio.keyAt('o49', 'position', 99)")
             page.mouse.click(5, 5)
             page.keyboard.press("Control+a")
-            page.wait_for_function("() => window.studio.state().selection.length === 5000 && window.studio.keyAt('o0', 'position', 50).graph")
+            page.wait_for_function(
+                "() => window.studio.state().selection.length === 5000 && window.studio.keyAt('o0', 'position', 50).graph"
+            )
             idle, dragging, applied = [], [], []
             for _ in range(rounds):  # cases in turn: the idle page, then a drag of all 5,000 keys
                 idle.append(page.evaluate(FPS, seconds))
@@ -115,9 +141,11 @@ def page_fps(seconds: float = 3.0, rounds: int = 2) -> None:
     best_idle = max(idle)
     best = max(dragging)
     print("studio page in headless Chromium, 5,000 keys (50 tracks of 100), all selected, graph showing all 50 curves")
-    print(f"  dragging in the dope sheet: {best[0]:5.1f} frames/s, longest frame {best[1]:.0f} ms (target >= 30 frames/s); "
-          f"the idle page {best_idle[0]:.1f} frames/s; ratio {best[0] / best_idle[0]:.2f}; "
-          f"{min(applied)} drag updates applied by the server in {seconds:g} s")
+    print(
+        f"  dragging in the dope sheet: {best[0]:5.1f} frames/s, longest frame {best[1]:.0f} ms (target >= 30 frames/s); "
+        f"the idle page {best_idle[0]:.1f} frames/s; ratio {best[0] / best_idle[0]:.2f}; "
+        f"{min(applied)} drag updates applied by the server in {seconds:g} s"
+    )
 
 
 def main(rounds: int = 60) -> None:
@@ -162,22 +190,38 @@ def main(rounds: int = 60) -> None:
 
         for k in range(rounds // 3):
             t = time.perf_counter()
-            call("POST", "/api/edit", {"op": {"op": "set_value", "key": {"object": "o3", "track": "opacity", "index": 0},
-                                              "value": 0.5 + 0.001 * k}, "revision": doc.revision})
+            call(
+                "POST",
+                "/api/edit",
+                {
+                    "op": {
+                        "op": "set_value",
+                        "key": {"object": "o3", "track": "opacity", "index": 0},
+                        "value": 0.5 + 0.001 * k,
+                    },
+                    "revision": doc.revision,
+                },
+            )
             call("GET", f"/api/frame?t={1.0 + k / 1000:.4f}")
             edit.append(time.perf_counter() - t)
             t = time.perf_counter()
-            doc.apply({"op": "set_value", "key": {"object": "o3", "track": "opacity", "index": 0},
-                       "value": 0.4 + 0.001 * k}, doc.revision)
+            doc.apply(
+                {"op": "set_value", "key": {"object": "o3", "track": "opacity", "index": 0}, "value": 0.4 + 0.001 * k},
+                doc.revision,
+            )
             png(draw_frames(doc.scene(), [1.0 + k / 1000])[0])
             direct_edit.append(time.perf_counter() - t)
         server.should_exit = True
     p95 = lambda xs: 1e3 * float(np.percentile(xs, 95))  # noqa: E731
     print(f"studio server, 100 tracks, {rounds} drag updates and {rounds // 3} key edits ({os.cpu_count()} cores)")
-    print(f"  drag update -> re-evaluated curve: p95 {p95(drag):6.1f} ms (target <= 50); "
-          f"the same work in Python {p95(direct_drag):.1f} ms; ratio {p95(drag) / p95(direct_drag):.2f}")
-    print(f"  key edit -> 720p viewport frame:   p95 {p95(edit):6.1f} ms (target <= 150); "
-          f"the same work in Python {p95(direct_edit):.1f} ms; ratio {p95(edit) / p95(direct_edit):.2f}")
+    print(
+        f"  drag update -> re-evaluated curve: p95 {p95(drag):6.1f} ms (target <= 50); "
+        f"the same work in Python {p95(direct_drag):.1f} ms; ratio {p95(drag) / p95(direct_drag):.2f}"
+    )
+    print(
+        f"  key edit -> 720p viewport frame:   p95 {p95(edit):6.1f} ms (target <= 150); "
+        f"the same work in Python {p95(direct_edit):.1f} ms; ratio {p95(edit) / p95(direct_edit):.2f}"
+    )
 
 
 if __name__ == "__main__":

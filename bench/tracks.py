@@ -55,7 +55,12 @@ def main() -> None:
     shuffled = rng.permutation(sorted_times)
     keys = [Key(float(a), float(b)) for a, b in zip(t, v)]
     free_keys = [
-        Key(float(a), float(b), left=Handle("free", -0.3, float(rng.normal())), right=Handle("free", 0.3, float(rng.normal())))
+        Key(
+            float(a),
+            float(b),
+            left=Handle("free", -0.3, float(rng.normal())),
+            right=Handle("free", 0.3, float(rng.normal())),
+        )
         for a, b in zip(t, v)
     ]
     spline = CubicSpline(t, v, bc_type="natural")
@@ -83,7 +88,9 @@ def main() -> None:
                 err = np.abs(track(ts[:1000]) - peer(ts[:1000])).max()
                 assert err < 1e-6, f"peer disagrees with the track by {err}"
             ours, theirs = best_times(lambda: track(ts), lambda: peer(ts), REPEAT)
-            print(f"{name:24s} {order:9s} {N_SAMPLES / ours / 1e6:16.1f} {N_SAMPLES / theirs / 1e6:16.1f} {theirs / ours:7.2f}  {peer_name}")
+            print(
+                f"{name:24s} {order:9s} {N_SAMPLES / ours / 1e6:16.1f} {N_SAMPLES / theirs / 1e6:16.1f} {theirs / ours:7.2f}  {peer_name}"
+            )
     natural = cases[1][1]
     print("Blender-style Bezier against the natural spline on the same keys, and against the exact solve of x(u) = t:")
     for name, track, _, _ in cases[-2:]:
@@ -91,8 +98,10 @@ def main() -> None:
         exact = seg.value(*seg.solve(sorted_times))  # the segment solve itself, Newton to machine precision
         err = np.abs(track(sorted_times) - exact).max() / np.ptp(v)
         ours, theirs = best_times(lambda: track(sorted_times), lambda: natural(sorted_times), REPEAT)
-        print(f"  {name:24s} {theirs / ours:5.2f}x the natural spline's speed (target >= 0.5), "
-              f"error {err:.1e} of the range (target <= 1e-9)")
+        print(
+            f"  {name:24s} {theirs / ours:5.2f}x the natural spline's speed (target >= 0.5), "
+            f"error {err:.1e} of the range (target <= 1e-9)"
+        )
 
 
 if __name__ == "__main__":

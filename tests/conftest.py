@@ -14,8 +14,10 @@ ROOT = Path(__file__).resolve().parents[1]
 
 # Render workers start only when the drawing is what the output waits for (outputs.pool._Balance);
 # tests of the workers themselves have them start after the first batch and take over at once.
-WORKERS_AT_ONCE = ("import inbetweener.outputs.pool as p; p._Balance.drawing_is_slower = lambda self, d, w: True; "
-                   "p._Balance.worth_it = lambda self, left: True; p._Starting.ready = lambda self: (self._thread.join(), True)[1]; ")
+WORKERS_AT_ONCE = (
+    "import inbetweener.outputs.pool as p; p._Balance.drawing_is_slower = lambda self, d, w: True; "
+    "p._Balance.worth_it = lambda self, left: True; p._Starting.ready = lambda self: (self._thread.join(), True)[1]; "
+)
 
 
 @pytest.fixture

@@ -28,10 +28,17 @@ class Builder:
         while len(self.blob) % 4:
             self.blob.append(0)
         data = raw.tobytes()
-        self.doc.bufferViews.append(g.BufferView(buffer=0, byteOffset=len(self.blob), byteLength=len(data), target=target))
+        self.doc.bufferViews.append(
+            g.BufferView(buffer=0, byteOffset=len(self.blob), byteLength=len(data), target=target)
+        )
         self.blob.extend(data)
-        acc = g.Accessor(bufferView=len(self.doc.bufferViews) - 1, componentType=ctype, count=len(values),
-                         type=TYPES[values.shape[1]], normalized=normalized or None)
+        acc = g.Accessor(
+            bufferView=len(self.doc.bufferViews) - 1,
+            componentType=ctype,
+            count=len(values),
+            type=TYPES[values.shape[1]],
+            normalized=normalized or None,
+        )
         if dtype is np.float32 and values.shape[1] <= 4:
             acc.min, acc.max = [float(x) for x in raw.min(axis=0)], [float(x) for x in raw.max(axis=0)]
         self.doc.accessors.append(acc)
@@ -54,10 +61,18 @@ class Builder:
         """``channels``: (node, path, interpolation, times, values, dtype of the values)."""
         anim = g.Animation(name=name, samplers=[], channels=[])
         for node, path, interp, times, values, dtype in channels:
-            anim.samplers.append(g.AnimationSampler(input=self.accessor(np.asarray(times)[:, None]),
-                                                    output=self.accessor(values, dtype), interpolation=interp))
-            anim.channels.append(g.AnimationChannel(sampler=len(anim.samplers) - 1,
-                                                    target=g.AnimationChannelTarget(node=node, path=path)))
+            anim.samplers.append(
+                g.AnimationSampler(
+                    input=self.accessor(np.asarray(times)[:, None]),
+                    output=self.accessor(values, dtype),
+                    interpolation=interp,
+                )
+            )
+            anim.channels.append(
+                g.AnimationChannel(
+                    sampler=len(anim.samplers) - 1, target=g.AnimationChannelTarget(node=node, path=path)
+                )
+            )
         self.doc.animations.append(anim)
 
     def save(self, path) -> None:
@@ -88,15 +103,25 @@ def sample_file(path, seed: int = 1) -> None:
     q = unit(rng.normal(size=(n, 4)))
     q[1:] *= np.sign(np.sum(q[1:] * q[:-1], axis=1))[:, None]  # one hemisphere, as exporters write
     cubic = lambda v: np.stack([rng.normal(size=v.shape), v, rng.normal(size=v.shape)], axis=1).reshape(-1, v.shape[1])  # noqa: E731
-    b.animation("everything", [
-        (0, "translation", "LINEAR", t, rng.normal(size=(n, 3)), np.float32),
-        (0, "rotation", "LINEAR", t, q, np.int16),
-        (1, "rotation", "CUBICSPLINE", t, cubic(q) * np.repeat([[0.3], [1.0], [0.3]], n, axis=1).T.reshape(-1, 1), np.float32),
-        (1, "scale", "STEP", t, 1 + rng.random((n, 3)), np.float32),
-        (1, "translation", "CUBICSPLINE", t, cubic(rng.normal(size=(n, 3))), np.float32),
-        (2, "rotation", "STEP", t[:3], q[:3], np.float32),
-        (2, "weights", "LINEAR", t, rng.random((n * 2, 1)), np.float32),  # scalars: 2 targets per key
-        (2, "scale", "CUBICSPLINE", t, cubic(1 + rng.random((n, 3))), np.float32),
-    ])
+    b.animation(
+        "everything",
+        [
+            (0, "translation", "LINEAR", t, rng.normal(size=(n, 3)), np.float32),
+            (0, "rotation", "LINEAR", t, q, np.int16),
+            (
+                1,
+                "rotation",
+                "CUBICSPLINE",
+                t,
+                cubic(q) * np.repeat([[0.3], [1.0], [0.3]], n, axis=1).T.reshape(-1, 1),
+                np.float32,
+            ),
+            (1, "scale", "STEP", t, 1 + rng.random((n, 3)), np.float32),
+            (1, "translation", "CUBICSPLINE", t, cubic(rng.normal(size=(n, 3))), np.float32),
+            (2, "rotation", "STEP", t[:3], q[:3], np.float32),
+            (2, "weights", "LINEAR", t, rng.random((n * 2, 1)), np.float32),  # scalars: 2 targets per key
+            (2, "scale", "CUBICSPLINE", t, cubic(1 + rng.random((n, 3))), np.float32),
+        ],
+    )
     b.animation("second", [(0, "translation", "STEP", t[:2], np.ones((2, 3)), np.float32)])
     b.save(path)

@@ -7,11 +7,27 @@ import copy
 
 from hypothesis import strategies as st
 
-EASES = [None, "linear", "ease-in-out", "cubic-bezier(0.42, 0, 0.58, 1)", "steps(3, end)", "back-in", "elastic-out",
-         "linear(0, 0.25 50%, 1)"]
+EASES = [
+    None,
+    "linear",
+    "ease-in-out",
+    "cubic-bezier(0.42, 0, 0.58, 1)",
+    "steps(3, end)",
+    "back-in",
+    "elastic-out",
+    "linear(0, 0.25 50%, 1)",
+]
 MODES = ["step", "linear", "bezier", "catmull-rom", "natural", "monotone", "bspline", "cardinal", "kochanek-bartels"]
 EXTRAPOLATIONS = ["constant", "linear", "cycle", "cycle-offset", "ping-pong", {"before": "linear", "after": "cycle"}]
-COLORS = ["#ff8800", "#0af", "rgb(10, 20, 30)", "hsl(120, 50%, 50%)", [0.1, 0.2, 0.3], [0.5, 0.5, 0.5, 0.5], "rebeccapurple"]
+COLORS = [
+    "#ff8800",
+    "#0af",
+    "rgb(10, 20, 30)",
+    "hsl(120, 50%, 50%)",
+    [0.1, 0.2, 0.3],
+    [0.5, 0.5, 0.5, 0.5],
+    "rebeccapurple",
+]
 SVG = ["M 0 0 L 10 0 L 10 10 Z", "M -20 -10 C 0 -30 20 -30 20 0 S 0 30 -20 10 Z", "M0,0 h 10 v 10 h -10 z"]
 
 numbers = st.one_of(st.integers(-1000, 1000), st.floats(-1000, 1000, allow_nan=False).map(lambda x: round(x, 3)))
@@ -45,7 +61,9 @@ def value_track(draw, shape="scalar"):
         keys.append(k)
     track = {"keys": keys}
     if draw(st.booleans()):
-        track["interpolation"] = draw(st.sampled_from(MODES if "color" not in str(shape) else ["linear", "step", "natural"]))
+        track["interpolation"] = draw(
+            st.sampled_from(MODES if "color" not in str(shape) else ["linear", "step", "natural"])
+        )
     if draw(st.booleans()):
         track["extrapolation"] = draw(st.sampled_from(EXTRAPOLATIONS))
     if shape in ("color", "color-string") and draw(st.booleans()):
@@ -94,8 +112,11 @@ def scene(draw):
     if draw(st.booleans()):
         doc["duration"] = draw(positive)
     if draw(st.booleans()):
-        doc["canvas"] = {"width": draw(st.integers(16, 640)), "height": draw(st.integers(16, 360)),
-                         "background": draw(st.sampled_from(COLORS + [["#000000", "#ffffff"]]))}
+        doc["canvas"] = {
+            "width": draw(st.integers(16, 640)),
+            "height": draw(st.integers(16, 360)),
+            "background": draw(st.sampled_from(COLORS + [["#000000", "#ffffff"]])),
+        }
     objects = []
     for i in range(draw(st.integers(0, 3))):
         o = {"id": f"o{i}"}

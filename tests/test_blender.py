@@ -43,7 +43,9 @@ def _random_bezier_curve(rng, mixed: bool):
         right = (float(rng.uniform(0.1, 12)), float(rng.normal(0, 4)))
         mk = lambda ty, h: Handle(ty, *h) if ty in ("free", "aligned") else Handle(ty)  # noqa: E731
         ours.append(Key(float(a), float(b), left=mk(lt, left), right=mk(rt, right)))
-        theirs.append({"t": float(a), "v": float(b), "left": [_blender_type(lt), *left], "right": [_blender_type(rt), *right]})
+        theirs.append(
+            {"t": float(a), "v": float(b), "left": [_blender_type(lt), *left], "right": [_blender_type(rt), *right]}
+        )
     return t, ours, theirs
 
 
@@ -61,7 +63,12 @@ def test_bezier_handles_and_values_match_blender(blender, extrapolation, smoothi
         cases.append((Track(ours, "bezier", extrapolation, smoothing=smoothing), times, theirs))
     results = blender(
         [
-            {"keys": th, "extrapolation": extrapolation.upper(), "times": times.tolist(), "auto_smoothing": SMOOTHING[smoothing]}
+            {
+                "keys": th,
+                "extrapolation": extrapolation.upper(),
+                "times": times.tolist(),
+                "auto_smoothing": SMOOTHING[smoothing],
+            }
             for _, times, th in cases
         ]
     )
@@ -77,15 +84,29 @@ def test_bezier_handles_and_values_match_blender(blender, extrapolation, smoothi
 
 def _easing_cases(rng):
     for fam in PENNER_FAMILIES:
-        for ours_dir, blender_dir in (("-in", "EASE_IN"), ("-out", "EASE_OUT"), ("-in-out", "EASE_IN_OUT"), ("", "AUTO")):
+        for ours_dir, blender_dir in (
+            ("-in", "EASE_IN"),
+            ("-out", "EASE_OUT"),
+            ("-in-out", "EASE_IN_OUT"),
+            ("", "AUTO"),
+        ):
             for trial in range(3):
                 t = np.cumsum(rng.uniform(0.5, 4, 4)).round(2)
-                v = rng.normal(0, 1.5, 4).round(3) * (0.2 if trial == 2 else 1.0)  # small changes: elastic's other branch
+                v = rng.normal(0, 1.5, 4).round(3) * (
+                    0.2 if trial == 2 else 1.0
+                )  # small changes: elastic's other branch
                 prm = {}
                 if trial:
-                    prm = {"back": float(rng.uniform(0.3, 3)), "amplitude": float(rng.uniform(0, 2)), "period": float(rng.uniform(0.5, 6))}
+                    prm = {
+                        "back": float(rng.uniform(0.3, 3)),
+                        "amplitude": float(rng.uniform(0, 2)),
+                        "period": float(rng.uniform(0.5, 6)),
+                    }
                 ours = Track([Key(float(a), float(b), ease=fam + ours_dir, **prm) for a, b in zip(t, v)], "linear")
-                theirs = [{"t": float(a), "v": float(b), "interpolation": fam.upper(), "easing": blender_dir, **prm} for a, b in zip(t, v)]
+                theirs = [
+                    {"t": float(a), "v": float(b), "interpolation": fam.upper(), "easing": blender_dir, **prm}
+                    for a, b in zip(t, v)
+                ]
                 yield fam + ours_dir, ours, theirs, np.linspace(t[0] - 1, t[-1] + 1, 301)
 
 

@@ -26,7 +26,9 @@ def _bpy(script: str, *args, stdin=None):
     py = _blender_python()
     if not py.exists():
         pytest.skip("Blender (bpy) is not installed; `make test` installs it")
-    done = subprocess.run([str(py), str(script), *map(str, args)], input=stdin, capture_output=True, text=True, timeout=300)
+    done = subprocess.run(
+        [str(py), str(script), *map(str, args)], input=stdin, capture_output=True, text=True, timeout=300
+    )
     assert done.returncode == 0, done.stderr[-3000:]
     lines = [line for line in done.stdout.splitlines() if line.strip()]
     return lines[-1] if lines else ""  # Blender prints its own lines ("Info: Saved as ...") before ours
@@ -40,8 +42,12 @@ def _tolerance(track, times, values):
 def test_a_blend_files_fcurves_dump_and_bake_as_blender_evaluates_them(tmp_path):
     frames = np.linspace(-30, 160, 1901)  # sub-frames, and past both ends (extrapolation, cycles)
     blend = tmp_path / "rig.blend"
-    truth = json.loads(_bpy(ROOT / "tests" / "oracles" / "blender_scene.py",
-                            stdin=json.dumps({"blend": str(blend), "frames": frames.tolist()})))
+    truth = json.loads(
+        _bpy(
+            ROOT / "tests" / "oracles" / "blender_scene.py",
+            stdin=json.dumps({"blend": str(blend), "frames": frames.tolist()}),
+        )
+    )
     _bpy(ROOT / "src" / "inbetweener" / "interop" / "blender_dump.py", blend, "-o", tmp_path / "rig.json")
     scene = load_scene(tmp_path / "rig.json")
     assert scene.fps == 24 and [o.id for o in scene.objects] == ["Rig"]
@@ -56,24 +62,60 @@ def test_a_blend_files_fcurves_dump_and_bake_as_blender_evaluates_them(tmp_path)
         assert np.all(err <= tol), f"{name}: worst {err.max():.3g} at frame {frames[err.argmax()]:.4g}"
 
 
-SCENE = {"inbetweener": 1, "fps": 24, "duration": 5,
-         "objects": [
-             {"id": "mixed", "tracks": {
-                 "value": {"keys": [
-                     {"t": 0, "v": 0, "interpolation": "catmull-rom"}, {"t": 1, "v": 2, "interpolation": "bezier"},
-                     {"t": 2, "v": -1, "interpolation": "linear", "ease": "back-out", "back": 2.5},
-                     {"t": 3, "v": 1, "interpolation": "step"}, {"t": 3.5, "v": 0.5, "interpolation": "natural"},
-                     {"t": 4, "v": 2}, {"t": 4.5, "v": 1.5}], "extrapolation": "linear"},
-                 "spline": {"keys": [{"t": 0.5, "v": [0, 1]}, {"t": 1.5, "v": [2, 0]}, {"t": 2.2, "v": [1, 3]}, {"t": 4, "v": [0, 0]}],
-                            "interpolation": "natural", "extrapolation": "cycle-offset"},
-                 "held": {"keys": [{"t": 0, "v": 1, "tangent": 2}, {"t": 2, "v": 3, "tangent": -1}, {"t": 3, "v": 0, "tangent": 0}],
-                          "interpolation": "hermite"},
-                 "css": {"keys": [{"t": 0, "v": 0, "ease": "cubic-bezier(.3,.1,.2,1)"}, {"t": 3, "v": 10}]}}},
-             {"id": "ball", "shape": {"kind": "ellipse", "width": 10, "height": 10},
-              "tracks": {"position": {"keys": [{"t": 0, "v": [0, 0]}, {"t": 2, "v": [100, 50]}, {"t": 4, "v": [30, 80]}],
-                                      "interpolation": "bezier"},
-                         "rotation": {"keys": [{"t": 0, "v": 0}, {"t": 4, "v": 720}]}}},
-         ]}
+SCENE = {
+    "inbetweener": 1,
+    "fps": 24,
+    "duration": 5,
+    "objects": [
+        {
+            "id": "mixed",
+            "tracks": {
+                "value": {
+                    "keys": [
+                        {"t": 0, "v": 0, "interpolation": "catmull-rom"},
+                        {"t": 1, "v": 2, "interpolation": "bezier"},
+                        {"t": 2, "v": -1, "interpolation": "linear", "ease": "back-out", "back": 2.5},
+                        {"t": 3, "v": 1, "interpolation": "step"},
+                        {"t": 3.5, "v": 0.5, "interpolation": "natural"},
+                        {"t": 4, "v": 2},
+                        {"t": 4.5, "v": 1.5},
+                    ],
+                    "extrapolation": "linear",
+                },
+                "spline": {
+                    "keys": [
+                        {"t": 0.5, "v": [0, 1]},
+                        {"t": 1.5, "v": [2, 0]},
+                        {"t": 2.2, "v": [1, 3]},
+                        {"t": 4, "v": [0, 0]},
+                    ],
+                    "interpolation": "natural",
+                    "extrapolation": "cycle-offset",
+                },
+                "held": {
+                    "keys": [
+                        {"t": 0, "v": 1, "tangent": 2},
+                        {"t": 2, "v": 3, "tangent": -1},
+                        {"t": 3, "v": 0, "tangent": 0},
+                    ],
+                    "interpolation": "hermite",
+                },
+                "css": {"keys": [{"t": 0, "v": 0, "ease": "cubic-bezier(.3,.1,.2,1)"}, {"t": 3, "v": 10}]},
+            },
+        },
+        {
+            "id": "ball",
+            "shape": {"kind": "ellipse", "width": 10, "height": 10},
+            "tracks": {
+                "position": {
+                    "keys": [{"t": 0, "v": [0, 0]}, {"t": 2, "v": [100, 50]}, {"t": 4, "v": [30, 80]}],
+                    "interpolation": "bezier",
+                },
+                "rotation": {"keys": [{"t": 0, "v": 0}, {"t": 4, "v": 720}]},
+            },
+        },
+    ],
+}
 
 
 def test_an_export_rebuilt_in_blender_evaluates_as_inbetweener_bakes_it(tmp_path, capsys):
@@ -89,12 +131,19 @@ def test_an_export_rebuilt_in_blender_evaluates_as_inbetweener_bakes_it(tmp_path
     assert how[("ball", "position")] == how[("ball", "rotation")] == "exact" and how[("mixed", "css")] == "resampled"
     frames = np.linspace(-24, 150, 1741)
     times = frames / 24
-    theirs = json.loads(_bpy(ROOT / "tests" / "oracles" / "blender_rebuild.py",
-                             stdin=json.dumps({"doc": doc, "frames": frames.tolist()})))
+    theirs = json.loads(
+        _bpy(
+            ROOT / "tests" / "oracles" / "blender_rebuild.py", stdin=json.dumps({"doc": doc, "frames": frames.tolist()})
+        )
+    )
     ours = bake(scene, times)["objects"]
-    targets = {("mixed", "value"): ('["value"]', [0], 1.0), ("mixed", "spline"): ('["spline"]', [0, 1], 1.0),
-               ("mixed", "held"): ('["held"]', [0], 1.0), ("ball", "position"): ("location", [0, 1], 1.0),
-               ("ball", "rotation"): ("rotation_euler", [2], np.pi / 180)}
+    targets = {
+        ("mixed", "value"): ('["value"]', [0], 1.0),
+        ("mixed", "spline"): ('["spline"]', [0, 1], 1.0),
+        ("mixed", "held"): ('["held"]', [0], 1.0),
+        ("ball", "position"): ("location", [0, 1], 1.0),
+        ("ball", "rotation"): ("rotation_euler", [2], np.pi / 180),
+    }
     for (oid, name), (path, indices, scale) in targets.items():
         track = next(o for o in scene.objects if o.id == oid).tracks[name]
         want = np.asarray(ours[oid][name], float).reshape(len(times), -1) * scale
@@ -102,7 +151,9 @@ def test_an_export_rebuilt_in_blender_evaluates_as_inbetweener_bakes_it(tmp_path
         for j, k in enumerate(indices):
             got = np.asarray(theirs[oid][f"{path}[{k}]"])
             err = np.abs(got - want[:, j])
-            assert np.all(err <= tol[:, j]), f"{oid}.{name}[{k}]: worst {err.max():.3g} at frame {frames[err.argmax()]:.4g}"
+            assert np.all(err <= tol[:, j]), (
+                f"{oid}.{name}[{k}]: worst {err.max():.3g} at frame {frames[err.argmax()]:.4g}"
+            )
     # the resampled track: within the tolerance of its range, on the frames and between them
     css = np.asarray(ours["mixed"]["css"], float)
     got = np.asarray(theirs["mixed"]['["css"][0]'])

@@ -18,16 +18,37 @@ LEAF = "#d2571b"
 
 def _scene_doc(seed=3):
     rng = np.random.default_rng(seed)
-    texture = [{"id": f"bg{i}", "shape": {
-        "kind": "ellipse" if i % 2 else "rect", "width": float(rng.uniform(8, 40)), "height": float(rng.uniform(6, 30)),
-        "fill": ["#5b7f4a", "#3f5e3a", "#8a9a7b", "#6d6a5c", "#a7b39a"][i % 5], "rotation": float(rng.uniform(0, 180)),
-        "position": [float(rng.uniform(0, 320)), float(rng.uniform(0, 240))], "z": -1}} for i in range(160)]
+    texture = [
+        {
+            "id": f"bg{i}",
+            "shape": {
+                "kind": "ellipse" if i % 2 else "rect",
+                "width": float(rng.uniform(8, 40)),
+                "height": float(rng.uniform(6, 30)),
+                "fill": ["#5b7f4a", "#3f5e3a", "#8a9a7b", "#6d6a5c", "#a7b39a"][i % 5],
+                "rotation": float(rng.uniform(0, 180)),
+                "position": [float(rng.uniform(0, 320)), float(rng.uniform(0, 240))],
+                "z": -1,
+            },
+        }
+        for i in range(160)
+    ]
     keys = [{"t": 0.5 * k, "v": [160 + (-1) ** k * 70 * (0.7 + 0.3 * np.cos(k)), 20 + 40 * k]} for k in range(6)]
-    leaf = {"id": "leaf", "shape": {"kind": "ellipse", "width": 26, "height": 12, "fill": LEAF},
-            "tracks": {"position": {"interpolation": "catmull-rom", "keys": keys},
-                       "rotation": {"keys": [{"t": 0, "v": 0}, {"t": 2.5, "v": 540}]}}}
-    return {"inbetweener": 1, "fps": 30, "duration": 2.5, "canvas": {"width": 320, "height": 240, "background": "#4a6b45"},
-            "objects": [*texture, leaf]}
+    leaf = {
+        "id": "leaf",
+        "shape": {"kind": "ellipse", "width": 26, "height": 12, "fill": LEAF},
+        "tracks": {
+            "position": {"interpolation": "catmull-rom", "keys": keys},
+            "rotation": {"keys": [{"t": 0, "v": 0}, {"t": 2.5, "v": 540}]},
+        },
+    }
+    return {
+        "inbetweener": 1,
+        "fps": 30,
+        "duration": 2.5,
+        "canvas": {"width": 320, "height": 240, "background": "#4a6b45"},
+        "objects": [*texture, leaf],
+    }
 
 
 @pytest.fixture(scope="module")
@@ -81,7 +102,25 @@ def test_key_reduction_meets_the_tolerance_with_few_keys():
 def test_track_command_writes_keys_that_reconstruct_the_path(leaf_video, tmp_path, capsys):
     video, truth = leaf_video
     out = tmp_path / "keys.json"
-    assert main(["track", str(video), "-o", str(out), "--color", LEAF, "--interp", "natural", "--tolerance", "1.5", "--plot", str(tmp_path / "t.png")]) == 0
+    assert (
+        main(
+            [
+                "track",
+                str(video),
+                "-o",
+                str(out),
+                "--color",
+                LEAF,
+                "--interp",
+                "natural",
+                "--tolerance",
+                "1.5",
+                "--plot",
+                str(tmp_path / "t.png"),
+            ]
+        )
+        == 0
+    )
     printed = capsys.readouterr().out
     assert "followed the object in 75 of 75 frames" in printed and "reconstruction error max" in printed
     doc = json.loads(out.read_text())["objects"][0]["tracks"]["position"]
@@ -96,12 +135,15 @@ def test_track_command_writes_keys_that_reconstruct_the_path(leaf_video, tmp_pat
     assert (tmp_path / "t.png").read_bytes()[:4] == b"\x89PNG"
 
 
-@pytest.mark.parametrize("args, message", [
-    (["--color", "#zz"], "--color: malformed color"),
-    ([], "give what to follow: one of --roi x,y,w,h or --color HEX"),
-    (["--roi", "1,1,5,5", "--color", "#fff"], "one of --roi x,y,w,h or --color HEX, not both"),
-    (["--roi", "300,200,80,80"], "is not a box inside the 320x240 video"),
-])
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (["--color", "#zz"], "--color: malformed color"),
+        ([], "give what to follow: one of --roi x,y,w,h or --color HEX"),
+        (["--roi", "1,1,5,5", "--color", "#fff"], "one of --roi x,y,w,h or --color HEX, not both"),
+        (["--roi", "300,200,80,80"], "is not a box inside the 320x240 video"),
+    ],
+)
 def test_bad_track_input(leaf_video, tmp_path, capsys, args, message):
     video, _ = leaf_video
     assert main(["track", str(video), "-o", str(tmp_path / "k.json"), *args]) == 2
@@ -120,7 +162,9 @@ def test_track_picks_the_interpolator_that_needs_fewest_keys_and_writes_into_a_s
 
     video, truth = leaf_video
     out = tmp_path / "scene.json"
-    out.write_text(json.dumps({"inbetweener": 1, "objects": [{"id": "leaf", "tracks": {"x": {"keys": [{"t": 0, "v": 1}]}}}]}))
+    out.write_text(
+        json.dumps({"inbetweener": 1, "objects": [{"id": "leaf", "tracks": {"x": {"keys": [{"t": 0, "v": 1}]}}}]})
+    )
     assert main(["track", str(video), "-o", str(out), "--color", LEAF, "--tolerance", "1.5", "--object", "leaf"]) == 0
     printed = capsys.readouterr().out
     chosen = printed.split(" keys (")[1].split(",")[0]
@@ -130,7 +174,25 @@ def test_track_picks_the_interpolator_that_needs_fewest_keys_and_writes_into_a_s
     assert set(leaf["tracks"]) == {"x", "position"} and leaf["tracks"]["position"]["interpolation"] == chosen
     n_auto = len(leaf["tracks"]["position"]["keys"])
     for mode in AUTO_CANDIDATES:  # no candidate does it with fewer keys
-        assert main(["track", str(video), "-o", str(tmp_path / f"{mode}.json"), "--color", LEAF, "--tolerance", "1.5",
-                     "--interp", mode]) == 0
-        assert len(json.loads((tmp_path / f"{mode}.json").read_text())["objects"][0]["tracks"]["position"]["keys"]) >= n_auto
+        assert (
+            main(
+                [
+                    "track",
+                    str(video),
+                    "-o",
+                    str(tmp_path / f"{mode}.json"),
+                    "--color",
+                    LEAF,
+                    "--tolerance",
+                    "1.5",
+                    "--interp",
+                    mode,
+                ]
+            )
+            == 0
+        )
+        assert (
+            len(json.loads((tmp_path / f"{mode}.json").read_text())["objects"][0]["tracks"]["position"]["keys"])
+            >= n_auto
+        )
     capsys.readouterr()

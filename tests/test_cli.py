@@ -68,7 +68,19 @@ def test_plot_and_demo_write_pngs(tmp_path, capsys):
 
 def test_console_script_and_help():
     exe = Path(sys.executable).with_name("inbetweener")
-    for sub in ([], ["bake"], ["plot"], ["inbetween"], ["rotations"], ["path"], ["morph-shapes"], ["morph"], ["render"], ["schema"], ["demo"]):
+    for sub in (
+        [],
+        ["bake"],
+        ["plot"],
+        ["inbetween"],
+        ["rotations"],
+        ["path"],
+        ["morph-shapes"],
+        ["morph"],
+        ["render"],
+        ["schema"],
+        ["demo"],
+    ):
         proc = subprocess.run([str(exe), *sub, "--help"], capture_output=True, text=True)
         assert proc.returncode == 0 and "usage: inbetweener" in proc.stdout
 
@@ -86,33 +98,73 @@ def _with_key(key, index=1, **track):
 BAD = [
     ("dup.json", _with_key({"t": 0}), "objects[0].tracks.x.keys[1].t: key times must increase strictly"),
     ("back.json", _with_key({"t": -1}), "objects[0].tracks.x.keys[1].t: key times must increase strictly"),
-    ("nan.json", _with_key({"v": "NaN"}).replace('"NaN"', "NaN"), "objects[0].tracks.x.keys[1].v: expected a finite number"),
-    ("inf.json", _with_key({"t": "I"}).replace('"I"', "-Infinity"), "objects[0].tracks.x.keys[1].t: expected a finite number"),
-    ("inf.yaml", "inbetweener: 1\nobjects: [{id: a, tracks: {x: {keys: [{t: 0, v: 0}, {t: 1, v: .inf}]}}}]\n",
-     "objects[0].tracks.x.keys[1].v: expected a finite number"),
-    ("shape.json", _with_key({"v": [1, 2]}), "objects[0].tracks.x.keys[1].v: value has shape [2] but key 0 has shape []"),
-    ("mode.json", _with_key({"interpolation": "cubic"}), "objects[0].tracks.x.keys[1].interpolation: unknown interpolation 'cubic'"),
-    ("ease.json", _with_key({"ease": "cubic-bezier(0.1, 0.2)"}, index=0), "objects[0].tracks.x.keys[0].ease: malformed cubic-bezier()"),
-    ("xrange.json", _with_key({"ease": "cubic-bezier(1.5, 0, 0.5, 1)"}, index=0),
-     "objects[0].tracks.x.keys[0].ease: cubic-bezier x1 = 1.5 is outside [0, 1]"),
-    ("htype.json", _with_key({"handles": {"left": {"type": "auto", "dt": -0.2, "dv": 1}}}, index=1, interpolation="bezier"),
-     "objects[0].tracks.x.keys[1].handles.left: a 'auto' handle is computed"),
-    ("hname.json", _with_key({"handles": {"left": {"type": "smooth"}}}, index=1, interpolation="bezier"),
-     "objects[0].tracks.x.keys[1].handles.left.type: unknown value 'smooth'"),
+    (
+        "nan.json",
+        _with_key({"v": "NaN"}).replace('"NaN"', "NaN"),
+        "objects[0].tracks.x.keys[1].v: expected a finite number",
+    ),
+    (
+        "inf.json",
+        _with_key({"t": "I"}).replace('"I"', "-Infinity"),
+        "objects[0].tracks.x.keys[1].t: expected a finite number",
+    ),
+    (
+        "inf.yaml",
+        "inbetweener: 1\nobjects: [{id: a, tracks: {x: {keys: [{t: 0, v: 0}, {t: 1, v: .inf}]}}}]\n",
+        "objects[0].tracks.x.keys[1].v: expected a finite number",
+    ),
+    (
+        "shape.json",
+        _with_key({"v": [1, 2]}),
+        "objects[0].tracks.x.keys[1].v: value has shape [2] but key 0 has shape []",
+    ),
+    (
+        "mode.json",
+        _with_key({"interpolation": "cubic"}),
+        "objects[0].tracks.x.keys[1].interpolation: unknown interpolation 'cubic'",
+    ),
+    (
+        "ease.json",
+        _with_key({"ease": "cubic-bezier(0.1, 0.2)"}, index=0),
+        "objects[0].tracks.x.keys[0].ease: malformed cubic-bezier()",
+    ),
+    (
+        "xrange.json",
+        _with_key({"ease": "cubic-bezier(1.5, 0, 0.5, 1)"}, index=0),
+        "objects[0].tracks.x.keys[0].ease: cubic-bezier x1 = 1.5 is outside [0, 1]",
+    ),
+    (
+        "htype.json",
+        _with_key({"handles": {"left": {"type": "auto", "dt": -0.2, "dv": 1}}}, index=1, interpolation="bezier"),
+        "objects[0].tracks.x.keys[1].handles.left: a 'auto' handle is computed",
+    ),
+    (
+        "hname.json",
+        _with_key({"handles": {"left": {"type": "smooth"}}}, index=1, interpolation="bezier"),
+        "objects[0].tracks.x.keys[1].handles.left.type: unknown value 'smooth'",
+    ),
     ("syntax.json", '{"inbetweener": 1,\n "objects": [}', "line 2 column 14: JSON syntax error"),
     ("syntax.yaml", "inbetweener: 1\nobjects: [\n  {id: a\n", "YAML syntax error"),
     ("missing.json", None, "no such file"),
-    ("latin1.json", '{"inbetweener": 1, "name": "caf\xe9", "objects": []}'.encode("latin-1"),
-     "cannot read the file: not UTF-8 text (byte 0xe9 at offset 31)"),
+    (
+        "latin1.json",
+        '{"inbetweener": 1, "name": "caf\xe9", "objects": []}'.encode("latin-1"),
+        "cannot read the file: not UTF-8 text (byte 0xe9 at offset 31)",
+    ),
 ]
 
 
-@pytest.mark.parametrize("encoding, suffix", [("utf-8-sig", ".json"), ("utf-8-sig", ".yaml"), ("utf-16", ".json"),
-                                              ("utf-16-be", ".yaml"), ("utf-32", ".json")])
+@pytest.mark.parametrize(
+    "encoding, suffix",
+    [("utf-8-sig", ".json"), ("utf-8-sig", ".yaml"), ("utf-16", ".json"), ("utf-16-be", ".yaml"), ("utf-32", ".json")],
+)
 def test_scenes_with_a_byte_order_mark_are_read_as_editors_write_them(tmp_path, capsys, encoding, suffix):
     """Notepad writes UTF-8 with a BOM, PowerShell UTF-16: the mark says how to read the file."""
-    text = ('{"inbetweener": 1, "name": "café", "objects": [{"id": "a", "tracks": {"v": {"keys": [{"t": 0, "v": 2}]}}}]}'
-            if suffix == ".json" else 'inbetweener: 1\nname: café\nobjects:\n  - id: a\n    tracks: {v: {keys: [{t: 0, v: 2}]}}\n')
+    text = (
+        '{"inbetweener": 1, "name": "café", "objects": [{"id": "a", "tracks": {"v": {"keys": [{"t": 0, "v": 2}]}}}]}'
+        if suffix == ".json"
+        else "inbetweener: 1\nname: café\nobjects:\n  - id: a\n    tracks: {v: {keys: [{t: 0, v: 2}]}}\n"
+    )
     data = text.encode(encoding)
     if encoding == "utf-16-be":
         data = codecs.BOM_UTF16_BE + data
@@ -154,8 +206,14 @@ def test_bad_input_one_line_exit_2_no_output(tmp_path, capsys, name, text, messa
         # counts that would make a command hang or fill the memory are refused before any work
         (["inbetween", "1", "2", "-n", "0"], "argument -n: expected a whole number of at least 1, got '0'"),
         (["inbetween", "1", "2", "-n", "100000000"], "argument -n: expected at most 1,000,000, got 100000000"),
-        (["path", str(ROOT / "examples" / "peach.json"), "-o", "p.png", "-n", "1"], "-n/--samples: expected a whole number of at least 2"),
-        (["path", str(ROOT / "examples" / "peach.json"), "-o", "p.png", "-n", "100000"], "-n/--samples: expected at most 10,000"),
+        (
+            ["path", str(ROOT / "examples" / "peach.json"), "-o", "p.png", "-n", "1"],
+            "-n/--samples: expected a whole number of at least 2",
+        ),
+        (
+            ["path", str(ROOT / "examples" / "peach.json"), "-o", "p.png", "-n", "100000"],
+            "-n/--samples: expected at most 10,000",
+        ),
         (["morph-shapes", "star", "sword", "-n", "101", "-o", "m.png"], "argument -n: expected at most 100, got 101"),
         (["morph", "a.png", "b.png", "-n", "20000", "-o", "m.gif"], "argument -n: expected at most 10,000, got 20000"),
         (["demo", "leaves", "--count", "100000"], "argument --count: expected at most 5,000, got 100000"),
@@ -236,22 +294,58 @@ def test_plot_draws_every_kind_of_channel_and_refuses_an_empty_scene(tmp_path, c
 
 
 def test_csv_columns_name_components(tmp_path):
-    doc = {"inbetweener": 1, "objects": [{"id": "o", "tracks": {
-        "p": {"keys": [{"t": 0, "v": [0, 1, 2]}]}, "c": {"keys": [{"t": 0, "v": "#ff0000"}]},
-        "q": {"type": "orientation", "keys": [{"t": 0, "euler": [0, 0, 0]}]}, "m": {"keys": [{"t": 0, "v": [1, 2, 3, 4, 5]}]}}}]}
+    doc = {
+        "inbetweener": 1,
+        "objects": [
+            {
+                "id": "o",
+                "tracks": {
+                    "p": {"keys": [{"t": 0, "v": [0, 1, 2]}]},
+                    "c": {"keys": [{"t": 0, "v": "#ff0000"}]},
+                    "q": {"type": "orientation", "keys": [{"t": 0, "euler": [0, 0, 0]}]},
+                    "m": {"keys": [{"t": 0, "v": [1, 2, 3, 4, 5]}]},
+                },
+            }
+        ],
+    }
     scene = tmp_path / "s.json"
     scene.write_text(json.dumps(doc))
     assert main(["bake", str(scene), "-o", str(tmp_path / "b.csv"), "--times", "0"]) == 0
     header = (tmp_path / "b.csv").read_text().splitlines()[0].split(",")
-    assert header == ["time", "o.p.x", "o.p.y", "o.p.z", "o.c.r", "o.c.g", "o.c.b", "o.c.a", "o.q.w", "o.q.x", "o.q.y", "o.q.z",
-                      "o.m.0", "o.m.1", "o.m.2", "o.m.3", "o.m.4"]
+    assert header == [
+        "time",
+        "o.p.x",
+        "o.p.y",
+        "o.p.z",
+        "o.c.r",
+        "o.c.g",
+        "o.c.b",
+        "o.c.a",
+        "o.q.w",
+        "o.q.x",
+        "o.q.y",
+        "o.q.z",
+        "o.m.0",
+        "o.m.1",
+        "o.m.2",
+        "o.m.3",
+        "o.m.4",
+    ]
 
 
 def test_frames_are_counted_as_editors_do(tmp_path, capsys):
     """A 2 s scene at 30 fps is 60 frames at i/30, exactly 2 s long; --include-end adds t = 2."""
     scene = tmp_path / "s.json"
-    scene.write_text(json.dumps({"inbetweener": 1, "fps": 30, "duration": 2, "objects": [
-        {"id": "a", "tracks": {"x": {"keys": [{"t": 0, "v": 0}, {"t": 2, "v": 60}]}}}]}))
+    scene.write_text(
+        json.dumps(
+            {
+                "inbetweener": 1,
+                "fps": 30,
+                "duration": 2,
+                "objects": [{"id": "a", "tracks": {"x": {"keys": [{"t": 0, "v": 0}, {"t": 2, "v": 60}]}}}],
+            }
+        )
+    )
     assert main(["bake", str(scene), "-o", str(tmp_path / "b.json")]) == 0
     baked = json.loads((tmp_path / "b.json").read_text())
     assert len(baked["times"]) == 60 and baked["times"][-1] == 59 / 30
@@ -259,14 +353,27 @@ def test_frames_are_counted_as_editors_do(tmp_path, capsys):
     assert json.loads((tmp_path / "e.json").read_text())["times"][-1] == 2.0
 
 
-@pytest.mark.parametrize("track, message", [
-    ({"keys": [{"t": 0, "v": 0}, {"t": 1, "v": 5, "ease": "bogus"}]}, "keys[1].ease: unknown easing 'bogus'"),
-    ({"keys": [{"t": 0, "v": 0}, {"t": 1, "v": 5, "ease": "ease-in"}]},
-     "keys[1].ease: keys[1] is the last key: a key's ease shapes the segment leaving it, and no segment leaves this one; put it on keys[0]"),
-    ({"keys": [{"t": 0, "v": 0}, {"t": 1, "v": 5, "interpolation": "bezier"}]}, "keys[1].interpolation: keys[1] is the last key"),
-    ({"type": "orientation", "keys": [{"t": 0, "euler": [0, 0, 0]}, {"t": 1, "euler": [0, 90, 0], "ease": "ease-in"}]},
-     "keys[1].ease: keys[1] is the last key"),
-])
+@pytest.mark.parametrize(
+    "track, message",
+    [
+        ({"keys": [{"t": 0, "v": 0}, {"t": 1, "v": 5, "ease": "bogus"}]}, "keys[1].ease: unknown easing 'bogus'"),
+        (
+            {"keys": [{"t": 0, "v": 0}, {"t": 1, "v": 5, "ease": "ease-in"}]},
+            "keys[1].ease: keys[1] is the last key: a key's ease shapes the segment leaving it, and no segment leaves this one; put it on keys[0]",
+        ),
+        (
+            {"keys": [{"t": 0, "v": 0}, {"t": 1, "v": 5, "interpolation": "bezier"}]},
+            "keys[1].interpolation: keys[1] is the last key",
+        ),
+        (
+            {
+                "type": "orientation",
+                "keys": [{"t": 0, "euler": [0, 0, 0]}, {"t": 1, "euler": [0, 90, 0], "ease": "ease-in"}],
+            },
+            "keys[1].ease: keys[1] is the last key",
+        ),
+    ],
+)
 def test_an_ease_no_segment_leaves_is_refused(tmp_path, capsys, track, message):
     scene = tmp_path / "s.json"
     scene.write_text(json.dumps({"inbetweener": 1, "objects": [{"id": "a", "tracks": {"x": track}}]}))
@@ -279,8 +386,20 @@ def test_the_last_keys_interpolation_acts_with_linear_extrapolation():
     """In Blender the end key's mode picks the linear extrapolation (step: flat), so it is kept there."""
     from inbetweener import load_scene
 
-    doc = {"inbetweener": 1, "objects": [{"id": "a", "tracks": {"x": {"extrapolation": "linear", "keys": [
-        {"t": 0, "v": 0}, {"t": 1, "v": 1, "interpolation": "step"}]}}}]}
+    doc = {
+        "inbetweener": 1,
+        "objects": [
+            {
+                "id": "a",
+                "tracks": {
+                    "x": {
+                        "extrapolation": "linear",
+                        "keys": [{"t": 0, "v": 0}, {"t": 1, "v": 1, "interpolation": "step"}],
+                    }
+                },
+            }
+        ],
+    }
     assert load_scene(doc).objects[0].tracks["x"](2.0) == 1.0
 
 
@@ -307,14 +426,17 @@ def test_plot_refuses_a_format_it_cannot_write(tmp_path, capsys):
 SHAPES = Path(__file__).resolve().parents[1] / "examples" / "shapes.json"
 
 
-@pytest.mark.parametrize("args, message", [
-    (["-o", "{tmp}/shot.%04d.exr"], "-o: unsupported image format '.exr': frame sequences are .png"),
-    (["-o", "{tmp}/r/shot_%d_%d.png"], "-o: 'shot_%d_%d.png' is not a frame-number pattern"),
-    (["-o", "{tmp}/seq", "--frames", "10:5"], "--frames: 10:5 is not a range of the scene's 60 frames"),
-    (["-o", "{tmp}/seq", "--frames", "50:70"], "--frames: 50:70 is not a range"),
-    (["-o", "{tmp}/x.png", "--frames", "0:5"], "--frames: a .png holds one frame, not 5"),
-    (["-o", "{tmp}/seq", "--workers", "0"], "--workers: expected a whole number of at least 1"),
-])
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (["-o", "{tmp}/shot.%04d.exr"], "-o: unsupported image format '.exr': frame sequences are .png"),
+        (["-o", "{tmp}/r/shot_%d_%d.png"], "-o: 'shot_%d_%d.png' is not a frame-number pattern"),
+        (["-o", "{tmp}/seq", "--frames", "10:5"], "--frames: 10:5 is not a range of the scene's 60 frames"),
+        (["-o", "{tmp}/seq", "--frames", "50:70"], "--frames: 50:70 is not a range"),
+        (["-o", "{tmp}/x.png", "--frames", "0:5"], "--frames: a .png holds one frame, not 5"),
+        (["-o", "{tmp}/seq", "--workers", "0"], "--workers: expected a whole number of at least 1"),
+    ],
+)
 def test_render_outputs_and_ranges_are_checked(tmp_path, capsys, args, message):
     code = main(["render", str(SHAPES), *[a.format(tmp=tmp_path) for a in args]])
     err = capsys.readouterr().err
@@ -326,7 +448,9 @@ def test_render_outputs_and_ranges_are_checked(tmp_path, capsys, args, message):
 def test_every_command_that_draws_refuses_zero_workers(tmp_path, capsys, command):
     code = main([*command, "-o", str(tmp_path / "out"), "--workers", "0"])  # demo took it, and ran
     err = capsys.readouterr().err
-    assert code == 2 and "--workers: expected a whole number of at least 1, got '0'" in err and not any(tmp_path.iterdir())
+    assert (
+        code == 2 and "--workers: expected a whole number of at least 1, got '0'" in err and not any(tmp_path.iterdir())
+    )
 
 
 def test_render_to_a_png_draws_one_frame_and_says_which(tmp_path, capsys):
@@ -335,29 +459,38 @@ def test_render_to_a_png_draws_one_frame_and_says_which(tmp_path, capsys):
     assert main(["render", str(SHAPES), "-o", str(tmp_path / "100%.png"), "--frame", "30"]) == 0
     assert "wrote frame 30 (t = 1 s)" in capsys.readouterr().out and (tmp_path / "100%.png").exists()
     assert main(["render", str(SHAPES), "-o", str(tmp_path / "tail"), "--frames", "57:"]) == 0
-    assert sorted(p.name for p in (tmp_path / "tail").glob("frame_*")) == ["frame_0057.png", "frame_0058.png", "frame_0059.png"]
+    assert sorted(p.name for p in (tmp_path / "tail").glob("frame_*")) == [
+        "frame_0057.png",
+        "frame_0058.png",
+        "frame_0059.png",
+    ]
 
 
 def test_bake_writes_the_camera_and_rotations_in_the_form_asked(tmp_path, capsys):
     from inbetweener import rotation as rot
 
-    doc = {"inbetweener": 1, "camera": {"position": {"keys": [{"t": 0, "v": [0, 0, 1000]}, {"t": 1, "v": [0, 100, 900]}]},
-                                        "fov": 35},
-           "objects": [{"id": "o", "tracks": {"q": {"type": "orientation", "keys": [{"t": 0, "euler": [10, 20, 30]}]}}}]}
+    doc = {
+        "inbetweener": 1,
+        "camera": {"position": {"keys": [{"t": 0, "v": [0, 0, 1000]}, {"t": 1, "v": [0, 100, 900]}]}, "fov": 35},
+        "objects": [{"id": "o", "tracks": {"q": {"type": "orientation", "keys": [{"t": 0, "euler": [10, 20, 30]}]}}}],
+    }
     scene = tmp_path / "s.json"
     scene.write_text(json.dumps(doc))
     assert main(["bake", str(scene), "--times", "0,0.5", "-o", str(tmp_path / "b.json")]) == 0
     baked = json.loads((tmp_path / "b.json").read_text())
     assert baked["camera"]["position"] == [[0, 0, 1000], [0, 50, 950]] and baked["camera"]["fov"] == [35, 35]
     assert main(["bake", str(scene), "--times", "0", "--rotation", "euler:YXZ", "-o", str(tmp_path / "e.json")]) == 0
-    np.testing.assert_allclose(json.loads((tmp_path / "e.json").read_text())["objects"]["o"]["q"], [[10, 20, 30]], atol=1e-9)
+    np.testing.assert_allclose(
+        json.loads((tmp_path / "e.json").read_text())["objects"]["o"]["q"], [[10, 20, 30]], atol=1e-9
+    )
     assert main(["bake", str(scene), "--times", "0", "--rotation", "matrix", "-o", str(tmp_path / "m.csv")]) == 0
     header, row = (tmp_path / "m.csv").read_text().splitlines()[:2]
     assert "o.q.m00" in header and "camera.position.y" in header and "camera.fov" in header
     m = rot.to_matrix(rot.from_euler(np.array([10, 20, 30]), "YXZ", degrees=True))
     cols = header.split(",")
-    np.testing.assert_allclose([float(row.split(",")[cols.index(f"o.q.m{i}{j}")]) for i in range(3) for j in range(3)],
-                               m.ravel(), atol=1e-12)
+    np.testing.assert_allclose(
+        [float(row.split(",")[cols.index(f"o.q.m{i}{j}")]) for i in range(3) for j in range(3)], m.ravel(), atol=1e-12
+    )
     assert main(["bake", str(scene), "--rotation", "euler:XXY"]) == 2
     assert "--rotation: " in capsys.readouterr().err
 
@@ -375,7 +508,11 @@ def test_the_command_skips_the_interpreters_teardown_but_flushes_its_output_and_
     assert missing.returncode == 2 and missing.stderr.count("\n") == 1 and "none.json" in missing.stderr
     env = {**os.environ, "TMPDIR": str(tmp_path)}
     shapes = str(ROOT / "examples" / "shapes.json")
-    drawn = subprocess.run([exe, "render", shapes, "-o", str(tmp_path / "f.gif"), "--frames", "0:12", "--scale", "0.25",
-                            "--workers", "2"], env=env, capture_output=True, text=True)
+    drawn = subprocess.run(
+        [exe, "render", shapes, "-o", str(tmp_path / "f.gif"), "--frames", "0:12", "--scale", "0.25", "--workers", "2"],
+        env=env,
+        capture_output=True,
+        text=True,
+    )
     assert drawn.returncode == 0 and (tmp_path / "f.gif").stat().st_size > 0, drawn.stderr
     assert not list(tmp_path.glob("inbetweener-mp-*")) and not list(tmp_path.glob("pymp-*"))

@@ -49,7 +49,12 @@ def test_oklab_published_values():
     # Björn Ottosson's reference values for the sRGB primaries and white (as CSS Color 4 uses)
     rgb = np.array([[1, 1, 1], [1, 0, 0], [0, 1, 0], [0, 0, 1]], dtype=float)
     expected = np.array(
-        [[1.0, 0.0, 0.0], [0.627955, 0.224863, 0.125846], [0.866440, -0.233888, 0.179498], [0.452014, -0.032457, -0.311528]]
+        [
+            [1.0, 0.0, 0.0],
+            [0.627955, 0.224863, 0.125846],
+            [0.866440, -0.233888, 0.179498],
+            [0.452014, -0.032457, -0.311528],
+        ]
     )
     np.testing.assert_allclose(from_srgb(rgb, "oklab"), expected, atol=2e-6)
 
@@ -110,9 +115,15 @@ def test_bad_color_track_input_names_the_key():
 def test_a_value_that_is_no_color_says_which_key_made_the_track_a_color_track():
     from inbetweener import load_scene
 
-    doc = {"inbetweener": 1, "objects": [{"id": "a", "tracks": {"p": {"keys": [{"t": 0, "v": [240, 220]}, {"t": 1, "v": "red"}]}}}]}
-    with pytest.raises(InputError, match=r"^objects\[0\]\.tracks\.p\.keys\[0\]\.v: malformed color \[240, 220\].*"
-                                         r"\(keys\[1\]\.v is the color 'red', which makes the track a color track\)$"):
+    doc = {
+        "inbetweener": 1,
+        "objects": [{"id": "a", "tracks": {"p": {"keys": [{"t": 0, "v": [240, 220]}, {"t": 1, "v": "red"}]}}}],
+    }
+    with pytest.raises(
+        InputError,
+        match=r"^objects\[0\]\.tracks\.p\.keys\[0\]\.v: malformed color \[240, 220\].*"
+        r"\(keys\[1\]\.v is the color 'red', which makes the track a color track\)$",
+    ):
         load_scene(doc)
     doc["objects"][0]["tracks"]["p"]["space"] = "oklab"  # asked for: the color space, not a key, says so
     with pytest.raises(InputError, match=r"malformed color \[240, 220\]") as e:

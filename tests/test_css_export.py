@@ -17,24 +17,56 @@ from inbetweener.scene import bake, load_scene
 
 pytestmark = pytest.mark.chromium
 
-SCENE = {"inbetweener": 1, "fps": 30, "duration": 3, "canvas": {"width": 300, "height": 200},
-         "objects": [
-             {"id": "ball", "shape": {"kind": "ellipse", "width": 20, "fill": "#e4572e"},
-              "tracks": {"position": {"keys": [{"t": 0, "v": [20, 30], "ease": "cubic-bezier(.3,.1,.2,1)"},
-                                               {"t": 1.5, "v": [200, 120], "ease": "ease-in-out"}, {"t": 3, "v": [60, 150]}]},
-                         "rotation": {"keys": [{"t": 0, "v": 0}, {"t": 1, "v": 90}, {"t": 2, "v": -30}, {"t": 3, "v": 400}],
-                                      "interpolation": "catmull-rom"},
-                         "scale": {"keys": [{"t": 0, "v": 1}, {"t": 1, "v": 2}, {"t": 2.5, "v": 0.5}], "interpolation": "step"},
-                         "fill": {"keys": [{"t": 0, "v": "#ff0000"}, {"t": 3, "v": "#0000ff"}]},
-                         "opacity": {"keys": [{"t": 0, "v": 1, "ease": "bounce-out"}, {"t": 2, "v": 0.3}, {"t": 3, "v": 0.8}]}}},
-             {"id": "star", "shape": {"kind": "star", "sides": 5, "radius": 20, "position": [150, 100], "anchor": [3, 4]},
-              "tracks": {"opacity": {"keys": [
-                  {"t": 0.5, "v": 1, "interpolation": "bezier", "handles": {"right": {"type": "free", "dt": 0.4, "dv": 0.1}}},
-                  {"t": 2, "v": 0.2, "handles": {"left": {"type": "free", "dt": -0.2, "dv": 0.3}}}]},
-                         "anchor": {"keys": [{"t": 0, "v": [0, 0]}, {"t": 3, "v": [10, -5]}], "interpolation": "natural"},
-                         "position": {"keys": [{"t": 0, "v": [150, 100]}, {"t": 1, "v": [120, 60]}, {"t": 3, "v": [160, 90]}],
-                                      "interpolation": "natural"}}},
-         ]}
+SCENE = {
+    "inbetweener": 1,
+    "fps": 30,
+    "duration": 3,
+    "canvas": {"width": 300, "height": 200},
+    "objects": [
+        {
+            "id": "ball",
+            "shape": {"kind": "ellipse", "width": 20, "fill": "#e4572e"},
+            "tracks": {
+                "position": {
+                    "keys": [
+                        {"t": 0, "v": [20, 30], "ease": "cubic-bezier(.3,.1,.2,1)"},
+                        {"t": 1.5, "v": [200, 120], "ease": "ease-in-out"},
+                        {"t": 3, "v": [60, 150]},
+                    ]
+                },
+                "rotation": {
+                    "keys": [{"t": 0, "v": 0}, {"t": 1, "v": 90}, {"t": 2, "v": -30}, {"t": 3, "v": 400}],
+                    "interpolation": "catmull-rom",
+                },
+                "scale": {"keys": [{"t": 0, "v": 1}, {"t": 1, "v": 2}, {"t": 2.5, "v": 0.5}], "interpolation": "step"},
+                "fill": {"keys": [{"t": 0, "v": "#ff0000"}, {"t": 3, "v": "#0000ff"}]},
+                "opacity": {"keys": [{"t": 0, "v": 1, "ease": "bounce-out"}, {"t": 2, "v": 0.3}, {"t": 3, "v": 0.8}]},
+            },
+        },
+        {
+            "id": "star",
+            "shape": {"kind": "star", "sides": 5, "radius": 20, "position": [150, 100], "anchor": [3, 4]},
+            "tracks": {
+                "opacity": {
+                    "keys": [
+                        {
+                            "t": 0.5,
+                            "v": 1,
+                            "interpolation": "bezier",
+                            "handles": {"right": {"type": "free", "dt": 0.4, "dv": 0.1}},
+                        },
+                        {"t": 2, "v": 0.2, "handles": {"left": {"type": "free", "dt": -0.2, "dv": 0.3}}},
+                    ]
+                },
+                "anchor": {"keys": [{"t": 0, "v": [0, 0]}, {"t": 3, "v": [10, -5]}], "interpolation": "natural"},
+                "position": {
+                    "keys": [{"t": 0, "v": [150, 100]}, {"t": 1, "v": [120, 60]}, {"t": 3, "v": [160, 90]}],
+                    "interpolation": "natural",
+                },
+            },
+        },
+    ],
+}
 
 SAMPLE = """(times) => {
   const anims = document.getAnimations();
@@ -92,7 +124,13 @@ def test_the_page_plays_in_chromium_as_we_bake_it(chromium_page, tmp_path):
     scene = load_scene(SCENE)
     text, report = page(scene)
     how = {(o, t): h for o, t, h, *_ in report}
-    assert how[("ball", "rotation")] == how[("ball", "scale")] == how[("ball", "position")] == how[("ball", "fill")] == "exact"
+    assert (
+        how[("ball", "rotation")]
+        == how[("ball", "scale")]
+        == how[("ball", "position")]
+        == how[("ball", "fill")]
+        == "exact"
+    )
     assert how[("star", "opacity")] == "exact" and how[("star", "anchor")] == how[("star", "position")] == "resampled"
     assert how[("ball", "opacity")] == "linear()"  # a Penner ease: CSS linear() stops within the tolerance
     times = np.linspace(0, 3, 181)
@@ -112,7 +150,9 @@ def test_the_page_plays_in_chromium_as_we_bake_it(chromium_page, tmp_path):
         else:
             span = max(float(np.ptp(want, axis=0).max()), 1e-12)
             bad = np.abs(got - want) > 1.5e-4 * span + 2e-5 * scale + quantum
-        assert not bad.any(), f"{oid}.{track}: worst {np.abs(got - want).max():.3g} at t = {times[bad.any(axis=1)][0]:.4g}"
+        assert not bad.any(), (
+            f"{oid}.{track}: worst {np.abs(got - want).max():.3g} at t = {times[bad.any(axis=1)][0]:.4g}"
+        )
         checked += 1
     assert checked == 8
 
@@ -125,32 +165,63 @@ def test_the_stylesheet_runs_the_same_keyframes(chromium_page, tmp_path, capsys)
     css, _ = stylesheet(load_scene(SCENE))
     assert css == (tmp_path / "a.css").read_text()
     svg = css.split("the SVG they animate:\n", 1)[1].split("\n*/", 1)[0]
-    chromium_page.set_content(f"<!doctype html><html><head><style>body{{margin:0}}\n{css}</style></head><body>{svg}</body></html>")
+    chromium_page.set_content(
+        f"<!doctype html><html><head><style>body{{margin:0}}\n{css}</style></head><body>{svg}</body></html>"
+    )
     times = np.linspace(0, 3, 61)
     from_css = chromium_page.evaluate(SAMPLE, times.tolist())
     chromium_page.set_content((tmp_path / "a.html").read_text())
     from_page = chromium_page.evaluate(SAMPLE, times.tolist())
     for oid in ("ball", "star"):
         for track in ("position", "rotation", "opacity", "anchor"):
-            np.testing.assert_allclose(_theirs(from_css[oid], track), _theirs(from_page[oid], track), rtol=2e-5, atol=2e-5,
-                                       err_msg=f"{oid}.{track}")
+            np.testing.assert_allclose(
+                _theirs(from_css[oid], track),
+                _theirs(from_page[oid], track),
+                rtol=2e-5,
+                atol=2e-5,
+                err_msg=f"{oid}.{track}",
+            )
 
 
 def test_a_3d_scene_is_refused_for_the_web(tmp_path, capsys):
-    cards = {"inbetweener": 1, "fps": 30, "duration": 1, "camera": {"position": [0, 0, 10], "look_at": [0, 0, 0]},
-             "objects": [{"id": "leaf", "shape": {"kind": "rect", "width": 1, "height": 1, "position": [0, 0, 0]}}]}
+    cards = {
+        "inbetweener": 1,
+        "fps": 30,
+        "duration": 1,
+        "camera": {"position": [0, 0, 10], "look_at": [0, 0, 0]},
+        "objects": [{"id": "leaf", "shape": {"kind": "rect", "width": 1, "height": 1, "position": [0, 0, 0]}}],
+    }
     (tmp_path / "c.json").write_text(json.dumps(cards))
     assert main(["export", str(tmp_path / "c.json"), "-o", str(tmp_path / "c.html")]) == 2
     err = capsys.readouterr().err
-    assert "the scene is 3-D" in err and "export it as glTF" in err and "c.json: objects:" in err and not (tmp_path / "c.html").exists()
+    assert (
+        "the scene is 3-D" in err
+        and "export it as glTF" in err
+        and "c.json: objects:" in err
+        and not (tmp_path / "c.html").exists()
+    )
 
 
-PATHED = {"inbetweener": 1, "fps": 30, "duration": 2, "canvas": {"width": 300, "height": 200},
-          "objects": [{"id": "leaf", "shape": {"kind": "rect", "width": 12, "height": 6, "scale": 1.5, "anchor": [2, 1]},
-                       "path": {"points": [[20, 20], [200, 60], [120, 180], [280, 150]], "curve": "catmull-rom",
-                                "orient": "tangent", "offset_angle": 10,
-                                "speed": {"keys": [{"t": 0, "v": 0}, {"t": 2, "v": 1}], "interpolation": "natural"},
-                                "progress": "normalized"}}]}
+PATHED = {
+    "inbetweener": 1,
+    "fps": 30,
+    "duration": 2,
+    "canvas": {"width": 300, "height": 200},
+    "objects": [
+        {
+            "id": "leaf",
+            "shape": {"kind": "rect", "width": 12, "height": 6, "scale": 1.5, "anchor": [2, 1]},
+            "path": {
+                "points": [[20, 20], [200, 60], [120, 180], [280, 150]],
+                "curve": "catmull-rom",
+                "orient": "tangent",
+                "offset_angle": 10,
+                "speed": {"keys": [{"t": 0, "v": 0}, {"t": 2, "v": 1}], "interpolation": "natural"},
+                "progress": "normalized",
+            },
+        }
+    ],
+}
 
 CTM = """(times) => {
   const out = [];
@@ -180,7 +251,9 @@ def test_a_motion_path_plays_as_offset_path(chromium_page):
     for k, t in enumerate(times):
         p, deg = np.asarray(baked["position"][k]), float(baked["rotation"][k])
         c, s = math.cos(math.radians(deg)), math.sin(math.radians(deg))
-        want = np.array([c * 1.5, s * 1.5, -s * 1.5, c * 1.5, *(p - np.array([[c, -s], [s, c]]) @ (1.5 * np.array([2.0, 1.0])))])
+        want = np.array(
+            [c * 1.5, s * 1.5, -s * 1.5, c * 1.5, *(p - np.array([[c, -s], [s, c]]) @ (1.5 * np.array([2.0, 1.0])))]
+        )
         # Chromium measures the path itself, with skia's contour measure (a polyline within half a pixel
         # of the curve): positions to 1 px; the distances themselves agree to Chromium's 6 digits
         worst = max(worst, float(np.abs(got[k, 4:] - want[4:]).max()))

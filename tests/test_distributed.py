@@ -129,9 +129,19 @@ def test_a_chunked_video_has_every_frame_once_and_a_keyframe_at_each_chunk(scene
 
 
 def test_a_chunked_webm_keeps_its_alpha(tmp_path):
-    doc = {"inbetweener": 1, "fps": 30, "duration": 1, "canvas": {"width": 40, "height": 20, "background": [0, 0, 0, 0]},
-           "objects": [{"id": "r", "shape": {"kind": "rect", "width": 10, "height": 10, "fill": "#ff0000"},
-                        "tracks": {"position": {"keys": [{"t": 0, "v": [10, 10]}, {"t": 1, "v": [10, 16]}]}}}]}
+    doc = {
+        "inbetweener": 1,
+        "fps": 30,
+        "duration": 1,
+        "canvas": {"width": 40, "height": 20, "background": [0, 0, 0, 0]},
+        "objects": [
+            {
+                "id": "r",
+                "shape": {"kind": "rect", "width": 10, "height": 10, "fill": "#ff0000"},
+                "tracks": {"position": {"keys": [{"t": 0, "v": [10, 10]}, {"t": 1, "v": [10, 16]}]}},
+            }
+        ],
+    }
     render_chunked(load_scene(doc), str(tmp_path / "a.webm"), chunk_frames=8, progress=False)
     with av.open(str(tmp_path / "a.webm")) as c:
         s = c.streams.video[0]
@@ -147,8 +157,15 @@ def test_under_constant_qp_the_joined_film_decodes_to_the_single_pass_frames(sce
     render_chunked(scene, str(out), chunk_frames=CHUNK, scale=SCALE, profile="constant-qp", progress=False)
     plan = make_plan(scene, "mp4", 0, 60, CHUNK, scale=SCALE, motion_blur=1, profile="constant-qp")
     single = io.BytesIO()
-    encode_video(single, draw(scene, plan, list(range(60))), scene.fps, "libx264", keyint=CHUNK, profile="constant-qp",
-                 container_format="mp4")
+    encode_video(
+        single,
+        draw(scene, plan, list(range(60))),
+        scene.fps,
+        "libx264",
+        keyint=CHUNK,
+        profile="constant-qp",
+        container_format="mp4",
+    )
     single.seek(0)
     with av.open(single) as c:
         expected = [f.to_ndarray(format="yuv420p") for f in c.decode(video=0)]
@@ -161,11 +178,32 @@ def test_under_constant_qp_the_joined_film_decodes_to_the_single_pass_frames(sce
 def test_the_chunk_command_and_join_make_the_same_film_as_the_cluster(scene_file, cluster2, tmp_path, capsys):
     parts = tmp_path / "parts"
     for a, b in chunks(0, 60, CHUNK):
-        assert main(["render", str(scene_file), "--frames", f"{a}:{b}", "--segment-out", str(parts / f"p{a}.mp4"),
-                     "--chunk-frames", str(CHUNK), "--scale", str(SCALE)]) == 0
+        assert (
+            main(
+                [
+                    "render",
+                    str(scene_file),
+                    "--frames",
+                    f"{a}:{b}",
+                    "--segment-out",
+                    str(parts / f"p{a}.mp4"),
+                    "--chunk-frames",
+                    str(CHUNK),
+                    "--scale",
+                    str(SCALE),
+                ]
+            )
+            == 0
+        )
     assert main(["join", str(parts), "-o", str(tmp_path / "joined.mp4")]) == 0
-    render_chunked(load_scene(scene_file), str(tmp_path / "dask.mp4"), chunk_frames=CHUNK, scale=SCALE,
-                   runner=cluster2.run, progress=False)
+    render_chunked(
+        load_scene(scene_file),
+        str(tmp_path / "dask.mp4"),
+        chunk_frames=CHUNK,
+        scale=SCALE,
+        runner=cluster2.run,
+        progress=False,
+    )
     assert sha(tmp_path / "joined.mp4") == sha(tmp_path / "dask.mp4")
     capsys.readouterr()
 
@@ -173,13 +211,37 @@ def test_the_chunk_command_and_join_make_the_same_film_as_the_cluster(scene_file
 def test_join_refuses_segments_that_do_not_make_a_film(scene_file, tmp_path, capsys):
     parts = tmp_path / "parts"
     for a, b in [(0, 16), (32, 48), (48, 60)]:
-        main(["render", str(scene_file), "--frames", f"{a}:{b}", "--segment-out", str(parts / f"p{a}.mp4"),
-              "--chunk-frames", str(CHUNK), "--scale", str(SCALE)])
+        main(
+            [
+                "render",
+                str(scene_file),
+                "--frames",
+                f"{a}:{b}",
+                "--segment-out",
+                str(parts / f"p{a}.mp4"),
+                "--chunk-frames",
+                str(CHUNK),
+                "--scale",
+                str(SCALE),
+            ]
+        )
     capsys.readouterr()
     assert main(["join", str(parts), "-o", str(tmp_path / "film.mp4")]) == 2
     assert "frames 16:32 are missing" in capsys.readouterr().err
-    main(["render", str(scene_file), "--frames", "16:32", "--segment-out", str(parts / "p16.mp4"), "--chunk-frames",
-          str(CHUNK), "--scale", "0.3"])  # another plan: another scale
+    main(
+        [
+            "render",
+            str(scene_file),
+            "--frames",
+            "16:32",
+            "--segment-out",
+            str(parts / "p16.mp4"),
+            "--chunk-frames",
+            str(CHUNK),
+            "--scale",
+            "0.3",
+        ]
+    )  # another plan: another scale
     capsys.readouterr()
     assert main(["join", str(parts), "-o", str(tmp_path / "film.mp4")]) == 2
     assert "belongs to another render" in capsys.readouterr().err
@@ -207,9 +269,13 @@ def test_local_one_worker_and_two_worker_clusters_give_the_same_bytes(scene, clu
 
     local = tmp_path / "local.mp4"
     render_chunked(scene, str(local), chunk_frames=CHUNK, scale=SCALE, progress=False)
-    render_chunked(scene, str(tmp_path / "two.mp4"), chunk_frames=CHUNK, scale=SCALE, runner=cluster2.run, progress=False)
+    render_chunked(
+        scene, str(tmp_path / "two.mp4"), chunk_frames=CHUNK, scale=SCALE, runner=cluster2.run, progress=False
+    )
     with Cluster("local:1") as one:
-        render_chunked(scene, str(tmp_path / "one.mp4"), chunk_frames=CHUNK, scale=SCALE, runner=one.run, progress=False)
+        render_chunked(
+            scene, str(tmp_path / "one.mp4"), chunk_frames=CHUNK, scale=SCALE, runner=one.run, progress=False
+        )
     assert sha(local) == sha(tmp_path / "one.mp4") == sha(tmp_path / "two.mp4")
     assert leftovers(tmp_path) == []
 
@@ -220,8 +286,15 @@ def test_bytes_mode_equals_the_shared_folder_and_the_local_render(scene, cluster
     for mode in ("local", "auto", "bytes"):
         out = tmp_path / mode / output
         runner = None if mode == "local" else cluster2.run
-        render_chunked(scene, str(out), chunk_frames=CHUNK, scale=SCALE, runner=runner, transfer="bytes" if mode == "bytes" else "auto",
-                       progress=False)
+        render_chunked(
+            scene,
+            str(out),
+            chunk_frames=CHUNK,
+            scale=SCALE,
+            runner=runner,
+            transfer="bytes" if mode == "bytes" else "auto",
+            progress=False,
+        )
         files = sorted(out.parent.glob("f_*.png")) if "%" in output else [out]
         outs[mode] = [sha(f) for f in files]
     assert len(outs["local"]) == (60 if "%" in output else 1)
@@ -288,7 +361,9 @@ def test_a_worker_killed_mid_chunk_changes_nothing(scene, cluster2, tmp_path):
     expected = tmp_path / "expected.mp4"
     render_chunked(scene, str(expected), chunk_frames=30, scale=0.5, progress=False)
     out = tmp_path / "out" / "film.mp4"
-    thread, box = _render_in_thread(scene=scene, output=str(out), chunk_frames=30, scale=0.5, runner=cluster2.run, progress=False)
+    thread, box = _render_in_thread(
+        scene=scene, output=str(out), chunk_frames=30, scale=0.5, runner=cluster2.run, progress=False
+    )
     _kill_when_busy(cluster2.client)
     thread.join(60)
     assert "error" not in box, box.get("error")
@@ -302,7 +377,9 @@ def test_a_chunk_that_keeps_killing_workers_stops_the_render_by_name(scene, scra
 
     obj = scene.objects[0]
     track = next(iter(obj.tracks))
-    poisoned = dataclasses.replace(obj, tracks={**obj.tracks, track: PoisonChannel(obj.tracks[track], 20 / 30, 21 / 30)})
+    poisoned = dataclasses.replace(
+        obj, tracks={**obj.tracks, track: PoisonChannel(obj.tracks[track], 20 / 30, 21 / 30)}
+    )
     # a scene built in code (no document): it travels by pickle, the poison with it
     bad = dataclasses.replace(scene, objects=(poisoned, *scene.objects[1:]), model=None)
     out = tmp_path / "film.mp4"
@@ -328,12 +405,18 @@ class _DaskProcesses:
         quiet = dict(stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True, env=env)
         env = dict(env or os.environ, DASK_DISTRIBUTED__SCHEDULER__WORKER_SATURATION="1.0")
         quiet["env"] = env
-        self.scheduler = subprocess.Popen(DASK + ["scheduler", "--host", "127.0.0.1", "--port", str(port), "--no-dashboard"], **quiet)
+        self.scheduler = subprocess.Popen(
+            DASK + ["scheduler", "--host", "127.0.0.1", "--port", str(port), "--no-dashboard"], **quiet
+        )
         flags = ["--nthreads", "1", "--host", "127.0.0.1", "--no-dashboard", "--local-directory", str(scratch)]
         if nanny:
-            self.workers = [subprocess.Popen(DASK + ["worker", self.address, "--nworkers", str(workers)] + flags, **quiet)]
+            self.workers = [
+                subprocess.Popen(DASK + ["worker", self.address, "--nworkers", str(workers)] + flags, **quiet)
+            ]
         else:
-            self.workers = [subprocess.Popen(DASK + ["worker", self.address, "--no-nanny"] + flags, **quiet) for _ in range(workers)]
+            self.workers = [
+                subprocess.Popen(DASK + ["worker", self.address, "--no-nanny"] + flags, **quiet) for _ in range(workers)
+            ]
         self.client = distributed.Client(self.address, timeout=30)
         self.client.wait_for_workers(workers, timeout=60)
 
@@ -352,9 +435,26 @@ def test_a_worker_without_a_nanny_killed_mid_chunk_changes_nothing(scene_file, s
     procs = _DaskProcesses(scratch, _free_port(), workers=2, nanny=False)
     try:
         out = tmp_path / "out" / "film.mp4"
-        cli = subprocess.Popen([sys.executable, "-m", "inbetweener.cli", "render", str(scene_file), "-o", str(out),
-                                "--scheduler", procs.address, "--chunk-frames", "30", "--scale", "0.5"],
-                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        cli = subprocess.Popen(
+            [
+                sys.executable,
+                "-m",
+                "inbetweener.cli",
+                "render",
+                str(scene_file),
+                "-o",
+                str(out),
+                "--scheduler",
+                procs.address,
+                "--chunk-frames",
+                "30",
+                "--scale",
+                "0.5",
+            ],
+            stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE,
+            text=True,
+        )
         _kill_when_busy(procs.client)
         stdout, stderr = cli.communicate(timeout=90)
         assert cli.returncode == 0, stderr
@@ -369,8 +469,21 @@ def test_after_the_scheduler_dies_resume_renders_only_the_missing_chunks(scene_f
     render_chunked(scene, str(expected), chunk_frames=CHUNK, scale=0.5, progress=False)
     port = _free_port()
     out = tmp_path / "out" / "film.mp4"
-    cmd = [sys.executable, "-m", "inbetweener.cli", "render", str(scene_file), "-o", str(out), "--scheduler",
-           f"tcp://127.0.0.1:{port}", "--chunk-frames", str(CHUNK), "--scale", "0.5"]
+    cmd = [
+        sys.executable,
+        "-m",
+        "inbetweener.cli",
+        "render",
+        str(scene_file),
+        "-o",
+        str(out),
+        "--scheduler",
+        f"tcp://127.0.0.1:{port}",
+        "--chunk-frames",
+        str(CHUNK),
+        "--scale",
+        "0.5",
+    ]
     procs = _DaskProcesses(scratch, port, workers=1)
     procs.client.close()  # a client of a killed scheduler would try to reconnect
     try:
@@ -393,7 +506,7 @@ def test_after_the_scheduler_dies_resume_renders_only_the_missing_chunks(scene_f
     finally:
         procs.kill()
     assert done.returncode == 0, done.stderr
-    starts = [int(name[len("chunk_"):-len(".mp4")]) for name in kept]
+    starts = [int(name[len("chunk_") : -len(".mp4")]) for name in kept]
     missing = 60 - sum(min(a + CHUNK, 60) - a for a in starts)
     assert f"] {missing}/{missing} frames" in done.stderr  # only the missing chunks were drawn
     assert sha(out) == sha(expected) and leftovers(tmp_path) == []
@@ -419,9 +532,17 @@ def test_a_sprite_missing_on_a_worker_is_a_located_error(cluster2, tmp_path):
     from PIL import Image
 
     Image.new("RGBA", (8, 8), (200, 30, 30, 255)).save(tmp_path / "sprite.png")
-    doc = {"inbetweener": 1, "canvas": {"width": 64, "height": 64, "fps": 30, "duration": 1},
-           "objects": [{"id": "leaf", "shape": {"kind": "image", "src": "sprite.png", "width": 8},
-                        "tracks": {"opacity": {"keys": [{"t": 0, "v": 1}, {"t": 1, "v": 0.5}]}}}]}
+    doc = {
+        "inbetweener": 1,
+        "canvas": {"width": 64, "height": 64, "fps": 30, "duration": 1},
+        "objects": [
+            {
+                "id": "leaf",
+                "shape": {"kind": "image", "src": "sprite.png", "width": 8},
+                "tracks": {"opacity": {"keys": [{"t": 0, "v": 1}, {"t": 1, "v": 0.5}]}},
+            }
+        ],
+    }
     import json
 
     (tmp_path / "s.json").write_text(json.dumps(doc))
@@ -431,14 +552,21 @@ def test_a_sprite_missing_on_a_worker_is_a_located_error(cluster2, tmp_path):
         (tmp_path / "sprite.png").rename(tmp_path / "elsewhere.png")
         yield from cluster2.run(scene, tasks, bar)
 
-    with pytest.raises(InputError, match=r"objects\[0\]\.shape\.src: frames \d+:\d+ on .*: missing asset .*sprite\.png"):
+    with pytest.raises(
+        InputError, match=r"objects\[0\]\.shape\.src: frames \d+:\d+ on .*: missing asset .*sprite\.png"
+    ):
         render_chunked(scene, str(tmp_path / "film.mp4"), chunk_frames=CHUNK, runner=runner, progress=False)
     assert not (tmp_path / "film.mp4").exists()
     # a scene built in code travels compiled: the worker finds the sprite missing when it draws
     (tmp_path / "elsewhere.png").rename(tmp_path / "sprite.png")
     with pytest.raises(InputError, match=r"frames \d+:\d+: missing asset .*sprite\.png.*object 'leaf': shape\.src"):
-        render_chunked(dataclasses.replace(scene, model=None), str(tmp_path / "film.mp4"), chunk_frames=CHUNK,
-                       runner=runner, progress=False)
+        render_chunked(
+            dataclasses.replace(scene, model=None),
+            str(tmp_path / "film.mp4"),
+            chunk_frames=CHUNK,
+            runner=runner,
+            progress=False,
+        )
 
 
 def test_bad_scheduler_addresses_are_one_line_errors(scene_file, tmp_path, capsys):
@@ -483,16 +611,61 @@ def test_the_render_command_on_a_local_cluster_equals_the_local_chunked_render(s
     assert "60/60 frames" in err
     assert sha(tmp_path / "here.mp4") == sha(tmp_path / "cluster.mp4")
     # without --chunk-frames a cluster cuts 240-frame chunks: this film is one
-    assert main(["render", str(scene_file), "--scale", str(SCALE), "-o", str(tmp_path / "one.mp4"), "--scheduler", "local:1"]) == 0
+    assert (
+        main(
+            [
+                "render",
+                str(scene_file),
+                "--scale",
+                str(SCALE),
+                "-o",
+                str(tmp_path / "one.mp4"),
+                "--scheduler",
+                "local:1",
+            ]
+        )
+        == 0
+    )
     assert [k for k, (_, key, _) in enumerate(decoded(tmp_path / "one.mp4")) if key][:1] == [0]
 
 
 def test_a_dataset_of_seeds_renders_with_render_many_on_a_cluster(scratch, tmp_path, capsys):
-    assert main(["demo", "leaves", "--seed", "1..3", "--count", "5", "--duration", "0.5", "--save-scene", str(tmp_path / "s")]) == 0
+    assert (
+        main(
+            [
+                "demo",
+                "leaves",
+                "--seed",
+                "1..3",
+                "--count",
+                "5",
+                "--duration",
+                "0.5",
+                "--save-scene",
+                str(tmp_path / "s"),
+            ]
+        )
+        == 0
+    )
     scenes = sorted(str(p) for p in (tmp_path / "s").glob("*.json"))
     assert [Path(p).name for p in scenes] == ["leaves-1.json", "leaves-2.json", "leaves-3.json"]
-    assert main(["render-many", *scenes, "-o", str(tmp_path / "out"), "--scale", str(SCALE), "--scheduler", "local:2",
-                 "--transfer", "bytes"]) == 0
+    assert (
+        main(
+            [
+                "render-many",
+                *scenes,
+                "-o",
+                str(tmp_path / "out"),
+                "--scale",
+                str(SCALE),
+                "--scheduler",
+                "local:2",
+                "--transfer",
+                "bytes",
+            ]
+        )
+        == 0
+    )
     assert main(["render-many", *scenes, "-o", str(tmp_path / "here"), "--scale", str(SCALE)]) == 0
     for p in scenes:
         assert sha(tmp_path / "out" / f"{Path(p).stem}.mp4") == sha(tmp_path / "here" / f"{Path(p).stem}.mp4")
@@ -515,6 +688,9 @@ def test_a_worker_with_other_versions_is_refused_by_name(cluster2, monkeypatch):
     installed = inbetweener.__version__
     cluster2._check_versions()  # the same installation everywhere: nothing to say
     monkeypatch.setattr(inbetweener, "__version__", "0.0.0-here")  # the client's only: the workers keep theirs
-    with pytest.raises(InputError, match=rf"the worker tcp://127\.0\.0\.1:\d+ has inbetweener {re.escape(installed)} "
-                                         r"\(here 0\.0\.0-here\): install the same versions on every worker"):
+    with pytest.raises(
+        InputError,
+        match=rf"the worker tcp://127\.0\.0\.1:\d+ has inbetweener {re.escape(installed)} "
+        r"\(here 0\.0\.0-here\): install the same versions on every worker",
+    ):
         cluster2._check_versions()

@@ -33,7 +33,12 @@ def test_cubic_bezier_is_exact_on_its_own_parametric_curve(x1, y1, x2, y2):
 
 @pytest.mark.parametrize(
     "name, coords",
-    [("ease", (0.25, 0.1, 0.25, 1)), ("ease-in", (0.42, 0, 1, 1)), ("ease-out", (0, 0, 0.58, 1)), ("ease-in-out", (0.42, 0, 0.58, 1))],
+    [
+        ("ease", (0.25, 0.1, 0.25, 1)),
+        ("ease-in", (0.42, 0, 1, 1)),
+        ("ease-out", (0, 0, 0.58, 1)),
+        ("ease-in-out", (0.42, 0, 0.58, 1)),
+    ],
 )
 def test_keywords_are_the_spec_curves(name, coords):
     x = np.linspace(0, 1, 57)
@@ -120,7 +125,10 @@ def test_auto_direction_is_blenders():
 @settings(max_examples=100, deadline=None)
 @given(
     st.sampled_from([f"{f}-{d}" for f in PENNER_FAMILIES for d in ("in", "out", "in-out")]),
-    st.floats(0.1, 50), st.floats(0.3, 3), st.floats(0.0, 2.0), st.floats(0.1, 8),
+    st.floats(0.1, 50),
+    st.floats(0.3, 3),
+    st.floats(0.0, 2.0),
+    st.floats(0.1, 8),
 )
 def test_every_easing_maps_0_to_0_and_1_to_1(name, duration, back, amplitude, period):
     prm = PennerParams(back, amplitude, period)

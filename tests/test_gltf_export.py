@@ -15,22 +15,52 @@ from inbetweener.scene import bake, load_scene
 from inbetweener.scene.falling import falling_scene
 from test_gltf import needs_node, rotation_error, three, validate
 
-SPIN = {"inbetweener": 1, "fps": 30, "duration": 2, "canvas": {"width": 200, "height": 100},
-        "objects": [
-            {"id": "wheel", "shape": {"kind": "rect", "width": 20, "height": 10, "anchor": [5, 2]},
-             "tracks": {"rotation": {"keys": [{"t": 0, "v": 0}, {"t": 2, "v": 720}]},  # two turns
-                        "position": {"keys": [{"t": 0, "v": [10, 20]}, {"t": 1, "v": [150, 40]}, {"t": 2, "v": [60, 80]}],
-                                     "interpolation": "catmull-rom"},
-                        "scale": {"keys": [{"t": 0, "v": 1}, {"t": 1, "v": 2}, {"t": 2, "v": 1.5}], "interpolation": "step"}}},
-            {"id": "eased", "shape": {"kind": "ellipse", "width": 8, "height": 8},
-             "tracks": {"position": {"keys": [{"t": 0, "v": [0, 0], "ease": "ease-in-out"}, {"t": 2, "v": [100, 50]}]},
-                        "anchor": {"keys": [{"t": 0, "v": [0, 0]}, {"t": 2, "v": [4, 4]}]},
-                        "opacity": {"keys": [{"t": 0, "v": 1}, {"t": 2, "v": 0}]}}},
-            {"id": "thirds", "shape": {"kind": "rect", "width": 4, "height": 4},
-             "tracks": {"position": {"keys": [
-                 {"t": 0, "v": [0, 0], "interpolation": "bezier", "handles": {"right": {"type": "free", "dt": 1 / 3, "dv": [10, 0]}}},
-                 {"t": 1, "v": [30, 30], "handles": {"left": {"type": "free", "dt": -1 / 3, "dv": [0, -10]}}}]}}},
-        ]}
+SPIN = {
+    "inbetweener": 1,
+    "fps": 30,
+    "duration": 2,
+    "canvas": {"width": 200, "height": 100},
+    "objects": [
+        {
+            "id": "wheel",
+            "shape": {"kind": "rect", "width": 20, "height": 10, "anchor": [5, 2]},
+            "tracks": {
+                "rotation": {"keys": [{"t": 0, "v": 0}, {"t": 2, "v": 720}]},  # two turns
+                "position": {
+                    "keys": [{"t": 0, "v": [10, 20]}, {"t": 1, "v": [150, 40]}, {"t": 2, "v": [60, 80]}],
+                    "interpolation": "catmull-rom",
+                },
+                "scale": {"keys": [{"t": 0, "v": 1}, {"t": 1, "v": 2}, {"t": 2, "v": 1.5}], "interpolation": "step"},
+            },
+        },
+        {
+            "id": "eased",
+            "shape": {"kind": "ellipse", "width": 8, "height": 8},
+            "tracks": {
+                "position": {"keys": [{"t": 0, "v": [0, 0], "ease": "ease-in-out"}, {"t": 2, "v": [100, 50]}]},
+                "anchor": {"keys": [{"t": 0, "v": [0, 0]}, {"t": 2, "v": [4, 4]}]},
+                "opacity": {"keys": [{"t": 0, "v": 1}, {"t": 2, "v": 0}]},
+            },
+        },
+        {
+            "id": "thirds",
+            "shape": {"kind": "rect", "width": 4, "height": 4},
+            "tracks": {
+                "position": {
+                    "keys": [
+                        {
+                            "t": 0,
+                            "v": [0, 0],
+                            "interpolation": "bezier",
+                            "handles": {"right": {"type": "free", "dt": 1 / 3, "dv": [10, 0]}},
+                        },
+                        {"t": 1, "v": [30, 30], "handles": {"left": {"type": "free", "dt": -1 / 3, "dv": [0, -10]}}},
+                    ]
+                }
+            },
+        },
+    ],
+}
 
 
 def _expected(scene, line, times) -> np.ndarray:
@@ -133,7 +163,9 @@ def test_a_2d_export_round_trips_within_the_tolerance(tmp_path, capsys):
     times = np.linspace(0, 2, 201)
     ours, theirs = bake(load_scene(SPIN), times)["objects"], bake(back, times)["objects"]
     p = np.asarray(ours["eased"]["position"])
-    np.testing.assert_allclose(np.asarray(theirs["eased"]["translation"])[:, :2], p, atol=1e-4 * np.ptp(p, axis=0).max() * 1.5)
+    np.testing.assert_allclose(
+        np.asarray(theirs["eased"]["translation"])[:, :2], p, atol=1e-4 * np.ptp(p, axis=0).max() * 1.5
+    )
     half = np.radians(np.asarray(ours["wheel"]["rotation"])) / 2
     want = np.stack([np.cos(half), 0 * half, 0 * half, np.sin(half)], axis=1)
     assert rotation_error(want, np.asarray(theirs["wheel"]["rotation"])).max() < 1e-6
@@ -148,10 +180,18 @@ def test_bad_export_requests_are_one_line_errors(tmp_path, capsys):
     assert "--tolerance" in capsys.readouterr().err and not (tmp_path / "x.glb").exists()
 
 
-CAMERA = {"inbetweener": 1, "fps": 30, "duration": 2, "canvas": {"width": 320, "height": 180},
-          "camera": {"position": {"keys": [{"t": 0, "v": [0, 50, 400]}, {"t": 2, "v": [200, 20, 300]}], "interpolation": "natural"},
-                     "look_at": [10, 0, -5], "fov": {"keys": [{"t": 0, "v": 40}, {"t": 2, "v": 60}]}},
-          "objects": [{"id": "card", "shape": {"kind": "rect", "width": 50, "height": 30, "position": [0, 0, 0]}}]}
+CAMERA = {
+    "inbetweener": 1,
+    "fps": 30,
+    "duration": 2,
+    "canvas": {"width": 320, "height": 180},
+    "camera": {
+        "position": {"keys": [{"t": 0, "v": [0, 50, 400]}, {"t": 2, "v": [200, 20, 300]}], "interpolation": "natural"},
+        "look_at": [10, 0, -5],
+        "fov": {"keys": [{"t": 0, "v": 40}, {"t": 2, "v": 60}]},
+    },
+    "objects": [{"id": "card", "shape": {"kind": "rect", "width": 50, "height": 30, "position": [0, 0, 0]}}],
+}
 
 
 @needs_node
@@ -195,12 +235,29 @@ def test_the_camera_exports_as_a_gltf_camera_looking_where_ours_looks(tmp_path):
     np.testing.assert_allclose(np.interp(times, t, v), np.radians(bake(scene, times)["camera"]["fov"]), rtol=1e-6)
 
 
-MORPH = {"inbetweener": 1, "fps": 30, "duration": 2, "canvas": {"width": 200, "height": 200},
-         "objects": [{"id": "blob", "shape": {"kind": "polygon", "points": [[0, 0], [10, 0], [10, 10], [0, 10]], "position": [50, 50]},
-                      "tracks": {"outline": {"type": "shape", "keys": [
-                          {"t": 0, "points": [[0, 0], [10, 0], [10, 10], [0, 10]]},
-                          {"t": 1, "points": [[-5, 0], [5, -5], [15, 5], [5, 15]], "ease": "ease-in-out"},
-                          {"t": 2, "points": [[0, 0], [20, 0], [20, 5], [0, 5]]}], "method": "linear"}}}]}
+MORPH = {
+    "inbetweener": 1,
+    "fps": 30,
+    "duration": 2,
+    "canvas": {"width": 200, "height": 200},
+    "objects": [
+        {
+            "id": "blob",
+            "shape": {"kind": "polygon", "points": [[0, 0], [10, 0], [10, 10], [0, 10]], "position": [50, 50]},
+            "tracks": {
+                "outline": {
+                    "type": "shape",
+                    "keys": [
+                        {"t": 0, "points": [[0, 0], [10, 0], [10, 10], [0, 10]]},
+                        {"t": 1, "points": [[-5, 0], [5, -5], [15, 5], [5, 15]], "ease": "ease-in-out"},
+                        {"t": 2, "points": [[0, 0], [20, 0], [20, 5], [0, 5]]},
+                    ],
+                    "method": "linear",
+                }
+            },
+        }
+    ],
+}
 
 
 @needs_node

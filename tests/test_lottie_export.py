@@ -23,12 +23,26 @@ ROOT = Path(__file__).resolve().parents[1]
 LOTTIE = ROOT / ".node" / "node_modules" / "lottie-web" / "build" / "player" / "lottie.min.js"
 
 SCENE = json.loads(json.dumps(FLAT))
-SCENE["objects"].append({"id": "arm", "shape": {"kind": "group", "position": [100, 100]},
-                         "tracks": {"rotation": {"keys": [{"t": 0, "v": 0}, {"t": 3, "v": 180}], "ease": "ease-in-out"}},
-                         "children": [{"id": "hand", "shape": {"kind": "rect", "width": 10, "height": 6, "fill": "#222222"},
-                                       "tracks": {"position": {"keys": [{"t": 0, "v": [40, 0]}, {"t": 3, "v": [60, 10]}]},
-                                                  "scale": {"keys": [{"t": 0, "v": 1}, {"t": 1.5, "v": 2}, {"t": 3, "v": 1}],
-                                                            "interpolation": "monotone"}}}]})
+SCENE["objects"].append(
+    {
+        "id": "arm",
+        "shape": {"kind": "group", "position": [100, 100]},
+        "tracks": {"rotation": {"keys": [{"t": 0, "v": 0}, {"t": 3, "v": 180}], "ease": "ease-in-out"}},
+        "children": [
+            {
+                "id": "hand",
+                "shape": {"kind": "rect", "width": 10, "height": 6, "fill": "#222222"},
+                "tracks": {
+                    "position": {"keys": [{"t": 0, "v": [40, 0]}, {"t": 3, "v": [60, 10]}]},
+                    "scale": {
+                        "keys": [{"t": 0, "v": 1}, {"t": 1.5, "v": 2}, {"t": 3, "v": 1}],
+                        "interpolation": "monotone",
+                    },
+                },
+            }
+        ],
+    }
+)
 
 READ = """([data, frames]) => {
   document.body.innerHTML = "<div id='c' style='width:300px;height:200px'></div>";
@@ -66,11 +80,13 @@ def _placements(scene, times) -> dict:
     for obj in scene.objects:
         rows = []
         for k in range(len(times)):
+
             def get(name, default):
                 if name in baked[obj.id]:
                     return np.asarray(baked[obj.id][name][k], float)
                 v = getattr(obj.shape, name, None)
                 return np.asarray(default if v is None else v, float)
+
             m = _matrix(get("position", (0, 0)), float(get("rotation", 0.0)), get("scale", 1.0), get("anchor", (0, 0)))
             rows.append(out[obj.parent][k] @ m if obj.parent else m)
         out[obj.id] = rows
@@ -100,11 +116,16 @@ def test_lottie_web_plays_the_export_as_we_bake_it(chromium_page):
             mat = np.array([[m[0], m[4], m[12]], [m[1], m[5], m[13]], [0, 0, 1]])
             want = ours[obj.id][k]
             assert np.abs(mat[:2, 2] - want[:2, 2]).max() < 0.05, (obj.id, times[k], mat, want)
-            assert np.abs(mat[:2, :2] - want[:2, :2]).max() < 1e-2 * max(1.0, np.abs(want[:2, :2]).max()), (obj.id, times[k])
+            assert np.abs(mat[:2, :2] - want[:2, :2]).max() < 1e-2 * max(1.0, np.abs(want[:2, :2]).max()), (
+                obj.id,
+                times[k],
+            )
         if "position" in obj.tracks:
             np.testing.assert_allclose([g["p"][:2] for g in got], baked[obj.id]["position"], atol=0.05, err_msg=obj.id)
         if "rotation" in obj.tracks:
-            np.testing.assert_allclose([g["r"] for g in got], np.radians(baked[obj.id]["rotation"]), atol=1e-2, err_msg=obj.id)
+            np.testing.assert_allclose(
+                [g["r"] for g in got], np.radians(baked[obj.id]["rotation"]), atol=1e-2, err_msg=obj.id
+            )
         if "opacity" in obj.tracks:
             np.testing.assert_allclose([g["o"] for g in got], baked[obj.id]["opacity"], atol=1 / 255, err_msg=obj.id)
         if "fill" in obj.tracks:  # lottie-web writes whole 0..255 levels
@@ -134,7 +155,12 @@ def test_a_3d_scene_is_refused_for_lottie(tmp_path, capsys):
     (tmp_path / "c.json").write_text(json.dumps(CAMERA))
     assert main(["export", str(tmp_path / "c.json"), "-o", str(tmp_path / "anim.json")]) == 2
     err = capsys.readouterr().err
-    assert "the scene is 3-D" in err and "export it as glTF" in err and "c.json: objects:" in err and not (tmp_path / "anim.json").exists()
+    assert (
+        "the scene is 3-D" in err
+        and "export it as glTF" in err
+        and "c.json: objects:" in err
+        and not (tmp_path / "anim.json").exists()
+    )
 
 
 RENDER = """async ([data, frames, w, h]) => {
@@ -200,7 +226,9 @@ def test_sprites_and_text_render_in_lottie_web_as_ours(chromium_page):
     scene = load_scene(doc_scene, base=ROOT / "examples")
     doc, report = export_lottie(scene)
     assert {r[0] for r in report if r[2] == "not in Lottie"} == set()
-    assert any(layer["ty"] == 2 for layer in doc["layers"]) and doc["assets"][0]["p"].startswith("data:image/png;base64,")
+    assert any(layer["ty"] == 2 for layer in doc["layers"]) and doc["assets"][0]["p"].startswith(
+        "data:image/png;base64,"
+    )
     chromium_page.set_content("<!doctype html><html><body style='margin:0'></body></html>")
     chromium_page.add_script_tag(path=str(LOTTIE))
     frames = [0, 30, 59]

@@ -51,9 +51,20 @@ def test_examples_round_trip(path, tmp_path):
 
 
 def test_values_keep_the_users_form(tmp_path):
-    doc = {"inbetweener": 1, "fps": 24, "objects": [{"id": "a", "shape": {"kind": "rect", "fill": "#ff8800"},
-                                                      "tracks": {"opacity": {"keys": [{"t": 0, "v": 1}, {"t": 0.1, "v": 0.30000000000000004}]},
-                                                                 "fill": {"keys": [{"t": 0, "v": "#ff8800"}, {"t": 1, "v": [0.1, 0.2, 0.3]}]}}}]}
+    doc = {
+        "inbetweener": 1,
+        "fps": 24,
+        "objects": [
+            {
+                "id": "a",
+                "shape": {"kind": "rect", "fill": "#ff8800"},
+                "tracks": {
+                    "opacity": {"keys": [{"t": 0, "v": 1}, {"t": 0.1, "v": 0.30000000000000004}]},
+                    "fill": {"keys": [{"t": 0, "v": "#ff8800"}, {"t": 1, "v": [0.1, 0.2, 0.3]}]},
+                },
+            }
+        ],
+    }
     out = tmp_path / "a.json"
     save_scene(load_scene(doc), out)
     text = out.read_text()
@@ -88,8 +99,11 @@ def test_the_model_and_the_schema_accept_and_refuse_the_same_documents(doc):
         model_ok = True
     except InputError as e:
         model_ok, why = False, str(e)
-    assert model_ok == schema_ok, (doc, None if model_ok else why,
-                                   None if schema_ok else next(_VALIDATOR.iter_errors(doc)).message)
+    assert model_ok == schema_ok, (
+        doc,
+        None if model_ok else why,
+        None if schema_ok else next(_VALIDATOR.iter_errors(doc)).message,
+    )
 
 
 def test_a_mode_registered_in_a_test_is_usable_in_scene_files_and_the_schema():
@@ -106,11 +120,28 @@ def test_a_mode_registered_in_a_test_is_usable_in_scene_files_and_the_schema():
 
     registry.register(registry.Interpolator("toy", toy, key_fields={"wobble": (Number, 1.0)}))
     try:
-        doc = {"inbetweener": 1, "objects": [{"id": "a", "tracks": {"x": {"interpolation": "toy", "keys": [
-            {"t": 0, "v": 0, "wobble": 0.5}, {"t": 1, "v": 10}, {"t": 2, "v": 0}]}}}]}
+        doc = {
+            "inbetweener": 1,
+            "objects": [
+                {
+                    "id": "a",
+                    "tracks": {
+                        "x": {
+                            "interpolation": "toy",
+                            "keys": [{"t": 0, "v": 0, "wobble": 0.5}, {"t": 1, "v": 10}, {"t": 2, "v": 0}],
+                        }
+                    },
+                }
+            ],
+        }
         s = schema()
         assert "toy" in s["$defs"]["ValueTrack"]["properties"]["interpolation"]["enum"]
-        assert s["$defs"]["Key"]["properties"]["wobble"] == {"type": "number", "minimum": -1e12, "maximum": 1e12, "default": 1.0}
+        assert s["$defs"]["Key"]["properties"]["wobble"] == {
+            "type": "number",
+            "minimum": -1e12,
+            "maximum": 1e12,
+            "default": 1.0,
+        }
         jsonschema.Draft202012Validator(s).validate(doc)
         x = load_scene(doc).objects[0].tracks["x"]
         np.testing.assert_allclose(x([0.5, 1.5]), [2.5, 5.0])
@@ -132,14 +163,24 @@ def _scene_file(tmp_path, obj, **top):
 
 
 @pytest.mark.parametrize("command", [["bake"], ["render", "--frame", "0"]])
-@pytest.mark.parametrize("obj, message", [
-    ({"id": "ball", "shape": {"kind": "ellipse"}, "tracks": {"positon": {"keys": [{"t": 0, "v": [0, 0]}]}}},
-     "objects[0].tracks.positon: a ellipse has no property 'positon' to animate; expected one of"),
-    ({"id": "star", "shape": {"kind": "regular", "sides": "abc"}}, "objects[0].shape.sides: expected a whole number, got a string"),
-    ({"id": "p", "shape": {"kind": "path", "svg": "M 0 0 L 10"}}, "objects[0].shape.svg: malformed SVG path data"),
-    ({"id": "card", "shape": {"kind": "rect"}, "tracks": {"position": {"keys": [{"t": 0, "v": [0, 0, -100]}]}}},
-     "objects[0]: object 'card' is a card in 3-D (a 3-D position or an orientation); the scene needs a 'camera'"),
-])
+@pytest.mark.parametrize(
+    "obj, message",
+    [
+        (
+            {"id": "ball", "shape": {"kind": "ellipse"}, "tracks": {"positon": {"keys": [{"t": 0, "v": [0, 0]}]}}},
+            "objects[0].tracks.positon: a ellipse has no property 'positon' to animate; expected one of",
+        ),
+        (
+            {"id": "star", "shape": {"kind": "regular", "sides": "abc"}},
+            "objects[0].shape.sides: expected a whole number, got a string",
+        ),
+        ({"id": "p", "shape": {"kind": "path", "svg": "M 0 0 L 10"}}, "objects[0].shape.svg: malformed SVG path data"),
+        (
+            {"id": "card", "shape": {"kind": "rect"}, "tracks": {"position": {"keys": [{"t": 0, "v": [0, 0, -100]}]}}},
+            "objects[0]: object 'card' is a card in 3-D (a 3-D position or an orientation); the scene needs a 'camera'",
+        ),
+    ],
+)
 def test_mistakes_are_refused_at_load_from_the_command_line(tmp_path, capsys, command, obj, message):
     path = _scene_file(tmp_path, obj)
     out = tmp_path / ("o.json" if command[0] == "bake" else "o.png")
@@ -157,17 +198,23 @@ def test_models_are_frozen():
     assert isinstance(model, SceneModel)
 
 
-@pytest.mark.parametrize("value, where, message", [
-    ([1, float("nan"), 3], "[1]", "expected a finite number"),
-    ([1, 2, float("inf")], "[2]", "expected a finite number"),
-    ([0, True, 2], "[1]", "expected a number, got a boolean"),
-    ([1, 2e12], "[1]", "2e+12 is beyond the largest number"),
-    ([[1, 2], [3, "4"]], "[1][1]", "expected a number, got a string"),
-    ([[1, 2], [3, 4, 5]], "[1]", "the lists are not all the same shape"),
-])
+@pytest.mark.parametrize(
+    "value, where, message",
+    [
+        ([1, float("nan"), 3], "[1]", "expected a finite number"),
+        ([1, 2, float("inf")], "[2]", "expected a finite number"),
+        ([0, True, 2], "[1]", "expected a number, got a boolean"),
+        ([1, 2e12], "[1]", "2e+12 is beyond the largest number"),
+        ([[1, 2], [3, "4"]], "[1][1]", "expected a number, got a string"),
+        ([[1, 2], [3, 4, 5]], "[1]", "the lists are not all the same shape"),
+    ],
+)
 def test_a_bad_number_in_a_list_value_is_named_by_its_place(value, where, message):
     """Lists of plain numbers are checked in one pass; whatever fails it is found and named."""
-    doc = {"inbetweener": 1, "objects": [{"id": "a", "tracks": {"x": {"keys": [{"t": 0, "v": [0, 0, 0]}, {"t": 1, "v": value}]}}}]}
+    doc = {
+        "inbetweener": 1,
+        "objects": [{"id": "a", "tracks": {"x": {"keys": [{"t": 0, "v": [0, 0, 0]}, {"t": 1, "v": value}]}}}],
+    }
     with pytest.raises(InputError) as e:
         load_scene(doc)
     assert str(e.value).startswith(f"objects[0].tracks.x.keys[1].v{where}: {message}"), str(e.value)

@@ -85,9 +85,18 @@ def test_image_dissolve_and_warps_move_the_box_halfway():
 @pytest.mark.parametrize(
     "kw, message",
     [
-        ({"method": "field", "lines": [[[[1, 1], [1, 1]], [[2, 2], [3, 3]]]]}, "line pair 0: the source line has zero length"),
+        (
+            {"method": "field", "lines": [[[[1, 1], [1, 1]], [[2, 2], [3, 3]]]]},
+            "line pair 0: the source line has zero length",
+        ),
         ({"method": "field", "lines": [[[[1, 1], [500, 1]], [[2, 2], [3, 3]]]]}, "outside the 80x60 image"),
-        ({"method": "mesh", "points": [[[10, 10], [70, 50]], [[70, 50], [10, 10]], [[40, 10], [40, 10]], [[10, 50], [70, 10]]]}, "fold over"),
+        (
+            {
+                "method": "mesh",
+                "points": [[[10, 10], [70, 50]], [[70, 50], [10, 10]], [[40, 10], [40, 10]], [[10, 50], [70, 10]]],
+            },
+            "fold over",
+        ),
         ({"method": "mesh"}, "needs point pairs"),
         ({"method": "field", "lines": [[[[1, 1], [5, 1]]]]}, "must be \\(source line, target line\\) pairs"),
         ({"method": "mesh", "points": [[[1, 1], [5, 1], [6, 6]]]}, "must be \\(source point, target point\\) pairs"),
@@ -112,16 +121,41 @@ def test_morph_commands(tmp_path, capsys):
     for name, arr in (("a.png", src), ("b.png", dst)):
         Image.fromarray((arr * 255).astype(np.uint8)).save(tmp_path / name)
     (tmp_path / "lines.json").write_text(json.dumps({"lines": [[[[10, 20], [10, 40]], [[40, 20], [40, 40]]]]}))
-    assert main(["morph", str(tmp_path / "a.png"), str(tmp_path / "b.png"), "--method", "field", "--lines",
-                 str(tmp_path / "lines.json"), "-n", "2", "-o", str(tmp_path / "frames")]) == 0
+    assert (
+        main(
+            [
+                "morph",
+                str(tmp_path / "a.png"),
+                str(tmp_path / "b.png"),
+                "--method",
+                "field",
+                "--lines",
+                str(tmp_path / "lines.json"),
+                "-n",
+                "2",
+                "-o",
+                str(tmp_path / "frames"),
+            ]
+        )
+        == 0
+    )
     assert sorted(p.name for p in (tmp_path / "frames").iterdir()) == ["frame_0001.png", "frame_0002.png"]
-    assert main(["morph", str(tmp_path / "a.png"), str(tmp_path / "b.png"), "-n", "3", "-o", str(tmp_path / "m.gif")]) == 0
+    assert (
+        main(["morph", str(tmp_path / "a.png"), str(tmp_path / "b.png"), "-n", "3", "-o", str(tmp_path / "m.gif")]) == 0
+    )
     Image.fromarray((dst[:50] * 255).astype(np.uint8)).save(tmp_path / "small.png")
     capsys.readouterr()
     assert main(["morph", str(tmp_path / "a.png"), str(tmp_path / "small.png"), "-o", str(tmp_path / "x.gif")]) == 2
     err = capsys.readouterr().err
-    assert "--fit: the images differ in size" in err and "resized to the source" in err and not (tmp_path / "x.gif").exists()
-    assert main(["morph", str(tmp_path / "a.png"), str(tmp_path / "small.png"), "--fit", "-o", str(tmp_path / "y.gif")]) == 0
+    assert (
+        "--fit: the images differ in size" in err
+        and "resized to the source" in err
+        and not (tmp_path / "x.gif").exists()
+    )
+    assert (
+        main(["morph", str(tmp_path / "a.png"), str(tmp_path / "small.png"), "--fit", "-o", str(tmp_path / "y.gif")])
+        == 0
+    )
     (tmp_path / "broken.png").write_bytes(b"not a png")
     capsys.readouterr()
     assert main(["morph", str(tmp_path / "broken.png"), str(tmp_path / "a.png"), "-o", str(tmp_path / "z.gif")]) == 2
@@ -156,8 +190,26 @@ def test_show_features(tmp_path):
         Image.fromarray((arr * 255).astype(np.uint8)).save(tmp_path / name)
     (tmp_path / "pts.json").write_text(json.dumps({"points": [[[10, 20], [40, 20]], [[30, 40], [60, 40]]]}))
     out = tmp_path / "features.png"
-    assert main(["morph", str(tmp_path / "a.png"), str(tmp_path / "b.png"), "--method", "mesh", "--points",
-                 str(tmp_path / "pts.json"), "--show-features", str(out), "-n", "1", "-o", str(tmp_path / "f")]) == 0
+    assert (
+        main(
+            [
+                "morph",
+                str(tmp_path / "a.png"),
+                str(tmp_path / "b.png"),
+                "--method",
+                "mesh",
+                "--points",
+                str(tmp_path / "pts.json"),
+                "--show-features",
+                str(out),
+                "-n",
+                "1",
+                "-o",
+                str(tmp_path / "f"),
+            ]
+        )
+        == 0
+    )
     assert out.read_bytes()[:4] == b"\x89PNG"
 
 
@@ -174,8 +226,24 @@ def test_shape_tracks_in_scenes():
     tr = load_scene(src).objects[0].tracks["outline"]
     np.testing.assert_allclose(tr(np.array([0.0, 2.0])), tr.keys, atol=1e-12)
     assert tr(np.array([0.3, 1.0, 1.7])).shape == (3, 16, 2)
-    doc = {"inbetweener": 1, "objects": [{"id": "s", "tracks": {"o": {"type": "shape", "method": "intrinsic", "keys": [
-        {"t": 0, "points": [[0, 0], [1, 0], [1, 1], [0, 1]]}, {"t": 1, "svg": "M 0 0 L 2 0 L 1 2 Z", "samples": 12}]}}}]}
+    doc = {
+        "inbetweener": 1,
+        "objects": [
+            {
+                "id": "s",
+                "tracks": {
+                    "o": {
+                        "type": "shape",
+                        "method": "intrinsic",
+                        "keys": [
+                            {"t": 0, "points": [[0, 0], [1, 0], [1, 1], [0, 1]]},
+                            {"t": 1, "svg": "M 0 0 L 2 0 L 1 2 Z", "samples": 12},
+                        ],
+                    }
+                },
+            }
+        ],
+    }
     mixed = load_scene(doc).objects[0].tracks["o"]
     assert mixed(0.5).shape == (12, 2)  # resampled to a common count
     doc["objects"][0]["tracks"]["o"]["keys"][1] = {"t": 1}
@@ -190,7 +258,9 @@ def test_morph_to_video(tmp_path):
     for name, arr in (("a.png", src), ("b.png", dst)):
         Image.fromarray((arr * 255).astype(np.uint8)).save(tmp_path / name)
     out = tmp_path / "m.mp4"
-    assert main(["morph", str(tmp_path / "a.png"), str(tmp_path / "b.png"), "-n", "6", "--fps", "12", "-o", str(out)]) == 0
+    assert (
+        main(["morph", str(tmp_path / "a.png"), str(tmp_path / "b.png"), "-n", "6", "--fps", "12", "-o", str(out)]) == 0
+    )
     with av.open(str(out)) as c:
         assert sum(1 for _ in c.decode(c.streams.video[0])) == 6
 
@@ -230,8 +300,10 @@ def test_one_line_pair_turns_the_image_about_the_line():
     coords = image.field_map((h, w), to_line[None], src_line[None])
     np.testing.assert_allclose(coords, (_pixels(h, w) - c) @ R + c, atol=2e-3)  # source = R^-1 (X - c) + c
     img = _smooth_image(h, w)
-    analytic = np.stack([map_coordinates(img[..., k], [coords[..., 1], coords[..., 0]], order=1, mode="nearest")
-                         for k in range(3)], axis=-1)
+    analytic = np.stack(
+        [map_coordinates(img[..., k], [coords[..., 1], coords[..., 0]], order=1, mode="nearest") for k in range(3)],
+        axis=-1,
+    )
     np.testing.assert_allclose(image.field_warp(img, to_line[None], src_line[None]), analytic, atol=5e-3)
 
 
@@ -279,8 +351,8 @@ def test_mesh_warp_puts_every_feature_point_at_its_in_between_position():
         np.testing.assert_allclose(map_a[my, mx], src_pts[k], atol=1e-3)  # the map takes the point home exactly
         np.testing.assert_allclose(map_b[my, mx], dst_pts[k], atol=1e-3)
         for warped in (a, b):  # and the warped image's blob is centred there, within half a pixel
-            win = warped[my - 6:my + 7, mx - 6:mx + 7, 0]
-            yy, xx = np.mgrid[my - 6:my + 7, mx - 6:mx + 7]
+            win = warped[my - 6 : my + 7, mx - 6 : mx + 7, 0]
+            yy, xx = np.mgrid[my - 6 : my + 7, mx - 6 : mx + 7]
             centroid = np.array([(win * xx).sum(), (win * yy).sum()]) / win.sum()
             assert np.linalg.norm(centroid - mid[k]) < 0.5
 
@@ -296,8 +368,10 @@ def test_mesh_morph_agrees_with_scikit_image():
     corners = np.array([[0, 0], [w - 1, 0], [0, h - 1], [w - 1, h - 1]], float)
     P = np.concatenate([points, np.stack([corners, corners], 1)])
     mid = P.mean(axis=1)
-    expect = [warp(img, PiecewiseAffineTransform.from_estimate(mid, P[:, side]), order=1, mode="edge")
-              for side, img in ((0, src), (1, dst))]
+    expect = [
+        warp(img, PiecewiseAffineTransform.from_estimate(mid, P[:, side]), order=1, mode="edge")
+        for side, img in ((0, src), (1, dst))
+    ]
     ours = image.morph(src, dst, 0.5, "mesh", points=points)
     np.testing.assert_allclose(ours, 0.5 * (expect[0] + expect[1]), atol=4e-3)
 
@@ -344,21 +418,46 @@ def test_report_flags(tmp_path, capsys):
     src, dst = _boxes()
     for name, arr in (("a.png", src), ("b.png", dst)):
         Image.fromarray((arr * 255).astype(np.uint8)).save(tmp_path / name)
-    assert main(["morph", str(tmp_path / "a.png"), str(tmp_path / "b.png"), "--report", "-n", "1", "-o", str(tmp_path / "f")]) == 0
+    assert (
+        main(
+            [
+                "morph",
+                str(tmp_path / "a.png"),
+                str(tmp_path / "b.png"),
+                "--report",
+                "-n",
+                "1",
+                "-o",
+                str(tmp_path / "f"),
+            ]
+        )
+        == 0
+    )
     assert "ghosting" in capsys.readouterr().out
     assert main(["morph-shapes", "star", "sword", "--report", "-o", str(tmp_path / "s.png")]) == 0
     out = capsys.readouterr().out
     assert "area ratio" in out and "self-intersections 0" in out
 
 
-@pytest.mark.parametrize("name, pairs, message", [
-    ("lines", [[[[10, 10], [10, 10]], [[20, 20], [30, 30]]]], "lines: line pair 0: the source line has zero length"),
-    ("lines", [[[[10, 10], [20, 10]], [[20, 20], [3000, 30]]]], "lines: line pair 0 has a point outside the 80x60 image"),
-    ("lines", [[[[10, 10], [20, 10]]]], "lines: lines must be \\(source line, target line\\) pairs"),
-    ("points", [[[10, 10], [20, 10], [30, 30]]], "points: points must be \\(source point, target point\\) pairs"),
-    ("points", [[[10, 10], [20, 10]], [[5000, 20], [30, 30]]], "points: point pair 1 has a point outside"),
-    ("lines", "oops", "lines: expected nested lists of numbers"),
-])
+@pytest.mark.parametrize(
+    "name, pairs, message",
+    [
+        (
+            "lines",
+            [[[[10, 10], [10, 10]], [[20, 20], [30, 30]]]],
+            "lines: line pair 0: the source line has zero length",
+        ),
+        (
+            "lines",
+            [[[[10, 10], [20, 10]], [[20, 20], [3000, 30]]]],
+            "lines: line pair 0 has a point outside the 80x60 image",
+        ),
+        ("lines", [[[[10, 10], [20, 10]]]], "lines: lines must be \\(source line, target line\\) pairs"),
+        ("points", [[[10, 10], [20, 10], [30, 30]]], "points: points must be \\(source point, target point\\) pairs"),
+        ("points", [[[10, 10], [20, 10]], [[5000, 20], [30, 30]]], "points: point pair 1 has a point outside"),
+        ("lines", "oops", "lines: expected nested lists of numbers"),
+    ],
+)
 def test_bad_correspondence_files_say_what_is_wrong(tmp_path, capsys, name, pairs, message):
     import re
 
@@ -368,8 +467,22 @@ def test_bad_correspondence_files_say_what_is_wrong(tmp_path, capsys, name, pair
     (tmp_path / "c.json").write_text(json.dumps({name: pairs}))
     method = "field" if name == "lines" else "mesh"
     out = tmp_path / "m.gif"
-    assert main(["morph", str(tmp_path / "a.png"), str(tmp_path / "b.png"), "--method", method, f"--{name}",
-                 str(tmp_path / "c.json"), "-o", str(out)]) == 2
+    assert (
+        main(
+            [
+                "morph",
+                str(tmp_path / "a.png"),
+                str(tmp_path / "b.png"),
+                "--method",
+                method,
+                f"--{name}",
+                str(tmp_path / "c.json"),
+                "-o",
+                str(out),
+            ]
+        )
+        == 2
+    )
     err = capsys.readouterr().err
     assert re.search(message, err) and "c.json" in err and not out.exists()
 
@@ -398,8 +511,11 @@ def test_images_as_users_hold_them(dtype):
     A, B = (np.round(x * top).astype(dtype) if top != 1.0 else x.astype(dtype) for x in (a, b))
     out = im.morph(A, B, 0.25)
     assert out.dtype == dtype
-    np.testing.assert_allclose(out.astype(float) / top, 0.75 * A.astype(float) / top + 0.25 * B.astype(float) / top,
-                               atol=1 / top if top != 1.0 else 1e-6)
+    np.testing.assert_allclose(
+        out.astype(float) / top,
+        0.75 * A.astype(float) / top + 0.25 * B.astype(float) / top,
+        atol=1 / top if top != 1.0 else 1e-6,
+    )
 
 
 def test_shapes_of_different_counts_end_exactly_on_the_target():
@@ -420,8 +536,10 @@ def test_morph_shapes_reads_svg_files(tmp_path, capsys):
     from inbetweener.cli import main
 
     svg = tmp_path / "shapes.svg"
-    svg.write_text('<svg xmlns="http://www.w3.org/2000/svg"><g><path id="sq" d="M 10 10 L 90 10 L 90 90 L 10 90 Z"/></g>'
-                   '<path id="tri" d="M 50 5 L 95 95 L 5 95 Z"/></svg>')
+    svg.write_text(
+        '<svg xmlns="http://www.w3.org/2000/svg"><g><path id="sq" d="M 10 10 L 90 10 L 90 90 L 10 90 Z"/></g>'
+        '<path id="tri" d="M 50 5 L 95 95 L 5 95 Z"/></svg>'
+    )
     from inbetweener.morph.sequence import read_outline
 
     sq, tri = read_outline(str(svg)), read_outline(str(svg), "tri")

@@ -30,7 +30,9 @@ def _one_line(capsys, code, expected):
 
 def test_outputs_that_are_not_regular_files_are_refused(tmp_path, capsys):
     (tmp_path / "dir").mkdir()
-    _one_line(capsys, main(["bake", BALL, "-o", str(tmp_path / "dir")]), "is a folder; outputs are written as regular files")
+    _one_line(
+        capsys, main(["bake", BALL, "-o", str(tmp_path / "dir")]), "is a folder; outputs are written as regular files"
+    )
     os.mkfifo(tmp_path / "fifo.json")
     _one_line(capsys, main(["bake", BALL, "-o", str(tmp_path / "fifo.json")]), "is not a regular file")
     target = tmp_path / "real.json"
@@ -43,10 +45,17 @@ def test_outputs_that_are_not_regular_files_are_refused(tmp_path, capsys):
         _one_line(capsys, main(["render", SHAPES, "-o", str(tmp_path / name)]), "is there and is not a folder")
     assert (tmp_path / "plain").read_text() == "keep" and (tmp_path / "link").is_symlink()
     (tmp_path / "file.txt").write_text("x")
-    _one_line(capsys, main(["bake", BALL, "-o", str(tmp_path / "file.txt" / "sub" / "out.json")]),
-              f"cannot write {str(tmp_path / 'file.txt' / 'sub' / 'out.json')!r}: {str(tmp_path / 'file.txt')!r} is there and is not a folder")
+    _one_line(
+        capsys,
+        main(["bake", BALL, "-o", str(tmp_path / "file.txt" / "sub" / "out.json")]),
+        f"cannot write {str(tmp_path / 'file.txt' / 'sub' / 'out.json')!r}: {str(tmp_path / 'file.txt')!r} is there and is not a folder",
+    )
     frog, prince = (str(ROOT / "examples" / "assets" / f"{n}.png") for n in ("frog", "prince"))
-    _one_line(capsys, main(["morph", frog, prince, "--fit", "-o", str(tmp_path / "plain")]), f"{str(tmp_path / 'plain')!r} is there and is not a folder")
+    _one_line(
+        capsys,
+        main(["morph", frog, prince, "--fit", "-o", str(tmp_path / "plain")]),
+        f"{str(tmp_path / 'plain')!r} is there and is not a folder",
+    )
 
 
 def test_a_full_disk_and_an_unencodable_id_are_one_line_errors(tmp_path, capsys, monkeypatch):
@@ -62,20 +71,30 @@ def test_a_full_disk_and_an_unencodable_id_are_one_line_errors(tmp_path, capsys,
     monkeypatch.setattr(fileio.os, "replace", real_replace)
     assert not any(tmp_path.iterdir())  # no temp file left
     scene = tmp_path / "s.json"
-    scene.write_text('{"inbetweener": 1, "objects": [{"id": "a\\ud800", "tracks": {"x": {"keys": [{"t": 0, "v": 1}]}}}]}')
+    scene.write_text(
+        '{"inbetweener": 1, "objects": [{"id": "a\\ud800", "tracks": {"x": {"keys": [{"t": 0, "v": 1}]}}}]}'
+    )
     _one_line(capsys, main(["bake", str(scene), "-o", str(tmp_path / "b.csv")]), "cannot encode")
     assert not (tmp_path / "b.csv").exists()
 
 
 def test_a_file_size_limit_stops_a_video_with_one_line(tmp_path):
-    code = ("import resource, signal, sys; signal.signal(signal.SIGXFSZ, signal.SIG_IGN); "
-            "resource.setrlimit(resource.RLIMIT_FSIZE, (20000, 20000)); "
-            "from inbetweener.cli import main; sys.exit(main(sys.argv[1:]))")
+    code = (
+        "import resource, signal, sys; signal.signal(signal.SIGXFSZ, signal.SIG_IGN); "
+        "resource.setrlimit(resource.RLIMIT_FSIZE, (20000, 20000)); "
+        "from inbetweener.cli import main; sys.exit(main(sys.argv[1:]))"
+    )
     out = tmp_path / "film.mp4"
-    r = subprocess.run([sys.executable, "-c", code, "render", SHAPES, "-o", str(out), "--workers", "1"],
-                       capture_output=True, text=True, timeout=120)
+    r = subprocess.run(
+        [sys.executable, "-c", code, "render", SHAPES, "-o", str(out), "--workers", "1"],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     errors = [line for line in r.stderr.splitlines() if line.startswith("inbetweener: error:")]
-    assert r.returncode == 2 and len(errors) == 1 and "cannot write" in errors[0] and "File too large" in errors[0], r.stderr
+    assert r.returncode == 2 and len(errors) == 1 and "cannot write" in errors[0] and "File too large" in errors[0], (
+        r.stderr
+    )
     assert not out.exists() and not list(tmp_path.glob(".film.mp4.*"))
 
 
@@ -85,8 +104,23 @@ def test_a_killed_render_leaves_nothing_the_next_run_keeps(tmp_path):
     semaphores = lambda: {p.name for p in Path("/dev/shm").glob("sem.*")}  # noqa: E731
     before = semaphores()
     out = tmp_path / "film.mp4"
-    cmd = [sys.executable, "-c", WORKERS_AT_ONCE + "import sys; from inbetweener.cli import main; sys.exit(main())", "demo", "leaves", "-o", str(out),
-           "--count", "30", "--workers", "2", "--duration", "20", "--scale", "0.5"]
+    cmd = [
+        sys.executable,
+        "-c",
+        WORKERS_AT_ONCE + "import sys; from inbetweener.cli import main; sys.exit(main())",
+        "demo",
+        "leaves",
+        "-o",
+        str(out),
+        "--count",
+        "30",
+        "--workers",
+        "2",
+        "--duration",
+        "20",
+        "--scale",
+        "0.5",
+    ]
     for sig in (signal.SIGTERM, signal.SIGKILL):
         p = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
         deadline = time.time() + 60
@@ -118,14 +152,19 @@ def test_resume_redraws_broken_frames_and_refuses_other_settings(tmp_path, capsy
     seq = tmp_path / "seq"
     assert main(["render", SHAPES, "-o", str(seq), "--frames", "0:4", "--scale", "0.25"]) == 0
     good = (seq / "frame_0002.png").read_bytes()
-    (seq / "frame_0002.png").write_bytes(good[: len(good) // 2])  # truncated, as a kill mid-write could not leave it, but a copy might
+    (seq / "frame_0002.png").write_bytes(
+        good[: len(good) // 2]
+    )  # truncated, as a kill mid-write could not leave it, but a copy might
     Image.new("RGB", (7, 7)).save(seq / "frame_0003.png")  # another size
     assert main(["render", SHAPES, "-o", str(seq), "--frames", "0:4", "--scale", "0.25", "--resume"]) == 0
     assert "wrote 2 frame(s)" in capsys.readouterr().out
     assert (seq / "frame_0002.png").read_bytes() == good
     assert Image.open(seq / "frame_0003.png").size == Image.open(seq / "frame_0000.png").size
-    _one_line(capsys, main(["render", SHAPES, "-o", str(seq), "--frames", "0:6", "--scale", "0.5", "--resume"]),
-              "--resume: the frames in")
+    _one_line(
+        capsys,
+        main(["render", SHAPES, "-o", str(seq), "--frames", "0:6", "--scale", "0.5", "--resume"]),
+        "--resume: the frames in",
+    )
 
 
 def test_bake_writes_to_standard_output_with_a_dash(capsys):
@@ -137,7 +176,15 @@ def test_bake_writes_to_standard_output_with_a_dash(capsys):
 def test_a_dash_is_one_png_frame_from_render_and_refused_where_there_is_no_standard_output_form(tmp_path, capsys):
     """``render -o -`` pipes one PNG frame (the file's bytes; its line on stderr), refused on a terminal;
     other commands refuse '-' rather than write a file or a folder named '-'."""
-    cmd = [sys.executable, "-c", "import sys; from inbetweener.cli import main; sys.exit(main())", "render", SHAPES, "--frame", "5"]
+    cmd = [
+        sys.executable,
+        "-c",
+        "import sys; from inbetweener.cli import main; sys.exit(main())",
+        "render",
+        SHAPES,
+        "--frame",
+        "5",
+    ]
     piped = subprocess.run([*cmd, "-o", "-"], capture_output=True, timeout=120, cwd=tmp_path)
     assert main(["render", SHAPES, "--frame", "5", "-o", str(tmp_path / "f.png")]) == 0
     assert piped.returncode == 0 and piped.stdout == (tmp_path / "f.png").read_bytes()
@@ -204,9 +251,26 @@ def test_a_render_whose_worker_is_killed_stops_with_one_line_and_no_file(tmp_pat
         return out
 
     out = tmp_path / "film.mp4"
-    p = subprocess.Popen([sys.executable, "-c", WORKERS_AT_ONCE + "import sys; from inbetweener.cli import main; sys.exit(main())", "demo", "leaves",
-                          "-o", str(out), "--workers", "2", "--duration", "30", "--scale", "0.5"],
-                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    p = subprocess.Popen(
+        [
+            sys.executable,
+            "-c",
+            WORKERS_AT_ONCE + "import sys; from inbetweener.cli import main; sys.exit(main())",
+            "demo",
+            "leaves",
+            "-o",
+            str(out),
+            "--workers",
+            "2",
+            "--duration",
+            "30",
+            "--scale",
+            "0.5",
+        ],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
     workers, deadline = [], time.time() + 60
     while len(workers) < 2 and time.time() < deadline:  # the fork server's children, once both are drawing
         workers = [w for server in children(p.pid) for w in children(server)]
@@ -241,14 +305,23 @@ def test_workers_start_only_when_the_drawing_is_what_the_output_waits_for(monkey
     assert not started
     handed = []
     real_shm = pool._through_shared_memory
-    monkeypatch.setattr(pool, "_through_shared_memory", lambda p, batches, *a: (handed.append(len(batches)), real_shm(p, batches, *a))[1])
+    monkeypatch.setattr(
+        pool,
+        "_through_shared_memory",
+        lambda p, batches, *a: (handed.append(len(batches)), real_shm(p, batches, *a))[1],
+    )
     monkeypatch.setattr(pool._Starting, "ready", lambda self: (self._thread.join(), True)[1])  # at once, not when up
     tiny = list(pool._frames(scene, times, 2, 0.25))  # 60 small frames: less drawing left than workers are worth
     assert not started
     monkeypatch.setattr(pool._Balance, "WORTH", 0.0)  # as if the film were long
     fast = list(pool._frames(scene, times, 2, 0.25))
-    assert started == [1] and handed == [5]  # decided after batches 1-4 (batch 0 not counted): the workers draw the other 5
-    assert all(np.array_equal(a, b) and np.array_equal(a, c) and np.array_equal(a, d) for a, b, c, d in zip(alone, slow, fast, tiny))
+    assert started == [1] and handed == [
+        5
+    ]  # decided after batches 1-4 (batch 0 not counted): the workers draw the other 5
+    assert all(
+        np.array_equal(a, b) and np.array_equal(a, c) and np.array_equal(a, d)
+        for a, b, c, d in zip(alone, slow, fast, tiny)
+    )
 
 
 def test_the_balance_counts_the_last_batches_after_the_first():
@@ -256,11 +329,18 @@ def test_the_balance_counts_the_last_batches_after_the_first():
 
     b = _Balance()
     assert not b.drawing_is_slower(1.0, 0.0)  # the first batch fills caches: not counted
-    assert [b.drawing_is_slower(0.1, w) for w in (0.0, 0.01, 0.05, 0.0)] == [False, False, False, False]  # 0.06 of 0.4 waited
+    assert [b.drawing_is_slower(0.1, w) for w in (0.0, 0.01, 0.05, 0.0)] == [
+        False,
+        False,
+        False,
+        False,
+    ]  # 0.06 of 0.4 waited
     assert b.drawing_is_slower(0.1, 0.0) is False  # the last four: (0.01 + 0.05) / 0.4 waited, more than 0.1
     assert b.drawing_is_slower(0.1, 0.0) is False  # 0.05 of 0.4
     assert b.drawing_is_slower(0.1, 0.03) is True  # 0.03 of 0.4, less than a tenth: the drawing holds the consumer up
-    assert b.worth_it(10) and not b.worth_it(9)  # 0.1 s a batch: ten batches left are the second of drawing workers need
+    assert b.worth_it(10) and not b.worth_it(
+        9
+    )  # 0.1 s a batch: ten batches left are the second of drawing workers need
     assert not _Balance().worth_it(100)  # nothing drawn yet: no pace to judge by
     video = _Balance(settle=10)  # an encoder's look-ahead: its first batches are taken fast, not counted
     assert not any(video.drawing_is_slower(0.1, 0.0) for _ in range(13))
@@ -284,13 +364,13 @@ def test_a_part_of_a_film_is_cut_into_batches_and_windows_as_the_whole_film_is(f
         out = {}
         for window, a, b in tasks:
             w0 = film.index(window[0])
-            assert window == tuple(film[w0:w0 + len(window)]) and 0 <= a < b <= len(window)
+            assert window == tuple(film[w0 : w0 + len(window)]) and 0 <= a < b <= len(window)
             out.update({w0 + k: ((w0, w0 + len(window), w0 + a, w0 + b), window) for k in range(a, b)})
         assert list(out) == list(range(first, first + n))
         return out
 
     whole = cut(_tasks(film), 0, len(film))
-    part = film[first:first + n]
+    part = film[first : first + n]
     for frame, ((w0, w1, b0, b1), window) in cut(_tasks(part, first, film), first, n).items():
         (W0, W1, B0, B1), full = whole[frame]
         assert window == full and (b0, b1) == (max(B0, first), min(B1, first + n))
@@ -301,7 +381,9 @@ def test_a_part_of_a_film_is_cut_into_batches_and_windows_as_the_whole_film_is(f
         _tasks(part, first + 1, film)  # times that are not the film's frames first, first + 1, ...
 
 
-def test_a_sequence_written_by_threads_holds_the_frames_in_order_and_a_full_disk_stops_it_with_one_line(tmp_path, capsys, monkeypatch):
+def test_a_sequence_written_by_threads_holds_the_frames_in_order_and_a_full_disk_stops_it_with_one_line(
+    tmp_path, capsys, monkeypatch
+):
     """PNG sequences are compressed by a few threads: each file is still its frame, and an error in
     one of them (here a full disk at the sixth rename) is one line, with only whole files left."""
     import inbetweener.fileio as fileio
@@ -324,7 +406,12 @@ def test_a_sequence_written_by_threads_holds_the_frames_in_order_and_a_full_disk
 
     monkeypatch.setattr(fileio.os, "replace", fills_up)
     capsys.readouterr()
-    _one_line(capsys, main(["render", SHAPES, "-o", str(tmp_path / "full"), "--frames", "0:30", "--scale", "0.25", "--workers", "1"]),
-              "No space left on device")
+    _one_line(
+        capsys,
+        main(["render", SHAPES, "-o", str(tmp_path / "full"), "--frames", "0:30", "--scale", "0.25", "--workers", "1"]),
+        "No space left on device",
+    )
     left = sorted(p.name for p in (tmp_path / "full").iterdir())
-    assert len(left) == 6 and left[0] == ".inbetweener-render.json" and all(n.startswith("frame_") for n in left[1:]), left
+    assert len(left) == 6 and left[0] == ".inbetweener-render.json" and all(n.startswith("frame_") for n in left[1:]), (
+        left
+    )

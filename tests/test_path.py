@@ -77,13 +77,23 @@ def test_svg_matches_svgpathtools(d):
     # lengths: svgpathtools' own geometry, integrated independently by scipy's adaptive quad
     from scipy.integrate import quad
 
-    exact = sum(quad(lambda x, g=seg: abs(g.derivative(x)), 0, 1, epsabs=1e-13, epsrel=1e-13, limit=200)[0] for seg in ref_segments)
+    exact = sum(
+        quad(lambda x, g=seg: abs(g.derivative(x)), 0, 1, epsabs=1e-13, epsrel=1e-13, limit=200)[0]
+        for seg in ref_segments
+    )
     assert ours.length == pytest.approx(exact, rel=1e-11)
 
 
 @pytest.mark.parametrize(
     "d, where",
-    [("M 0 0 L 10 x", 11), ("L 10 10", 0), ("M 0 0 C 1 2 3", 13), ("M 0 0 Z 5", 8), ("M 0 0 A 5 5 0 0", 15), ("M 0 0 L 1 2 ; 3", 12)],
+    [
+        ("M 0 0 L 10 x", 11),
+        ("L 10 10", 0),
+        ("M 0 0 C 1 2 3", 13),
+        ("M 0 0 Z 5", 8),
+        ("M 0 0 A 5 5 0 0", 15),
+        ("M 0 0 L 1 2 ; 3", 12),
+    ],
 )
 def test_malformed_svg_names_the_offset(d, where):
     with pytest.raises(InputError, match=f"character {where}"):
@@ -148,8 +158,12 @@ def test_tables_built_together_are_the_tables_built_alone():
 
     tols = [1e-9, 1e-11, 1e-7]
     walks = [np.cumsum(np.random.default_rng(n).normal(size=(n, 3)) * 50, axis=0) for n in (2, 5, 30)]
-    fresh = lambda: [Path.from_svg(d).with_tolerance(tols[i % 3]) for i, d in enumerate(SVG_SAMPLES)] + [  # noqa: E731
-        Path.catmull_rom(w, 0.5).with_tolerance(tols[len(w) % 3]) for w in walks]
+    fresh = lambda: (
+        [Path.from_svg(d).with_tolerance(tols[i % 3]) for i, d in enumerate(SVG_SAMPLES)]
+        + [  # noqa: E731
+            Path.catmull_rom(w, 0.5).with_tolerance(tols[len(w) % 3]) for w in walks
+        ]
+    )
     alone, together = fresh(), fresh()
     together[1].arclength  # one already has its quadrature: its table is built from it
     prepare_all(together)
@@ -162,7 +176,9 @@ def test_tables_built_together_are_the_tables_built_alone():
         np.testing.assert_allclose(b.parameter_at(s), a.parameter_at(s), rtol=0, atol=1e-12 * a.n_segments)
         np.testing.assert_allclose(b.arc_length(b.parameter_at(s)), s, rtol=0, atol=b.arclength_tol * b.length)
     with pytest.raises(InputError, match=r"^objects\[1\]\.path: the path has zero length"):
-        prepare_all([Path.polyline([[0, 0], [1, 1]]), Path.polyline([[1, 1], [1, 1]])], ["objects[0].path", "objects[1].path"])
+        prepare_all(
+            [Path.polyline([[0, 0], [1, 1]]), Path.polyline([[1, 1], [1, 1]])], ["objects[0].path", "objects[1].path"]
+        )
 
 
 def test_forward_difference_table_is_close_but_not_exact():
@@ -196,7 +212,11 @@ def test_frames_on_a_helix():
 
 def test_speed_control():
     path = Path.polyline([[0, 0], [10, 0]])
-    for name, expected_mid in (("ease-in", 1 - np.cos(np.pi / 4)), ("ease-out", np.sin(np.pi / 4)), ("ease-in-out", 0.5)):
+    for name, expected_mid in (
+        ("ease-in", 1 - np.cos(np.pi / 4)),
+        ("ease-out", np.sin(np.pi / 4)),
+        ("ease-in-out", 0.5),
+    ):
         prog = preset(name, 2.0)
         assert prog(np.array([0.0, 1.0, 2.0])) == pytest.approx([0, expected_mid, 1])
     para = preset("ease-in-out", 1.0, "parabolic", accel=0.25)
@@ -211,16 +231,31 @@ def test_speed_control():
     s = integrate_velocity(vel, 0.0)
     assert s(np.array([1.0, 2.0])) == pytest.approx([4.0, 4.0])
     motion = PathMotion(path, s, "distance")
-    np.testing.assert_allclose(motion.position([0.5, 1.0, 1.5]), [[2.0, 0], [4.0, 0], [5.0, 0]], atol=1e-12)  # 4 + ∫ (4 - 8τ)
+    np.testing.assert_allclose(
+        motion.position([0.5, 1.0, 1.5]), [[2.0, 0], [4.0, 0], [5.0, 0]], atol=1e-12
+    )  # 4 + ∫ (4 - 8τ)
     with pytest.raises(InputError, match="leaves the path"):
         PathMotion(path, lambda t: 20 * t, "distance", outside="error").position([1.0])
     np.testing.assert_allclose(PathMotion(path, lambda t: 20 * t, "distance").position([1.0]), [[10.0, 0]])
 
 
 def test_objects_on_paths_in_scenes():
-    doc = {"inbetweener": 1, "duration": 2.0, "objects": [{"id": "leaf", "path": {
-        "points": [[0, 0, 0], [1, 1, 0], [2, 0, 1], [3, 1, 1]], "curve": "catmull-rom", "orient": "rmf", "progress": "normalized",
-        "speed": {"preset": "ease-in-out", "duration": 2.0}}}]}
+    doc = {
+        "inbetweener": 1,
+        "duration": 2.0,
+        "objects": [
+            {
+                "id": "leaf",
+                "path": {
+                    "points": [[0, 0, 0], [1, 1, 0], [2, 0, 1], [3, 1, 1]],
+                    "curve": "catmull-rom",
+                    "orient": "rmf",
+                    "progress": "normalized",
+                    "speed": {"preset": "ease-in-out", "duration": 2.0},
+                },
+            }
+        ],
+    }
     scene = load_scene(doc)
     ch = scene.objects[0].tracks
     assert set(ch) == {"position", "orientation"}
@@ -261,6 +296,10 @@ def test_unit_speed_deviation_is_reported_and_small():
 
 
 def test_a_path_without_speed_spans_the_scene():
-    doc = {"inbetweener": 1, "duration": 4.0, "objects": [{"id": "a", "path": {"points": [[0, 0], [10, 0]], "curve": "polyline"}}]}
+    doc = {
+        "inbetweener": 1,
+        "duration": 4.0,
+        "objects": [{"id": "a", "path": {"points": [[0, 0], [10, 0]], "curve": "polyline"}}],
+    }
     pos = load_scene(doc).objects[0].tracks["position"]
     np.testing.assert_allclose(pos(np.array([0.0, 2.0, 4.0])), [[0, 0], [5, 0], [10, 0]], atol=1e-12)

@@ -36,7 +36,13 @@ def test_docs_figures_match_the_code(tmp_path, figure):
 
 def test_plot_draws_the_curve_where_the_track_is(tmp_path):
     # a one-track scene: the dark curve pixels must follow v = t on a square-ish panel
-    scene = load_scene({"inbetweener": 1, "duration": 1.0, "objects": [{"id": "a", "tracks": {"x": {"keys": [{"t": 0, "v": 0}, {"t": 1, "v": 1}]}}}]})
+    scene = load_scene(
+        {
+            "inbetweener": 1,
+            "duration": 1.0,
+            "objects": [{"id": "a", "tracks": {"x": {"keys": [{"t": 0, "v": 0}, {"t": 1, "v": 1}]}}}],
+        }
+    )
     out = tmp_path / "line.png"
     plot_scene(scene, out)
     img = np.asarray(Image.open(out).convert("RGB"), dtype=float)

@@ -36,7 +36,9 @@ def test_shapes_land_where_their_tracks_say():
 
 def test_workers_do_not_change_the_output(tmp_path, workers_at_once):
     for w in (1, 2):
-        assert main(["render", str(SHAPES), "-o", str(tmp_path / f"seq{w}"), "--workers", str(w), "--frames", "0:8"]) == 0
+        assert (
+            main(["render", str(SHAPES), "-o", str(tmp_path / f"seq{w}"), "--workers", str(w), "--frames", "0:8"]) == 0
+        )
     a = sorted((tmp_path / "seq1").glob("frame_*"))
     b = sorted((tmp_path / "seq2").glob("frame_*"))
     assert [p.name for p in a] == [f"frame_{i:04d}.png" for i in range(8)]
@@ -94,7 +96,7 @@ def test_video_frames_convert_to_yuv420p_as_ffmpeg_does_with_each_blocks_chroma_
 
 
 def _planes(p, h, w):
-    return p[:h], p[h:h + h // 4].reshape(h // 2, w // 2), p[h + h // 4:].reshape(h // 2, w // 2)
+    return p[:h], p[h : h + h // 4].reshape(h // 2, w // 2), p[h + h // 4 :].reshape(h // 2, w // 2)
 
 
 @pytest.mark.parametrize(
@@ -139,8 +141,16 @@ def test_missing_assets_are_errors_naming_the_path(tmp_path):
     scene.write_text(json.dumps(doc))
     with pytest.raises(InputError, match=r"objects\[0\].shape.src: missing asset '.*nope.png'"):
         load_scene(scene)
-    doc = {"inbetweener": 1, "objects": [{"id": "a", "shape": {"kind": "image"}, "tracks": {"morph": {
-        "type": "image-morph", "images": ["x.png", "y.png"], "keys": [{"t": 0, "v": 0}]}}}]}
+    doc = {
+        "inbetweener": 1,
+        "objects": [
+            {
+                "id": "a",
+                "shape": {"kind": "image"},
+                "tracks": {"morph": {"type": "image-morph", "images": ["x.png", "y.png"], "keys": [{"t": 0, "v": 0}]}},
+            }
+        ],
+    }
     scene.write_text(json.dumps(doc))
     with pytest.raises(InputError, match=r"objects\[0\].tracks.morph.images\[0\]: missing asset"):
         load_scene(scene)

@@ -24,8 +24,16 @@ GOLDEN = Path(__file__).parent / "golden"
 
 
 def _scene(objects, **extra):
-    return load_scene({"inbetweener": 1, "duration": 1, "fps": 10, "canvas": {"width": 200, "height": 100, "background": "#000000"},
-                       "objects": objects, **extra})
+    return load_scene(
+        {
+            "inbetweener": 1,
+            "duration": 1,
+            "fps": 10,
+            "canvas": {"width": 200, "height": 100, "background": "#000000"},
+            "objects": objects,
+            **extra,
+        }
+    )
 
 
 def _where(img, rgb, tol=40):
@@ -58,27 +66,48 @@ def test_card_homography_is_the_perspective_projection():
 
 
 def test_a_card_facing_the_camera_projects_to_its_size():
-    scene = _scene([{"id": "c", "shape": {"kind": "rect", "width": 40, "height": 20, "fill": "#ff0000", "position": [0, 0, 0]}}],
-                   camera={"position": [0, 0, 100], "fov": 90})
+    scene = _scene(
+        [{"id": "c", "shape": {"kind": "rect", "width": 40, "height": 20, "fill": "#ff0000", "position": [0, 0, 0]}}],
+        camera={"position": [0, 0, 100], "fov": 90},
+    )
     xs, ys = _where(draw_frame(scene, 0), [255, 0, 0])
     # f = 50 px at 100 units: a 40 x 20 card is 20 x 10 px about the centre (100, 50)
     assert (xs.min(), xs.max(), ys.min(), ys.max()) == (90, 109, 45, 54)
 
 
 def test_cards_are_drawn_back_to_front_and_show_their_backs():
-    near = {"id": "near", "shape": {"kind": "rect", "width": 60, "height": 60, "fill": "#00ff00", "position": [10, 0, 50]}}
-    far = {"id": "far", "shape": {"kind": "rect", "width": 60, "height": 60, "fill": "#ff0000", "position": [-10, 0, 0]}}
+    near = {
+        "id": "near",
+        "shape": {"kind": "rect", "width": 60, "height": 60, "fill": "#00ff00", "position": [10, 0, 50]},
+    }
+    far = {
+        "id": "far",
+        "shape": {"kind": "rect", "width": 60, "height": 60, "fill": "#ff0000", "position": [-10, 0, 0]},
+    }
     for order in ([near, far], [far, near]):
         img = draw_frame(_scene(order, camera={"position": [0, 0, 200], "fov": 60}), 0)
         assert (np.abs(img[50, 100, :3].astype(int) - [0, 255, 0]) < 10).all()  # the overlap shows the near card
-    flipped = {"id": "f", "shape": {"kind": "rect", "width": 60, "height": 60, "fill": "#ff0000", "back": "#0000ff",
-                                    "position": [0, 0, 0], "orientation": [0, 0, 1, 0]}}  # turned 180° about y
+    flipped = {
+        "id": "f",
+        "shape": {
+            "kind": "rect",
+            "width": 60,
+            "height": 60,
+            "fill": "#ff0000",
+            "back": "#0000ff",
+            "position": [0, 0, 0],
+            "orientation": [0, 0, 1, 0],
+        },
+    }  # turned 180° about y
     img = draw_frame(_scene([flipped], camera={"position": [0, 0, 200], "fov": 60}), 0)
     assert (np.abs(img[50, 100, :3].astype(int) - [0, 0, 255]) < 10).all()
 
 
 def test_cards_behind_the_camera_are_not_drawn_and_cards_need_a_camera():
-    behind = {"id": "b", "shape": {"kind": "rect", "width": 60, "height": 60, "fill": "#ff0000", "position": [0, 0, 300]}}
+    behind = {
+        "id": "b",
+        "shape": {"kind": "rect", "width": 60, "height": 60, "fill": "#ff0000", "position": [0, 0, 300]},
+    }
     img = draw_frame(_scene([behind], camera={"position": [0, 0, 200]}), 0)
     assert img[..., :3].max() == 0
     with pytest.raises(InputError, match="needs a 'camera'"):
@@ -91,14 +120,22 @@ def test_cards_placed_for_many_frames_at_once_land_as_one_frame_alone_and_a_flat
     away from it; a card's position of two numbers is a one-line error."""
     from inbetweener.render.raster import draw_frames
 
-    card = {"id": "c", "shape": {"kind": "rect", "width": 60, "height": 40, "fill": "#ff0000", "back": "#0000ff"},
-            "tracks": {"position": {"keys": [{"t": 0, "v": [-40, 0, 0]}, {"t": 1, "v": [40, 10, -50]}]},
-                       "scale": {"keys": [{"t": 0, "v": [1, 1]}, {"t": 1, "v": [2, 0.5]}]},
-                       "orientation": {"keys": [{"t": 0, "euler": [0, 0, 0]}, {"t": 1, "euler": [170, 30, 0]}]}}}
+    card = {
+        "id": "c",
+        "shape": {"kind": "rect", "width": 60, "height": 40, "fill": "#ff0000", "back": "#0000ff"},
+        "tracks": {
+            "position": {"keys": [{"t": 0, "v": [-40, 0, 0]}, {"t": 1, "v": [40, 10, -50]}]},
+            "scale": {"keys": [{"t": 0, "v": [1, 1]}, {"t": 1, "v": [2, 0.5]}]},
+            "orientation": {"keys": [{"t": 0, "euler": [0, 0, 0]}, {"t": 1, "euler": [170, 30, 0]}]},
+        },
+    }
     still = {"id": "s", "shape": {"kind": "ellipse", "width": 30, "fill": "#00ff00", "position": [0, 20, 20]}}
     camera = {"position": {"keys": [{"t": 0, "v": [0, 0, 200]}, {"t": 1, "v": [30, 20, 180]}]}, "fov": 60}
-    shrinking = {"id": "d", "shape": {"kind": "star", "sides": 5, "radius": 20, "fill": "#ffff00", "position": [50, -20, 10]},
-                 "tracks": {"scale": {"keys": [{"t": 0, "v": 1.5}, {"t": 1, "v": 0.5}]}}}
+    shrinking = {
+        "id": "d",
+        "shape": {"kind": "star", "sides": 5, "radius": 20, "fill": "#ffff00", "position": [50, -20, 10]},
+        "tracks": {"scale": {"keys": [{"t": 0, "v": 1.5}, {"t": 1, "v": 0.5}]}},
+    }
     scene = _scene([card, still, shrinking], camera=camera)
     times = [k / 10 for k in range(10)]
     together = draw_frames(scene, times)
@@ -111,11 +148,18 @@ def test_cards_placed_for_many_frames_at_once_land_as_one_frame_alone_and_a_flat
 
 
 def test_a_child_moves_with_its_parent():
-    arm = {"id": "arm", "shape": {"kind": "group", "position": [100, 50]},
-           "tracks": {"rotation": {"keys": [{"t": 0, "v": 0}, {"t": 1, "v": 90}]}},
-           "children": [{"id": "hand", "shape": {"kind": "ellipse", "width": 8, "fill": "#ffffff", "position": [40, 0]}}]}
+    arm = {
+        "id": "arm",
+        "shape": {"kind": "group", "position": [100, 50]},
+        "tracks": {"rotation": {"keys": [{"t": 0, "v": 0}, {"t": 1, "v": 90}]}},
+        "children": [{"id": "hand", "shape": {"kind": "ellipse", "width": 8, "fill": "#ffffff", "position": [40, 0]}}],
+    }
     scene = _scene([arm])
-    for t, (x, y) in ((0.0, (140, 50)), (1.0, (100, 90)), (0.5, (100 + 40 * np.cos(np.pi / 4), 50 + 40 * np.sin(np.pi / 4)))):
+    for t, (x, y) in (
+        (0.0, (140, 50)),
+        (1.0, (100, 90)),
+        (0.5, (100 + 40 * np.cos(np.pi / 4), 50 + 40 * np.sin(np.pi / 4))),
+    ):
         weight = draw_frame(scene, t)[..., 0].astype(float)
         yy, xx = np.mgrid[0:100, 0:200] + 0.5  # pixel centres
         cx, cy = (weight * xx).sum() / weight.sum(), (weight * yy).sum() / weight.sum()
@@ -123,12 +167,20 @@ def test_a_child_moves_with_its_parent():
 
 
 def test_group_opacity_fades_the_group_as_one_layer():
-    group = {"id": "g", "shape": {"kind": "group", "position": [100, 50], "opacity": 0.5}, "children": [
-        {"id": "a", "shape": {"kind": "rect", "width": 40, "height": 40, "fill": "#ffffff", "position": [-10, 0]}},
-        {"id": "b", "shape": {"kind": "rect", "width": 40, "height": 40, "fill": "#ffffff", "position": [10, 0]}}]}
+    group = {
+        "id": "g",
+        "shape": {"kind": "group", "position": [100, 50], "opacity": 0.5},
+        "children": [
+            {"id": "a", "shape": {"kind": "rect", "width": 40, "height": 40, "fill": "#ffffff", "position": [-10, 0]}},
+            {"id": "b", "shape": {"kind": "rect", "width": 40, "height": 40, "fill": "#ffffff", "position": [10, 0]}},
+        ],
+    }
     img = draw_frame(_scene([group]), 0).astype(int)
     assert abs(img[50, 100, 0] - 128) <= 1 and abs(img[50, 75, 0] - 128) <= 1  # overlap as light as the rest
-    single = {"id": "s", "shape": {"kind": "rect", "width": 40, "height": 40, "fill": "#ffffff", "opacity": 0.25, "position": [100, 50]}}
+    single = {
+        "id": "s",
+        "shape": {"kind": "rect", "width": 40, "height": 40, "fill": "#ffffff", "opacity": 0.25, "position": [100, 50]},
+    }
     assert abs(draw_frame(_scene([single]), 0)[50, 100, 0] - 64) <= 1
 
 
@@ -145,17 +197,41 @@ def test_text_prints_nothing_of_the_systems_font_configuration(tmp_path):
     """A text frame in a fresh process writes only its own line: the bundled font is read without the
     system's fontconfig (skia's bundled one warned of "unknown element reset-dirs" on Debian's files)."""
     scene = tmp_path / "text.json"
-    scene.write_text(json.dumps({"inbetweener": 1, "duration": 1, "fps": 10, "canvas": {"width": 200, "height": 100},
-                                 "objects": [{"id": "t", "shape": {"kind": "text", "text": "Hi", "size": 40, "position": [100, 50]}}]}))
-    r = subprocess.run([sys.executable, "-c", "import sys; from inbetweener.cli import main; sys.exit(main())",
-                        "render", str(scene), "-o", str(tmp_path / "t.png")], capture_output=True, text=True, timeout=120)
+    scene.write_text(
+        json.dumps(
+            {
+                "inbetweener": 1,
+                "duration": 1,
+                "fps": 10,
+                "canvas": {"width": 200, "height": 100},
+                "objects": [{"id": "t", "shape": {"kind": "text", "text": "Hi", "size": 40, "position": [100, 50]}}],
+            }
+        )
+    )
+    r = subprocess.run(
+        [
+            sys.executable,
+            "-c",
+            "import sys; from inbetweener.cli import main; sys.exit(main())",
+            "render",
+            str(scene),
+            "-o",
+            str(tmp_path / "t.png"),
+        ],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert r.returncode == 0 and r.stdout.splitlines() == [f"wrote frame 0 (t = 0 s) to {tmp_path / 't.png'}"], r
     assert r.stderr == ""
 
 
 def test_motion_blur_smears_over_the_shutter():
-    box = {"id": "b", "shape": {"kind": "rect", "width": 10, "height": 10, "fill": "#ffffff"},
-           "tracks": {"position": {"keys": [{"t": 0, "v": [0, 50]}, {"t": 1, "v": [200, 50]}]}}}
+    box = {
+        "id": "b",
+        "shape": {"kind": "rect", "width": 10, "height": 10, "fill": "#ffffff"},
+        "tracks": {"position": {"keys": [{"t": 0, "v": [0, 50]}, {"t": 1, "v": [200, 50]}]}},
+    }
     scene = _scene([box])  # 200 px/s at 10 fps: half a frame of shutter is 10 px of travel
     sharp, blurred = draw_frame(scene, 0.5).astype(float), draw_frame(scene, 0.5, motion_blur=16).astype(float)
     row_s, row_b = sharp[50, :, 0], blurred[50, :, 0]
@@ -175,8 +251,14 @@ def test_cards_scene_matches_its_golden_frame(t, blur):
 
 def test_the_leaves_film_and_its_saved_scene_give_the_same_frames(tmp_path, workers_at_once):
     args = ["--count", "12", "--duration", "0.3", "--scale", "0.25", "--workers", "1"]
-    assert main(["demo", "leaves", "-o", str(tmp_path / "a"), "--save-scene", str(tmp_path / "leaves.json"), *args[:-2]]) == 0
-    assert main(["render", str(tmp_path / "leaves.json"), "-o", str(tmp_path / "b"), "--scale", "0.25", "--workers", "2"]) == 0
+    assert (
+        main(["demo", "leaves", "-o", str(tmp_path / "a"), "--save-scene", str(tmp_path / "leaves.json"), *args[:-2]])
+        == 0
+    )
+    assert (
+        main(["render", str(tmp_path / "leaves.json"), "-o", str(tmp_path / "b"), "--scale", "0.25", "--workers", "2"])
+        == 0
+    )
     a, b = sorted((tmp_path / "a").glob("frame_*")), sorted((tmp_path / "b").glob("frame_*"))
     assert len(a) == 9 and [p.name for p in a] == [p.name for p in b]
     assert all(x.read_bytes() == y.read_bytes() for x, y in zip(a, b))
@@ -188,8 +270,25 @@ def test_the_leaves_film_and_its_saved_scene_give_the_same_frames(tmp_path, work
 
 def test_demo_video_decodes_to_the_frames_of_the_scene(tmp_path):
     out = tmp_path / "petals.mp4"
-    assert main(["demo", "petals", "-o", str(out), "--count", "30", "--duration", "1", "--scale", "0.5",
-                 "--contact-sheet", str(tmp_path / "sheet.png")]) == 0
+    assert (
+        main(
+            [
+                "demo",
+                "petals",
+                "-o",
+                str(out),
+                "--count",
+                "30",
+                "--duration",
+                "1",
+                "--scale",
+                "0.5",
+                "--contact-sheet",
+                str(tmp_path / "sheet.png"),
+            ]
+        )
+        == 0
+    )
     with av.open(str(out)) as c:
         s = c.streams.video[0]
         frames = [f.to_ndarray(format="rgb24") for f in c.decode(s)]
@@ -211,7 +310,10 @@ def test_demo_video_decodes_to_the_frames_of_the_scene(tmp_path):
         ({"canvas": {"fps": 24}, "fps": 30}, "canvas.fps: the canvas says fps 24"),
         ({"camera": {"fov": "wide"}}, "camera.fov: expected a number"),
         ({"camera": {"position": [0, 1]}}, "camera.position: expected at least 3 items, got 2"),
-        ({"objects": [{"id": "g", "children": [{"id": "g"}]}]}, "objects\\[0\\].children\\[0\\].id: duplicate object id"),
+        (
+            {"objects": [{"id": "g", "children": [{"id": "g"}]}]},
+            "objects\\[0\\].children\\[0\\].id: duplicate object id",
+        ),
         ({"objects": [{"id": "t", "shape": {"kind": "text"}}]}, "objects\\[0\\].shape.text: a text shape needs 'text'"),
         ({"canvas": {"background": ["#fff", "#zz"]}}, "canvas.background\\[1\\]: malformed color"),
     ],
@@ -245,8 +347,13 @@ def test_resume_after_an_interruption_gives_the_full_sequence(tmp_path, workers_
     assert main(["render", str(CARDS), "-o", str(full), "--frames", "0:6", "--scale", "0.25", "--workers", "1"]) == 0
     assert main(["render", str(CARDS), "-o", str(cut), "--frames", "0:2", "--scale", "0.25", "--workers", "1"]) == 0
     (cut / "frame_0001.png").unlink()  # as if killed while writing it (a partial file never has the final name)
-    assert main(["render", str(CARDS), "-o", str(cut), "--frames", "0:6", "--scale", "0.25", "--resume", "--workers", "2"]) == 0
-    assert [p.read_bytes() for p in sorted(full.glob("frame_*"))] == [p.read_bytes() for p in sorted(cut.glob("frame_*"))]
+    assert (
+        main(["render", str(CARDS), "-o", str(cut), "--frames", "0:6", "--scale", "0.25", "--resume", "--workers", "2"])
+        == 0
+    )
+    assert [p.read_bytes() for p in sorted(full.glob("frame_*"))] == [
+        p.read_bytes() for p in sorted(cut.glob("frame_*"))
+    ]
 
 
 def test_broken_assets_and_morphs_are_reported_when_the_scene_loads(tmp_path):
@@ -319,15 +426,34 @@ def test_a_leaf_reaches_each_path_key_on_time_and_slows_there():
         key_times = np.array([k.t for k in leaf.path.speed.keys])
         np.testing.assert_allclose(obj.tracks["position"](key_times), points, atol=0.01)  # keys are rounded in the file
         dt = 1e-3
-        speed = lambda t: np.linalg.norm(obj.tracks["position"](t + dt) - obj.tracks["position"](t - dt), axis=-1) / (2 * dt)
+        speed = lambda t: (
+            np.linalg.norm(obj.tracks["position"](t + dt) - obj.tracks["position"](t - dt), axis=-1) / (2 * dt)
+        )
         mids = (key_times[1:-1] + key_times[2:]) / 2
         assert (speed(key_times[1:-1]) < speed(mids)).mean() > 0.8  # slow at the swing's ends, fast between
 
 
 def test_a_transparent_canvas_keeps_straight_alpha():
-    scene = load_scene({"inbetweener": 1, "duration": 1, "canvas": {"width": 40, "height": 20, "background": [0, 0, 0, 0]},
-                        "objects": [{"id": "r", "shape": {"kind": "rect", "width": 20, "height": 20, "fill": "#ff8000",
-                                                           "opacity": 0.5, "position": [10, 10]}}]})
+    scene = load_scene(
+        {
+            "inbetweener": 1,
+            "duration": 1,
+            "canvas": {"width": 40, "height": 20, "background": [0, 0, 0, 0]},
+            "objects": [
+                {
+                    "id": "r",
+                    "shape": {
+                        "kind": "rect",
+                        "width": 20,
+                        "height": 20,
+                        "fill": "#ff8000",
+                        "opacity": 0.5,
+                        "position": [10, 10],
+                    },
+                }
+            ],
+        }
+    )
     img = draw_frame(scene, 0).astype(int)
     assert (img[:, 25:, 3] == 0).all()
     assert abs(img[10, 10, 3] - 128) <= 1 and abs(img[10, 10, 0] - 255) <= 1 and abs(img[10, 10, 1] - 128) <= 2
@@ -339,9 +465,19 @@ def test_gif_timing_averages_the_frame_rate_and_transparency_is_kept(tmp_path):
     d = gif_delays(30, 30)
     assert sum(d) == 1000 and set(d) == {30, 40}  # 1 s exactly, not 30 x 30 ms
     assert sum(gif_delays(48, 24)) == 2000 and sum(gif_delays(7, 10)) == 700
-    doc = {"inbetweener": 1, "fps": 30, "duration": 0.2, "canvas": {"width": 40, "height": 20, "background": [0, 0, 0, 0]},
-           "objects": [{"id": "r", "shape": {"kind": "rect", "width": 10, "height": 10, "fill": "#ff0000"},
-                        "tracks": {"position": {"keys": [{"t": 0, "v": [10, 10]}, {"t": 0.2, "v": [10, 16]}]}}}]}
+    doc = {
+        "inbetweener": 1,
+        "fps": 30,
+        "duration": 0.2,
+        "canvas": {"width": 40, "height": 20, "background": [0, 0, 0, 0]},
+        "objects": [
+            {
+                "id": "r",
+                "shape": {"kind": "rect", "width": 10, "height": 10, "fill": "#ff0000"},
+                "tracks": {"position": {"keys": [{"t": 0, "v": [10, 10]}, {"t": 0.2, "v": [10, 16]}]}},
+            }
+        ],
+    }
     scene = tmp_path / "s.json"
     scene.write_text(json.dumps(doc))
     assert main(["render", str(scene), "-o", str(tmp_path / "a.gif")]) == 0
@@ -384,6 +520,7 @@ def test_a_gif_maps_every_frame_to_one_palette_of_all_their_colors(tmp_path):
 def _gif_color_tables(data: bytes):
     """From the GIF89a block structure: whether there is a global color table, and for each image
     whether it has a local one."""
+
     def table(packed):
         return 3 * 2 ** ((packed & 7) + 1) if packed & 0x80 else 0
 

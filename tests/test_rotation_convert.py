@@ -100,7 +100,9 @@ def test_rotvec_matches_scipy_near_zero_and_pi():
         v = axes * angle
         ref = R.from_rotvec(v)
         same_rotation(rot.from_rotvec(v), rot.from_xyzw(ref.as_quat()), tol=1e-15)
-        np.testing.assert_allclose(rot.to_rotvec(rot.from_xyzw(ref.as_quat())), ref.as_rotvec(), atol=1e-12 if angle < 3 else 2e-7)
+        np.testing.assert_allclose(
+            rot.to_rotvec(rot.from_xyzw(ref.as_quat())), ref.as_rotvec(), atol=1e-12 if angle < 3 else 2e-7
+        )
     np.testing.assert_allclose(rot.to_rotvec(q), Q.as_rotvec(), atol=1e-12)
     v = np.array([[0.0, 0.0, 1.5 * np.pi]])
     np.testing.assert_allclose(rot.reparameterize(v), [[0, 0, -0.5 * np.pi]])
@@ -117,7 +119,9 @@ def test_heading_pitch_bank_ranges_and_gimbal_lock():
     hpb = rot.to_heading_pitch_bank(rot.from_heading_pitch_bank([[170, 30, -100], [-120, 89.9, 10]]))
     np.testing.assert_allclose(hpb, [[170, 30, -100], [-120, 89.9, 10]], atol=1e-9)
     with pytest.warns(rot.GimbalLockWarning):
-        out, locked = rot.to_heading_pitch_bank(rot.from_heading_pitch_bank([[30, 90, 20], [10, 20, 30]]), return_lock=True)
+        out, locked = rot.to_heading_pitch_bank(
+            rot.from_heading_pitch_bank([[30, 90, 20], [10, 20, 30]]), return_lock=True
+        )
     assert locked.tolist() == [True, False]
     assert out[0, 2] == 0.0 and out[0, 1] == pytest.approx(90)  # bank = 0 at ±90° pitch
     same_rotation(rot.from_heading_pitch_bank(out[:1]), rot.from_heading_pitch_bank([[30, 90, 20]]))
@@ -133,8 +137,17 @@ def test_unknown_euler_orders_are_errors(bad):
 
 def test_quaternion_multiplication_table():
     e, i, j, k = np.eye(4)
-    table = {("i", "i"): -e, ("j", "j"): -e, ("k", "k"): -e, ("i", "j"): k, ("j", "k"): i, ("k", "i"): j,
-             ("j", "i"): -k, ("k", "j"): -i, ("i", "k"): -j}
+    table = {
+        ("i", "i"): -e,
+        ("j", "j"): -e,
+        ("k", "k"): -e,
+        ("i", "j"): k,
+        ("j", "k"): i,
+        ("k", "i"): j,
+        ("j", "i"): -k,
+        ("k", "j"): -i,
+        ("i", "k"): -j,
+    }
     units = {"i": i, "j": j, "k": k}
     for (a, b), expected in table.items():
         np.testing.assert_array_equal(rot.mul(units[a], units[b]), expected)
@@ -171,7 +184,9 @@ def test_helpers():
     np.testing.assert_allclose(rot.rotate(look, [0, 0, -1.0]), [1, 0, 0], atol=1e-15)
     np.testing.assert_allclose(rot.rotate(look, [0, 1.0, 0]), [0, 1, 0], atol=1e-15)
     assert rot.angle_between(q[:10], q[:10]).max() < 1e-15
-    np.testing.assert_allclose(rot.angle_between(q[:200], q[200:400]), (Q[:200].inv() * Q[200:400]).magnitude(), atol=1e-12)
+    np.testing.assert_allclose(
+        rot.angle_between(q[:200], q[200:400]), (Q[:200].inv() * Q[200:400]).magnitude(), atol=1e-12
+    )
     m = rot.mean(q[:50])
     same_rotation(m, rot.from_xyzw(Q[:50].mean().as_quat()), tol=1e-12)
     seq = rot.canonicalize(np.array([[1.0, 0, 0, 0], [-1.0, 0, 0, 0], [0.9, 0.1, 0, 0]]))

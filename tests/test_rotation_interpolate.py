@@ -51,7 +51,11 @@ def test_slerp_takes_the_shorter_arc_at_constant_speed_and_is_exact_at_the_ends(
 
 
 @settings(max_examples=100, deadline=None)
-@given(st.lists(st.floats(-1, 1), min_size=8, max_size=8).filter(lambda v: min(np.linalg.norm(v[:4]), np.linalg.norm(v[4:])) > 0.1))
+@given(
+    st.lists(st.floats(-1, 1), min_size=8, max_size=8).filter(
+        lambda v: min(np.linalg.norm(v[:4]), np.linalg.norm(v[4:])) > 0.1
+    )
+)
 def test_slerp_properties(v):
     q0, q1 = rot.normalize(v[:4]), rot.normalize(v[4:])
     u = np.linspace(0, 1, 21)
@@ -90,8 +94,12 @@ def _jump(track, at, order):
 
 def test_continuity_c1_and_c2_numerically():
     even = np.arange(12.0)
-    for mode, fit, order, tol in [("squad", "approximating", 1, 1e-2), ("bspline", "approximating", 2, 5e-2),
-                                  ("bspline", "interpolating", 2, 5e-2), ("catmull-rom", "approximating", 1, 1e-2)]:
+    for mode, fit, order, tol in [
+        ("squad", "approximating", 1, 1e-2),
+        ("bspline", "approximating", 2, 5e-2),
+        ("bspline", "interpolating", 2, 5e-2),
+        ("catmull-rom", "approximating", 1, 1e-2),
+    ]:
         tr = rot.OrientationTrack(even, KEYS, mode, bspline_fit=fit)
         assert _jump(tr, even[1:-1], order) < tol, (mode, fit)
     # slerp is only C0: its velocity jumps at the keys
@@ -113,14 +121,19 @@ def test_angular_velocity_matches_the_rotation_rate(mode):
 def test_slerp_angular_velocity_is_constant_per_segment():
     tr = rot.OrientationTrack(T[:2], KEYS[:2], "slerp")
     w = tr.angular_velocity(np.linspace(T[0], T[1], 7))
-    np.testing.assert_allclose(w, np.tile(rot.to_rotvec(rot.mul(KEYS[1], rot.conjugate(KEYS[0]))) / (T[1] - T[0]), (7, 1)), atol=1e-12)
+    np.testing.assert_allclose(
+        w, np.tile(rot.to_rotvec(rot.mul(KEYS[1], rot.conjugate(KEYS[0]))) / (T[1] - T[0]), (7, 1)), atol=1e-12
+    )
 
 
 def test_euler_interpolation_has_uneven_angular_speed():
     # the chapter's warning, measured: per-angle Euler interpolation speeds up and slows down
     keys = rot.from_euler([[0, 0, 0], [170, 85, 120]], "YXZ", degrees=True)  # passing near gimbal lock
     ts = np.linspace(0.01, 0.99, 99)
-    speed = {m: np.linalg.norm(rot.OrientationTrack([0.0, 1.0], keys, m).angular_velocity(ts), axis=-1) for m in ("euler", "slerp")}
+    speed = {
+        m: np.linalg.norm(rot.OrientationTrack([0.0, 1.0], keys, m).angular_velocity(ts), axis=-1)
+        for m in ("euler", "slerp")
+    }
     assert speed["euler"].max() / speed["euler"].min() > 2.0  # measured: 2.24
     assert speed["slerp"].max() / speed["slerp"].min() < 1 + 1e-9
 
@@ -224,8 +237,12 @@ def test_step_holds_each_key_and_cubic_is_gltfs_hermite_on_the_components():
     u = np.linspace(0, 1, 7)
     for k in range(3):
         d = t[k + 1] - t[k]
-        p = ((2 * u**3 - 3 * u**2 + 1)[:, None] * q[k] + (d * (u**3 - 2 * u**2 + u))[:, None] * b[k]
-             + (-2 * u**3 + 3 * u**2)[:, None] * q[k + 1] + (d * (u**3 - u**2))[:, None] * a[k + 1])
+        p = (
+            (2 * u**3 - 3 * u**2 + 1)[:, None] * q[k]
+            + (d * (u**3 - 2 * u**2 + u))[:, None] * b[k]
+            + (-2 * u**3 + 3 * u**2)[:, None] * q[k + 1]
+            + (d * (u**3 - u**2))[:, None] * a[k + 1]
+        )
         np.testing.assert_allclose(cubic(t[k] + u * d), p / np.linalg.norm(p, axis=1, keepdims=True), atol=1e-12)
     # its angular velocity is the derivative of the curve: against a central difference
     s = np.array([0.2, 0.9, 1.6])

@@ -63,15 +63,29 @@ def test_csv_columns():
 
 
 BAD_DOCS = [
-    ({"inbetweener": 1, "objects": [{"id": "a", "tracks": {"x": {"keys": [{"t": 0, "v": 0}], "interpolaton": "linear"}}}]},
-     "objects[0].tracks.x.interpolaton: unknown field"),
+    (
+        {
+            "inbetweener": 1,
+            "objects": [{"id": "a", "tracks": {"x": {"keys": [{"t": 0, "v": 0}], "interpolaton": "linear"}}}],
+        },
+        "objects[0].tracks.x.interpolaton: unknown field",
+    ),
     ({"inbetweener": 2, "objects": []}, "inbetweener: unsupported scene version"),
-    ({"inbetweener": 1, "objects": [{"id": "a", "tracks": {"x": {"keys": [{"t": 0, "v": 0, "ease": 5}]}}}]},
-     "objects[0].tracks.x.keys[0].ease: expected a string"),
-    ({"inbetweener": 1, "objects": [{"id": "a", "tracks": {"x": {"keys": [{"t": 0}]}}}]},
-     "objects[0].tracks.x.keys[0].v: missing field 'v'"),
-    ({"inbetweener": 1, "objects": [{"id": "a", "tracks": {"x": {"keys": [{"t": 0, "v": 1}], "interpolation": "smooth"}}}]},
-     "objects[0].tracks.x.interpolation: unknown interpolation 'smooth'"),
+    (
+        {"inbetweener": 1, "objects": [{"id": "a", "tracks": {"x": {"keys": [{"t": 0, "v": 0, "ease": 5}]}}}]},
+        "objects[0].tracks.x.keys[0].ease: expected a string",
+    ),
+    (
+        {"inbetweener": 1, "objects": [{"id": "a", "tracks": {"x": {"keys": [{"t": 0}]}}}]},
+        "objects[0].tracks.x.keys[0].v: missing field 'v'",
+    ),
+    (
+        {
+            "inbetweener": 1,
+            "objects": [{"id": "a", "tracks": {"x": {"keys": [{"t": 0, "v": 1}], "interpolation": "smooth"}}}],
+        },
+        "objects[0].tracks.x.interpolation: unknown interpolation 'smooth'",
+    ),
     ({"inbetweener": 1, "objects": [{"id": "a"}, {"id": "a"}]}, "objects[1].id: duplicate object id"),
     ({"inbetweener": 1, "fps": -3, "objects": []}, "fps: expected a positive number"),
 ]
@@ -90,16 +104,35 @@ def test_loader_and_schema_both_reject(doc, message):
 def test_orientation_tracks_from_every_key_form():
     from inbetweener import rotation as rot
 
-    doc = {"inbetweener": 1, "objects": [{"id": "o", "tracks": {"r": {"type": "orientation", "keys": [
-        {"t": 0, "euler": [90, 0, 0]},
-        {"t": 1, "quat": [0.5, 0.5, 0.5, 0.5]},
-        {"t": 2, "matrix": [[1, 0, 0], [0, 0, -1], [0, 1, 0]]},
-        {"t": 3, "axis": [0, 0, 1], "angle": 30},
-        {"t": 4, "euler": [10, 20, 30], "order": "zyx", "degrees": True}]}}}]}
+    doc = {
+        "inbetweener": 1,
+        "objects": [
+            {
+                "id": "o",
+                "tracks": {
+                    "r": {
+                        "type": "orientation",
+                        "keys": [
+                            {"t": 0, "euler": [90, 0, 0]},
+                            {"t": 1, "quat": [0.5, 0.5, 0.5, 0.5]},
+                            {"t": 2, "matrix": [[1, 0, 0], [0, 0, -1], [0, 1, 0]]},
+                            {"t": 3, "axis": [0, 0, 1], "angle": 30},
+                            {"t": 4, "euler": [10, 20, 30], "order": "zyx", "degrees": True},
+                        ],
+                    }
+                },
+            }
+        ],
+    }
     jsonschema.Draft202012Validator(schema()).validate(doc)
     tr = load_scene(doc).objects[0].tracks["r"]
-    expected = [rot.from_euler([90, 0, 0], "YXZ", degrees=True), [0.5, 0.5, 0.5, 0.5], rot.from_axis_angle([1, 0, 0], 90, degrees=True),
-                rot.from_axis_angle([0, 0, 1], 30, degrees=True), rot.from_euler([10, 20, 30], "zyx", degrees=True)]
+    expected = [
+        rot.from_euler([90, 0, 0], "YXZ", degrees=True),
+        [0.5, 0.5, 0.5, 0.5],
+        rot.from_axis_angle([1, 0, 0], 90, degrees=True),
+        rot.from_axis_angle([0, 0, 1], 30, degrees=True),
+        rot.from_euler([10, 20, 30], "zyx", degrees=True),
+    ]
     assert rot.angle_between(tr(np.arange(5.0)), np.array(expected)).max() < 1e-12
 
 
@@ -170,17 +203,27 @@ def test_orientation_bakes_as_quaternions():
 def test_blender_handles_on_every_key_are_accepted_and_inert_off_bezier():
     """Blender writes both handles on every key, whatever its interpolation: a right handle on a key
     whose segment is linear changes nothing; on a key after a Bézier segment its left handle acts."""
-    keys = [{"t": 0, "v": 0, "interpolation": "linear", "handles": {"left": {"type": "free", "dt": -0.3, "dv": 1},
-                                                                     "right": {"type": "free", "dt": 0.3, "dv": 4}}},
-            {"t": 1, "v": 2}, {"t": 2, "v": 1}]
+    keys = [
+        {
+            "t": 0,
+            "v": 0,
+            "interpolation": "linear",
+            "handles": {"left": {"type": "free", "dt": -0.3, "dv": 1}, "right": {"type": "free", "dt": 0.3, "dv": 4}},
+        },
+        {"t": 1, "v": 2},
+        {"t": 2, "v": 1},
+    ]
     plain = [{"t": 0, "v": 0, "interpolation": "linear"}, {"t": 1, "v": 2}, {"t": 2, "v": 1}]
 
     def scene(k):
         return {"inbetweener": 1, "objects": [{"id": "a", "tracks": {"x": {"keys": k}}}]}
 
     t = np.linspace(-0.5, 2.5, 31)
-    np.testing.assert_array_equal(bake(load_scene(scene(keys)), t)["objects"]["a"]["x"],
-                                  bake(load_scene(scene(plain)), t)["objects"]["a"]["x"])
+    np.testing.assert_array_equal(
+        bake(load_scene(scene(keys)), t)["objects"]["a"]["x"], bake(load_scene(scene(plain)), t)["objects"]["a"]["x"]
+    )
     # on a Bézier segment the same handle bends the curve
     keys[0]["interpolation"] = plain[0]["interpolation"] = "bezier"
-    assert bake(load_scene(scene(keys)), t)["objects"]["a"]["x"] != bake(load_scene(scene(plain)), t)["objects"]["a"]["x"]
+    assert (
+        bake(load_scene(scene(keys)), t)["objects"]["a"]["x"] != bake(load_scene(scene(plain)), t)["objects"]["a"]["x"]
+    )

@@ -39,7 +39,9 @@ def studio(chromium_page, tmp_path):
         path.write_text(json.dumps(scene))
         doc = Document(path)
         port = _free_port()
-        server = uvicorn.Server(uvicorn.Config(create_app(doc, TOKEN, port=port), host="127.0.0.1", port=port, log_level="warning"))
+        server = uvicorn.Server(
+            uvicorn.Config(create_app(doc, TOKEN, port=port), host="127.0.0.1", port=port, log_level="warning")
+        )
         threading.Thread(target=server.run, daemon=True).start()
         while not server.started:
             time.sleep(0.02)
@@ -49,8 +51,10 @@ def studio(chromium_page, tmp_path):
         page.on("pageerror", lambda e: errors.append(str(e)))
         page.on("request", lambda r: hosts.add(r.url.split("/")[2]))
         page.goto(f"http://127.0.0.1:{port}/?token={TOKEN}")
-        page.wait_for_function("() => window.studio && Object.keys(window.studio.state().objects).length"
-                               " && document.getElementById('viewport').complete && document.getElementById('viewport').naturalWidth > 0")
+        page.wait_for_function(
+            "() => window.studio && Object.keys(window.studio.state().objects).length"
+            " && document.getElementById('viewport').complete && document.getElementById('viewport').naturalWidth > 0"
+        )
         opened.append((server, page, errors, hosts, port))
         return doc, page
 
@@ -92,7 +96,10 @@ def handles(page, index, track="position", obj="ball"):
     """(left, key, right) points of a key from the server's samples, per component: (dim, 3, 2)."""
     c = curve(page, track, obj)
     h, kv = c["handles"], np.atleast_2d(np.asarray(c["key_values"], float).T).T
-    lx, ly, rx, ry = (np.atleast_2d(np.asarray(a, float).T).T[index] for a in (h["left"][0], h["left"][1], h["right"][0], h["right"][1]))
+    lx, ly, rx, ry = (
+        np.atleast_2d(np.asarray(a, float).T).T[index]
+        for a in (h["left"][0], h["left"][1], h["right"][0], h["right"][1])
+    )
     key = np.c_[np.full_like(kv[index], c["keys"][index]), kv[index]]
     return np.stack([np.c_[lx, ly], key, np.c_[rx, ry]], axis=1)
 
@@ -114,8 +121,10 @@ def test_dragging_a_bezier_handle_updates_the_curve_before_release_and_saves_wha
     assert not np.allclose(during["values"], before["values"])
     page.mouse.up()
     settle(page)
-    page.wait_for_function("(r) => window.studio.curve('ball', 'position').revision === window.studio.state().revision",
-                           arg=before["revision"])
+    page.wait_for_function(
+        "(r) => window.studio.curve('ball', 'position').revision === window.studio.state().revision",
+        arg=before["revision"],
+    )
     shown = curve(page)
     # an auto-clamped handle dragged becomes aligned, both sides, as in Blender: the handles stay collinear
     spec = doc.doc["objects"][0]["tracks"]["position"]["keys"][1]["handles"]
@@ -135,14 +144,20 @@ def test_dragging_a_bezier_handle_updates_the_curve_before_release_and_saves_wha
 def _pick(page, name, value):
     page.select_option(f"#inspector select[name={name}]", value)
     settle(page)
-    page.wait_for_function("() => window.studio.curve('ball', 'position') && "
-                           "window.studio.curve('ball', 'position').revision === window.studio.state().revision")
+    page.wait_for_function(
+        "() => window.studio.curve('ball', 'position') && "
+        "window.studio.curve('ball', 'position').revision === window.studio.state().revision"
+    )
 
 
 def test_handle_types_auto_clamped_never_overshoots_auto_does_vector_is_straight(studio):
     scene = json.loads(json.dumps(SCENE))
     scene["objects"][0]["tracks"]["position"]["keys"] = [
-        {"t": 0, "v": [0, 0]}, {"t": 1, "v": [100, 90]}, {"t": 1.5, "v": [104, 60]}, {"t": 2, "v": [0, 0]}]
+        {"t": 0, "v": [0, 0]},
+        {"t": 1, "v": [100, 90]},
+        {"t": 1.5, "v": [104, 60]},
+        {"t": 2, "v": [0, 0]},
+    ]
     doc, page = studio(scene)
     select(page, ("ball", "position", 1))
 
@@ -167,7 +182,9 @@ def test_handle_types_auto_clamped_never_overshoots_auto_does_vector_is_straight
     t, v = np.asarray(c["times"]), np.asarray(c["values"])
     inside = (t >= 1) & (t <= 1.5)
     u = (t[inside] - 1) / 0.5
-    np.testing.assert_allclose(v[inside], np.outer(1 - u, [100, 90]) + np.outer(u, [104, 60]), atol=1e-6)  # a straight segment
+    np.testing.assert_allclose(
+        v[inside], np.outer(1 - u, [100, 90]) + np.outer(u, [104, 60]), atol=1e-6
+    )  # a straight segment
     assert doc.doc["objects"][0]["tracks"]["position"]["keys"][2]["handles"]["left"]["type"] == "vector"
 
 
@@ -185,7 +202,9 @@ def test_an_easing_preset_and_a_css_string_with_its_error_inline(studio):
     page.fill("#inspector input[name=ease-text]", "cubic-bezier(2, 0, 0, 1)")
     page.press("#inspector input[name=ease-text]", "Enter")
     settle(page)
-    page.wait_for_function("() => document.getElementById('ease-error').textContent.includes('x1 = 2.0 is outside [0, 1]')")
+    page.wait_for_function(
+        "() => document.getElementById('ease-error').textContent.includes('x1 = 2.0 is outside [0, 1]')"
+    )
     assert doc.revision == revision and doc.doc["objects"][0]["tracks"]["opacity"]["keys"][0]["ease"] == "quad-in-out"
     page.fill("#inspector input[name=ease-text]", "steps(4, jump-end)")
     page.press("#inspector input[name=ease-text]", "Enter")
@@ -243,7 +262,9 @@ def test_copy_paste_keeps_spacing_delete_zoom_and_frame_all(studio):
     settle(page)
     assert doc.state()["objects"]["ball"]["opacity"] == [0, 0.5, 2]
     assert bake(doc.scene(), [0.5])["objects"]["ball"] == was
-    assert page.evaluate("() => window.studio.state().selection") == [{"object": "ball", "track": "opacity", "index": 1}]
+    assert page.evaluate("() => window.studio.state().selection") == [
+        {"object": "ball", "track": "opacity", "index": 1}
+    ]
     # Ctrl+wheel zooms about the cursor: the key under it stays put, the others move
     a = page.evaluate("() => window.studio.keyAt('ball', 'position', 1).dope")
     b = page.evaluate("() => window.studio.keyAt('ball', 'position', 2).dope")
@@ -264,7 +285,9 @@ def test_dragging_a_path_point_on_the_viewport(studio):
     page.wait_for_function("() => window.studio.pathPointAt('box', 1)")
     p = page.evaluate("() => window.studio.pathPointAt('box', 1)")
     # canvas units to screen pixels as the overlay maps them (an image's naturalWidth is 0 until its first frame)
-    scale = page.evaluate("() => { const s = document.getElementById('paths'); return s.getBoundingClientRect().width / s.viewBox.baseVal.width; }")
+    scale = page.evaluate(
+        "() => { const s = document.getElementById('paths'); return s.getBoundingClientRect().width / s.viewBox.baseVal.width; }"
+    )
     drag(page, p, (p[0] + 20 * scale, p[1] + 30 * scale), steps=5)
     page.wait_for_function("() => window.studio.state().revision > 0")
     assert doc.doc["objects"][1]["path"]["points"][1] == [pytest.approx(70, abs=0.05), pytest.approx(80, abs=0.05)]
@@ -279,7 +302,9 @@ def test_the_file_changed_on_disk_stale_and_interrupted_saves(studio, monkeypatc
     other = json.loads(json.dumps(SCENE))
     other["objects"][0]["tracks"]["opacity"]["keys"][1]["v"] = 0.5
     doc.path.write_text(json.dumps(other))  # no unsaved edits: the page shows the file's version
-    page.wait_for_function("() => document.getElementById('status').textContent.includes('reloaded from disk')", timeout=5000)
+    page.wait_for_function(
+        "() => document.getElementById('status').textContent.includes('reloaded from disk')", timeout=5000
+    )
     assert doc.doc["objects"][0]["tracks"]["opacity"]["keys"][1]["v"] == 0.5
     assert page.evaluate("() => document.getElementById('banner').hidden")
     select(page, ("ball", "opacity", 0))
@@ -295,8 +320,11 @@ def test_the_file_changed_on_disk_stale_and_interrupted_saves(studio, monkeypatc
     page.wait_for_function("() => document.getElementById('status').textContent.includes('409: ')")
     assert json.loads(doc.path.read_text())["objects"][0]["tracks"]["opacity"]["keys"][1]["v"] == 0.25
     # a save based on a revision the page no longer has: 409
-    stale = page.evaluate("""async (token) => (await fetch('/api/save', {method: 'POST', headers: {'X-Studio-Token': token,
-        'Content-Type': 'application/json'}, body: JSON.stringify({revision: 0})})).status""", TOKEN)
+    stale = page.evaluate(
+        """async (token) => (await fetch('/api/save', {method: 'POST', headers: {'X-Studio-Token': token,
+        'Content-Type': 'application/json'}, body: JSON.stringify({revision: 0})})).status""",
+        TOKEN,
+    )
     assert stale == 409
     page.click("#keep-mine")
     page.wait_for_function("() => document.getElementById('banner').hidden", timeout=5000)
@@ -326,7 +354,10 @@ def test_play_stops_at_the_end_of_the_play_range_without_loop(studio):
     page.uncheck("#loop")
     page.evaluate("() => window.studio.seek(10 / 30)")
     page.keyboard.press("Space")
-    page.wait_for_function("() => document.getElementById('play').textContent === '▶' && window.studio.state().playhead > 0.6", timeout=5000)
+    page.wait_for_function(
+        "() => document.getElementById('play').textContent === '▶' && window.studio.state().playhead > 0.6",
+        timeout=5000,
+    )
     assert page.evaluate("() => window.studio.state().playhead") == pytest.approx(20 / 30)
 
 
@@ -366,7 +397,9 @@ def test_the_readme_screenshot_of_the_studio_editing_the_falling_leaves(studio):
     assert "path.speed" in page.evaluate("() => window.studio.state().objects.leaf0")
     page.evaluate("() => window.studio.seek(1.5)")
     select(page, ("leaf0", "path.speed", 3), ("leaf0", "orientation", 3))
-    page.wait_for_function("() => document.getElementById('viewport').src.includes('t=1.500000') && document.getElementById('viewport').complete")
+    page.wait_for_function(
+        "() => document.getElementById('viewport').src.includes('t=1.500000') && document.getElementById('viewport').complete"
+    )
     c = curve(page, "path.speed", "leaf0")
     assert c["values"][0] == 0 and np.all(np.diff(c["values"]) > 0)  # a leaf's way along its path only grows
     shot = Path(__file__).resolve().parent.parent / "docs" / "studio.png"
@@ -377,11 +410,21 @@ def test_the_readme_screenshot_of_the_studio_editing_the_falling_leaves(studio):
         Image.fromarray(new.astype(np.uint8)).save(shot, optimize=True)
 
 
-INSPECTED = {"inbetweener": 1, "canvas": {"width": 160, "height": 90, "fps": 30, "duration": 2},
-             "camera": {"position": [0, 0, 400], "look_at": [0, 0, 0], "fov": 40},
-             "objects": [{"id": "card", "shape": {"kind": "rect", "width": 40, "height": 30, "fill": "#3366cc"},
-                          "tracks": {"fill": {"keys": [{"t": 0, "v": "#ff0000"}, {"t": 2, "v": "#0000ff"}]},
-                                     "orientation": {"keys": [{"t": 0, "euler": [0, 0, 0]}, {"t": 2, "euler": [0, 90, 0]}]}}}]}
+INSPECTED = {
+    "inbetweener": 1,
+    "canvas": {"width": 160, "height": 90, "fps": 30, "duration": 2},
+    "camera": {"position": [0, 0, 400], "look_at": [0, 0, 0], "fov": 40},
+    "objects": [
+        {
+            "id": "card",
+            "shape": {"kind": "rect", "width": 40, "height": 30, "fill": "#3366cc"},
+            "tracks": {
+                "fill": {"keys": [{"t": 0, "v": "#ff0000"}, {"t": 2, "v": "#0000ff"}]},
+                "orientation": {"keys": [{"t": 0, "euler": [0, 0, 0]}, {"t": 2, "euler": [0, 90, 0]}]},
+            },
+        }
+    ],
+}
 
 
 def test_the_inspector_edits_a_color_euler_angles_and_shape_fields_and_autosaves(studio):
@@ -418,19 +461,26 @@ def test_the_inspector_edits_a_color_euler_angles_and_shape_fields_and_autosaves
 
 def test_scrubbing_updates_the_viewport_while_dragging_and_undo_survives_a_reload(studio):
     doc, page = studio()
-    box = page.evaluate("() => { const r = document.getElementById('timeline').getBoundingClientRect(); return [r.left, r.top + r.height / 2, r.width]; }")
+    box = page.evaluate(
+        "() => { const r = document.getElementById('timeline').getBoundingClientRect(); return [r.left, r.top + r.height / 2, r.width]; }"
+    )
     page.mouse.move(box[0] + 8, box[1])
     page.mouse.down()
     seen = set()
     for k in range(1, 6):
         page.mouse.move(box[0] + 8 + k * box[2] / 8, box[1])
-        page.wait_for_function("(s) => !s.includes(document.getElementById('viewport').getAttribute('src'))", arg=list(seen))
+        page.wait_for_function(
+            "(s) => !s.includes(document.getElementById('viewport').getAttribute('src'))", arg=list(seen)
+        )
         seen.add(page.evaluate("() => document.getElementById('viewport').getAttribute('src')"))
     page.mouse.up()
     assert len(seen) == 5  # a new frame for each position of the thumb, before it was let go
-    page.evaluate("""async (token) => fetch('/api/edit', {method: 'POST', headers: {'X-Studio-Token': token, 'Content-Type':
+    page.evaluate(
+        """async (token) => fetch('/api/edit', {method: 'POST', headers: {'X-Studio-Token': token, 'Content-Type':
         'application/json'}, body: JSON.stringify({op: {op: 'set_value', key: {object: 'ball', track: 'opacity', index: 0},
-        value: 0.3}, revision: 0})})""", TOKEN)
+        value: 0.3}, revision: 0})})""",
+        TOKEN,
+    )
     page.reload()
     page.wait_for_function("() => window.studio && window.studio.state().revision === 1")
     page.mouse.click(5, 5)
@@ -446,7 +496,12 @@ def test_dragging_a_key_in_the_graph_and_the_interpolation_of_one_segment(studio
     page.wait_for_function("() => window.studio.keyAt('ball', 'opacity', 1).graph")
     g = page.evaluate("() => window.studio.keyAt('ball', 'opacity', 1).graph")
     top = page.evaluate("() => window.studio.keyAt('ball', 'opacity', 0).graph")  # the key at 1, the other at 0
-    per_frame = page.evaluate("() => window.studio.keyAt('ball', 'opacity', 1).dope[0] - window.studio.keyAt('ball', 'opacity', 0).dope[0]") / 60
+    per_frame = (
+        page.evaluate(
+            "() => window.studio.keyAt('ball', 'opacity', 1).dope[0] - window.studio.keyAt('ball', 'opacity', 0).dope[0]"
+        )
+        / 60
+    )
     drag(page, g, (g[0] - 6.2 * per_frame, g[1] + 0.25 * (top[1] - g[1])), steps=10)  # up a quarter, back ~6 frames
     page.wait_for_function("() => window.studio.state().objects.ball.opacity[1] < 2")
     k = doc.doc["objects"][0]["tracks"]["opacity"]["keys"][1]

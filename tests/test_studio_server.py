@@ -48,8 +48,13 @@ def test_the_security_refusals(served):
     r = client.post("/api/edit", json=edit, headers={"origin": "http://evil.example"})
     assert r.status_code == 403 and doc.revision == 0
     assert "access-control-allow-origin" not in {k.lower() for k in r.headers}
-    for path in ("/static/%2e%2e/server.py", "/static/..%2Fserver.py", "/assets/%2e%2e/outside.txt",
-                 "/assets/..%252Foutside.txt", "/static/%5c..%5cserver.py"):
+    for path in (
+        "/static/%2e%2e/server.py",
+        "/static/..%2Fserver.py",
+        "/assets/%2e%2e/outside.txt",
+        "/assets/..%252Foutside.txt",
+        "/static/%5c..%5cserver.py",
+    ):
         assert client.get(path).status_code == 404, path
     assert client.get("/assets/secret.txt").text == "inside the scene's folder"
     big = {"op": {"op": "set_value", "key": key(), "value": [0] * 600_000}, "revision": 0}
@@ -66,12 +71,18 @@ def test_edits_over_http(served):
     doc, client = served
     r = client.post("/api/edit", json={"op": {"op": "set_value", "key": key(), "value": [80, 60]}, "revision": 0})
     assert r.status_code == 200 and r.json()["revision"] == 1
-    r = client.post("/api/edit", json={"op": {"op": "set_ease", "key": key("opacity", 0), "ease": "nonsense"}, "revision": 1})
+    r = client.post(
+        "/api/edit", json={"op": {"op": "set_ease", "key": key("opacity", 0), "ease": "nonsense"}, "revision": 1}
+    )
     assert r.status_code == 400 and "objects[0].tracks.opacity.keys[0].ease" in r.json()["error"]
     r = client.post("/api/edit", json={"op": {"op": "set_value", "key": key(), "value": [1, 1]}, "revision": 0})
     assert r.status_code == 409
-    for phase, body in (("begin", {"revision": 1}), ("update", {"op": {"op": "move_keys", "keys": [key()], "dt": 0.1}}),
-                        ("update", {"op": {"op": "move_keys", "keys": [key()], "dt": 0.2}}), ("commit", {})):
+    for phase, body in (
+        ("begin", {"revision": 1}),
+        ("update", {"op": {"op": "move_keys", "keys": [key()], "dt": 0.1}}),
+        ("update", {"op": {"op": "move_keys", "keys": [key()], "dt": 0.2}}),
+        ("commit", {}),
+    ):
         assert client.post(f"/api/drag/{phase}", json=body).status_code == 200
     assert doc.state()["objects"]["ball"]["position"] == [0, pytest.approx(1.2), 2]
     assert client.post("/api/undo").json()["objects"]["ball"]["position"] == [0, 1, 2]  # the drag: one step
@@ -105,7 +116,9 @@ def live(tmp_path):
     path.write_text(json.dumps(SCENE))
     doc = Document(path)
     port = _free_port()
-    server = uvicorn.Server(uvicorn.Config(create_app(doc, TOKEN, port=port), host="127.0.0.1", port=port, log_level="warning"))
+    server = uvicorn.Server(
+        uvicorn.Config(create_app(doc, TOKEN, port=port), host="127.0.0.1", port=port, log_level="warning")
+    )
     thread = threading.Thread(target=server.run, daemon=True)
     thread.start()
     while not server.started:
@@ -128,15 +141,20 @@ def test_two_pages_share_one_document_and_the_viewport_is_the_renderers(chromium
         page.goto(f"http://127.0.0.1:{port}/?token={TOKEN}")
         page.wait_for_function("() => window.studio && window.studio.state().objects.ball")
     a, b = pages
-    r = a.evaluate("""async (token) => (await fetch('/api/edit', {method: 'POST', headers: {'X-Studio-Token': token,
+    r = a.evaluate(
+        """async (token) => (await fetch('/api/edit', {method: 'POST', headers: {'X-Studio-Token': token,
         'Content-Type': 'application/json'}, body: JSON.stringify({op: {op: 'set_value', key: {object: 'ball', track:
-        'opacity', index: 0}, value: 0.5}, revision: 0})})).status""", TOKEN)
+        'opacity', index: 0}, value: 0.5}, revision: 0})})).status""",
+        TOKEN,
+    )
     assert r == 200
     b.wait_for_function("() => window.studio.state().revision === 1", timeout=5000)
     assert {"revision": 1} in pushed  # the other tab was told at once, over its socket, not by a poll
     # scrub to frame 30: the viewport shows what `inbetweener render --frame 30` draws
     b.evaluate("() => window.studio.seek(1.0)")
-    b.wait_for_function("() => document.getElementById('viewport').src.includes('t=1.000000') && document.getElementById('viewport').complete")
+    b.wait_for_function(
+        "() => document.getElementById('viewport').src.includes('t=1.000000') && document.getElementById('viewport').complete"
+    )
     shown = b.evaluate("""async () => { const img = document.getElementById('viewport');
         const c = new OffscreenCanvas(img.naturalWidth, img.naturalHeight); const g = c.getContext('2d');
         g.drawImage(img, 0, 0); return Array.from(g.getImageData(0, 0, c.width, c.height).data); }""")
@@ -160,15 +178,21 @@ def test_the_studio_command_prints_its_url_and_stops_cleanly_on_ctrl_c(tmp_path)
     path = tmp_path / "scene.json"
     path.write_text(json.dumps(SCENE))
     port = _free_port()
-    proc = subprocess.Popen([sys.executable, "-m", "inbetweener.cli", "studio", str(path), "--port", str(port), "--no-browser"],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "inbetweener.cli", "studio", str(path), "--port", str(port), "--no-browser"],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
     try:
         line = proc.stdout.readline()
         assert f"http://127.0.0.1:{port}/?token=" in line
         token = line.split("token=")[1].split()[0]
         for _ in range(100):
             try:
-                request = urllib.request.Request(f"http://127.0.0.1:{port}/api/state", headers={"X-Studio-Token": token})
+                request = urllib.request.Request(
+                    f"http://127.0.0.1:{port}/api/state", headers={"X-Studio-Token": token}
+                )
                 state = json.loads(urllib.request.urlopen(request, timeout=2).read())
                 break
             except OSError:
@@ -188,8 +212,10 @@ def test_box_select_and_drag_keys_by_ten_frames_in_the_dope_sheet(chromium_page,
     errors = []
     page.on("console", lambda m: errors.append(m.text) if m.type == "error" else None)
     page.goto(f"http://127.0.0.1:{port}/?token={TOKEN}")
-    page.wait_for_function("() => window.studio && window.studio.keyAt('ball', 'position', 2)"
-                           " && document.getElementById('viewport').complete")
+    page.wait_for_function(
+        "() => window.studio && window.studio.keyAt('ball', 'position', 2)"
+        " && document.getElementById('viewport').complete"
+    )
     a, b = (page.evaluate(f"() => window.studio.keyAt('ball', 'position', {i}).dope") for i in (1, 2))
     # a box around the last two keys of ball.position (and nothing else on that row)
     page.mouse.move(a[0] - 8, a[1] - 9)
@@ -197,9 +223,13 @@ def test_box_select_and_drag_keys_by_ten_frames_in_the_dope_sheet(chromium_page,
     page.mouse.move(b[0] + 8, b[1] + 9, steps=5)
     page.mouse.up()
     assert page.evaluate("() => window.studio.state().selection") == [
-        {"object": "ball", "track": "position", "index": 1}, {"object": "ball", "track": "position", "index": 2}]
-    frame = page.evaluate("() => { const a = window.studio.keyAt('ball', 'position', 1).dope[0];"
-                          " return (window.studio.keyAt('ball', 'position', 2).dope[0] - a) / 30; }")  # px per frame
+        {"object": "ball", "track": "position", "index": 1},
+        {"object": "ball", "track": "position", "index": 2},
+    ]
+    frame = page.evaluate(
+        "() => { const a = window.studio.keyAt('ball', 'position', 1).dope[0];"
+        " return (window.studio.keyAt('ball', 'position', 2).dope[0] - a) / 30; }"
+    )  # px per frame
     page.mouse.move(a[0], a[1])
     page.mouse.down()
     page.mouse.move(a[0] + 10 * frame + 0.3 * frame, a[1], steps=12)  # a little past 10 frames: snapped back
@@ -242,6 +272,9 @@ def test_the_studio_command_refuses_a_bad_port_a_busy_one_and_a_missing_folder(t
         port = busy.getsockname()[1]
         assert main(["studio", str(path), "--port", str(port), "--no-browser"]) == 2
     err = capsys.readouterr().err
-    assert f"cannot listen on 127.0.0.1:{port} (Address already in use): give another --port" in err and err.count("\n") == 1
+    assert (
+        f"cannot listen on 127.0.0.1:{port} (Address already in use): give another --port" in err
+        and err.count("\n") == 1
+    )
     assert main(["studio", str(tmp_path / "nowhere" / "new.json"), "--no-browser"]) == 2
     assert "its folder does not exist" in capsys.readouterr().err

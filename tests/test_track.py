@@ -90,6 +90,7 @@ def test_hermite_is_the_chapters_matrix_form():
 
 def _barry_goldman(p, tau, s):
     """Catmull-Rom point by Barry and Goldman's pyramid of linear interpolations (1988)."""
+
     def lerp(a, b, ta, tb):
         return ((tb - s)[:, None] * a + (s - ta)[:, None] * b) / (tb - ta)
 
@@ -130,7 +131,9 @@ def test_kochanek_bartels_bias_and_continuity_per_key():
     # full bias: the tangent at key 2 is the incoming chord P2 - P1 = -1 (per unit time)
     assert tr.derivative([2.0])[0] == pytest.approx(-1.0)
     # continuity -1: a corner whose incoming tangent is the incoming chord, outgoing the outgoing one
-    sharp = Track([Key(a, b, continuity=-1.0 if i == 2 else None) for i, (a, b) in enumerate(zip(t, p))], "kochanek-bartels")
+    sharp = Track(
+        [Key(a, b, continuity=-1.0 if i == 2 else None) for i, (a, b) in enumerate(zip(t, p))], "kochanek-bartels"
+    )
     assert sharp.derivative([1.999999, 2.000001]) == pytest.approx([-1.0, 1.0], abs=1e-4)
 
 
@@ -158,8 +161,26 @@ def _star(n_points=8, r_out=2.0, r_in=0.8):
 
 def test_star_to_sword_vertex_blend():
     star = _star()  # 16 vertices A_0..A_15
-    sword = np.array([[0, 5], [0.3, 4.5], [0.3, 1], [1.2, 1], [1.2, 0.7], [0.3, 0.7], [0.3, -0.5], [0.15, -0.5],
-                      [0, -1.5], [-0.15, -0.5], [-0.3, -0.5], [-0.3, 0.7], [-1.2, 0.7], [-1.2, 1], [-0.3, 1], [-0.3, 4.5]])
+    sword = np.array(
+        [
+            [0, 5],
+            [0.3, 4.5],
+            [0.3, 1],
+            [1.2, 1],
+            [1.2, 0.7],
+            [0.3, 0.7],
+            [0.3, -0.5],
+            [0.15, -0.5],
+            [0, -1.5],
+            [-0.15, -0.5],
+            [-0.3, -0.5],
+            [-0.3, 0.7],
+            [-1.2, 0.7],
+            [-1.2, 1],
+            [-0.3, 1],
+            [-0.3, 4.5],
+        ]
+    )
     assert star.shape == sword.shape == (16, 2)
     tr = Track([Key(0.0, star), Key(1.0, sword)])
     for t in (0.25, 0.5, 0.75):
@@ -195,8 +216,19 @@ def test_inbetweens_is_the_chapters_formula():
 
 
 # ------------------------------------------------------------------ properties
-INTERPOLATING = ["step", "linear", "natural", "clamped", "catmull-rom", "cardinal", "kochanek-bartels",
-                 "monotone", "bezier", "hermite", "quadratic-bezier"]
+INTERPOLATING = [
+    "step",
+    "linear",
+    "natural",
+    "clamped",
+    "catmull-rom",
+    "cardinal",
+    "kochanek-bartels",
+    "monotone",
+    "bezier",
+    "hermite",
+    "quadratic-bezier",
+]
 
 
 @st.composite
@@ -270,7 +302,9 @@ def test_continuity_c1_and_c2(keys):
     assert _jumps(_track("catmull-rom", even, v), even[1:-1], 1).max() < 1e-2 * scale
 
 
-@pytest.mark.parametrize("mode", ["linear", "natural", "catmull-rom", "monotone", "bspline", "bezier", "kochanek-bartels"])
+@pytest.mark.parametrize(
+    "mode", ["linear", "natural", "catmull-rom", "monotone", "bspline", "bezier", "kochanek-bartels"]
+)
 def test_derivative_matches_finite_differences(mode):
     t, v = _random_keys(10)
     tr = Track(_keys(t, v), mode, ease=None)
@@ -326,8 +360,12 @@ def test_discrete_values_step():
 
 
 def test_per_key_modes_and_vector_shapes():
-    keys = [Key(0.0, [0.0, 0.0], interpolation="step"), Key(1.0, [1.0, 2.0], interpolation="linear"),
-            Key(2.0, [3.0, 2.0], interpolation="bezier"), Key(3.0, [0.0, 0.0])]
+    keys = [
+        Key(0.0, [0.0, 0.0], interpolation="step"),
+        Key(1.0, [1.0, 2.0], interpolation="linear"),
+        Key(2.0, [3.0, 2.0], interpolation="bezier"),
+        Key(3.0, [0.0, 0.0]),
+    ]
     tr = Track(keys, "natural")
     out = tr(np.array([[0.5, 1.5], [2.0, 2.5]]))
     assert out.shape == (2, 2, 2)
@@ -348,7 +386,10 @@ def test_per_key_modes_and_vector_shapes():
         (lambda: Track(_keys([0, 1], [0, 1]), "cubic"), r"interpolation: unknown interpolation 'cubic'"),
         (lambda: Track([Key(0, 0, ease="ease-inn"), Key(1, 1)]), r"keys\[0\].ease: unknown easing"),
         (lambda: Track([Key(0, 0, ease="cubic-bezier(2,0,1,1)"), Key(1, 1)]), r"keys\[0\].ease: cubic-bezier x1 = 2"),
-        (lambda: Track([Key(0, 0, left=Handle("free", 0.5, 1)), Key(1, 1)], "bezier"), r"handles.left.dt: a left handle's dt must be <= 0"),
+        (
+            lambda: Track([Key(0, 0, left=Handle("free", 0.5, 1)), Key(1, 1)], "bezier"),
+            r"handles.left.dt: a left handle's dt must be <= 0",
+        ),
         (lambda: Handle("free", 0.5), r"needs both dt and dv"),
         (lambda: Handle("auto", 0.5, 1.0), r"computed"),
         (lambda: Track([Key(0, 0), Key(1, 1)], "hermite"), r"keys\[0\]: a hermite key needs"),
@@ -393,7 +434,9 @@ def test_small_and_large_evaluations_use_kernels_that_agree(n, seed):
     big = tr(x)
     small = np.concatenate([tr(chunk) for chunk in np.array_split(x, 8)])
     np.testing.assert_allclose(small, big, rtol=1e-12, atol=1e-12)
-    np.testing.assert_allclose(np.concatenate([tr(c, 1) for c in np.array_split(x, 8)]), tr(x, 1), rtol=1e-11, atol=1e-11)
+    np.testing.assert_allclose(
+        np.concatenate([tr(c, 1) for c in np.array_split(x, 8)]), tr(x, 1), rtol=1e-11, atol=1e-11
+    )
 
 
 @settings(max_examples=40, deadline=None)
@@ -407,8 +450,15 @@ def test_large_bezier_evaluations_match_the_exact_solve(n, seed, zero_handles):
     t = np.cumsum(rng.uniform(0.2, 2.0, n))
     v = rng.normal(size=n) * 10
     dt = 0.0 if zero_handles else 0.3
-    keys = [Key(float(a), float(b), left=Handle("free", -dt, float(b + rng.normal())), right=Handle("free", dt, float(b + rng.normal())))
-            for a, b in zip(t, v)]
+    keys = [
+        Key(
+            float(a),
+            float(b),
+            left=Handle("free", -dt, float(b + rng.normal())),
+            right=Handle("free", dt, float(b + rng.normal())),
+        )
+        for a, b in zip(t, v)
+    ]
     tr = Track(keys, "bezier")
     x = np.linspace(t[0], t[-1], piecewise.COMPILED_FROM + 7)[:-1]  # on the last key the track gives the key itself
     seg = tr._bezier[0]

@@ -30,8 +30,9 @@ def _times(text: str) -> np.ndarray:
         try:
             vals.append(float(item))
         except ValueError:
-            raise argparse.ArgumentTypeError(f"expected comma-separated numbers, got {shown!r} (item {i + 1}: "
-                                             f"{item[:20]!r})") from None
+            raise argparse.ArgumentTypeError(
+                f"expected comma-separated numbers, got {shown!r} (item {i + 1}: {item[:20]!r})"
+            ) from None
     if not np.all(np.isfinite(vals)):
         raise argparse.ArgumentTypeError(f"expected finite comma-separated numbers, got {shown!r}")
     return np.array(vals)
@@ -147,11 +148,18 @@ def _orientation_keys(args):
             times = [float(k["t"]) for k in doc]
             forms = [key_quaternion(k, order, True, f"[{i}]") for i, k in enumerate(doc)]
         except (TypeError, KeyError):
-            raise InputError("expected a list of keys with 't' and one of euler, quat, matrix, axis", file=args.source) from None
+            raise InputError(
+                "expected a list of keys with 't' and one of euler, quat, matrix, axis", file=args.source
+            ) from None
         except InputError as e:
             raise e.at(file=args.source) from None
-        return (np.array(times), np.array([q for q, _ in forms]), keyed_spins([turn for _, turn in forms]), order,
-                Path(args.source).name)
+        return (
+            np.array(times),
+            np.array([q for q, _ in forms]),
+            keyed_spins([turn for _, turn in forms]),
+            order,
+            Path(args.source).name,
+        )
     scene = load_scene(args.source)
     for obj in scene.objects:
         for name, tr in obj.tracks.items():
@@ -181,8 +189,14 @@ def _cmd_path(args) -> int:
     for obj in scene.objects:
         ch = obj.tracks.get("position")
         if getattr(ch, "path", None) is not None and args.object in (None, obj.id):
-            ratios = plot_path(ch.path, args.output, n=args.samples, title=f"{obj.id}: length {ch.path.length:.6g}",
-                               position=ch, duration=scene.duration)
+            ratios = plot_path(
+                ch.path,
+                args.output,
+                n=args.samples,
+                title=f"{obj.id}: length {ch.path.length:.6g}",
+                position=ch,
+                duration=scene.duration,
+            )
             print(f"{obj.id}: length {ch.path.length:.10g}")
             for name, r in ratios.items():
                 print(f"  {name}: speed max/min {r:.6g}")
@@ -202,7 +216,9 @@ def _cmd_morph_shapes(args) -> int:
     a, b = read_outline(args.a, args.path), read_outline(args.b, args.path)
     report = plot_strip(a, b, args.n, methods, args.output, match=args.match)
     for m, r in report.items():
-        print(f"{m:10s} worst area change {r['area_change']:.3%}   self-intersecting: {'yes' if r['self_intersects'] else 'no'}")
+        print(
+            f"{m:10s} worst area change {r['area_change']:.3%}   self-intersecting: {'yes' if r['self_intersects'] else 'no'}"
+        )
     if args.report:
         from .morph.quality import shape_report
         from .morph.shape import correspond
@@ -233,8 +249,10 @@ def _cmd_morph(args) -> int:
         from .morph.quality import image_report
 
         r = image_report(src, dst, args.method, 0.5, lines=lines, points=points)
-        print(f"at t = 0.5: edges within 1 px of the other warp's edges {r['edge_agreement']:.1%} (ghosting: 100% is none), "
-              f"warp folds over on {r['fold_fraction']:.2%} of pixels")
+        print(
+            f"at t = 0.5: edges within 1 px of the other warp's edges {r['edge_agreement']:.1%} (ghosting: 100% is none), "
+            f"warp folds over on {r['fold_fraction']:.2%} of pixels"
+        )
     images = inbetween_images(src, dst, args.n, args.method, lines, points, args.linear_light)
     write_frames(out, images, args.fps)
     print(f"wrote {len(images)} in-between(s) to {out}")
@@ -281,7 +299,9 @@ def _cmd_render(args) -> int:
         raise InputError("give -o OUTPUT, or --segment-out PART for one chunk of a film", "output")
     chunked = args.scheduler is not None or args.chunk_frames is not None
     if args.segment_out is not None and (args.scheduler is not None or args.frame is not None):
-        raise InputError("--segment-out renders one chunk here: give it --frames A:B, not --frame or --scheduler", "output")
+        raise InputError(
+            "--segment-out renders one chunk here: give it --frames A:B, not --frame or --scheduler", "output"
+        )
     workers = _workers(args, warm=args.frame is None and args.scheduler is None)  # starts while the scene loads
     scene = load_scene(args.scene)
     require_drawable(scene, args.scene)
@@ -289,8 +309,15 @@ def _cmd_render(args) -> int:
     if args.segment_out is not None:
         from .outputs.chunked import CHUNK_FRAMES, render_segment
 
-        n = render_segment(scene, args.segment_out, args.frames, args.chunk_frames or CHUNK_FRAMES, profile=args.profile,
-                           workers=workers, **settings)
+        n = render_segment(
+            scene,
+            args.segment_out,
+            args.frames,
+            args.chunk_frames or CHUNK_FRAMES,
+            profile=args.profile,
+            workers=workers,
+            **settings,
+        )
         print(f"wrote a segment of {n} frame(s) to {args.segment_out}")
         return 0
     if chunked:
@@ -298,8 +325,14 @@ def _cmd_render(args) -> int:
 
         if args.frame is not None:
             raise InputError("a cluster renders films; render one frame without --scheduler", "frame")
-        options = dict(chunk_frames=args.chunk_frames or CHUNK_FRAMES, frames=args.frames, resume=args.resume,
-                       profile=args.profile, transfer=args.transfer, **settings)
+        options = dict(
+            chunk_frames=args.chunk_frames or CHUNK_FRAMES,
+            frames=args.frames,
+            resume=args.resume,
+            profile=args.profile,
+            transfer=args.transfer,
+            **settings,
+        )
         if args.scheduler is None:
             n = render_chunked(scene, args.output, workers=workers, **options)
         else:
@@ -311,12 +344,16 @@ def _cmd_render(args) -> int:
         return 0
     if args.profile != "crf":
         raise InputError("--profile applies to chunked renders (--chunk-frames or --scheduler)", "profile")
-    n = render(scene, args.output, workers=workers, frames=args.frames, frame=args.frame, resume=args.resume, **settings)
+    n = render(
+        scene, args.output, workers=workers, frames=args.frames, frame=args.frame, resume=args.resume, **settings
+    )
     if output_kind(Path(args.output))[0] == "png":
         k = frame_indices(scene.frame_count(), args.frame, args.frames, single=True)[0]
         piped = args.output == "-"  # the frame is standard output: the line goes to stderr
-        print(f"wrote frame {k} (t = {k / scene.fps:.6g} s) to {'standard output' if piped else args.output}",
-              file=sys.stderr if piped else sys.stdout)
+        print(
+            f"wrote frame {k} (t = {k / scene.fps:.6g} s) to {'standard output' if piped else args.output}",
+            file=sys.stderr if piped else sys.stdout,
+        )
     else:
         print(f"wrote {n} frame(s) to {args.output}")
     return 0
@@ -351,8 +388,10 @@ def _cmd_export(args) -> int:
     elif suffix in (".glb", ".gltf"):
         export = _export_gltf
     else:
-        raise InputError(f"unsupported export {suffix or '(none)'!r}: .glb, .gltf, .blend.json, .html, .css or .json "
-                         "(Lottie)", "output")
+        raise InputError(
+            f"unsupported export {suffix or '(none)'!r}: .glb, .gltf, .blend.json, .html, .css or .json (Lottie)",
+            "output",
+        )
     try:
         return export(args)
     except InputError as e:  # what the scene cannot become (a 3-D scene for the web) names the scene's file
@@ -365,8 +404,13 @@ def _export_gltf(args) -> int:
 
     scene = load_scene(args.scene)
     report = export_gltf(scene, args.output, args.tolerance)
-    _print_report([(r.object, r.track, r.how, (r.keys_before, r.keys_after) if r.keys_after else r.keys_before, r.error)
-                   for r in report], how_width=17)
+    _print_report(
+        [
+            (r.object, r.track, r.how, (r.keys_before, r.keys_after) if r.keys_after else r.keys_before, r.error)
+            for r in report
+        ],
+        how_width=17,
+    )
     print(f"wrote {args.output}")
     return 0
 
@@ -381,8 +425,10 @@ def _cmd_simplify(args) -> int:
         if r.interpolation is None:
             print(f"  {f'{r.object}.{r.track}':<{width}}  {r.keys_before} keys, kept")
         else:
-            print(f"  {f'{r.object}.{r.track}':<{width}}  {r.keys_before} -> {r.keys_after} keys ({r.interpolation}), "
-                  f"worst error {r.error:.3g}")
+            print(
+                f"  {f'{r.object}.{r.track}':<{width}}  {r.keys_before} -> {r.keys_after} keys ({r.interpolation}), "
+                f"worst error {r.error:.3g}"
+            )
     before, after = sum(r.keys_before for r in report), sum(r.keys_after for r in report)
     save_scene(model, args.output)
     print(f"{before} -> {after} keys; wrote {args.output}")
@@ -436,8 +482,10 @@ def _export_blender(args) -> int:
     doc, report = export_blender(load_scene(args.scene), args.tolerance)
     _print_report(report)
     write_atomic(args.output, json.dumps(doc) + "\n")
-    print(f"wrote {args.output}; in Blender: blender -b --python {Path(__file__).parent / 'interop' / 'blender_load.py'} "
-          f"-- {args.output} -o scene.blend")
+    print(
+        f"wrote {args.output}; in Blender: blender -b --python {Path(__file__).parent / 'interop' / 'blender_load.py'} "
+        f"-- {args.output} -o scene.blend"
+    )
     return 0
 
 
@@ -453,8 +501,11 @@ def _cmd_studio(args) -> int:
     except ImportError:
         raise InputError("the studio needs FastAPI and uvicorn: pip install 'inbetweener[studio]'") from None
     if args.host not in ("127.0.0.1", "localhost"):
-        print(f"inbetweener: warning: the studio listens on {args.host}: anyone who can reach it and has the token "
-              "can write files in the scene's folder", file=sys.stderr)
+        print(
+            f"inbetweener: warning: the studio listens on {args.host}: anyone who can reach it and has the token "
+            "can write files in the scene's folder",
+            file=sys.stderr,
+        )
     if not Path(args.scene).resolve().parent.is_dir():
         raise InputError("its folder does not exist: the studio saves the scene there", file=args.scene)
     document = Document(args.scene)
@@ -553,9 +604,14 @@ def _tracked_scene(args, position, shape, fps: float, n_frames: int):
         return scene.model_copy(update={"objects": objects})
     h, w = shape[:2]
     marker = m.shapes.Ellipse(kind="ellipse", width=12, fill="#ff3366")
-    return m.Scene(inbetweener=1, name=f"tracked from {Path(args.video).name}", fps=fps, duration=round(n_frames / fps, 6),
-                   canvas=m.Canvas(width=w, height=h, background="#ffffff"),
-                   objects=[m.SceneObject(id=args.object, shape=marker, tracks={"position": position})])
+    return m.Scene(
+        inbetweener=1,
+        name=f"tracked from {Path(args.video).name}",
+        fps=fps,
+        duration=round(n_frames / fps, 6),
+        canvas=m.Canvas(width=w, height=h, background="#ffffff"),
+        objects=[m.SceneObject(id=args.object, shape=marker, tracks={"position": position})],
+    )
 
 
 def _cmd_track(args) -> int:
@@ -566,8 +622,9 @@ def _cmd_track(args) -> int:
     from .scene import save_scene
 
     if (args.roi is None) == (args.color is None):
-        raise InputError("give what to follow: one of --roi x,y,w,h or --color HEX"
-                         + (", not both" if args.roi is not None else ""))
+        raise InputError(
+            "give what to follow: one of --roi x,y,w,h or --color HEX" + (", not both" if args.roi is not None else "")
+        )
     args.object_given, args.object = args.object is not None, args.object or "tracked"
     frames, fps = read_video(args.video)
     times = np.arange(len(frames)) / fps
@@ -592,15 +649,24 @@ def _cmd_track(args) -> int:
     keys = [m.Key(t=round(float(times[i]), 6), v=[round(float(x), 3) for x in v]) for i, v in zip(chosen, key_values)]
     position = m.ValueTrack(interpolation=interp, keys=keys)
     save_scene(_tracked_scene(args, position, frames[0].shape, fps, len(frames)), args.output)
-    print(f"followed the object in {int(found.sum())} of {len(frames)} frames ({fps:g} fps); {len(chosen)} keys ({interp}"
-          f"{', the fewest of ' + ', '.join(AUTO_CANDIDATES) if args.interp == 'auto' else ''}); "
-          f"reconstruction error max {err.max():.2f} px, mean {err.mean():.2f} px; wrote {args.output} "
-          f"(object {args.object!r}, track 'position')")
+    print(
+        f"followed the object in {int(found.sum())} of {len(frames)} frames ({fps:g} fps); {len(chosen)} keys ({interp}"
+        f"{', the fewest of ' + ', '.join(AUTO_CANDIDATES) if args.interp == 'auto' else ''}); "
+        f"reconstruction error max {err.max():.2f} px, mean {err.mean():.2f} px; wrote {args.output} "
+        f"(object {args.object!r}, track 'position')"
+    )
     if args.plot:
         from .figures.track import plot_tracking
 
-        plot_tracking(times[found], dense[found], track, times[chosen], key_values, args.plot,
-                      title=f"{Path(args.video).name}: {len(chosen)} {interp} keys, max error {err.max():.2f} px")
+        plot_tracking(
+            times[found],
+            dense[found],
+            track,
+            times[chosen],
+            key_values,
+            args.plot,
+            title=f"{Path(args.video).name}: {len(chosen)} {interp} keys, max error {err.max():.2f} px",
+        )
     return 0
 
 
@@ -631,8 +697,11 @@ def _cmd_demo(args) -> int:
 
     if len(args.seed) > 1:  # a dataset of variations: scene files, for render-many
         if not args.save_scene or args.output or args.contact_sheet:
-            raise InputError("a range of seeds writes scene files: give --save-scene FOLDER (and no -o or --contact-sheet), "
-                             "then render them with `inbetweener render-many FOLDER/*.json -o OUT/`", "seed")
+            raise InputError(
+                "a range of seeds writes scene files: give --save-scene FOLDER (and no -o or --contact-sheet), "
+                "then render them with `inbetweener render-many FOLDER/*.json -o OUT/`",
+                "seed",
+            )
         for seed in args.seed:
             model = falling_scene(args.which, count=args.count, seed=seed, duration=args.duration)
             save_scene(model, Path(args.save_scene) / f"{args.which}-{seed}.json")
@@ -653,18 +722,36 @@ def _cmd_demo(args) -> int:
     return 0
 
 
-def _drawing_flags(p, workers: str = "up to N worker processes, started when drawing is what the output waits for (default: the cores)", scale: str = "resolution scale (default 1)") -> None:
+def _drawing_flags(
+    p,
+    workers: str = "up to N worker processes, started when drawing is what the output waits for (default: the cores)",
+    scale: str = "resolution scale (default 1)",
+) -> None:
     """--workers, --scale and --motion-blur, one definition for every command that draws frames."""
     p.add_argument("--workers", type=_count, default=None, help=workers)
     p.add_argument("--scale", type=_positive, default=1.0, help=scale)
-    p.add_argument("--motion-blur", type=_counts(1, MAX_MOTION_BLUR), default=1, metavar="N", help="average N sub-frame renders per frame (default 1: none)")
+    p.add_argument(
+        "--motion-blur",
+        type=_counts(1, MAX_MOTION_BLUR),
+        default=1,
+        metavar="N",
+        help="average N sub-frame renders per frame (default 1: none)",
+    )
 
 
 def _cluster_flags(p) -> None:
-    p.add_argument("--scheduler", metavar="ADDRESS", help="render on a Dask cluster: tcp://HOST:8786, or local:N for N local "
-                   "worker processes (needs inbetweener[distributed])")
-    p.add_argument("--transfer", choices=("auto", "bytes"), default="auto",
-                   help="how results reach the output: auto (workers write into its folder when they see it) or bytes")
+    p.add_argument(
+        "--scheduler",
+        metavar="ADDRESS",
+        help="render on a Dask cluster: tcp://HOST:8786, or local:N for N local "
+        "worker processes (needs inbetweener[distributed])",
+    )
+    p.add_argument(
+        "--transfer",
+        choices=("auto", "bytes"),
+        default="auto",
+        help="how results reach the output: auto (workers write into its folder when they see it) or bytes",
+    )
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -680,19 +767,31 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--version", action="version", version=f"inbetweener {__version__}")
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
-    b = sub.add_parser("bake", help="evaluate every track of a scene", description="Evaluate every track of a scene at frame times or given times.")
+    b = sub.add_parser(
+        "bake",
+        help="evaluate every track of a scene",
+        description="Evaluate every track of a scene at frame times or given times.",
+    )
     b.add_argument("scene", help="scene file (.json, .yaml)")
     g = b.add_mutually_exclusive_group()
-    g.add_argument("--fps", type=_positive, help="sample frames i/fps, i < round(duration·fps) (default: the scene's fps)")
+    g.add_argument(
+        "--fps", type=_positive, help="sample frames i/fps, i < round(duration·fps) (default: the scene's fps)"
+    )
     g.add_argument("--times", type=_times, help="comma-separated times, e.g. 0,0.5,1")
     b.add_argument("--include-end", action="store_true", help="add the time 'duration' itself (the last key's value)")
-    b.add_argument("--rotation", default="quat", metavar="FORM",
-                   help="orientations as quat (w, x, y, z; default), euler:ORDER (degrees, e.g. euler:YXZ) or matrix")
+    b.add_argument(
+        "--rotation",
+        default="quat",
+        metavar="FORM",
+        help="orientations as quat (w, x, y, z; default), euler:ORDER (degrees, e.g. euler:YXZ) or matrix",
+    )
     b.add_argument("--format", choices=("json", "csv"), help="output format (default: from -o's extension, else json)")
     b.add_argument("-o", "--output", help="output file (default, or '-': standard output)")
     b.set_defaults(func=_cmd_bake)
 
-    pl = sub.add_parser("plot", help="draw the curves of a scene", description="Draw one panel per track: curve, keys, Bézier handles.")
+    pl = sub.add_parser(
+        "plot", help="draw the curves of a scene", description="Draw one panel per track: curve, keys, Bézier handles."
+    )
     pl.add_argument("scene")
     pl.add_argument("-o", "--output", required=True, help="the figure to write: .png, .svg, .pdf or .jpg")
     pl.set_defaults(func=_cmd_plot)
@@ -716,7 +815,11 @@ def build_parser() -> argparse.ArgumentParser:
         description="For the same orientation keys, plot angular speed and a body axis on the unit sphere under "
         "euler, matrix, slerp, squad and bspline interpolation, and print each one's max/min angular-speed ratio.",
     )
-    r.add_argument("source", metavar="SCENE|KEYS", help="a scene with an orientation track, or a JSON/YAML list of orientation keys")
+    r.add_argument(
+        "source",
+        metavar="SCENE|KEYS",
+        help="a scene with an orientation track, or a JSON/YAML list of orientation keys",
+    )
     r.add_argument("-o", "--output", required=True, help="the figure to write: .png, .svg, .pdf or .jpg")
     r.add_argument("--track", help="OBJECT.TRACK, when the scene has several orientation tracks")
     r.add_argument("--order", default="YXZ", help="Euler order for the euler method and for euler keys (default YXZ)")
@@ -731,7 +834,9 @@ def build_parser() -> argparse.ArgumentParser:
     pa.add_argument("scene")
     pa.add_argument("-o", "--output", required=True, help="the figure to write: .png, .svg, .pdf or .jpg")
     pa.add_argument("--object", help="the object whose path to draw (default: the first with one)")
-    pa.add_argument("-n", "--samples", type=_counts(2, MAX_PATH_SAMPLES), default=24, help="samples per side (default 24)")
+    pa.add_argument(
+        "-n", "--samples", type=_counts(2, MAX_PATH_SAMPLES), default=24, help="samples per side (default 24)"
+    )
     pa.set_defaults(func=_cmd_path)
 
     ms = sub.add_parser(
@@ -745,12 +850,23 @@ def build_parser() -> argparse.ArgumentParser:
     ms.add_argument("-n", type=_counts(1, MAX_STRIP), default=4, help="number of in-betweens (default 4)")
     ms.add_argument("-o", "--output", required=True, help="the figure to write: .png, .svg, .pdf or .jpg")
     ms.add_argument("--method", default="linear,intrinsic,arap", help="comma-separated: linear, intrinsic, arap")
-    ms.add_argument("--match", choices=("index", "auto"), default=None, help="vertex correspondence (default: by index when counts agree)")
+    ms.add_argument(
+        "--match",
+        choices=("index", "auto"),
+        default=None,
+        help="vertex correspondence (default: by index when counts agree)",
+    )
     ms.add_argument("--path", metavar="ID", help="in an .svg file, the <path> with this id (default: the first)")
-    ms.add_argument("--report", action="store_true", help="also print each method's area ratio and self-intersection count at t = 0.5")
+    ms.add_argument(
+        "--report",
+        action="store_true",
+        help="also print each method's area ratio and self-intersection count at t = 0.5",
+    )
     ms.set_defaults(func=_cmd_morph_shapes)
 
-    mo = sub.add_parser("morph", help="in-between images of two images", description="Morph image SRC into DST: n in-betweens.")
+    mo = sub.add_parser(
+        "morph", help="in-between images of two images", description="Morph image SRC into DST: n in-betweens."
+    )
     mo.add_argument("src", metavar="SRC")
     mo.add_argument("dst", metavar="DST")
     mo.add_argument("--method", choices=("dissolve", "field", "mesh"), default="dissolve")
@@ -762,72 +878,119 @@ def build_parser() -> argparse.ArgumentParser:
     mo.add_argument("--show-features", metavar="PNG", help="also draw the line or point pairs over both images")
     mo.add_argument("-o", "--output", required=True, help="a folder for PNG frames, .gif, .mp4 or .webm")
     mo.add_argument("--fps", type=_positive, default=10.0, help="frame rate of .gif/.mp4/.webm output (default 10)")
-    mo.add_argument("--report", action="store_true",
-                    help="print ghosting (edge agreement of the two warps) and fold-over fraction at t = 0.5")
+    mo.add_argument(
+        "--report",
+        action="store_true",
+        help="print ghosting (edge agreement of the two warps) and fold-over fraction at t = 0.5",
+    )
     mo.set_defaults(func=_cmd_morph)
 
-    rd = sub.add_parser("render", help="render a scene to images or video",
-                        description="Render a scene's shapes: .png (with --frame), a folder or name_%%04d.png, .gif, .mp4 or .webm.")
+    rd = sub.add_parser(
+        "render",
+        help="render a scene to images or video",
+        description="Render a scene's shapes: .png (with --frame), a folder or name_%%04d.png, .gif, .mp4 or .webm.",
+    )
     rd.add_argument("scene")
     rd.add_argument("-o", "--output", help="the frame or film to write ('-': one PNG frame to standard output)")
     _drawing_flags(rd)
     rd.add_argument("--frames", type=_frame_range, help="A:B, the frames to render (B excluded; A: to the end)")
     rd.add_argument("--frame", type=int, help="render only frame K (a .png output without it is frame 0)")
-    rd.add_argument("--resume", action="store_true", help="skip the frames a sequence, or the chunks a chunked video, already has")
+    rd.add_argument(
+        "--resume", action="store_true", help="skip the frames a sequence, or the chunks a chunked video, already has"
+    )
     _cluster_flags(rd)
-    rd.add_argument("--chunk-frames", type=_count, metavar="N", help="render in chunks of N frames (default with --scheduler: 240); "
-                    "a video is encoded as segments joined by stream copy")
-    rd.add_argument("--segment-out", metavar="PART", help="render --frames A:B as one segment PART.mp4/.webm of the film "
-                    "(for render farms; `inbetweener join` makes the film)")
-    rd.add_argument("--profile", choices=PROFILES, default="crf", help="a chunked video's rate control (default crf: x264's CRF 23)")
+    rd.add_argument(
+        "--chunk-frames",
+        type=_count,
+        metavar="N",
+        help="render in chunks of N frames (default with --scheduler: 240); "
+        "a video is encoded as segments joined by stream copy",
+    )
+    rd.add_argument(
+        "--segment-out",
+        metavar="PART",
+        help="render --frames A:B as one segment PART.mp4/.webm of the film "
+        "(for render farms; `inbetweener join` makes the film)",
+    )
+    rd.add_argument(
+        "--profile", choices=PROFILES, default="crf", help="a chunked video's rate control (default crf: x264's CRF 23)"
+    )
     rd.set_defaults(func=_cmd_render)
 
-    im = sub.add_parser("import", help="a glTF animation as a scene file",
-                        description="Import one animation of a .gltf / .glb file: each animated node an object with "
-                        "translation, rotation, scale and weights tracks, the hierarchy kept.")
+    im = sub.add_parser(
+        "import",
+        help="a glTF animation as a scene file",
+        description="Import one animation of a .gltf / .glb file: each animated node an object with "
+        "translation, rotation, scale and weights tracks, the hierarchy kept.",
+    )
     im.add_argument("file")
     im.add_argument("-o", "--output", required=True, help="the scene file (.json or .yaml)")
     im.add_argument("--animation", help="the animation's name or index (default: the first)")
     im.add_argument("--fps", type=_positive, help="the scene's frame rate (default 30; glTF has none)")
     im.set_defaults(func=_cmd_import)
 
-    ex = sub.add_parser("export", help="a scene's animation as glTF, Blender F-curves, CSS / Web Animations or Lottie",
-                        description="Export the scene's animation by the output's extension: .glb / .gltf (glTF 2.0 nodes), "
-                        ".blend.json (Blender F-curves, for interop/blender_load.py), .html (a page with Web Animations), "
-                        ".css (@keyframes) or .json (Lottie): exact where the format holds a track, else resampled within "
-                        "--tolerance; prints each track's fate.")
+    ex = sub.add_parser(
+        "export",
+        help="a scene's animation as glTF, Blender F-curves, CSS / Web Animations or Lottie",
+        description="Export the scene's animation by the output's extension: .glb / .gltf (glTF 2.0 nodes), "
+        ".blend.json (Blender F-curves, for interop/blender_load.py), .html (a page with Web Animations), "
+        ".css (@keyframes) or .json (Lottie): exact where the format holds a track, else resampled within "
+        "--tolerance; prints each track's fate.",
+    )
     ex.add_argument("scene")
     ex.add_argument("-o", "--output", required=True)
-    ex.add_argument("--tolerance", type=_positive, default=1e-4,
-                    help="resampling tolerance, of each track's range (rotations: radians; default 1e-4)")
+    ex.add_argument(
+        "--tolerance",
+        type=_positive,
+        default=1e-4,
+        help="resampling tolerance, of each track's range (rotations: radians; default 1e-4)",
+    )
     ex.set_defaults(func=_cmd_export)
 
-    sm = sub.add_parser("simplify", help="reduce dense keys to few, within a tolerance",
-                        description="Reduce every track of a scene (or a .glb / .gltf) to the fewest keys within "
-                        "--tolerance, choosing the interpolator (Bézier included) that needs the fewest.")
+    sm = sub.add_parser(
+        "simplify",
+        help="reduce dense keys to few, within a tolerance",
+        description="Reduce every track of a scene (or a .glb / .gltf) to the fewest keys within "
+        "--tolerance, choosing the interpolator (Bézier included) that needs the fewest.",
+    )
     sm.add_argument("scene")
     sm.add_argument("-o", "--output", required=True, help="the scene file written (.json or .yaml)")
-    sm.add_argument("--tolerance", type=_positive, default=1e-3,
-                    help="the largest error, in each track's units (rotations: radians; default 1e-3)")
+    sm.add_argument(
+        "--tolerance",
+        type=_positive,
+        default=1e-3,
+        help="the largest error, in each track's units (rotations: radians; default 1e-3)",
+    )
     sm.set_defaults(func=_cmd_simplify)
 
-    st = sub.add_parser("studio", help="edit a scene in the browser: viewport, dope sheet, graph editor, inspector",
-                        description="Serve SCENE to a browser page: frames by the renderer, edits as operations on the "
-                        "document Python owns (needs inbetweener[studio]).")
+    st = sub.add_parser(
+        "studio",
+        help="edit a scene in the browser: viewport, dope sheet, graph editor, inspector",
+        description="Serve SCENE to a browser page: frames by the renderer, edits as operations on the "
+        "document Python owns (needs inbetweener[studio]).",
+    )
     st.add_argument("scene")
     st.add_argument("--port", type=_port, default=8765, help="the port to listen on (default 8765)")
-    st.add_argument("--host", default="127.0.0.1", help="the address to listen on (default 127.0.0.1: this machine only)")
+    st.add_argument(
+        "--host", default="127.0.0.1", help="the address to listen on (default 127.0.0.1: this machine only)"
+    )
     st.add_argument("--no-browser", action="store_true", help="do not open the page")
     st.set_defaults(func=_cmd_studio)
 
-    jn = sub.add_parser("join", help="join the segments of a chunked render into the film",
-                        description="Join the segments (--segment-out) in PARTS into one video, by stream copy.")
+    jn = sub.add_parser(
+        "join",
+        help="join the segments of a chunked render into the film",
+        description="Join the segments (--segment-out) in PARTS into one video, by stream copy.",
+    )
     jn.add_argument("parts", help="the folder of segments")
     jn.add_argument("-o", "--output", required=True, help="the film: .mp4 or .webm, as the segments")
     jn.set_defaults(func=_cmd_join)
 
-    rm = sub.add_parser("render-many", help="render many scenes, one task per scene",
-                        description="Render each scene file to OUT/STEM.FORMAT, here or on a Dask cluster (--scheduler).")
+    rm = sub.add_parser(
+        "render-many",
+        help="render many scenes, one task per scene",
+        description="Render each scene file to OUT/STEM.FORMAT, here or on a Dask cluster (--scheduler).",
+    )
     rm.add_argument("scenes", nargs="+")
     rm.add_argument("-o", "--output", required=True, help="the output folder")
     rm.add_argument("--format", choices=FORMATS, default="mp4", help="the outputs' format (default mp4)")
@@ -835,40 +998,75 @@ def build_parser() -> argparse.ArgumentParser:
     _cluster_flags(rm)
     rm.set_defaults(func=_cmd_render_many)
 
-    s = sub.add_parser("schema", help="print the scene-file JSON Schema", description="Print the scene-file JSON Schema.")
+    s = sub.add_parser(
+        "schema", help="print the scene-file JSON Schema", description="Print the scene-file JSON Schema."
+    )
     s.set_defaults(func=_cmd_schema)
 
-    tk = sub.add_parser("track", help="keyframes from a video: follow an object, reduce to a few keys",
-                        description="Follow one object through VIDEO (OpenCV CamShift from the --roi box, or color segmentation with "
-                        "--color), reduce its dense track to few keys, and write them as a scene-file position track.")
+    tk = sub.add_parser(
+        "track",
+        help="keyframes from a video: follow an object, reduce to a few keys",
+        description="Follow one object through VIDEO (OpenCV CamShift from the --roi box, or color segmentation with "
+        "--color), reduce its dense track to few keys, and write them as a scene-file position track.",
+    )
     tk.add_argument("video", metavar="VIDEO")
-    tk.add_argument("-o", "--output", required=True, help="the scene file to write (JSON or YAML): the video's canvas "
-                    "and a marker moving along the keyed path; with --object, an existing scene gets the track")
+    tk.add_argument(
+        "-o",
+        "--output",
+        required=True,
+        help="the scene file to write (JSON or YAML): the video's canvas "
+        "and a marker moving along the keyed path; with --object, an existing scene gets the track",
+    )
     tk.add_argument("--roi", type=_roi, help="x,y,w,h: the object's box in the first frame (CamShift on its colors)")
     tk.add_argument("--color", help="the object's color (#hex, rgb(), ...): follow the largest blob of it")
-    tk.add_argument("--color-tolerance", type=_positive, default=40.0, help="CIELAB distance counted as the color (default 40)")
+    tk.add_argument(
+        "--color-tolerance", type=_positive, default=40.0, help="CIELAB distance counted as the color (default 40)"
+    )
     tk.add_argument("--keys", type=_count, help="use at most N keys")
     tk.add_argument("--tolerance", type=_positive, help="add keys until every frame is within PX pixels (default 2)")
-    tk.add_argument("--object", default=None, help="the object's id (default 'tracked'); with an existing -o scene, "
-                    "its position track is replaced (or the object added)")
-    tk.add_argument("--interp", choices=["auto"] + [m for m in MODES if m not in ("step", "bezier", "hermite", "quadratic-bezier")],
-                    default="auto",
-                    help="interpolation of the keys (default auto: of natural, monotone, catmull-rom and linear, "
-                    "the one that needs the fewest keys within the tolerance)")
+    tk.add_argument(
+        "--object",
+        default=None,
+        help="the object's id (default 'tracked'); with an existing -o scene, "
+        "its position track is replaced (or the object added)",
+    )
+    tk.add_argument(
+        "--interp",
+        choices=["auto"] + [m for m in MODES if m not in ("step", "bezier", "hermite", "quadratic-bezier")],
+        default="auto",
+        help="interpolation of the keys (default auto: of natural, monotone, catmull-rom and linear, "
+        "the one that needs the fewest keys within the tolerance)",
+    )
     tk.add_argument("--plot", metavar="PNG", help="draw the dense track, the keys and the curve")
     tk.set_defaults(func=_cmd_track)
 
-    d = sub.add_parser("demo", help="the falling-leaves or petals film, or the curves demo",
-                       description="leaves / petals: build the falling-leaves (or petals) scene, seeded, and render it to OUT "
-                       "(.mp4, .webm, .gif or a folder). curves: bake the built-in curves scene to OUT/demo.csv and plot OUT/demo.png.")
+    d = sub.add_parser(
+        "demo",
+        help="the falling-leaves or petals film, or the curves demo",
+        description="leaves / petals: build the falling-leaves (or petals) scene, seeded, and render it to OUT "
+        "(.mp4, .webm, .gif or a folder). curves: bake the built-in curves scene to OUT/demo.csv and plot OUT/demo.png.",
+    )
     d.add_argument("which", nargs="?", choices=("leaves", "petals", "curves"), default="leaves")
-    d.add_argument("-o", "--output", help="output file (default: leaves.mp4 / petals.mp4; for curves a folder, default out)")
-    d.add_argument("--save-scene", metavar="JSON", help="also write the generated scene, which `inbetweener render` turns into "
-                   "the same film (with a range of seeds: a folder)")
+    d.add_argument(
+        "-o", "--output", help="output file (default: leaves.mp4 / petals.mp4; for curves a folder, default out)"
+    )
+    d.add_argument(
+        "--save-scene",
+        metavar="JSON",
+        help="also write the generated scene, which `inbetweener render` turns into "
+        "the same film (with a range of seeds: a folder)",
+    )
     d.add_argument("--contact-sheet", metavar="PNG", help="also write a contact sheet of 8 frames")
-    d.add_argument("--count", type=_counts(1, MAX_CARDS), default=None, help="how many leaves or petals (default 60 / 80)")
-    d.add_argument("--seed", type=_seeds, default=range(7, 8), help="the random seed (default 7), or A..B: with "
-                   "--save-scene FOLDER, the scenes of seeds A to B (for render-many)")
+    d.add_argument(
+        "--count", type=_counts(1, MAX_CARDS), default=None, help="how many leaves or petals (default 60 / 80)"
+    )
+    d.add_argument(
+        "--seed",
+        type=_seeds,
+        default=range(7, 8),
+        help="the random seed (default 7), or A..B: with "
+        "--save-scene FOLDER, the scenes of seeds A to B (for render-many)",
+    )
     d.add_argument("--duration", type=_positive, default=6.0, help="seconds (default 6)")
     _drawing_flags(d, scale="resolution scale of the 1280x720 film (default 1)")
     d.set_defaults(func=_cmd_demo)
@@ -876,11 +1074,32 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 # the library names what was wrong by its parameter; the command line by the flag that set it
-_FLAGS = {"frame": "--frame", "frames": "--frames", "lines": "--lines", "points": "--points", "roi": "--roi",
-          "ease": "--ease", "method": "--method", "scale": "--scale", "workers": "--workers", "fit": "--fit", "n": "-n", "output": "-o", "match": "--match",
-          "rotation": "--rotation", "resume": "--resume", "scheduler": "--scheduler", "chunk_frames": "--chunk-frames",
-          "segment_out": "--segment-out", "profile": "--profile", "transfer": "--transfer", "format": "--format",
-          "seed": "--seed", "animation": "--animation", "tolerance": "--tolerance"}
+_FLAGS = {
+    "frame": "--frame",
+    "frames": "--frames",
+    "lines": "--lines",
+    "points": "--points",
+    "roi": "--roi",
+    "ease": "--ease",
+    "method": "--method",
+    "scale": "--scale",
+    "workers": "--workers",
+    "fit": "--fit",
+    "n": "-n",
+    "output": "-o",
+    "match": "--match",
+    "rotation": "--rotation",
+    "resume": "--resume",
+    "scheduler": "--scheduler",
+    "chunk_frames": "--chunk-frames",
+    "segment_out": "--segment-out",
+    "profile": "--profile",
+    "transfer": "--transfer",
+    "format": "--format",
+    "seed": "--seed",
+    "animation": "--animation",
+    "tolerance": "--tolerance",
+}
 
 
 def _as_flags(e: InputError) -> InputError:
@@ -898,10 +1117,15 @@ def _check_standard_output(args) -> None:
     if getattr(args, "output", None) != "-":
         return
     if args.command not in STANDARD_OUTPUT:
-        raise InputError(f"'-' (standard output) is not an output of {args.command}: name a file; standard output takes "
-                         + ", ".join(f"{what} from {cmd}" for cmd, what in STANDARD_OUTPUT.items()), "output")
+        raise InputError(
+            f"'-' (standard output) is not an output of {args.command}: name a file; standard output takes "
+            + ", ".join(f"{what} from {cmd}" for cmd, what in STANDARD_OUTPUT.items()),
+            "output",
+        )
     if args.command == "render" and sys.stdout.isatty():
-        raise InputError("standard output is a terminal: send the PNG to a file or a pipe (> frame.png, | display)", "output")
+        raise InputError(
+            "standard output is a terminal: send the PNG to a file or a pipe (> frame.png, | display)", "output"
+        )
 
 
 def main(argv: list[str] | None = None) -> int:

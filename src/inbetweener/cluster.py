@@ -27,7 +27,9 @@ def _dask():
     try:
         import distributed
     except ImportError:
-        raise InputError("rendering on a cluster needs Dask: pip install 'inbetweener[distributed]'", "scheduler") from None
+        raise InputError(
+            "rendering on a cluster needs Dask: pip install 'inbetweener[distributed]'", "scheduler"
+        ) from None
     return distributed
 
 
@@ -50,15 +52,23 @@ class Cluster:
                 with dask.config.set({"distributed.scheduler.worker-saturation": 1.0}), warnings.catch_warnings():
                     # its HTTP server (health checks; no dashboard) takes another port when 8787 is taken
                     warnings.filterwarnings("ignore", "Port 8787 is already in use")
-                    self.local = distributed.LocalCluster(n_workers=n, threads_per_worker=1, processes=True,
-                                                          host="127.0.0.1", dashboard_address=None, silence_logs=40)
+                    self.local = distributed.LocalCluster(
+                        n_workers=n,
+                        threads_per_worker=1,
+                        processes=True,
+                        host="127.0.0.1",
+                        dashboard_address=None,
+                        silence_logs=40,
+                    )
                 self.client = distributed.Client(self.local)
             else:
                 self.client = distributed.Client(scheduler, timeout=15)
             self.client.wait_for_workers(1, timeout=WAIT_FOR_WORKERS)
         except (OSError, TimeoutError) as e:
             self.close()
-            raise InputError(f"cannot reach the scheduler at {scheduler!r} or it has no workers: {e}", "scheduler") from None
+            raise InputError(
+                f"cannot reach the scheduler at {scheduler!r} or it has no workers: {e}", "scheduler"
+            ) from None
         try:
             self._check_versions()
         except InputError:
@@ -72,7 +82,9 @@ class Cluster:
         for worker, theirs in self.client.run(versions).items():  # a module-level function: run by reference
             differs = version_difference(mine, theirs)
             if differs:
-                raise InputError(f"the worker {worker} has {differs}: install the same versions on every worker", "scheduler")
+                raise InputError(
+                    f"the worker {worker} has {differs}: install the same versions on every worker", "scheduler"
+                )
 
     def close(self):
         for thing in (getattr(self, "client", None), self.local):
@@ -111,8 +123,12 @@ class Cluster:
         client = self.client
         from .outputs.many import render_one
 
-        futures = {client.submit(render_one, *job, key=f"inbetweener-scene-{k}-{os.urandom(4).hex()}", retries=1,
-                                 pure=False): _Named(job[1]) for k, job in enumerate(jobs)}
+        futures = {
+            client.submit(
+                render_one, *job, key=f"inbetweener-scene-{k}-{os.urandom(4).hex()}", retries=1, pure=False
+            ): _Named(job[1])
+            for k, job in enumerate(jobs)
+        }
         try:
             yield from self._gather(futures, None)
         finally:
@@ -130,11 +146,17 @@ class Cluster:
                 # Dask also fails the chunks that were queued on the dying workers: the poison is the one
                 # that was started most often
                 label = watch.suspect() if watch is not None else None
-                raise InputError(f"{label or task.label} killed every worker that ran it (Dask's allowed-failures): "
-                                 "the render stopped and wrote no file", "scheduler") from None
+                raise InputError(
+                    f"{label or task.label} killed every worker that ran it (Dask's allowed-failures): "
+                    "the render stopped and wrote no file",
+                    "scheduler",
+                ) from None
             except (CancelledError, OSError, TimeoutError) as e:
-                raise InputError(f"lost the scheduler at {self.address!r} ({type(e).__name__}); the finished chunks are "
-                                 "kept: run the same command with --resume to render only the missing ones", "scheduler") from None
+                raise InputError(
+                    f"lost the scheduler at {self.address!r} ({type(e).__name__}); the finished chunks are "
+                    "kept: run the same command with --resume to render only the missing ones",
+                    "scheduler",
+                ) from None
             if watch is not None:
                 watch.finished(task.start)
             future.release()
@@ -167,8 +189,12 @@ class _Watch:
 
     def event(self, event):
         msg = event[1] if isinstance(event, tuple) else event
-        if not isinstance(msg, dict) or msg.get("plan") != self.plan or msg.get("start") not in self.done \
-                or msg["start"] in self.ended:
+        if (
+            not isinstance(msg, dict)
+            or msg.get("plan") != self.plan
+            or msg.get("start") not in self.done
+            or msg["start"] in self.ended
+        ):
             return
         with self.lock:
             if msg["done"] == 0:
@@ -251,7 +277,9 @@ def _chunk(payload, task):
     state = {"done": 0, "sent": time.monotonic()}
 
     def send():
-        worker.log_event(TOPIC, {"plan": task.plan.id, "start": task.start, "done": state["done"], "worker": worker.address})
+        worker.log_event(
+            TOPIC, {"plan": task.plan.id, "start": task.start, "done": state["done"], "worker": worker.address}
+        )
 
     def step():
         state["done"] += 1

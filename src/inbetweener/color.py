@@ -68,7 +68,9 @@ def parse_color(value: Any) -> np.ndarray:
             return np.array(rgba + [1.0] * (4 - len(rgba)))
         m = re.fullmatch(r"(rgba?|hsla?)\((.*)\)", text)
         if not m:
-            raise InputError(f"malformed color {value!r}: expected #hex, rgb(), hsl(), a CSS color name or a list of 3 or 4 numbers")
+            raise InputError(
+                f"malformed color {value!r}: expected #hex, rgb(), hsl(), a CSS color name or a list of 3 or 4 numbers"
+            )
         fn, body = m.group(1), m.group(2).strip()
         if "/" in body:
             main, alpha_tok = (s.strip() for s in body.split("/", 1))
@@ -171,11 +173,14 @@ def srgb_to_hsl(rgb: np.ndarray) -> np.ndarray:
     with np.errstate(divide="ignore", invalid="ignore"):
         sat = np.where((light == 0) | (light == 1), 0.0, (mx - light) / np.minimum(light, 1 - light))
         r, g, b = rgb.T
-        hue = np.select(
-            [mx == r, mx == g],
-            [(g - b) / d + np.where(g < b, 6, 0), (b - r) / d + 2],
-            (r - g) / d + 4,
-        ) * 60.0
+        hue = (
+            np.select(
+                [mx == r, mx == g],
+                [(g - b) / d + np.where(g < b, 6, 0), (b - r) / d + 2],
+                (r - g) / d + 4,
+            )
+            * 60.0
+        )
     hue = np.where(d == 0, np.nan, hue)
     return np.stack([hue, sat, light], axis=1)
 
@@ -305,7 +310,9 @@ class ColorTrack:
         coords[:, self._pre] /= safe
         rgb = to_srgb(coords, self.space)
         out = np.clip(np.concatenate([rgb, alpha], axis=1), 0.0, 1.0)
-        if self.space != "srgb":  # the round trip through another space is inexact: where the track is on a key, the key
+        if (
+            self.space != "srgb"
+        ):  # the round trip through another space is inexact: where the track is on a key, the key
             t = np.asarray(times, dtype=float).reshape(-1)
             after = np.clip(np.searchsorted(self.track.times, t), 0, len(self.track.times) - 1)
             for k in (after, np.maximum(after - 1, 0)):

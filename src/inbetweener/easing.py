@@ -203,9 +203,7 @@ def _back(direction: str, t, b, c, d, s):
     s = s * 1.525
     x = t / (d / 2)
     y = x - 2
-    return np.where(
-        x < 1, c / 2 * (x * x * ((s + 1) * x - s)) + b, c / 2 * (y * y * ((s + 1) * y + s) + 2) + b
-    )
+    return np.where(x < 1, c / 2 * (x * x * ((s + 1) * x - s)) + b, c / 2 * (y * y * ((s + 1) * y + s) + 2) + b)
 
 
 def _split_penner(name: str) -> tuple[str, str] | None:
@@ -233,7 +231,9 @@ def penner(
     """Blender's ``BLI_easing_<family>_ease_<dir>(time, begin, change, duration, ...)``, vectorized."""
     split = _split_penner(name.strip().lower())
     if split is None:
-        raise InputError(f"unknown Penner easing {name!r}; expected <family>-in|out|in-out with family in {', '.join(PENNER_FAMILIES)}")
+        raise InputError(
+            f"unknown Penner easing {name!r}; expected <family>-in|out|in-out with family in {', '.join(PENNER_FAMILIES)}"
+        )
     fam, direction = split
     t = np.asarray(time, dtype=float)
     key = f"{fam}-{direction}"
@@ -255,8 +255,13 @@ _NUM = r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?"
 class CSSEasing:
     """A parsed CSS easing function: callable on arrays of input progress."""
 
-    def __init__(self, text: str, fn: Callable[[np.ndarray], np.ndarray], params: "PennerParams | None" = None,
-                 duration: float = 1.0):
+    def __init__(
+        self,
+        text: str,
+        fn: Callable[[np.ndarray], np.ndarray],
+        params: "PennerParams | None" = None,
+        duration: float = 1.0,
+    ):
         self.text = text
         self._fn = fn
         self._args = (params, duration)
@@ -337,7 +342,14 @@ def cubic_bezier(x1: float, y1: float, x2: float, y2: float) -> Callable[[np.nda
     return solve
 
 
-_JUMPS = {"jump-start": "start", "start": "start", "jump-end": "end", "end": "end", "jump-none": "none", "jump-both": "both"}
+_JUMPS = {
+    "jump-start": "start",
+    "start": "start",
+    "jump-end": "end",
+    "end": "end",
+    "jump-none": "none",
+    "jump-both": "both",
+}
 
 
 def steps(n: int, position: str = "jump-end") -> Callable[[np.ndarray], np.ndarray]:
@@ -411,8 +423,13 @@ CSS_KEYWORDS = {  # the CSS easing keywords' cubic-bezier() control points
 }
 
 
-PRESETS = ("linear", *CSS_KEYWORDS, "step-start", "step-end",
-           *(f"{family}-{direction}" for family in PENNER_FAMILIES for direction in _DIRECTIONS))
+PRESETS = (
+    "linear",
+    *CSS_KEYWORDS,
+    "step-start",
+    "step-end",
+    *(f"{family}-{direction}" for family in PENNER_FAMILIES for direction in _DIRECTIONS),
+)
 """The easings a menu offers: the CSS keywords and the Penner families in each direction."""
 
 
@@ -449,7 +466,9 @@ def _parse_css(text: str) -> Callable[[np.ndarray], np.ndarray]:
         for stop in args.split(","):
             toks = stop.split()
             if not toks or not re.fullmatch(_NUM, toks[0]) or len(toks) > 3:
-                raise InputError(f"malformed linear() stop {stop.strip()!r}: expected <number> [<percentage> [<percentage>]]")
+                raise InputError(
+                    f"malformed linear() stop {stop.strip()!r}: expected <number> [<percentage> [<percentage>]]"
+                )
             pcts = []
             for tok in toks[1:]:
                 if not re.fullmatch(_NUM + "%", tok):
@@ -474,6 +493,7 @@ def easing(spec: str, params: PennerParams = PennerParams(), duration: float = 1
         raise InputError(f"an easing must be a string, got {type(spec).__name__}")
     if is_penner(spec):
         name = spec.strip().lower()
-        return CSSEasing(spec, lambda u: penner(name, np.asarray(u, float) * duration, 0.0, 1.0, duration, params),
-                         params, duration)
+        return CSSEasing(
+            spec, lambda u: penner(name, np.asarray(u, float) * duration, 0.0, 1.0, duration, params), params, duration
+        )
     return CSSEasing(spec, _parse_css(spec))

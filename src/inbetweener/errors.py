@@ -7,7 +7,7 @@ MAX_MESSAGE = 240  # characters of a message or a path: a long value quoted in i
 
 def _elide(text: str) -> str:
     """The text, or its start and its end (where messages say what was expected) around an ellipsis."""
-    return text if len(text) <= MAX_MESSAGE else text[:150] + " … " + text[-(MAX_MESSAGE - 153):]
+    return text if len(text) <= MAX_MESSAGE else text[:150] + " … " + text[-(MAX_MESSAGE - 153) :]
 
 
 class InputError(ValueError):

@@ -28,8 +28,11 @@ def read_document(path: str | Path) -> Any:
     except OSError as e:
         raise InputError(f"cannot read the file: {e.strerror or e}", file=str(path)) from None
     except UnicodeDecodeError as e:
-        raise InputError(f"cannot read the file: not {e.encoding.upper()} text (byte 0x{e.object[e.start]:02x} at "
-                         f"offset {e.start:,})", file=str(path)) from None
+        raise InputError(
+            f"cannot read the file: not {e.encoding.upper()} text (byte 0x{e.object[e.start]:02x} at "
+            f"offset {e.start:,})",
+            file=str(path),
+        ) from None
     try:
         if p.suffix.lower() in YAML_SUFFIXES:
             doc = _yaml(text)
@@ -47,8 +50,13 @@ def read_document(path: str | Path) -> Any:
 
 
 # byte-order marks that editors write (Notepad: UTF-8's; PowerShell: UTF-16's), longest first
-_BOMS = [(codecs.BOM_UTF32_LE, "utf-32"), (codecs.BOM_UTF32_BE, "utf-32"), (codecs.BOM_UTF8, "utf-8-sig"),
-         (codecs.BOM_UTF16_LE, "utf-16"), (codecs.BOM_UTF16_BE, "utf-16")]
+_BOMS = [
+    (codecs.BOM_UTF32_LE, "utf-32"),
+    (codecs.BOM_UTF32_BE, "utf-32"),
+    (codecs.BOM_UTF8, "utf-8-sig"),
+    (codecs.BOM_UTF16_LE, "utf-16"),
+    (codecs.BOM_UTF16_BE, "utf-16"),
+]
 
 
 def _text(data: bytes) -> str:
@@ -118,7 +126,9 @@ def _yaml_loader():
             for key_node, _ in node.value:
                 key = self.construct_object(key_node, deep=deep)
                 if key in keys:
-                    raise InputError(f"line {key_node.start_mark.line + 1}: the field {str(key)[:60]!r} appears twice in one mapping")
+                    raise InputError(
+                        f"line {key_node.start_mark.line + 1}: the field {str(key)[:60]!r} appears twice in one mapping"
+                    )
                 keys.add(key)
             return super().construct_mapping(node, deep)
 
@@ -127,13 +137,22 @@ def _yaml_loader():
     for tag, pattern, first in (
         ("bool", r"^(?:true|True|TRUE|false|False|FALSE)$", "tTfF"),
         ("int", r"^(?:[-+]?[0-9]+|0o[0-7]+|0x[0-9a-fA-F]+)$", "-+0123456789"),
-        ("float", r"^(?:[-+]?(?:\.[0-9]+|[0-9]+(?:\.[0-9]*)?)(?:[eE][-+]?[0-9]+)?|[-+]?\.(?:inf|Inf|INF)|\.(?:nan|NaN|NAN))$",
-         "-+.0123456789"),
+        (
+            "float",
+            r"^(?:[-+]?(?:\.[0-9]+|[0-9]+(?:\.[0-9]*)?)(?:[eE][-+]?[0-9]+)?|[-+]?\.(?:inf|Inf|INF)|\.(?:nan|NaN|NAN))$",
+            "-+.0123456789",
+        ),
         ("null", r"^(?:~|null|Null|NULL|)$", ["~", "n", "N", ""]),
     ):
         Loader.add_implicit_resolver(f"tag:yaml.org,2002:{tag}", re.compile(pattern), list(first))
-    Loader.add_constructor("tag:yaml.org,2002:int", lambda loader, node: int(loader.construct_scalar(node), 0)
-                           if loader.construct_scalar(node).startswith(("0o", "0x")) else int(loader.construct_scalar(node)))
+    Loader.add_constructor(
+        "tag:yaml.org,2002:int",
+        lambda loader, node: (
+            int(loader.construct_scalar(node), 0)
+            if loader.construct_scalar(node).startswith(("0o", "0x"))
+            else int(loader.construct_scalar(node))
+        ),
+    )
     _LOADER.append(Loader)
     return Loader
 
@@ -183,7 +202,9 @@ def temporary_beside(path: Path, suffix: str = "") -> str:
     """A new temporary file beside ``path``, named for this process and machine (``.NAME.PID-HOST.XXXX.inb``,
     plus ``suffix`` for encoders that read it), so that a later run can tell a stale one and remove it."""
     try:
-        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.{os.getpid()}-{_HOST}.", suffix=".inb" + suffix, dir=path.parent)
+        fd, tmp = tempfile.mkstemp(
+            prefix=f".{path.name}.{os.getpid()}-{_HOST}.", suffix=".inb" + suffix, dir=path.parent
+        )
     except OSError as e:
         raise InputError(f"cannot write in {str(path.parent)!r}: {e.strerror or e}", "output") from None
     os.close(fd)
@@ -206,8 +227,10 @@ def write_atomic(path: str | Path, data: str | bytes, durable: bool = False) -> 
     try:
         raw = data.encode("utf-8") if isinstance(data, str) else data
     except UnicodeEncodeError as e:
-        raise InputError(f"cannot encode {e.object[e.start:e.end]!r} for {str(path)!r} (an id or text that is not valid "
-                         "Unicode)", "output") from None
+        raise InputError(
+            f"cannot encode {e.object[e.start : e.end]!r} for {str(path)!r} (an id or text that is not valid Unicode)",
+            "output",
+        ) from None
     with atomic_file(path) as tmp:
         with open(tmp, "wb") as f:
             f.write(raw)

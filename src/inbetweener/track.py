@@ -45,7 +45,9 @@ class Handle:
 
     def __post_init__(self):
         if self.type not in bezier.HANDLE_TYPES:
-            raise InputError(f"unknown handle type {self.type!r}; expected one of {', '.join(bezier.HANDLE_TYPES)}", "type")
+            raise InputError(
+                f"unknown handle type {self.type!r}; expected one of {', '.join(bezier.HANDLE_TYPES)}", "type"
+            )
         given = self.dt is not None or self.dv is not None
         if self.type in ("free", "aligned") and (self.dt is None or self.dv is None):
             raise InputError(f"a {self.type!r} handle needs both dt and dv")
@@ -97,7 +99,9 @@ def extrapolation_pair(extrapolation) -> tuple[str, str]:
         raise InputError("expected a string or {'before': ..., 'after': ...}", "extrapolation")
     for side, mode in zip(("before", "after"), pair):
         if mode not in EXTRAPOLATIONS:
-            raise InputError(f"unknown extrapolation {mode!r}; expected one of {', '.join(EXTRAPOLATIONS)}", "extrapolation")
+            raise InputError(
+                f"unknown extrapolation {mode!r}; expected one of {', '.join(EXTRAPOLATIONS)}", "extrapolation"
+            )
     return pair
 
 
@@ -165,10 +169,14 @@ class Track:
         self.angle = angle
         registry.get(interpolation)
         if smoothing not in SMOOTHINGS:
-            raise InputError(f"unknown auto smoothing {smoothing!r}; expected one of {', '.join(SMOOTHINGS)}", "smoothing")
+            raise InputError(
+                f"unknown auto smoothing {smoothing!r}; expected one of {', '.join(SMOOTHINGS)}", "smoothing"
+            )
         self.smoothing = smoothing
         if bspline_fit not in ("approximating", "interpolating"):
-            raise InputError(f"unknown bspline fit {bspline_fit!r}; expected 'approximating' or 'interpolating'", "bspline")
+            raise InputError(
+                f"unknown bspline fit {bspline_fit!r}; expected 'approximating' or 'interpolating'", "bspline"
+            )
         if angle not in (None, "deg", "rad"):
             raise InputError(f"unknown angle unit {angle!r}; expected 'deg' or 'rad'", "angle")
         if wrap not in ("none", "shortest"):
@@ -182,8 +190,10 @@ class Track:
         close = np.flatnonzero(np.diff(t) < MIN_KEY_GAP * np.maximum(1.0, np.abs(t[1:])))
         if close.size:  # closer keys make segments whose slopes overflow
             i = close[0] + 1
-            raise InputError(f"keys {t[i - 1]:.17g} and {t[i]:.17g} are closer than {MIN_KEY_GAP:g} "
-                             "(relative to their time)", f"keys[{i}].t")
+            raise InputError(
+                f"keys {t[i - 1]:.17g} and {t[i]:.17g} are closer than {MIN_KEY_GAP:g} (relative to their time)",
+                f"keys[{i}].t",
+            )
         self.times = t
         self.modes = [k.interpolation or interpolation for k in keys]
         for i, m in enumerate(self.modes):
@@ -196,8 +206,11 @@ class Track:
             for i, m in enumerate(self.modes[:-1]):
                 if m != "step":
                     j = next(j for j, k in enumerate(keys) if isinstance(k.v, (str, bool, np.bool_)))
-                    raise InputError(f"discrete values (strings, booleans) can only use 'step', not {m!r} "
-                                     f"(keys[{j}].v is {_discrete_repr(keys[j].v)}, which makes the track discrete)", f"keys[{i}].interpolation")
+                    raise InputError(
+                        f"discrete values (strings, booleans) can only use 'step', not {m!r} "
+                        f"(keys[{j}].v is {_discrete_repr(keys[j].v)}, which makes the track discrete)",
+                        f"keys[{i}].interpolation",
+                    )
             self.value_shape: tuple[int, ...] = ()
             return
         self.value_shape = np.asarray(keys[0].v, dtype=float).shape
@@ -209,8 +222,15 @@ class Track:
             step = full / 2 - np.mod(full / 2 - step, full)  # each turn in (-half, half]
             values = values[:1] + np.concatenate([np.zeros_like(values[:1]), np.cumsum(step, axis=0)])
         self.values = values
-        self._params = {**(params or {}), "alpha": alpha, "tension": tension, "continuity": continuity, "bias": bias,
-                        "slopes": slopes, "bspline": bspline_fit}
+        self._params = {
+            **(params or {}),
+            "alpha": alpha,
+            "tension": tension,
+            "continuity": continuity,
+            "bias": bias,
+            "slopes": slopes,
+            "bspline": bspline_fit,
+        }
         self._penner_defaults = _easing.PennerParams(back, amplitude, period)
         self._build()
 
@@ -277,7 +297,10 @@ class Track:
         """A track-level field of the interpolation modes (``alpha``, ``slopes``, a registered mode's own)."""
         if name in self._params:
             return self._params[name]
-        fields = {**registry.fields("key"), **registry.fields("track")}  # a per-key field's default stands for the track's
+        fields = {
+            **registry.fields("key"),
+            **registry.fields("track"),
+        }  # a per-key field's default stands for the track's
         return fields[name][1]
 
     def per_key(self, name: str) -> np.ndarray:
@@ -342,7 +365,9 @@ class Track:
             and all(x in autos for x in (lt[0], rt[0], lt[-1], rt[-1]))
         )
         flat_ends = (before != "linear", after != "linear")
-        return bezier.fcurve_handles(t, p, lt, rt, left, right, flat_ends=flat_ends, cyclic=cyclic, smoothing=self.smoothing)
+        return bezier.fcurve_handles(
+            t, p, lt, rt, left, right, flat_ends=flat_ends, cyclic=cyclic, smoothing=self.smoothing
+        )
 
     def _build_easing(self) -> None:
         """The segments' easings: on a linear segment a Penner ease is Blender's easing formula on the
@@ -377,7 +402,9 @@ class Track:
         if self._direct_bezier is None:
             span = np.ptp(self.values, axis=0)
             floor = 1e-12 * np.maximum(1.0, np.abs(self.values).max(axis=0))
-            self._direct_bezier = [s.direct(max(1e-10 * float(r), float(f))) for s, r, f in zip(self._bezier, span, floor)]
+            self._direct_bezier = [
+                s.direct(max(1e-10 * float(r), float(f))) for s, r, f in zip(self._bezier, span, floor)
+            ]
         return self._direct_bezier[d](t)
 
     # ------------------------------------------------------------------ evaluation
@@ -403,7 +430,11 @@ class Track:
             idx = np.clip(np.searchsorted(self.times, tm, side="right") - 1, 0, len(self.times) - 1)
             return self.discrete_values[idx].reshape(shape)
         if self.n_segments == 0:
-            out = np.zeros((t.size,) + self.values.shape[1:]) if derivative else np.broadcast_to(self.values[0], (t.size,) + self.values.shape[1:]).copy()
+            out = (
+                np.zeros((t.size,) + self.values.shape[1:])
+                if derivative
+                else np.broadcast_to(self.values[0], (t.size,) + self.values.shape[1:]).copy()
+            )
             return out.reshape(shape + self.value_shape)
         cycles = sign = None
         if self._cyclic_side:
@@ -509,9 +540,10 @@ class Track:
             v[end] = self.values[-1]
         return v
 
-
     def __repr__(self) -> str:
-        return f"Track({len(self.keys)} keys, interpolation={self.interpolation!r}, extrapolation={self.extrapolation!r})"
+        return (
+            f"Track({len(self.keys)} keys, interpolation={self.interpolation!r}, extrapolation={self.extrapolation!r})"
+        )
 
 
 def map_cyclic_time(t: np.ndarray, t0: float, t1: float, extrapolation: tuple[str, str]):
@@ -549,8 +581,9 @@ def map_cyclic_time(t: np.ndarray, t0: float, t1: float, extrapolation: tuple[st
     return tm, cycles, sign
 
 
-def inbetweens(p0, p1, n: int, interpolation: str = "linear", ease: str | None = None,
-               space: str = "srgb") -> np.ndarray:
+def inbetweens(
+    p0, p1, n: int, interpolation: str = "linear", ease: str | None = None, space: str = "srgb"
+) -> np.ndarray:
     """The chapter's n in-betweens of two keys at t = i/(n+1), i = 1..n -> (n, ...).
 
     With the defaults, P(t) = (1-t) P0 + t P1.  ``ease`` warps t; colors (strings such as
@@ -577,5 +610,9 @@ def inbetweens(p0, p1, n: int, interpolation: str = "linear", ease: str | None =
             return (1 - t) * a + t * b
         p0, p1 = a, b
     keys = [Key(0.0, p0, ease=ease), Key(1.0, p1)]
-    track = ColorTrack(keys, space=space, interpolation=interpolation) if colors[0] else Track(keys, interpolation=interpolation)
+    track = (
+        ColorTrack(keys, space=space, interpolation=interpolation)
+        if colors[0]
+        else Track(keys, interpolation=interpolation)
+    )
     return track(np.arange(1, n + 1) / (n + 1))

@@ -11,8 +11,12 @@ scene = bpy.context.scene
 scene.frame_start, scene.frame_end, scene.render.fps = 1, 240, 24
 ob = bpy.data.objects.new("Cube", None)
 scene.collection.objects.link(ob)
-for frame, location, rotation in [(1, (0, 0, 0), (0, 0, 0)), (80, (2, 1, 0), (0.5, 0, 1.0)),
-                                  (160, (3, -1, 1), (1.0, 0.3, 2.5)), (240, (0, 0, 2), (0.2, 0.1, 4.0))]:
+for frame, location, rotation in [
+    (1, (0, 0, 0), (0, 0, 0)),
+    (80, (2, 1, 0), (0.5, 0, 1.0)),
+    (160, (3, -1, 1), (1.0, 0.3, 2.5)),
+    (240, (0, 0, 2), (0.2, 0.1, 4.0)),
+]:
     ob.location, ob.rotation_euler = location, rotation
     ob.keyframe_insert("location", frame=frame)
     ob.keyframe_insert("rotation_euler", frame=frame)

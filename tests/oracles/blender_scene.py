@@ -27,19 +27,58 @@ bag = strip.channelbag(slot, ensure=True)
 
 CURVES = [
     # data_path, index, keys (frame, value, interpolation, easing, left (type, dx, dy), right), extrapolation, cycles, smoothing
-    ("location", 0, [(1, 0.0, "BEZIER", "AUTO", ("AUTO_CLAMPED",), ("AUTO_CLAMPED",)),
-                     (30, 2.5, "BEZIER", "AUTO", ("FREE", -8, 1.0), ("FREE", 5, -2.0)),
-                     (60, -1.0, "BEZIER", "AUTO", ("VECTOR",), ("ALIGNED", 10, 0.5)),
-                     (100, 1.5, "BEZIER", "AUTO", ("AUTO",), ("AUTO",))], "LINEAR", None, "CONT_ACCEL"),
-    ("location", 1, [(1, 1.0, "CONSTANT", "AUTO", None, None), (20, 3.0, "LINEAR", "AUTO", None, None),
-                     (50, -2.0, "BACK", "EASE_OUT", None, None), (80, 0.5, "ELASTIC", "EASE_IN_OUT", None, None),
-                     (110, 2.0, "SINE", "AUTO", None, None)], "CONSTANT", None, "NONE"),
-    ("location", 2, [(5, 0.0, "BEZIER", "AUTO", ("AUTO_CLAMPED",), ("AUTO_CLAMPED",)),
-                     (25, 1.0, "BEZIER", "AUTO", ("AUTO_CLAMPED",), ("AUTO_CLAMPED",)),
-                     (45, 0.2, "BEZIER", "AUTO", ("AUTO_CLAMPED",), ("AUTO_CLAMPED",))], "CONSTANT", ("REPEAT_OFFSET", "REPEAT"), "NONE"),
-    ("rotation_euler", 2, [(1, 0.0, "BOUNCE", "EASE_OUT", None, None), (40, 3.0, "QUAD", "EASE_IN", None, None),
-                           (70, 1.0, "BEZIER", "AUTO", ("AUTO_CLAMPED",), ("AUTO_CLAMPED",)), (90, 2.0, "LINEAR", "AUTO", None, None)],
-     "LINEAR", ("MIRROR", "MIRROR"), "NONE"),
+    (
+        "location",
+        0,
+        [
+            (1, 0.0, "BEZIER", "AUTO", ("AUTO_CLAMPED",), ("AUTO_CLAMPED",)),
+            (30, 2.5, "BEZIER", "AUTO", ("FREE", -8, 1.0), ("FREE", 5, -2.0)),
+            (60, -1.0, "BEZIER", "AUTO", ("VECTOR",), ("ALIGNED", 10, 0.5)),
+            (100, 1.5, "BEZIER", "AUTO", ("AUTO",), ("AUTO",)),
+        ],
+        "LINEAR",
+        None,
+        "CONT_ACCEL",
+    ),
+    (
+        "location",
+        1,
+        [
+            (1, 1.0, "CONSTANT", "AUTO", None, None),
+            (20, 3.0, "LINEAR", "AUTO", None, None),
+            (50, -2.0, "BACK", "EASE_OUT", None, None),
+            (80, 0.5, "ELASTIC", "EASE_IN_OUT", None, None),
+            (110, 2.0, "SINE", "AUTO", None, None),
+        ],
+        "CONSTANT",
+        None,
+        "NONE",
+    ),
+    (
+        "location",
+        2,
+        [
+            (5, 0.0, "BEZIER", "AUTO", ("AUTO_CLAMPED",), ("AUTO_CLAMPED",)),
+            (25, 1.0, "BEZIER", "AUTO", ("AUTO_CLAMPED",), ("AUTO_CLAMPED",)),
+            (45, 0.2, "BEZIER", "AUTO", ("AUTO_CLAMPED",), ("AUTO_CLAMPED",)),
+        ],
+        "CONSTANT",
+        ("REPEAT_OFFSET", "REPEAT"),
+        "NONE",
+    ),
+    (
+        "rotation_euler",
+        2,
+        [
+            (1, 0.0, "BOUNCE", "EASE_OUT", None, None),
+            (40, 3.0, "QUAD", "EASE_IN", None, None),
+            (70, 1.0, "BEZIER", "AUTO", ("AUTO_CLAMPED",), ("AUTO_CLAMPED",)),
+            (90, 2.0, "LINEAR", "AUTO", None, None),
+        ],
+        "LINEAR",
+        ("MIRROR", "MIRROR"),
+        "NONE",
+    ),
 ]
 for path, index, keys, extrapolation, cycles, smoothing in CURVES:
     fc = bag.fcurves.new(path, index=index)

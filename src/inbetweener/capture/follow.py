@@ -24,7 +24,9 @@ def read_video(path: str) -> tuple[list[np.ndarray], float]:
     except FileNotFoundError:
         raise InputError("no such video file", file=str(path)) from None
     except av.error.FFmpegError as e:
-        raise InputError(f"cannot read the video: {e.strerror or e}", file=str(path)) from None  # FFmpeg's words, not its error number
+        raise InputError(
+            f"cannot read the video: {e.strerror or e}", file=str(path)
+        ) from None  # FFmpeg's words, not its error number
     if not frames:
         raise InputError("the video has no frames", file=str(path))
     if fps <= 0:
@@ -73,7 +75,7 @@ def follow_roi(frames, roi) -> np.ndarray:
         raise InputError(f"{x},{y},{w},{h} is not a box inside the {width}x{height} video", "roi")
     hsv0 = cv2.cvtColor(frames[0], cv2.COLOR_RGB2HSV)
     # the object's colors, against the whole frame's: what is common everywhere (the background) weighs little
-    obj = cv2.calcHist([hsv0[y:y + h, x:x + w]], [0, 1], None, [30, 32], [0, 180, 0, 256])
+    obj = cv2.calcHist([hsv0[y : y + h, x : x + w]], [0, 1], None, [30, 32], [0, 180, 0, 256])
     everywhere = cv2.calcHist([hsv0], [0, 1], None, [30, 32], [0, 180, 0, 256])
     ratio = obj / np.maximum(everywhere, 1) * (everywhere.sum() / max(obj.sum(), 1))
     hist = np.clip(ratio / max(ratio.max(), 1e-9) * 255, 0, 255).astype(np.float32)
@@ -87,9 +89,9 @@ def follow_roi(frames, roi) -> np.ndarray:
         if bw <= 0 or bh <= 0:
             window = (x, y, w, h)
             continue
-        patch = back[by:by + bh, bx:bx + bw].astype(float)
+        patch = back[by : by + bh, bx : bx + bw].astype(float)
         if patch.sum() == 0:
             continue
-        yy, xx = np.mgrid[by:by + bh, bx:bx + bw] + 0.5
+        yy, xx = np.mgrid[by : by + bh, bx : bx + bw] + 0.5
         centres[i] = (patch * xx).sum() / patch.sum(), (patch * yy).sum() / patch.sum()
     return centres

@@ -106,8 +106,9 @@ AUTO_CANDIDATES = ("natural", "monotone", "catmull-rom", "linear")  # C2, no ove
 WITH_BEZIER = ("bezier",) + AUTO_CANDIDATES  # and free slopes first: the C1 cubic, as Blender Bézier keys
 
 
-def reduce_keys_auto(times, values, tolerance: float | None = 1.0, max_keys: int | None = None,
-                     candidates=AUTO_CANDIDATES) -> tuple[str, Track, np.ndarray, np.ndarray]:
+def reduce_keys_auto(
+    times, values, tolerance: float | None = 1.0, max_keys: int | None = None, candidates=AUTO_CANDIDATES
+) -> tuple[str, Track, np.ndarray, np.ndarray]:
     """:func:`reduce_keys` under each candidate interpolator; the one that needs the fewest keys (then the
     smallest worst error) wins: (its name, track, key sample indices, key values)."""
     best = None
@@ -124,8 +125,9 @@ def reduce_keys_auto(times, values, tolerance: float | None = 1.0, max_keys: int
     return best[1:]
 
 
-def reduce_keys(times, values, interpolation: str = "catmull-rom", tolerance: float | None = 1.0,
-                max_keys: int | None = None) -> tuple[Track, np.ndarray, np.ndarray]:
+def reduce_keys(
+    times, values, interpolation: str = "catmull-rom", tolerance: float | None = 1.0, max_keys: int | None = None
+) -> tuple[Track, np.ndarray, np.ndarray]:
     """The fitted track through a few of the sample times (times (N,), values (N, D); NaN rows are
     skipped), the indices of the samples whose times became keys, and the keys' values (K, D)."""
     times, values = np.asarray(times, dtype=float), np.asarray(values, dtype=float)
@@ -149,10 +151,11 @@ def reduce_keys(times, values, interpolation: str = "catmull-rom", tolerance: fl
             k = int(np.searchsorted(chosen, worst))
             sides = [(chosen[j], chosen[j + 1]) for j in (k - 1, k) if 0 <= j < len(chosen) - 1]
             sides = [(a, b) for a, b in sides if b - a > 1] or [
-                (chosen[j], chosen[j + 1]) for j in range(len(chosen) - 1) if chosen[j + 1] - chosen[j] > 1]
+                (chosen[j], chosen[j + 1]) for j in range(len(chosen) - 1) if chosen[j + 1] - chosen[j] > 1
+            ]
             if not sides:
                 break
-            a, b = max(sides, key=lambda ab: err[ab[0]:ab[1] + 1].sum())
+            a, b = max(sides, key=lambda ab: err[ab[0] : ab[1] + 1].sum())
             worst = (a + b) // 2
         chosen = np.sort(np.append(chosen, worst))
         j = int(np.searchsorted(chosen, worst))

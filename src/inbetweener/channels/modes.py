@@ -61,13 +61,17 @@ def _clamped(tr):
     from ..curves import spline
 
     s0, s1 = tr.param("slopes")
-    return spline.clamped(tr.times, tr.values, tr.key_vector(None, "slopes[0]", s0), tr.key_vector(None, "slopes[1]", s1))
+    return spline.clamped(
+        tr.times, tr.values, tr.key_vector(None, "slopes[0]", s0), tr.key_vector(None, "slopes[1]", s1)
+    )
 
 
 def _bspline(tr):
     from ..curves import bspline
 
-    return (bspline.interpolating if tr.param("bspline") == "interpolating" else bspline.approximating)(tr.times, tr.values)
+    return (bspline.interpolating if tr.param("bspline") == "interpolating" else bspline.approximating)(
+        tr.times, tr.values
+    )
 
 
 def _monotone(tr):
@@ -92,7 +96,9 @@ def _hermite(tr):
             out_t[i] = tr.key_vector(i, "out_tangent", o)
         if arriving:
             if a is None:
-                raise InputError("the key ending a hermite segment needs 'tangent' or 'in_tangent' (dv/dt)", f"keys[{i}]")
+                raise InputError(
+                    "the key ending a hermite segment needs 'tangent' or 'in_tangent' (dv/dt)", f"keys[{i}]"
+                )
             in_t[i] = tr.key_vector(i, "in_tangent", a)
     return tangents.hermite(tr.times, p, out_t, in_t)
 
@@ -121,28 +127,60 @@ _TANGENTS = {"tangent": (Value, None), "in_tangent": (Value, None), "out_tangent
 for _mode in (
     Interpolator("step", _step, doc="hold the key's value until the next key"),
     Interpolator("linear", _linear, doc="the chapter's linear in-between"),
-    Interpolator("bezier", None, track_fields={"smoothing": (Smoothing, "continuous-acceleration")},
-                 doc="Blender's F-curve Bézier: handles per key, solved for x(u) = t"),
+    Interpolator(
+        "bezier",
+        None,
+        track_fields={"smoothing": (Smoothing, "continuous-acceleration")},
+        doc="Blender's F-curve Bézier: handles per key, solved for x(u) = t",
+    ),
     Interpolator("hermite", _hermite, key_fields=_TANGENTS, doc="cubic Hermite with the keys' tangents dv/dt"),
-    Interpolator("catmull-rom", _catmull_rom, track_fields={"alpha": (UnitNumber, 0.0)},
-                 doc="Catmull-Rom: uniform (alpha 0), centripetal (0.5) or chordal (1)"),
+    Interpolator(
+        "catmull-rom",
+        _catmull_rom,
+        track_fields={"alpha": (UnitNumber, 0.0)},
+        doc="Catmull-Rom: uniform (alpha 0), centripetal (0.5) or chordal (1)",
+    ),
     Interpolator("cardinal", _cardinal, key_fields=_TENSION, track_fields=_TENSION, doc="cardinal spline with tension"),
-    Interpolator("kochanek-bartels", _kochanek_bartels, key_fields=_TCB, track_fields=_TCB,
-                 doc="Kochanek–Bartels: tension, continuity, bias per key"),
+    Interpolator(
+        "kochanek-bartels",
+        _kochanek_bartels,
+        key_fields=_TCB,
+        track_fields=_TCB,
+        doc="Kochanek–Bartels: tension, continuity, bias per key",
+    ),
     Interpolator("natural", _natural, doc="natural cubic spline (C2, zero curvature at the ends)"),
-    Interpolator("clamped", _clamped, track_fields={"slopes": (Slopes, (0.0, 0.0))},
-                 doc="cubic spline with given end slopes"),
-    Interpolator("bspline", _bspline, track_fields={"bspline": (Fit, "approximating")},
-                 doc="uniform cubic B-spline, approximating or interpolating"),
+    Interpolator(
+        "clamped", _clamped, track_fields={"slopes": (Slopes, (0.0, 0.0))}, doc="cubic spline with given end slopes"
+    ),
+    Interpolator(
+        "bspline",
+        _bspline,
+        track_fields={"bspline": (Fit, "approximating")},
+        doc="uniform cubic B-spline, approximating or interpolating",
+    ),
     Interpolator("monotone", _monotone, doc="monotone cubic (PCHIP): no overshoot"),
-    Interpolator("quadratic-bezier", _quadratic_bezier, key_fields={"control": (NumberArray | Number, None)},
-                 doc="the chapter's quadratic Bézier through a middle control point"),
+    Interpolator(
+        "quadratic-bezier",
+        _quadratic_bezier,
+        key_fields={"control": (NumberArray | Number, None)},
+        doc="the chapter's quadratic Bézier through a middle control point",
+    ),
 ):
     register(_mode)
 
-for _name, _fields in (("slerp", {}), ("nlerp", {}), ("squad", {}), ("catmull-rom", {}),
-                       ("kochanek-bartels", _TCB), ("bspline", {"bspline": (Fit, "approximating")}),
-                       ("expmap", {}), ("euler", {}), ("matrix", {}), ("step", {}), ("cubic", {})):
+for _name, _fields in (
+    ("slerp", {}),
+    ("nlerp", {}),
+    ("squad", {}),
+    ("catmull-rom", {}),
+    ("kochanek-bartels", _TCB),
+    ("bspline", {"bspline": (Fit, "approximating")}),
+    ("expmap", {}),
+    ("euler", {}),
+    ("matrix", {}),
+    ("step", {}),
+    ("cubic", {}),
+):
     register(Interpolator(_name, None, kind="orientation", track_fields=_fields))
 
 for _name in ("linear", "intrinsic", "arap"):

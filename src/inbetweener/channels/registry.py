@@ -71,7 +71,9 @@ def get(name: str, kind: str = "value", path: str = "interpolation") -> Interpol
     try:
         return _REGISTRY[kind][name]
     except (KeyError, TypeError):
-        raise InputError(f"unknown interpolation {name!r}; expected one of {', '.join(_REGISTRY[kind])}", path) from None
+        raise InputError(
+            f"unknown interpolation {name!r}; expected one of {', '.join(_REGISTRY[kind])}", path
+        ) from None
 
 
 def fields(where: str, kind: str = "value") -> dict[str, tuple[Any, Any]]:

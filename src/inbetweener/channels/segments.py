@@ -23,8 +23,11 @@ def check_leaving(n: int, ease, interpolation) -> None:
     for name, value in (("ease", ease), ("interpolation", interpolation)):
         if value is not None:
             where = f"put it on keys[{n - 2}]" if n > 1 else "a track of one key holds its value"
-            raise InputError(f"keys[{n - 1}] is the last key: a key's {name} shapes the segment leaving it, and no "
-                             f"segment leaves this one; {where}", f"keys[{n - 1}].{name}")
+            raise InputError(
+                f"keys[{n - 1}] is the last key: a key's {name} shapes the segment leaving it, and no "
+                f"segment leaves this one; {where}",
+                f"keys[{n - 1}].{name}",
+            )
 
 
 def finite_times(t, t0: float, t1: float, extrapolation=("constant", "constant")):

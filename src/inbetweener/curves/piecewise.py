@@ -32,14 +32,17 @@ HERMITE_POWER = np.array(
 )
 
 # Uniform cubic B-spline basis in the power basis, rows u^0..u^3, columns (C[i-1], C[i], C[i+1], C[i+2]).
-BSPLINE_POWER = np.array(
-    [
-        [1.0, 4.0, 1.0, 0.0],
-        [-3.0, 0.0, 3.0, 0.0],
-        [3.0, -6.0, 3.0, 0.0],
-        [-1.0, 3.0, -3.0, 1.0],
-    ]
-) / 6.0
+BSPLINE_POWER = (
+    np.array(
+        [
+            [1.0, 4.0, 1.0, 0.0],
+            [-3.0, 0.0, 3.0, 0.0],
+            [3.0, -6.0, 3.0, 0.0],
+            [-1.0, 3.0, -3.0, 1.0],
+        ]
+    )
+    / 6.0
+)
 
 
 def bernstein_to_power(ctrl: np.ndarray) -> np.ndarray:

@@ -55,7 +55,7 @@ def _value_panel(ax, tr, t):
     keys_v = tr.values
     names = component_names(tr) or [f"[{d}]" for d in range(v.shape[1])]  # as bake's CSV columns name them
     for d in range(v.shape[1]):
-        line, = ax.plot(t, v[:, d], lw=1.6, label=names[d] if v.shape[1] > 1 else None)
+        (line,) = ax.plot(t, v[:, d], lw=1.6, label=names[d] if v.shape[1] > 1 else None)
         ax.plot(tr.times, keys_v[:, d], "o", ms=5, color=line.get_color(), mec="black", mew=0.6)
         handles = getattr(tr, "handles", None)
         if handles is not None:
@@ -80,14 +80,22 @@ def _color_panel(ax, tr: ColorTrack, t):
     ax.plot(t, rgba[:, 3], color="black", lw=0.8, ls="--")
     ax.plot(tr.times, np.full(len(tr.times), 0.5), "o", ms=6, mfc="white", mec="black")
     ax.set_ylim(0, 1)
-    ax.text(0.99, 0.04, f"{tr.space}, hue {tr.hue}", transform=ax.transAxes, ha="right", fontsize=8, color="0.2",
-            bbox=dict(boxstyle="round,pad=0.2", facecolor="white", edgecolor="none", alpha=0.8))  # legible on any color
+    ax.text(
+        0.99,
+        0.04,
+        f"{tr.space}, hue {tr.hue}",
+        transform=ax.transAxes,
+        ha="right",
+        fontsize=8,
+        color="0.2",
+        bbox=dict(boxstyle="round,pad=0.2", facecolor="white", edgecolor="none", alpha=0.8),
+    )  # legible on any color
 
 
 def _orientation_panel(ax, tr: OrientationTrack, t):
     q = tr(t)
     for j, name in enumerate("wxyz"):
-        line, = ax.plot(t, q[:, j], lw=1.4, label=name)
+        (line,) = ax.plot(t, q[:, j], lw=1.4, label=name)
         ax.plot(tr.times, tr(tr.times)[:, j], "o", ms=4, color=line.get_color(), mec="black", mew=0.5)
     ax.set_ylim(-1.05, 1.05)
     ax.legend(fontsize=7, loc="upper left", ncol=4)

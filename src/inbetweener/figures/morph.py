@@ -15,7 +15,9 @@ def plot_strip(a, b, n: int, methods, path: str | Path, match=None) -> dict[str,
     plt = pyplot()
     report = strip_measures(a, b, n, methods, match)
     A, B = sh.correspond(a, b, match)
-    fig, axes = plt.subplots(len(methods), n + 2, figsize=(1.6 * (n + 2), 1.8 * len(methods)), squeeze=False, layout="constrained")
+    fig, axes = plt.subplots(
+        len(methods), n + 2, figsize=(1.6 * (n + 2), 1.8 * len(methods)), squeeze=False, layout="constrained"
+    )
     lim = np.abs(np.vstack([A, B])).max() * 1.15
     for r, m in enumerate(methods):
         row = [A, *report[m]["shapes"], B]

@@ -27,7 +27,9 @@ def motion_ratio(position, t0: float, t1: float, n: int = 2000) -> float:
     return float(v.max() / v.min()) if v.min() > 0 else float("inf")
 
 
-def plot_path(path, out: str | FilePath, n: int = 24, title: str = "", position=None, duration: float | None = None) -> dict[str, float]:
+def plot_path(
+    path, out: str | FilePath, n: int = 24, title: str = "", position=None, duration: float | None = None
+) -> dict[str, float]:
     """Draw equal-u and equal-s samples side by side, and with the object's ``position`` channel over
     [0, duration] its n samples at equal times; returns the speed ratios of each."""
     plt = pyplot()

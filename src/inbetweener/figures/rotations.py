@@ -27,8 +27,9 @@ def tracks(times, keys, euler_order: str = "YXZ", spins=None) -> dict[str, Orien
     return out
 
 
-def speed_ratios(times: np.ndarray, keys: np.ndarray, euler_order: str = "YXZ", samples: int = 400,
-                 spins=None) -> dict[str, float | str]:
+def speed_ratios(
+    times: np.ndarray, keys: np.ndarray, euler_order: str = "YXZ", samples: int = 400, spins=None
+) -> dict[str, float | str]:
     """Worst max/min angular-speed ratio inside one segment, per method (1 = constant speed), or why the
     method is not comparable (it refuses the keyed turns)."""
     out = {}
@@ -46,8 +47,9 @@ def speed_ratios(times: np.ndarray, keys: np.ndarray, euler_order: str = "YXZ", 
     return out
 
 
-def plot_rotations(times, keys, path: str | Path, euler_order: str = "YXZ", axis=(0.0, 0.0, 1.0), title: str = "",
-                   spins=None) -> dict[str, float | str]:
+def plot_rotations(
+    times, keys, path: str | Path, euler_order: str = "YXZ", axis=(0.0, 0.0, 1.0), title: str = "", spins=None
+) -> dict[str, float | str]:
     """Draw the comparison to ``path`` (written atomically); returns :func:`speed_ratios`."""
     plt = pyplot()
 
@@ -63,7 +65,7 @@ def plot_rotations(times, keys, path: str | Path, euler_order: str = "YXZ", axis
         if isinstance(tr, str):
             continue
         speed = np.degrees(np.linalg.norm(tr.angular_velocity(t), axis=-1))
-        line, = ax1.plot(t, speed, lw=1.5, label=f"{m}  (max/min {ratios[m]:.3g})")
+        (line,) = ax1.plot(t, speed, lw=1.5, label=f"{m}  (max/min {ratios[m]:.3g})")
         p = qt.rotate(tr(t), np.asarray(axis, dtype=float))
         ax2.plot(p[:, 0], p[:, 1], p[:, 2], color=line.get_color(), lw=1.5)
     k = qt.rotate(keys, np.asarray(axis, dtype=float))

@@ -42,11 +42,15 @@ def _track(fc, fps: float) -> dict:
         elif interp in PENNER:
             key["interpolation"] = "linear"
             key["ease"] = interp.lower() + EASING[kp.easing]
-            key.update(back=kp.back, amplitude=kp.amplitude, period=kp.period / fps)  # the period is a time: frames -> s
+            key.update(
+                back=kp.back, amplitude=kp.amplitude, period=kp.period / fps
+            )  # the period is a time: frames -> s
         else:
             key["interpolation"] = "bezier"
-        key["handles"] = {"left": _handle(kp.handle_left_type, kp.handle_left, kp.co, fps),
-                          "right": _handle(kp.handle_right_type, kp.handle_right, kp.co, fps)}
+        key["handles"] = {
+            "left": _handle(kp.handle_left_type, kp.handle_left, kp.co, fps),
+            "right": _handle(kp.handle_right_type, kp.handle_right, kp.co, fps),
+        }
         keys.append(key)
     if keys:  # no segment leaves the last key: its easing shapes nothing (a linear key, for extrapolation)
         for name in ("ease", "back", "amplitude", "period"):
@@ -103,12 +107,17 @@ def dump(bpy) -> dict:
             if len(fc.keyframe_points):
                 tracks[f"{fc.data_path}[{fc.array_index}]"] = _track(fc, fps)
         objects.append({"id": obj.name, "tracks": tracks})
-    return {"inbetweener": 1, "name": bpy.data.filepath or "blender", "fps": fps,
-            "duration": max(scene.frame_end / fps, 1e-3), "objects": objects}
+    return {
+        "inbetweener": 1,
+        "name": bpy.data.filepath or "blender",
+        "fps": fps,
+        "duration": max(scene.frame_end / fps, 1e-3),
+        "objects": objects,
+    }
 
 
 def main(argv) -> int:
-    args = argv[argv.index("--") + 1:] if "--" in argv else argv[1:]
+    args = argv[argv.index("--") + 1 :] if "--" in argv else argv[1:]
     out, blend = None, None
     while args:
         a = args.pop(0)

@@ -65,8 +65,16 @@ def _keys_exact(tr, fps: float, k: int, scale: float) -> list[dict] | None:
         return None
     t, v = tr.times, tr.values[:, k] * scale
     n = len(t)
-    keys = [{"co": [float(t[i] * fps), float(v[i])], "interpolation": "LINEAR", "easing": "AUTO",
-             "handle_left_type": "AUTO_CLAMPED", "handle_right_type": "AUTO_CLAMPED"} for i in range(n)]
+    keys = [
+        {
+            "co": [float(t[i] * fps), float(v[i])],
+            "interpolation": "LINEAR",
+            "easing": "AUTO",
+            "handle_left_type": "AUTO_CLAMPED",
+            "handle_right_type": "AUTO_CLAMPED",
+        }
+        for i in range(n)
+    ]
     if n == 1:
         return keys
     handles = tr.handles if "bezier" in tr.modes else None
@@ -108,8 +116,9 @@ def _keys_exact(tr, fps: float, k: int, scale: float) -> list[dict] | None:
             keys[i + 1]["handle_left"] = [float((t[i + 1] - h / 3) * fps), float(v[i + 1] - in_slope * h / 3)]
     last = tr.modes[-1]  # the last key's own mode steers a linear extrapolation, in Blender as here
     ease = tr.keys[-1].ease if tr.keys[-1].ease is not None else tr.ease
-    keys[-1]["interpolation"] = ("CONSTANT" if last == "step" else
-                                 (_penner(ease) or ("LINEAR",))[0] if last == "linear" else "BEZIER")
+    keys[-1]["interpolation"] = (
+        "CONSTANT" if last == "step" else (_penner(ease) or ("LINEAR",))[0] if last == "linear" else "BEZIER"
+    )
     for j in range(n):  # a key with a converted (free) handle: Blender would recompute an auto one beside it
         if (j, "left") in converted or (j, "right") in converted:
             for side, other in (("left", "right"), ("right", "left")):
@@ -156,8 +165,16 @@ def export_blender(scene, tolerance: float = 1e-4) -> tuple[dict, list]:
             exact = [_keys_exact(tr, fps, k, scale) for k in range(dim)] if ends is not None else [None]
             if all(e is not None for e in exact):
                 for k, keys in zip(indices, exact):
-                    curves.append({"data_path": path, "array_index": k, "extrapolation": ends[0], "cycles": ends[1],
-                                   "auto_smoothing": SMOOTHING.get(tr.smoothing, "NONE"), "keys": keys})
+                    curves.append(
+                        {
+                            "data_path": path,
+                            "array_index": k,
+                            "extrapolation": ends[0],
+                            "cycles": ends[1],
+                            "auto_smoothing": SMOOTHING.get(tr.smoothing, "NONE"),
+                            "keys": keys,
+                        }
+                    )
                 report.append((obj.id, name, "exact", len(tr.times), None))
                 continue
 
@@ -172,7 +189,21 @@ def export_blender(scene, tolerance: float = 1e-4) -> tuple[dict, list]:
 
 
 def _sampled(path: str, index: int, times, values, fps: float) -> dict:
-    keys = [{"co": [float(t * fps), float(v)], "interpolation": "LINEAR", "easing": "AUTO",
-             "handle_left_type": "VECTOR", "handle_right_type": "VECTOR"} for t, v in zip(times, values)]
-    return {"data_path": path, "array_index": index, "extrapolation": "CONSTANT", "cycles": None,
-            "auto_smoothing": "NONE", "keys": keys}
+    keys = [
+        {
+            "co": [float(t * fps), float(v)],
+            "interpolation": "LINEAR",
+            "easing": "AUTO",
+            "handle_left_type": "VECTOR",
+            "handle_right_type": "VECTOR",
+        }
+        for t, v in zip(times, values)
+    ]
+    return {
+        "data_path": path,
+        "array_index": index,
+        "extrapolation": "CONSTANT",
+        "cycles": None,
+        "auto_smoothing": "NONE",
+        "keys": keys,
+    }

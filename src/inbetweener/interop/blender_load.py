@@ -64,7 +64,7 @@ def build(bpy, doc: dict) -> dict:
 
 
 def main(argv) -> int:
-    args = argv[argv.index("--") + 1:] if "--" in argv else argv[1:]
+    args = argv[argv.index("--") + 1 :] if "--" in argv else argv[1:]
     source, out = None, None
     while args:
         a = args.pop(0)

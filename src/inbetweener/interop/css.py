@@ -28,8 +28,15 @@ from ..errors import InputError
 from .resample import resample, resample_track
 from .segments import _n, keyed, require_flat, standard_easing
 
-PROPERTIES = {"position": "translate", "rotation": "rotate", "scale": "scale", "anchor": "transform",
-              "opacity": "opacity", "fill": "fill", "stroke": "stroke"}
+PROPERTIES = {
+    "position": "translate",
+    "rotation": "rotate",
+    "scale": "scale",
+    "anchor": "transform",
+    "opacity": "opacity",
+    "fill": "fill",
+    "stroke": "stroke",
+}
 
 
 def _value_css(prop: str, v) -> str:
@@ -65,8 +72,13 @@ def keyframes(tr, prop: str, duration: float, fps: float, tolerance: float):
         if t[0] > 0:
             frames.append({"offset": 0.0, "easing": "linear", prop: _value_css(prop, values[0])})
         for i in range(len(t)):
-            frames.append({"offset": float(t[i] / duration), "easing": easings[i] if i < len(easings) else "linear",
-                           prop: _value_css(prop, values[i])})
+            frames.append(
+                {
+                    "offset": float(t[i] / duration),
+                    "easing": easings[i] if i < len(easings) else "linear",
+                    prop: _value_css(prop, values[i]),
+                }
+            )
         if t[-1] < duration:
             frames.append({"offset": 1.0, "easing": "linear", prop: _value_css(prop, values[-1])})
         if approximate:
@@ -96,7 +108,9 @@ def _linear_easing(tr, i: int, fps: float, tolerance: float) -> str | None:
     def progress(s):
         return ((np.asarray(tr(s), dtype=float).reshape(-1) - v0) / (v1 - v0))[:, None]
 
-    times, p, _ = resample(progress, t0, t1, max(fps, 8 / (t1 - t0)), tolerance * span / abs(v1 - v0), np.array([t0, t1]))
+    times, p, _ = resample(
+        progress, t0, t1, max(fps, 8 / (t1 - t0)), tolerance * span / abs(v1 - v0), np.array([t0, t1])
+    )
     stops = ", ".join(f"{_n(q[0])} {_n(100 * (a - t0) / (t1 - t0))}%" for a, q in zip(times, p))
     return f"linear({stops})"
 
@@ -212,9 +226,13 @@ def plan(scene, tolerance: float = 1e-4):
             if path is not None:
                 inner = f'<path d="{_svg_d(path)}"/>'
         elif shape is not None and shape.kind == "text":
-            inner = f'<text text-anchor="middle" font-family="DejaVu Sans, sans-serif" font-size="{_n(shape.size)}">' \
-                    f"{html.escape(str(shape.text))}</text>"
-        kids = "".join(element(c) for c in sorted(scene.children(o.id), key=lambda c: float(getattr(c.shape, "z", 0) or 0)))
+            inner = (
+                f'<text text-anchor="middle" font-family="DejaVu Sans, sans-serif" font-size="{_n(shape.size)}">'
+                f"{html.escape(str(shape.text))}</text>"
+            )
+        kids = "".join(
+            element(c) for c in sorted(scene.children(o.id), key=lambda c: float(getattr(c.shape, "z", 0) or 0))
+        )
         return f'<g id="{ids[o.id]}" data-object="{html.escape(o.id)}" style="{"; ".join(style)}">{inner}{kids}</g>'
 
     motions = {o.id: m for o in scene.objects if (m := _motion_path(o)) is not None}
@@ -222,18 +240,32 @@ def plan(scene, tolerance: float = 1e-4):
         motion = motions.get(o.id)
         if motion is not None:
             tr = motion[1]
-            frames, worst = _resampled(_Distance(tr.path, tr.path_motion), duration, fps, tolerance, "offsetDistance",
-                                       lambda v: f"{_n(v[0])}px")
-            animations.append({"id": ids[o.id], "object": o.id, "track": "position", "property": "offset-distance",
-                               "keyframes": frames})
+            frames, worst = _resampled(
+                _Distance(tr.path, tr.path_motion),
+                duration,
+                fps,
+                tolerance,
+                "offsetDistance",
+                lambda v: f"{_n(v[0])}px",
+            )
+            animations.append(
+                {
+                    "id": ids[o.id],
+                    "object": o.id,
+                    "track": "position",
+                    "property": "offset-distance",
+                    "keyframes": frames,
+                }
+            )
             report.append((o.id, "position", "offset-path", len(frames), worst))
         for name, tr in o.tracks.items():
             if motion is not None and name == "position":
                 continue
             if motion is not None and name == "rotation":  # after the motion path's translation, as ours
                 frames, worst = _resampled(tr, duration, fps, tolerance, "offsetRotate", lambda v: f"{_n(v[0])}deg")
-                animations.append({"id": ids[o.id], "object": o.id, "track": name, "property": "offset-rotate",
-                                   "keyframes": frames})
+                animations.append(
+                    {"id": ids[o.id], "object": o.id, "track": name, "property": "offset-rotate", "keyframes": frames}
+                )
                 report.append((o.id, name, "offset-rotate", len(frames), worst))
                 continue
             prop = PROPERTIES.get(name)
@@ -246,8 +278,10 @@ def plan(scene, tolerance: float = 1e-4):
             report.append((o.id, name, how, len(frames), worst))
     w, h = scene.canvas.width, scene.canvas.height
     top = "".join(element(o) for o in scene.children(None))
-    svg = (f'<svg xmlns="http://www.w3.org/2000/svg" width="{_n(w)}" height="{_n(h)}" viewBox="0 0 {_n(w)} {_n(h)}">'
-           f"{top}</svg>")
+    svg = (
+        f'<svg xmlns="http://www.w3.org/2000/svg" width="{_n(w)}" height="{_n(h)}" viewBox="0 0 {_n(w)} {_n(h)}">'
+        f"{top}</svg>"
+    )
     return svg, animations, report
 
 
@@ -256,14 +290,18 @@ def page(scene, tolerance: float = 1e-4) -> tuple[str, list]:
     svg, animations, report = plan(scene, tolerance)
     data = json.dumps({"duration": scene.duration * 1000, "animations": animations}, separators=(",", ":"))
     # in a function: no global names, so the page can be loaded into a document again (document.write)
-    script = ("(() => {\n  const spec = " + data.replace("</", "<\\/") + ";\n"
-              "  for (const a of spec.animations) {\n"
-              "    document.getElementById(a.id).animate(a.keyframes, {duration: spec.duration, fill: 'both'});\n"
-              "  }\n})();\n")
+    script = (
+        "(() => {\n  const spec = " + data.replace("</", "<\\/") + ";\n"
+        "  for (const a of spec.animations) {\n"
+        "    document.getElementById(a.id).animate(a.keyframes, {duration: spec.duration, fill: 'both'});\n"
+        "  }\n})();\n"
+    )
     title = html.escape(scene.model.name if scene.model is not None and scene.model.name else "inbetweener")
-    text = (f"<!doctype html>\n<html><head><meta charset=\"utf-8\"><title>{title}</title>"
-            "<style>body{margin:0} svg *{transform-box:view-box}</style></head>\n"
-            f"<body>{svg}\n<script>\n{script}</script></body></html>\n")
+    text = (
+        f'<!doctype html>\n<html><head><meta charset="utf-8"><title>{title}</title>'
+        "<style>body{margin:0} svg *{transform-box:view-box}</style></head>\n"
+        f"<body>{svg}\n<script>\n{script}</script></body></html>\n"
+    )
     return text, report
 
 
@@ -271,16 +309,21 @@ def stylesheet(scene, tolerance: float = 1e-4) -> tuple[str, list]:
     """``@keyframes`` per object and property, the rules that run them (``#o0`` ...), and, in a
     comment, the SVG markup they animate."""
     svg, animations, report = plan(scene, tolerance)
-    lines = [f"/* inbetweener: {len(animations)} animations over {scene.duration:g} s; the SVG they animate:\n"
-             f"{svg.replace('*/', '* /')}\n*/", "svg * { transform-box: view-box; }"]
+    lines = [
+        f"/* inbetweener: {len(animations)} animations over {scene.duration:g} s; the SVG they animate:\n"
+        f"{svg.replace('*/', '* /')}\n*/",
+        "svg * { transform-box: view-box; }",
+    ]
     rules: dict = {}
     for k, a in enumerate(animations):
         name = f"{a['id']}-{a['property']}-{k}"
         body = []
         key = re.sub(r"-(\w)", lambda m: m.group(1).upper(), a["property"])  # WAAPI's name: offsetDistance
         for fr in a["keyframes"]:
-            body.append(f"  {_n(fr['offset'] * 100)}% {{ {a['property']}: {fr[key]}; "
-                        f"animation-timing-function: {fr['easing']}; }}")
+            body.append(
+                f"  {_n(fr['offset'] * 100)}% {{ {a['property']}: {fr[key]}; "
+                f"animation-timing-function: {fr['easing']}; }}"
+            )
         lines.append(f"@keyframes {name} {{\n" + "\n".join(body) + "\n}")
         rules.setdefault(a["id"], []).append(f"{name} {_n(scene.duration)}s linear both")
     for ident, runs in rules.items():

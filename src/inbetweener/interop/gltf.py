@@ -26,8 +26,14 @@ SUFFIXES = (".gltf", ".glb")
 PATHS = ("translation", "rotation", "scale", "weights")
 MODES = {"STEP": "step", "LINEAR": "linear", "CUBICSPLINE": "hermite"}
 ROTATION_MODES = {"STEP": "step", "LINEAR": "slerp", "CUBICSPLINE": "cubic"}
-_COMPONENTS = {5120: (np.int8, 127.0), 5121: (np.uint8, 255.0), 5122: (np.int16, 32767.0), 5123: (np.uint16, 65535.0),
-               5125: (np.uint32, None), 5126: (np.float32, None)}
+_COMPONENTS = {
+    5120: (np.int8, 127.0),
+    5121: (np.uint8, 255.0),
+    5122: (np.int16, 32767.0),
+    5123: (np.uint16, 65535.0),
+    5125: (np.uint32, None),
+    5126: (np.float32, None),
+}
 _WIDTHS = {"SCALAR": 1, "VEC2": 2, "VEC3": 3, "VEC4": 4, "MAT2": 4, "MAT3": 9, "MAT4": 16}
 UNIT_TOLERANCE = 1e-3  # |q| further than this from 1: a rotation key that is not unit length
 
@@ -55,8 +61,9 @@ def read(path: str | Path):
     if binary:  # the binary container's 12-byte header: magic, version, total length
         declared = int.from_bytes(data[8:12], "little") if len(data) >= 12 else None
         if declared is None or declared > len(data):
-            raise InputError(f"the .glb is cut short: {len(data):,} bytes of the {declared or 12:,} its header gives",
-                             file=str(path))
+            raise InputError(
+                f"the .glb is cut short: {len(data):,} bytes of the {declared or 12:,} its header gives", file=str(path)
+            )
     try:
         if binary:
             doc = pygltflib.GLTF2.load_from_bytes(data)
@@ -151,10 +158,16 @@ class _Buffers:
         offset = _whole(a.byteOffset or 0, f"{awhere}.byteOffset")
         need = offset + (stride * (count - 1) + item if count else 0)
         if need > length:
-            raise InputError(f"{count} elements at byteOffset {offset} need {need} bytes; its bufferView has "
-                             f"{view.byteLength}", awhere)
+            raise InputError(
+                f"{count} elements at byteOffset {offset} need {need} bytes; its bufferView has {view.byteLength}",
+                awhere,
+            )
         raw = np.frombuffer(data, np.uint8, count=length, offset=start)
-        rows = np.lib.stride_tricks.as_strided(raw[offset:], (count, item), (stride, 1)) if count else np.zeros((0, item), np.uint8)
+        rows = (
+            np.lib.stride_tricks.as_strided(raw[offset:], (count, item), (stride, 1))
+            if count
+            else np.zeros((0, item), np.uint8)
+        )
         values = np.ascontiguousarray(rows).view(np.dtype(dtype).newbyteorder("<")).reshape(count, width).astype(float)
         if scale is not None:
             if a.normalized is not True:
@@ -211,8 +224,12 @@ def import_gltf(path: str | Path, animation: str | int | None = None, fps: float
         return o
 
     roots = [n for n in sorted(keep) if parents.get(n) not in keep]
-    doc_scene = {"inbetweener": 1, "name": f"{path.name}: {clips[k]}", "duration": max(end, 1e-3),
-                 "objects": [obj(n) for n in roots]}
+    doc_scene = {
+        "inbetweener": 1,
+        "name": f"{path.name}: {clips[k]}",
+        "duration": max(end, 1e-3),
+        "objects": [obj(n) for n in roots],
+    }
     if fps is not None:
         doc_scene["fps"] = fps
     return Imported(parse_scene(doc_scene, str(path)), clips[k], clips, warnings)
@@ -227,8 +244,9 @@ def _pick(clips: list[str], animation) -> int:
             return k
     elif animation in clips:
         return clips.index(animation)
-    raise InputError(f"no animation {animation!r}; the file has {', '.join(f'{i}: {c!r}' for i, c in enumerate(clips))}",
-                     "animation")
+    raise InputError(
+        f"no animation {animation!r}; the file has {', '.join(f'{i}: {c!r}' for i, c in enumerate(clips))}", "animation"
+    )
 
 
 def _nodes(doc) -> list:
@@ -247,8 +265,10 @@ def _nodes(doc) -> list:
             if isinstance(c, bool) or not isinstance(c, int) or not 0 <= c < len(nodes) or c == i:
                 raise InputError(f"node {c!r} does not exist or is the node itself"[:200], f"nodes[{i}].children[{j}]")
             if c in parent:
-                raise InputError(f"node {c} is a child of nodes {parent[c]} and {i}: glTF's nodes form trees",
-                                 f"nodes[{i}].children[{j}]")
+                raise InputError(
+                    f"node {c} is a child of nodes {parent[c]} and {i}: glTF's nodes form trees",
+                    f"nodes[{i}].children[{j}]",
+                )
             parent[c] = i
     for c in parent:  # no cycles: every chain of parents ends
         seen, n = set(), c
@@ -289,18 +309,29 @@ def _tracks(doc, nodes: list, buffers: _Buffers, k: int, warnings: list[str]) ->
         if not isinstance(target, pygltflib.AnimationChannelTarget) or target.path not in PATHS:
             if isinstance(target, pygltflib.AnimationChannelTarget) and target.path == "pointer":
                 continue  # KHR_animation_pointer targets: not node properties
-            raise InputError(f"unknown target path {getattr(target, 'path', None)!r}; expected one of {', '.join(PATHS)}"[:240],
-                             f"{cwhere}.target.path")
+            raise InputError(
+                f"unknown target path {getattr(target, 'path', None)!r}; expected one of {', '.join(PATHS)}"[:240],
+                f"{cwhere}.target.path",
+            )
         if target.node is None:
             continue  # the spec allows channels without a node (targeting extensions): nothing to animate
         if isinstance(target.node, bool) or not isinstance(target.node, int) or not 0 <= target.node < len(nodes):
             raise InputError(f"node {target.node!r} does not exist ({len(nodes)} nodes)"[:200], f"{cwhere}.target.node")
-        s = _element(anim.samplers, channel.sampler, pygltflib.AnimationSampler, f"{cwhere}.sampler", "sampler",
-                     f"{where}.samplers")
+        s = _element(
+            anim.samplers,
+            channel.sampler,
+            pygltflib.AnimationSampler,
+            f"{cwhere}.sampler",
+            "sampler",
+            f"{where}.samplers",
+        )
         swhere = f"{where}.samplers[{channel.sampler}]"
         interp = s.interpolation or "LINEAR"
         if not isinstance(interp, str) or interp not in MODES:
-            raise InputError(f"unknown interpolation {interp!r}; expected STEP, LINEAR or CUBICSPLINE"[:200], f"{swhere}.interpolation")
+            raise InputError(
+                f"unknown interpolation {interp!r}; expected STEP, LINEAR or CUBICSPLINE"[:200],
+                f"{swhere}.interpolation",
+            )
         times = buffers.accessor(s.input, f"{swhere}.input")[:, 0]
         values = buffers.accessor(s.output, f"{swhere}.output")
         n = len(times)
@@ -308,17 +339,23 @@ def _tracks(doc, nodes: list, buffers: _Buffers, k: int, warnings: list[str]) ->
             raise InputError("has no keys", f"{swhere}.input")
         if np.any(np.diff(times) <= 0):
             i = int(np.flatnonzero(np.diff(times) <= 0)[0]) + 1
-            raise InputError(f"key times must increase strictly, but {times[i]:g} follows {times[i - 1]:g}", f"{swhere}.input")
+            raise InputError(
+                f"key times must increase strictly, but {times[i]:g} follows {times[i - 1]:g}", f"{swhere}.input"
+            )
         per_key = 3 if interp == "CUBICSPLINE" else 1
         if target.path == "weights":
             if len(values) % (n * per_key):
-                raise InputError(f"{len(values)} values are not a whole number of weights per key for {n} keys",
-                                 f"{swhere}.output")
+                raise InputError(
+                    f"{len(values)} values are not a whole number of weights per key for {n} keys", f"{swhere}.output"
+                )
             values = values.reshape(n * per_key, -1)
         width = {"translation": 3, "rotation": 4, "scale": 3}.get(target.path, values.shape[1])
         if values.shape != (n * per_key, width):
-            raise InputError(f"{len(values)} outputs of {values.shape[1]} components for {n} input times: expected "
-                             f"{n * per_key} of {width} ({interp})", f"{swhere}.output")
+            raise InputError(
+                f"{len(values)} outputs of {values.shape[1]} components for {n} input times: expected "
+                f"{n * per_key} of {width} ({interp})",
+                f"{swhere}.output",
+            )
         triples = values.reshape(n, per_key, width)
         end = max(end, float(times[-1]))
         name = target.path
@@ -359,10 +396,16 @@ def _rotation(times, triples, interp: str, where: str, warnings: list[str]) -> d
         raise InputError(f"rotation key {int(np.argmax(size < 1e-12))} is a zero quaternion", f"{where}.output")
     off = np.abs(size - 1) > UNIT_TOLERANCE
     if off.any():
-        warnings.append(f"{where}.output: {int(off.sum())} rotation key(s) not unit length (|q| from {size.min():.4g} "
-                        f"to {size.max():.4g}): normalized")
+        warnings.append(
+            f"{where}.output: {int(off.sum())} rotation key(s) not unit length (|q| from {size.min():.4g} "
+            f"to {size.max():.4g}): normalized"
+        )
 
     def wxyz(q):
         return [float(c) for c in from_xyzw(q)]
 
-    return {"type": "orientation", "keys": _keys(times, triples, interp, "quat", wxyz), "interpolation": ROTATION_MODES[interp]}
+    return {
+        "type": "orientation",
+        "keys": _keys(times, triples, interp, "quat", wxyz),
+        "interpolation": ROTATION_MODES[interp],
+    }

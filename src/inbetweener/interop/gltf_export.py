@@ -93,7 +93,9 @@ def _exact_value(tr, m: np.ndarray, offset: np.ndarray):
     if tr._bezier_sel.any():
         lx, ly, rx, ry = tr.handles
         sel = tr._bezier_sel
-        thirds = np.abs(rx[:-1][sel] - (t[:-1, None][sel] + h[sel] / 3)) + np.abs(lx[1:][sel] - (t[1:, None][sel] - h[sel] / 3))
+        thirds = np.abs(rx[:-1][sel] - (t[:-1, None][sel] + h[sel] / 3)) + np.abs(
+            lx[1:][sel] - (t[1:, None][sel] - h[sel] / 3)
+        )
         if np.any(thirds > 1e-9 * h[sel]):
             return None  # x(u) is not linear: y(t) is no cubic
         out_t[sel] = (3 * (ry[:-1] - tr.values[:-1]) / h)[sel]
@@ -141,6 +143,7 @@ def _value_channel(tr, m, offset, duration, fps, tol):
 
 def _angle_channel(tr, duration, fps, tol):
     """A rotation° track about z as quaternions (x, y, z, w): a linear angle exactly, as slerps of at most 90°."""
+
     def quat(deg):
         half = np.radians(np.asarray(deg, dtype=float).reshape(-1)) / 2
         return np.stack([np.cos(half), np.zeros_like(half), np.zeros_like(half), np.sin(half)], axis=-1)
@@ -232,10 +235,18 @@ def plan(scene, tolerance: float = TOLERANCE) -> tuple[list[dict], list[Channel]
             for tname, tr in tracks.items():
                 if tname in ("translation", "scale") and tr.kind == "value" and _dimension(tr) == 3:
                     d = 3
-                    animate(obj, tname, node, tname, _value_channel(tr, np.eye(d), np.zeros(d), duration, fps, tolerance),
-                            len(tr.times))
+                    animate(
+                        obj,
+                        tname,
+                        node,
+                        tname,
+                        _value_channel(tr, np.eye(d), np.zeros(d), duration, fps, tolerance),
+                        len(tr.times),
+                    )
                 elif tname == "rotation" and tr.kind == "orientation":
-                    animate(obj, tname, node, "rotation", _orientation_channel(tr, duration, fps, tolerance), len(tr.times))
+                    animate(
+                        obj, tname, node, "rotation", _orientation_channel(tr, duration, fps, tolerance), len(tr.times)
+                    )
                 else:  # weights need the mesh, which the export does not write
                     report.append(Line(obj.id, tname, "-", "not in glTF", len(tr.times), 0, None))
             continue
@@ -280,21 +291,39 @@ def plan(scene, tolerance: float = TOLERANCE) -> tuple[list[dict], list[Channel]
             if tname == "position":
                 d = _dimension(tr)
                 m = np.eye(3, d)
-                animate(obj, tname, node, "translation", _value_channel(tr, m, np.zeros(3), duration, fps, tolerance),
-                        len(tr.times))
+                animate(
+                    obj,
+                    tname,
+                    node,
+                    "translation",
+                    _value_channel(tr, m, np.zeros(3), duration, fps, tolerance),
+                    len(tr.times),
+                )
             elif tname == "scale" and not card:
                 d = _dimension(tr)
                 m = np.array([[1.0], [1.0], [0.0]]) if d == 1 else np.eye(3, 2)
-                animate(obj, tname, node, "scale", _value_channel(tr, m, np.array([0.0, 0.0, 1.0]), duration, fps,
-                                                                  tolerance), len(tr.times))
+                animate(
+                    obj,
+                    tname,
+                    node,
+                    "scale",
+                    _value_channel(tr, m, np.array([0.0, 0.0, 1.0]), duration, fps, tolerance),
+                    len(tr.times),
+                )
             elif tname == "rotation":
                 animate(obj, tname, spin, "rotation", _angle_channel(tr, duration, fps, tolerance), len(tr.times))
             elif tname == "orientation":
                 animate(obj, tname, node, "rotation", _orientation_channel(tr, duration, fps, tolerance), len(tr.times))
             elif tname == "anchor":
                 m = -np.eye(3, _dimension(tr))
-                animate(obj, tname, inner, "translation", _value_channel(tr, m, np.zeros(3), duration, fps, tolerance),
-                        len(tr.times))
+                animate(
+                    obj,
+                    tname,
+                    inner,
+                    "translation",
+                    _value_channel(tr, m, np.zeros(3), duration, fps, tolerance),
+                    len(tr.times),
+                )
             elif tname == "outline" and getattr(tr, "method", None) == "linear" and len(tr.times) > 1:
                 nodes[inner]["mesh"] = {"base": tr.keys[0], "targets": tr.keys[1:] - tr.keys[0]}
                 animate(obj, tname, inner, "weights", _weights_channel(tr, duration, fps, tolerance), len(tr.times))
@@ -317,7 +346,11 @@ def _camera(scene, nodes, channels, report, tolerance, add) -> None:
 
     def at(key, t):
         v = cam[key]
-        return np.asarray(v(t), float).reshape(len(t), -1) if callable(v) else np.broadcast_to(np.asarray(v, float), (len(t), np.size(v)))
+        return (
+            np.asarray(v(t), float).reshape(len(t), -1)
+            if callable(v)
+            else np.broadcast_to(np.asarray(v, float), (len(t), np.size(v)))
+        )
 
     def rotation(t):
         eye, target = at("position", t), at("look_at", t)
@@ -327,25 +360,63 @@ def _camera(scene, nodes, channels, report, tolerance, add) -> None:
         return qt.canonicalize(convert.from_matrix(to_world))
 
     fov0 = float(at("fov", np.zeros(1))[0, 0])
-    node = add({"name": "camera", "camera": 0, "yfov": math.radians(fov0),
-                "aspect": float(scene.canvas.width) / float(scene.canvas.height)}, None)
+    node = add(
+        {
+            "name": "camera",
+            "camera": 0,
+            "yfov": math.radians(fov0),
+            "aspect": float(scene.canvas.width) / float(scene.canvas.height),
+        },
+        None,
+    )
     t0 = np.zeros(1)
     if callable(cam["position"]):
         animate_camera = _value_channel(cam["position"], np.eye(3), np.zeros(3), duration, fps, tolerance)
-        _add(channels, report, nodes, "camera", "position", node, "translation", animate_camera, len(cam["position"].times))
+        _add(
+            channels,
+            report,
+            nodes,
+            "camera",
+            "position",
+            node,
+            "translation",
+            animate_camera,
+            len(cam["position"].times),
+        )
     else:
         nodes[node]["translation"] = [float(x) for x in at("position", t0)[0]]
     if callable(cam["position"]) or callable(cam["look_at"]):
-        keys = np.unique(np.concatenate([np.asarray(cam[k].times) for k in ("position", "look_at") if callable(cam[k])]))
+        keys = np.unique(
+            np.concatenate([np.asarray(cam[k].times) for k in ("position", "look_at") if callable(cam[k])])
+        )
         times, values, worst = resample(rotation, 0.0, duration, fps, tolerance, keys, rotation=True)
-        _add(channels, report, nodes, "camera", "look_at", node, "rotation",
-             ("LINEAR", times, _xyzw(values), False, worst), len(keys))
+        _add(
+            channels,
+            report,
+            nodes,
+            "camera",
+            "look_at",
+            node,
+            "rotation",
+            ("LINEAR", times, _xyzw(values), False, worst),
+            len(keys),
+        )
     else:
         nodes[node]["rotation"] = [float(x) for x in _xyzw(rotation(t0)[0])]
     if callable(cam["fov"]):
         result = _value_channel(cam["fov"], np.array([[math.pi / 180]]), np.zeros(1), duration, fps, tolerance)
-        _add(channels, report, nodes, "camera", "fov", None, "pointer", result, len(cam["fov"].times),
-             pointer="/cameras/0/perspective/yfov")
+        _add(
+            channels,
+            report,
+            nodes,
+            "camera",
+            "fov",
+            None,
+            "pointer",
+            result,
+            len(cam["fov"].times),
+            pointer="/cameras/0/perspective/yfov",
+        )
 
 
 def _add(channels, report, nodes, oid, tname, node, path, result, keys_before, pointer=None) -> None:
@@ -379,40 +450,64 @@ def export_gltf(scene, output, tolerance: float = TOLERANCE) -> list[Line]:
         data = values.tobytes()
         doc.bufferViews.append(g.BufferView(buffer=0, byteOffset=len(blob), byteLength=len(data)))
         blob.extend(data)
-        acc = g.Accessor(bufferView=len(doc.bufferViews) - 1, componentType=5126, count=len(values),
-                         type={1: "SCALAR", 2: "VEC2", 3: "VEC3", 4: "VEC4"}[values.shape[1]])
+        acc = g.Accessor(
+            bufferView=len(doc.bufferViews) - 1,
+            componentType=5126,
+            count=len(values),
+            type={1: "SCALAR", 2: "VEC2", 3: "VEC3", 4: "VEC4"}[values.shape[1]],
+        )
         if minmax:
             acc.min, acc.max = [float(x) for x in values.min(axis=0)], [float(x) for x in values.max(axis=0)]
         doc.accessors.append(acc)
         return len(doc.accessors) - 1
 
     for n in nodes:
-        doc.nodes.append(g.Node(name=n["name"], children=n["children"] or [], translation=n.get("translation"),
-                                rotation=n.get("rotation"), scale=n.get("scale"), camera=n.get("camera")))
+        doc.nodes.append(
+            g.Node(
+                name=n["name"],
+                children=n["children"] or [],
+                translation=n.get("translation"),
+                rotation=n.get("rotation"),
+                scale=n.get("scale"),
+                camera=n.get("camera"),
+            )
+        )
         if "mesh" in n:  # an outline and its morph targets, as a closed line
             base, targets = n["mesh"]["base"], n["mesh"]["targets"]
 
             def xyz(a):
                 return np.hstack([a, np.zeros((len(a), 1))])
 
-            prim = g.Primitive(attributes=g.Attributes(POSITION=accessor(xyz(base), minmax=True)), mode=2,
-                               targets=[{"POSITION": accessor(xyz(d), minmax=True)} for d in targets])
+            prim = g.Primitive(
+                attributes=g.Attributes(POSITION=accessor(xyz(base), minmax=True)),
+                mode=2,
+                targets=[{"POSITION": accessor(xyz(d), minmax=True)} for d in targets],
+            )
             doc.meshes.append(g.Mesh(primitives=[prim], weights=[0.0] * len(targets)))
             doc.nodes[-1].mesh = len(doc.meshes) - 1
         if "camera" in n:
-            doc.cameras = [g.Camera(type="perspective", perspective=g.Perspective(
-                yfov=n["yfov"], aspectRatio=n["aspect"], znear=0.01))]
+            doc.cameras = [
+                g.Camera(
+                    type="perspective", perspective=g.Perspective(yfov=n["yfov"], aspectRatio=n["aspect"], znear=0.01)
+                )
+            ]
     children = {c for n in nodes for c in n["children"]}
     doc.scenes = [g.Scene(nodes=[k for k in range(len(nodes)) if k not in children])]
     if channels:
-        anim = g.Animation(name=scene.model.name if scene.model is not None and scene.model.name else "scene",
-                           samplers=[], channels=[])
+        anim = g.Animation(
+            name=scene.model.name if scene.model is not None and scene.model.name else "scene", samplers=[], channels=[]
+        )
         for ch in channels:
             values = ch.values.reshape(-1, ch.values.shape[-1]) if ch.values.ndim == 3 else ch.values
             if ch.path == "weights":
                 values = values.reshape(-1, 1)
-            anim.samplers.append(g.AnimationSampler(input=accessor(ch.times[:, None], minmax=True), output=accessor(values),
-                                                    interpolation=ch.interpolation))
+            anim.samplers.append(
+                g.AnimationSampler(
+                    input=accessor(ch.times[:, None], minmax=True),
+                    output=accessor(values),
+                    interpolation=ch.interpolation,
+                )
+            )
             target = g.AnimationChannelTarget(node=ch.node, path=ch.path)
             if ch.pointer is not None:
                 target.extensions = {"KHR_animation_pointer": {"pointer": ch.pointer}}

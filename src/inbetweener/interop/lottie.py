@@ -26,8 +26,14 @@ from .segments import keyed, require_flat, standard_easing
 VERSION = "5.7.0"
 NAMED = {**CSS_KEYWORDS, "linear": (0.0, 0.0, 1.0, 1.0)}
 # a shape group's own transform, which ours never moves (the layer's ks places it)
-_UNMOVED = {"ty": "tr", "p": {"a": 0, "k": [0, 0]}, "a": {"a": 0, "k": [0, 0]}, "s": {"a": 0, "k": [100, 100]},
-            "r": {"a": 0, "k": 0}, "o": {"a": 0, "k": 100}}
+_UNMOVED = {
+    "ty": "tr",
+    "p": {"a": 0, "k": [0, 0]},
+    "a": {"a": 0, "k": [0, 0]},
+    "s": {"a": 0, "k": [100, 100]},
+    "r": {"a": 0, "k": 0},
+    "o": {"a": 0, "k": 100},
+}
 _BEZIER = re.compile(r"^cubic-bezier\(([^,]+),([^,]+),([^,]+),([^)]+)\)$")
 
 
@@ -89,8 +95,10 @@ def _keyframes(tr, prop: str, fps: float, duration: float, tolerance: float):
             return ({"a": 1, "k": keys} if len(keys) > 1 else _static(keys[0]["s"])), True, None
 
     times, vals, worst = resample_track(tr, duration, fps, tolerance)
-    keys = [{"t": float(a * fps), "s": _lottie_value(prop, v), "o": {"x": [0.0], "y": [0.0]}, "i": {"x": [1.0], "y": [1.0]}}
-            for a, v in zip(times, vals)]
+    keys = [
+        {"t": float(a * fps), "s": _lottie_value(prop, v), "o": {"x": [0.0], "y": [0.0]}, "i": {"x": [1.0], "y": [1.0]}}
+        for a, v in zip(times, vals)
+    ]
     keys[-1].pop("o")
     keys[-1].pop("i")
     return {"a": 1, "k": keys}, False, worst
@@ -192,14 +200,42 @@ def _sprite(o, shape, index, ks, frames, assets, report) -> list[dict]:
     ref = f"image_{len(assets)}"
     assets.append({"id": ref, "w": w, "h": h, "u": "", "p": f"data:image/png;base64,{data}", "e": 1})
     # a parent passes its transform on, not its opacity: that goes on the picture itself
-    holder = {"ddd": 0, "ind": index[o.id], "ty": 3, "nm": o.id, "sr": 1, "ip": 0, "op": frames, "st": 0, "bm": 0,
-              "ks": {**ks, "o": _static([100.0])}, "ao": 0}
+    holder = {
+        "ddd": 0,
+        "ind": index[o.id],
+        "ty": 3,
+        "nm": o.id,
+        "sr": 1,
+        "ip": 0,
+        "op": frames,
+        "st": 0,
+        "bm": 0,
+        "ks": {**ks, "o": _static([100.0])},
+        "ao": 0,
+    }
     if o.parent is not None:
         holder["parent"] = index[o.parent]
-    picture = {"ddd": 0, "ind": 100000 + index[o.id], "ty": 2, "nm": f"{o.id} picture", "refId": ref, "sr": 1, "ip": 0,
-               "op": frames, "st": 0, "bm": 0, "ao": 0, "parent": index[o.id],
-               "ks": {"p": _static([-dw / 2, -dh / 2, 0.0]), "a": _static([0.0, 0.0, 0.0]),
-                      "s": _static([dw / w * 100, dh / h * 100, 100.0]), "r": _static([0.0]), "o": ks["o"]}}
+    picture = {
+        "ddd": 0,
+        "ind": 100000 + index[o.id],
+        "ty": 2,
+        "nm": f"{o.id} picture",
+        "refId": ref,
+        "sr": 1,
+        "ip": 0,
+        "op": frames,
+        "st": 0,
+        "bm": 0,
+        "ao": 0,
+        "parent": index[o.id],
+        "ks": {
+            "p": _static([-dw / 2, -dh / 2, 0.0]),
+            "a": _static([0.0, 0.0, 0.0]),
+            "s": _static([dw / w * 100, dh / h * 100, 100.0]),
+            "r": _static([0.0]),
+            "o": ks["o"],
+        },
+    }
     return [holder, picture]
 
 
@@ -215,18 +251,52 @@ def _background(scene, frames: float) -> dict:
         stops = []
         for k, c in enumerate(colors):
             stops += [k / (len(colors) - 1), *map(float, c[:3])]
-        paint = {"ty": "gf", "nm": "background", "o": {"a": 0, "k": 100}, "r": 1, "t": 1,
-                 "s": {"a": 0, "k": [w / 2, 0]}, "e": {"a": 0, "k": [w / 2, h]},
-                 "g": {"p": len(colors), "k": {"a": 0, "k": stops}}}
+        paint = {
+            "ty": "gf",
+            "nm": "background",
+            "o": {"a": 0, "k": 100},
+            "r": 1,
+            "t": 1,
+            "s": {"a": 0, "k": [w / 2, 0]},
+            "e": {"a": 0, "k": [w / 2, h]},
+            "g": {"p": len(colors), "k": {"a": 0, "k": stops}},
+        }
     else:
         c = np.asarray(parse_color(spec), float)
-        paint = {"ty": "fl", "nm": "background", "c": {"a": 0, "k": [float(x) for x in c[:4]]},
-                 "o": {"a": 0, "k": float(c[3] * 100) if len(c) > 3 else 100.0}, "r": 1}
-    rect = {"ty": "rc", "nm": "canvas", "p": {"a": 0, "k": [w / 2, h / 2]}, "s": {"a": 0, "k": [w, h]}, "r": {"a": 0, "k": 0}}
-    return {"ddd": 0, "ind": 0, "ty": 4, "nm": "background", "sr": 1, "ip": 0, "op": frames, "st": 0, "bm": 0, "ao": 0,
-            "ks": {"p": _static([0.0, 0.0, 0.0]), "a": _static([0.0, 0.0, 0.0]), "s": _static([100.0, 100.0, 100.0]),
-                   "r": _static([0.0]), "o": _static([100.0])},
-            "shapes": [{"ty": "gr", "nm": "background", "it": [rect, paint, _UNMOVED]}]}
+        paint = {
+            "ty": "fl",
+            "nm": "background",
+            "c": {"a": 0, "k": [float(x) for x in c[:4]]},
+            "o": {"a": 0, "k": float(c[3] * 100) if len(c) > 3 else 100.0},
+            "r": 1,
+        }
+    rect = {
+        "ty": "rc",
+        "nm": "canvas",
+        "p": {"a": 0, "k": [w / 2, h / 2]},
+        "s": {"a": 0, "k": [w, h]},
+        "r": {"a": 0, "k": 0},
+    }
+    return {
+        "ddd": 0,
+        "ind": 0,
+        "ty": 4,
+        "nm": "background",
+        "sr": 1,
+        "ip": 0,
+        "op": frames,
+        "st": 0,
+        "bm": 0,
+        "ao": 0,
+        "ks": {
+            "p": _static([0.0, 0.0, 0.0]),
+            "a": _static([0.0, 0.0, 0.0]),
+            "s": _static([100.0, 100.0, 100.0]),
+            "r": _static([0.0]),
+            "o": _static([100.0]),
+        },
+        "shapes": [{"ty": "gr", "nm": "background", "it": [rect, paint, _UNMOVED]}],
+    }
 
 
 def export_lottie(scene, tolerance: float = 1e-4) -> tuple[dict, list]:
@@ -296,14 +366,35 @@ def export_lottie(scene, tolerance: float = 1e-4) -> tuple[dict, list]:
         for name in o.tracks:
             if name not in props and name not in ("fill", "stroke"):
                 report.append((o.id, name, "not in Lottie", len(getattr(o.tracks[name], "times", [])), None))
-        layer = {"ddd": 0, "ind": index[o.id], "ty": 4, "nm": o.id, "sr": 1, "ip": 0, "op": frames, "st": 0, "bm": 0,
-                 "ks": ks, "ao": 0, "shapes": [{"ty": "gr", "nm": o.id, "it": items}]}
+        layer = {
+            "ddd": 0,
+            "ind": index[o.id],
+            "ty": 4,
+            "nm": o.id,
+            "sr": 1,
+            "ip": 0,
+            "op": frames,
+            "st": 0,
+            "bm": 0,
+            "ks": ks,
+            "ao": 0,
+            "shapes": [{"ty": "gr", "nm": o.id, "it": items}],
+        }
         if o.parent is not None:
             layer["parent"] = index[o.parent]
         layers.append(layer)
     layers.reverse()  # Lottie draws its first layer on top; our later objects are drawn over earlier ones
     layers.append(_background(scene, frames))  # and its last at the bottom
-    doc = {"v": VERSION, "fr": fps, "ip": 0, "op": frames, "w": int(scene.canvas.width), "h": int(scene.canvas.height),
-           "nm": scene.model.name if scene.model is not None and scene.model.name else "inbetweener", "ddd": 0,
-           "assets": assets, "layers": layers}
+    doc = {
+        "v": VERSION,
+        "fr": fps,
+        "ip": 0,
+        "op": frames,
+        "w": int(scene.canvas.width),
+        "h": int(scene.canvas.height),
+        "nm": scene.model.name if scene.model is not None and scene.model.name else "inbetweener",
+        "ddd": 0,
+        "assets": assets,
+        "layers": layers,
+    }
     return doc, report

@@ -32,6 +32,7 @@ def resample(f, t0: float, t1: float, fps: float, tol: float, keys: np.ndarray, 
 
             return slerp(a, b, u)
     else:
+
         def err(a, b):
             return np.abs(a - b).max(axis=-1)
 
@@ -70,6 +71,7 @@ def resample(f, t0: float, t1: float, fps: float, tol: float, keys: np.ndarray, 
 def resample_track(tr, duration: float, fps: float, tolerance: float, m=None, offset=None):
     """``resample`` of a track's values (mapped v -> m v + offset) over the scene's [0, duration],
     the tolerance relative to the track's range over the film's frames: (times, values, worst)."""
+
     def f(t):
         v = np.asarray(tr(t), dtype=float).reshape(len(t), -1)
         return v if m is None else v @ np.asarray(m).T + (0 if offset is None else offset)
@@ -77,4 +79,3 @@ def resample_track(tr, duration: float, fps: float, tolerance: float, m=None, of
     keys = np.asarray(tr.times, dtype=float)
     span = max(float(np.ptp(f(frame_knots(0.0, duration, fps, keys)), axis=0).max()), 1e-12)
     return resample(f, 0.0, duration, fps, tolerance * span, keys)
-

@@ -7,8 +7,39 @@
 from .base import Model
 from .scene import SCENE_VERSION, Camera, Canvas, PathSpec, Scene, SceneObject, SpeedPreset
 from .shapes import SHAPE_KINDS, AnyShape, Shape
-from .tracks import Handle, Handles, ImageMorphTrack, Key, OrientationKey, OrientationTrack, ShapeKey, ShapeTrack, Track, ValueTrack
+from .tracks import (
+    Handle,
+    Handles,
+    ImageMorphTrack,
+    Key,
+    OrientationKey,
+    OrientationTrack,
+    ShapeKey,
+    ShapeTrack,
+    Track,
+    ValueTrack,
+)
 
-__all__ = ["Model", "SCENE_VERSION", "Camera", "Canvas", "PathSpec", "Scene", "SceneObject", "SpeedPreset",
-           "SHAPE_KINDS", "AnyShape", "Shape", "Handle", "Handles", "ImageMorphTrack", "Key", "OrientationKey",
-           "OrientationTrack", "ShapeKey", "ShapeTrack", "Track", "ValueTrack"]
+__all__ = [
+    "Model",
+    "SCENE_VERSION",
+    "Camera",
+    "Canvas",
+    "PathSpec",
+    "Scene",
+    "SceneObject",
+    "SpeedPreset",
+    "SHAPE_KINDS",
+    "AnyShape",
+    "Shape",
+    "Handle",
+    "Handles",
+    "ImageMorphTrack",
+    "Key",
+    "OrientationKey",
+    "OrientationTrack",
+    "ShapeKey",
+    "ShapeTrack",
+    "Track",
+    "ValueTrack",
+]

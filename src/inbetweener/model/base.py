@@ -19,10 +19,18 @@ class Model(BaseModel):
     subclass accepts beyond its own (a registered mode's) are named by :meth:`extra_fields`.
     """
 
-    model_config = ConfigDict(frozen=True, extra="forbid", populate_by_name=True, validate_default=False,
-                              arbitrary_types_allowed=False, defer_build=True)
+    model_config = ConfigDict(
+        frozen=True,
+        extra="forbid",
+        populate_by_name=True,
+        validate_default=False,
+        arbitrary_types_allowed=False,
+        defer_build=True,
+    )
     what: ClassVar[str] = "an object"
-    nullable: ClassVar[frozenset] = frozenset()  # fields where null means something (no fill); elsewhere leave a field out
+    nullable: ClassVar[frozenset] = (
+        frozenset()
+    )  # fields where null means something (no fill); elsewhere leave a field out
 
     @classmethod
     def field_names(cls) -> frozenset[str]:
@@ -30,7 +38,9 @@ class Model(BaseModel):
         key = (cls, cls.fields_version())
         names = _FIELD_NAMES.get(key)
         if names is None:
-            names = _FIELD_NAMES[key] = frozenset({f.alias or name for name, f in cls.model_fields.items()} | set(cls.extra_fields()))
+            names = _FIELD_NAMES[key] = frozenset(
+                {f.alias or name for name, f in cls.model_fields.items()} | set(cls.extra_fields())
+            )
         return names
 
     @classmethod
@@ -66,7 +76,9 @@ class Model(BaseModel):
             if name in cls.nullable or not options or {"type": "null"} not in options:
                 continue
             rest = [o for o in options if o != {"type": "null"}]
-            extra = {k: v for k, v in prop.items() if k not in ("anyOf", "default") or (k == "default" and v is not None)}
+            extra = {
+                k: v for k, v in prop.items() if k not in ("anyOf", "default") or (k == "default" and v is not None)
+            }
             target["properties"][name] = {**rest[0], **extra} if len(rest) == 1 else {"anyOf": rest, **extra}
         return schema
 

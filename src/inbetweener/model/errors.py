@@ -31,9 +31,15 @@ def shown(x: Any) -> str:
 
 
 _EXPECTED = {
-    "string_type": "a string", "bool_type": "true or false", "list_type": "a list", "dict_type": "an object",
-    "model_type": "an object", "model_attributes_type": "an object", "int_type": "a whole number",
-    "float_type": "a number", "tuple_type": "a list",
+    "string_type": "a string",
+    "bool_type": "true or false",
+    "list_type": "a list",
+    "dict_type": "an object",
+    "model_type": "an object",
+    "model_attributes_type": "an object",
+    "int_type": "a whole number",
+    "float_type": "a number",
+    "tuple_type": "a list",
 }
 
 
@@ -59,9 +65,15 @@ def _message(err: dict) -> tuple[str, str]:
         fixed = _fixed(err) if isinstance(value, list) and err["loc"] else None
         if fixed:
             return f"expected a list of {fixed} numbers, got {len(value)}", ""
-        return f"expected {'at least' if kind == 'too_short' else 'at most'} {n} items, got {ctx.get('actual_length')}", ""
+        return (
+            f"expected {'at least' if kind == 'too_short' else 'at most'} {n} items, got {ctx.get('actual_length')}",
+            "",
+        )
     if kind == "track_type":
-        return f"unknown track type {shown(value.get('type') if isinstance(value, dict) else value)}; expected 'orientation', 'shape' or 'image-morph'", "type"
+        return (
+            f"unknown track type {shown(value.get('type') if isinstance(value, dict) else value)}; expected 'orientation', 'shape' or 'image-morph'",
+            "type",
+        )
     if kind == "shape_kind":
         from .shapes import SHAPE_KINDS
 

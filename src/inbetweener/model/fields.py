@@ -19,8 +19,15 @@ MAX_ITEMS = 1_000_000  # numbers in one value (a vertex array)
 
 def kind_of(x: Any) -> str:
     """How a JSON value is named in an error: 'a string', 'a list', ..."""
-    return {dict: "an object", list: "a list", str: "a string", bool: "a boolean", type(None): "null",
-            int: "a number", float: "a number"}.get(type(x), type(x).__name__)
+    return {
+        dict: "an object",
+        list: "a list",
+        str: "a string",
+        bool: "a boolean",
+        type(None): "null",
+        int: "a number",
+        float: "a number",
+    }.get(type(x), type(x).__name__)
 
 
 def check_number(x: Any) -> int | float:
@@ -167,7 +174,8 @@ def _field_type(name: str, check, json_schema: dict, python_type=Any):
     from pydantic_core import core_schema
 
     compiled = core_schema.no_info_plain_validator_function(
-        check, serialization=core_schema.plain_serializer_function_ser_schema(_same))
+        check, serialization=core_schema.plain_serializer_function_ser_schema(_same)
+    )
 
     def core(cls, source, handler):
         return compiled
@@ -175,20 +183,33 @@ def _field_type(name: str, check, json_schema: dict, python_type=Any):
     def schema(cls, cs, handler):
         return dict(json_schema)
 
-    marker = type(name, (), {"__get_pydantic_core_schema__": classmethod(core),
-                             "__get_pydantic_json_schema__": classmethod(schema), "__doc__": check.__doc__})
+    marker = type(
+        name,
+        (),
+        {
+            "__get_pydantic_core_schema__": classmethod(core),
+            "__get_pydantic_json_schema__": classmethod(schema),
+            "__doc__": check.__doc__,
+        },
+    )
     return Annotated[python_type, marker]
 
 
 Number = _field_type("Number", check_number, _NUMBER, float)
-PositiveNumber = _field_type("PositiveNumber", _positive, {"type": "number", "exclusiveMinimum": 0, "maximum": MAX_MAGNITUDE}, float)
+PositiveNumber = _field_type(
+    "PositiveNumber", _positive, {"type": "number", "exclusiveMinimum": 0, "maximum": MAX_MAGNITUDE}, float
+)
 UnitNumber = _field_type("UnitNumber", _unit, {"type": "number", "minimum": 0, "maximum": 1}, float)
-WholeNumber = _field_type("WholeNumber", _whole, {"type": "integer", "minimum": -MAX_MAGNITUDE, "maximum": MAX_MAGNITUDE}, int)
+WholeNumber = _field_type(
+    "WholeNumber", _whole, {"type": "integer", "minimum": -MAX_MAGNITUDE, "maximum": MAX_MAGNITUDE}, int
+)
 Text = _field_type("Text", check_string, {"type": "string", "maxLength": MAX_STRING}, str)
 Value = _field_type("Value", check_value, {"anyOf": [_NUMBER, {"type": "string"}, {"type": "boolean"}, ARRAY_MARK]})
 NumberArray = _field_type("NumberArray", lambda x: check_value(x) if isinstance(x, list) else _not_list(x), ARRAY_MARK)
 Color = _field_type("Color", check_color, _COLOR)
-Background = _field_type("Background", check_background, {"anyOf": [_COLOR, {"type": "array", "items": _COLOR, "minItems": 2}]})
+Background = _field_type(
+    "Background", check_background, {"anyOf": [_COLOR, {"type": "array", "items": _COLOR, "minItems": 2}]}
+)
 Easing = _field_type("Easing", check_easing, {"type": "string"}, str)
 SvgData = _field_type("SvgData", check_svg, {"type": "string", "maxLength": MAX_STRING}, str)
 NUMBER_ARRAY_SCHEMA = _VALUE_ARRAY  # the $defs entry every NumberArray reference points to

@@ -50,8 +50,13 @@ class PathSpec(Model):
     points: NumberArray | None = None
     curve: Literal["polyline", "catmull-rom", "bspline", "bezier", "quadratic-bezier"] = "catmull-rom"
     alpha: UnitNumber = 0.5
-    speed: Annotated[Union[Annotated[SpeedPreset, Tag("~preset")], Annotated[ValueTrack, Tag("~track")]],
-                     Discriminator(_speed_kind)] | None = None
+    speed: (
+        Annotated[
+            Union[Annotated[SpeedPreset, Tag("~preset")], Annotated[ValueTrack, Tag("~track")]],
+            Discriminator(_speed_kind),
+        ]
+        | None
+    ) = None
     velocity: ValueTrack | None = None
     progress: Literal["distance", "normalized", "parameter"] = "distance"
     orient: Literal["tangent", "frenet", "rmf"] | None = None
@@ -75,12 +80,15 @@ class Camera(Model):
     """A perspective camera: position and look_at (3-vectors or tracks), fov in degrees (or a track), up."""
 
     what: ClassVar[str] = "a camera object with position, look_at and fov"
-    position: Annotated[Union[Annotated[Vector3, Tag("~vector")], Annotated[Track, Tag("~track")]],
-                        _by_type("~vector")] = (0.0, 0.0, 1000.0)
-    look_at: Annotated[Union[Annotated[Vector3, Tag("~vector")], Annotated[Track, Tag("~track")]],
-                       _by_type("~vector")] = (0.0, 0.0, 0.0)
-    fov: Annotated[Union[Annotated[PositiveNumber, Tag("~number")], Annotated[Track, Tag("~track")]],
-                   _by_type("~number")] = 40.0
+    position: Annotated[
+        Union[Annotated[Vector3, Tag("~vector")], Annotated[Track, Tag("~track")]], _by_type("~vector")
+    ] = (0.0, 0.0, 1000.0)
+    look_at: Annotated[
+        Union[Annotated[Vector3, Tag("~vector")], Annotated[Track, Tag("~track")]], _by_type("~vector")
+    ] = (0.0, 0.0, 0.0)
+    fov: Annotated[
+        Union[Annotated[PositiveNumber, Tag("~number")], Annotated[Track, Tag("~track")]], _by_type("~number")
+    ] = 40.0
     up: Vector3 = (0.0, 1.0, 0.0)
 
 
@@ -118,10 +126,12 @@ class SceneObject(Model):
         kind = self.shape.kind if self.shape is not None else "group"
         for name in self.tracks:
             if name not in properties:
-                raise InputError(f"a {kind} has no property {str(name)[:60]!r} to animate; "
-                                 f"expected one of {', '.join(sorted(set(properties)))}", f"tracks.{name}")
+                raise InputError(
+                    f"a {kind} has no property {str(name)[:60]!r} to animate; "
+                    f"expected one of {', '.join(sorted(set(properties)))}",
+                    f"tracks.{name}",
+                )
         return self
-
 
     def draws(self) -> bool:
         """Whether this object or one of its descendants has a shape."""
@@ -147,7 +157,9 @@ class Scene(Model):
         if isinstance(data, dict) and "inbetweener" not in data:
             raise InputError(f"missing field 'inbetweener' (the scene format version, {SCENE_VERSION})", "inbetweener")
         if isinstance(data, dict) and (data["inbetweener"] != SCENE_VERSION or isinstance(data["inbetweener"], bool)):
-            raise InputError(f"unsupported scene version {str(data['inbetweener'])[:20]!r}; expected {SCENE_VERSION}", "inbetweener")
+            raise InputError(
+                f"unsupported scene version {str(data['inbetweener'])[:20]!r}; expected {SCENE_VERSION}", "inbetweener"
+            )
         return data
 
     @model_validator(mode="after")

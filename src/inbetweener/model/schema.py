@@ -29,7 +29,7 @@ def schema_text() -> str:
 
 
 def _resolve(node):
-    (mark, name), = ARRAY_MARK.items()
+    ((mark, name),) = ARRAY_MARK.items()
     if isinstance(node, dict) and node.get(mark) == name:  # pydantic may have added a title beside it
         return {**{k: v for k, v in node.items() if k != mark}, "$ref": f"#/$defs/{name}"}
     if isinstance(node, dict):

@@ -136,7 +136,13 @@ def shape_kind(v: Any) -> str:
 
 
 AnyShape = Annotated[
-    Union[tuple(Annotated[cls, Tag("~" + kind)] for kind, cls in zip(
-        SHAPE_KINDS, (Rect, Ellipse, Polygon, Regular, Star, PathShape, Image, TextShape, Group)))],
+    Union[
+        tuple(
+            Annotated[cls, Tag("~" + kind)]
+            for kind, cls in zip(
+                SHAPE_KINDS, (Rect, Ellipse, Polygon, Regular, Star, PathShape, Image, TextShape, Group)
+            )
+        )
+    ],
     Discriminator(shape_kind, custom_error_type="shape_kind", custom_error_message="unknown shape kind"),
 ]

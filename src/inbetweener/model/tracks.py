@@ -13,6 +13,7 @@ from pydantic import Discriminator, Field, StrictBool, Tag, TypeAdapter, model_v
 from pydantic_core import core_schema
 
 from ..channels import registry
+
 # each set of names is defined once, where its meaning is implemented
 from ..color import HUE_METHODS
 from ..color import SPACES as COLOR_SPACES
@@ -55,7 +56,6 @@ class OrientationModeName(ModeName):
 
 class ShapeModeName(ModeName):
     kind = "shape"
-
 
 
 class _Registered(Model):
@@ -183,8 +183,13 @@ EulerAngles = Annotated[list[Number], Field(min_length=3, max_length=3)]
 class OrientationKey(Model):
     """One orientation key: exactly one of Euler angles, a quaternion (w, x, y, z), a matrix, or axis + angle."""
 
-    model_config = {**Model.model_config, "json_schema_extra": {
-        "oneOf": [{"required": [f]} for f in ORIENTATION_FORMS], "dependentRequired": {"axis": ["angle"]}}}
+    model_config = {
+        **Model.model_config,
+        "json_schema_extra": {
+            "oneOf": [{"required": [f]} for f in ORIENTATION_FORMS],
+            "dependentRequired": {"axis": ["angle"]},
+        },
+    }
     what: ClassVar[str] = "a key object with 't' and one of euler, quat, matrix, axis"
     t: Number
     euler: EulerAngles | None = None
@@ -204,7 +209,9 @@ class OrientationKey(Model):
     def _one_form(self):
         forms = [f for f in ORIENTATION_FORMS if getattr(self, f) is not None]
         if len(forms) != 1:
-            raise InputError(f"an orientation key needs exactly one of {', '.join(ORIENTATION_FORMS)}, got {forms or 'none'}")
+            raise InputError(
+                f"an orientation key needs exactly one of {', '.join(ORIENTATION_FORMS)}, got {forms or 'none'}"
+            )
         if self.axis is not None and self.angle is None:
             raise InputError("an axis key needs 'angle' too", "axis")
         return self
@@ -295,6 +302,9 @@ Track = Annotated[
         Annotated[ShapeTrack, Tag("~shape")],
         Annotated[ImageMorphTrack, Tag("~image-morph")],
     ],
-    Discriminator(track_kind, custom_error_type="track_type",
-                  custom_error_message="unknown track type; expected 'orientation', 'shape' or 'image-morph'"),
+    Discriminator(
+        track_kind,
+        custom_error_type="track_type",
+        custom_error_message="unknown track type; expected 'orientation', 'shape' or 'image-morph'",
+    ),
 ]

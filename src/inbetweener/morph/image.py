@@ -39,7 +39,9 @@ def _check(src, dst):
     if dst.ndim == 2:
         dst = dst[..., None]
     if src.shape != dst.shape:
-        raise InputError(f"the images differ in size: {list(src.shape)} and {list(dst.shape)} (resize the target to fit)")
+        raise InputError(
+            f"the images differ in size: {list(src.shape)} and {list(dst.shape)} (resize the target to fit)"
+        )
     return src, dst
 
 
@@ -70,8 +72,13 @@ def remap(img: np.ndarray, coords: np.ndarray) -> np.ndarray:
     clamped.  OpenCV ``remap`` rounds sub-pixel positions to 1/32 px, which is far below what shows."""
     import cv2
 
-    out = cv2.remap(np.ascontiguousarray(img), np.ascontiguousarray(coords[..., 0], dtype=np.float32),
-                    np.ascontiguousarray(coords[..., 1], dtype=np.float32), cv2.INTER_LINEAR, borderMode=cv2.BORDER_REPLICATE)
+    out = cv2.remap(
+        np.ascontiguousarray(img),
+        np.ascontiguousarray(coords[..., 0], dtype=np.float32),
+        np.ascontiguousarray(coords[..., 1], dtype=np.float32),
+        cv2.INTER_LINEAR,
+        borderMode=cv2.BORDER_REPLICATE,
+    )
     return out.reshape(coords.shape[:2] + img.shape[2:])
 
 
@@ -88,7 +95,7 @@ def upsample(coarse: np.ndarray, step: int, h: int, w: int) -> np.ndarray:
 
     ny, nx = coarse.shape[:2]
     fine = cv2.resize(coarse.astype(np.float32), (nx * step, ny * step), interpolation=cv2.INTER_LINEAR)
-    return fine[step:step + h, step:step + w]
+    return fine[step : step + h, step : step + w]
 
 
 def _inside(pairs: np.ndarray, shape, what: str) -> None:
@@ -104,7 +111,9 @@ def _inside(pairs: np.ndarray, shape, what: str) -> None:
 def check_lines(lines, shape) -> np.ndarray:
     lines = np.asarray(lines, dtype=float)
     if lines.ndim != 4 or lines.shape[1:] != (2, 2, 2):
-        raise InputError(f"lines must be (source line, target line) pairs of [[x1, y1], [x2, y2]], got shape {list(lines.shape)}")
+        raise InputError(
+            f"lines must be (source line, target line) pairs of [[x1, y1], [x2, y2]], got shape {list(lines.shape)}"
+        )
     lengths = np.linalg.norm(lines[:, :, 1] - lines[:, :, 0], axis=-1)
     if np.any(lengths == 0):
         k, side = np.argwhere(lengths == 0)[0]
@@ -136,8 +145,14 @@ def field_map(shape, lines_to, lines_from, a: float = 1.0, b: float = 2.0, p: fl
     of nodes ``step`` px apart (1: every pixel) and interpolated between them."""
     h, w = shape[:2]
     if step <= 1:
-        return field_at(np.stack(np.meshgrid(np.arange(w, dtype=float), np.arange(h, dtype=float)), axis=-1),
-                        lines_to, lines_from, a, b, p)
+        return field_at(
+            np.stack(np.meshgrid(np.arange(w, dtype=float), np.arange(h, dtype=float)), axis=-1),
+            lines_to,
+            lines_from,
+            a,
+            b,
+            p,
+        )
     X = np.stack(np.meshgrid(_grid(w, step), _grid(h, step)), axis=-1)
     return upsample(field_at(X, lines_to, lines_from, a, b, p), step, h, w)
 
@@ -192,17 +207,31 @@ def mesh_maps(shape, tri, *pts_from) -> list[np.ndarray]:
     """Source coordinates (H, W, 2) of every pixel under the piecewise-affine warp taking each
     triangle of the mesh ``tri`` (a Delaunay of the in-between points) to the same one of each of
     ``pts_from``; the pixels are located in the mesh once for all of them."""
-    y, x = np.mgrid[0:shape[0], 0:shape[1]].astype(float)
+    y, x = np.mgrid[0 : shape[0], 0 : shape[1]].astype(float)
     k = triangle_index(tri, x, y)
     maps = []
     for pts in pts_from:
         M = _affines(tri.points[tri.simplices], pts[tri.simplices]).reshape(-1, 6)
-        maps.append(np.stack([M[:, 0][k] * x + M[:, 1][k] * y + M[:, 2][k], M[:, 3][k] * x + M[:, 4][k] * y + M[:, 5][k]], axis=-1))
+        maps.append(
+            np.stack(
+                [M[:, 0][k] * x + M[:, 1][k] * y + M[:, 2][k], M[:, 3][k] * x + M[:, 4][k] * y + M[:, 5][k]], axis=-1
+            )
+        )
     return maps
 
 
-def warps(src, dst, t: float, method: str = "field", lines=None, points=None, a: float = 1.0, b: float = 2.0,
-          p: float = 0.5, step: int = 4):
+def warps(
+    src,
+    dst,
+    t: float,
+    method: str = "field",
+    lines=None,
+    points=None,
+    a: float = 1.0,
+    b: float = 2.0,
+    p: float = 0.5,
+    step: int = 4,
+):
     """Both images warped to the in-between geometry at t, and the two maps used (source
     coordinates per pixel, or None for a dissolve): (src_warped, dst_warped, map_src, map_dst)."""
     if method not in METHODS:
@@ -230,13 +259,26 @@ def warps(src, dst, t: float, method: str = "field", lines=None, points=None, a:
         for side, name in ((0, "source"), (1, "target")):
             flips = _folds(mid, P[:, side], tri.simplices)
             if flips.size:
-                raise InputError(f"triangles {flips.tolist()[:10]} fold over between the in-between mesh and the {name} image")
+                raise InputError(
+                    f"triangles {flips.tolist()[:10]} fold over between the in-between mesh and the {name} image"
+                )
         maps = mesh_maps(src.shape, tri, P[:, 0], P[:, 1])
     return remap(src, maps[0]), remap(dst, maps[1]), maps[0], maps[1]
 
 
-def morph(src, dst, t: float, method: str = "dissolve", lines=None, points=None, linear_light: bool = False,
-          a: float = 1.0, b: float = 2.0, p: float = 0.5, step: int = 4) -> np.ndarray:
+def morph(
+    src,
+    dst,
+    t: float,
+    method: str = "dissolve",
+    lines=None,
+    points=None,
+    linear_light: bool = False,
+    a: float = 1.0,
+    b: float = 2.0,
+    p: float = 0.5,
+    step: int = 4,
+) -> np.ndarray:
     """The in-between image at t (H, W, C): both images warped to the in-between geometry, then dissolved.
 
     Images as users hold them: floats in [0, 1], or integers (uint8, uint16) scaled by their type's

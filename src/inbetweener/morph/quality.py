@@ -70,5 +70,9 @@ def strip_measures(a, b, n: int, methods, match=None) -> dict[str, dict]:
         shapes = sh.blend(A, B, t, m)
         expected = (1 - t) * area_a + t * area_b
         change = np.abs(np.abs(sh.area(shapes)) - expected) / expected
-        out[m] = {"shapes": shapes, "area_change": float(change.max()), "self_intersects": any(sh.self_intersects(s) for s in shapes)}
+        out[m] = {
+            "shapes": shapes,
+            "area_change": float(change.max()),
+            "self_intersects": any(sh.self_intersects(s) for s in shapes),
+        }
     return out

@@ -31,7 +31,9 @@ def read_outline(source: str, path_id: str | None = None, samples: int = 64) -> 
     except (KeyError, TypeError, ValueError) as e:
         if isinstance(e, InputError):
             raise e.at(file=source) from None
-        raise InputError("expected a list of [x, y] points, {'points': [...]} or {'svg': path data}", file=source) from None
+        raise InputError(
+            "expected a list of [x, y] points, {'points': [...]} or {'svg': path data}", file=source
+        ) from None
 
 
 def _svg_path_data(file: str, path_id: str | None) -> str:
@@ -76,8 +78,12 @@ def matched_pair(src: np.ndarray, dst: np.ndarray, fit: bool = False, dst_name: 
         src, dst = src[..., :keep], dst[..., :keep]
     if src.shape != dst.shape:
         if not fit:
-            raise InputError(f"the images differ in size ({src.shape[1]}x{src.shape[0]} and {dst.shape[1]}x{dst.shape[0]}); "
-                             "the target can be resized to the source", "fit", file=dst_name)
+            raise InputError(
+                f"the images differ in size ({src.shape[1]}x{src.shape[0]} and {dst.shape[1]}x{dst.shape[0]}); "
+                "the target can be resized to the source",
+                "fit",
+                file=dst_name,
+            )
         from PIL import Image
 
         im = Image.fromarray((dst * 255).round().astype(np.uint8)).resize((src.shape[1], src.shape[0]), Image.LANCZOS)
@@ -85,8 +91,15 @@ def matched_pair(src: np.ndarray, dst: np.ndarray, fit: bool = False, dst_name: 
     return src, dst
 
 
-def inbetween_images(src: np.ndarray, dst: np.ndarray, n: int, method: str = "dissolve", lines=None, points=None,
-                     linear_light: bool = False) -> list[np.ndarray]:
+def inbetween_images(
+    src: np.ndarray,
+    dst: np.ndarray,
+    n: int,
+    method: str = "dissolve",
+    lines=None,
+    points=None,
+    linear_light: bool = False,
+) -> list[np.ndarray]:
     """The n in-betweens at t = i/(n+1) as uint8 images (the chapter's sequence, ends excluded)."""
     if not isinstance(n, (int, np.integer)) or n < 1:
         raise InputError(f"expected at least 1 in-between, got {n!r}", "n")

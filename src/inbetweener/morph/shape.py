@@ -78,8 +78,11 @@ def correspond(a, b, match_mode=None, pairs=None) -> tuple[np.ndarray, np.ndarra
     if match_mode not in (None, "index", "auto"):
         raise InputError(f"unknown match {match_mode!r}; expected None, 'index' or 'auto'")
     if match_mode == "index" and len(a) != len(b):
-        raise InputError(f"matching by index needs the same vertex count, but A has {len(a)} and B {len(b)}; "
-                         "'auto' resamples and aligns them", "match")
+        raise InputError(
+            f"matching by index needs the same vertex count, but A has {len(a)} and B {len(b)}; "
+            "'auto' resamples and aligns them",
+            "match",
+        )
     if match_mode == "auto" or len(a) != len(b):
         return match(a, b)
     return a, b
@@ -139,8 +142,10 @@ def blend(a, b, t, method: str = "linear", match=None, pairs=None) -> np.ndarray
 
 def _intrinsic(A, B, t):
     if np.sign(area(A)) != np.sign(area(B)):
-        raise InputError("intrinsic blending needs both outlines turning the same way (both counter-clockwise or both "
-                         "clockwise); reverse one, or use match='auto'")
+        raise InputError(
+            "intrinsic blending needs both outlines turning the same way (both counter-clockwise or both "
+            "clockwise); reverse one, or use match='auto'"
+        )
     ea, eb = np.roll(A, -1, 0) - A, np.roll(B, -1, 0) - B
     la, lb = np.linalg.norm(ea, axis=1), np.linalg.norm(eb, axis=1)
     pa, pb = np.arctan2(ea[:, 1], ea[:, 0]), np.arctan2(eb[:, 1], eb[:, 0])
@@ -209,8 +214,10 @@ class ARAP:
         try:
             self._solve = factorized((self._Gx.T @ self._Gx).tocsc())
         except RuntimeError:  # "Factor is exactly singular": some vertex is in no kept triangle
-            raise InputError("the outline cannot be morphed as-rigid-as-possible: its triangles leave a vertex out "
-                             "(is it self-intersecting?)") from None
+            raise InputError(
+                "the outline cannot be morphed as-rigid-as-possible: its triangles leave a vertex out "
+                "(is it self-intersecting?)"
+            ) from None
 
     def __call__(self, t) -> np.ndarray:
         out = []
@@ -237,7 +244,9 @@ def triangulate(p: np.ndarray) -> np.ndarray:
     try:
         tri = Delaunay(p).simplices
     except Exception as e:  # scipy's QhullError: all points on a line, or repeated
-        raise InputError(f"the outline cannot be triangulated ({type(e).__name__}: its points are degenerate)") from None
+        raise InputError(
+            f"the outline cannot be triangulated ({type(e).__name__}: its points are degenerate)"
+        ) from None
     tri = tri[inside(p, p[tri].mean(axis=1))]
     if len(tri) == 0:
         raise InputError("the outline could not be triangulated")
@@ -298,9 +307,27 @@ def star(points: int = 8, outer: float = 2.0, inner: float = 0.8) -> np.ndarray:
 def sword() -> np.ndarray:
     """The chapter's sword: 16 vertices E_0..E_15 (blade tip first, then round the hilt)."""
     # counter-clockwise like the star: from the tip down the left side, back up the right
-    return np.array([[0, 2.6], [-0.25, 2.2], [-0.25, 0.2], [-1.0, 0.2], [-1.0, -0.1], [-0.25, -0.1], [-0.25, -1.1],
-                     [-0.15, -1.3], [0, -1.6], [0.15, -1.3], [0.25, -1.1], [0.25, -0.1], [1.0, -0.1], [1.0, 0.2],
-                     [0.25, 0.2], [0.25, 2.2]], dtype=float)
+    return np.array(
+        [
+            [0, 2.6],
+            [-0.25, 2.2],
+            [-0.25, 0.2],
+            [-1.0, 0.2],
+            [-1.0, -0.1],
+            [-0.25, -0.1],
+            [-0.25, -1.1],
+            [-0.15, -1.3],
+            [0, -1.6],
+            [0.15, -1.3],
+            [0.25, -1.1],
+            [0.25, -0.1],
+            [1.0, -0.1],
+            [1.0, 0.2],
+            [0.25, 0.2],
+            [0.25, 2.2],
+        ],
+        dtype=float,
+    )
 
 
 EXAMPLES = {"star": star, "sword": sword}

@@ -22,15 +22,20 @@ class ShapeTrack:
 
     def __init__(self, times: Sequence[float], outlines: Sequence, method: str = "linear", match=None, eases=None):
         if method not in sh.METHODS:
-            raise InputError(f"unknown shape blending method {method!r}; expected one of {', '.join(sh.METHODS)}", "method")
+            raise InputError(
+                f"unknown shape blending method {method!r}; expected one of {', '.join(sh.METHODS)}", "method"
+            )
         t = np.asarray(times, dtype=float)
         if t.ndim != 1 or len(t) == 0 or not np.all(np.isfinite(t)) or np.any(np.diff(t) <= 0):
             raise InputError("shape key times must increase strictly", "keys")
         keys = [sh.as_outline(o, f"keys[{i}]") for i, o in enumerate(outlines)]
         counts = {len(k) for k in keys}
         if match == "index" and len(counts) > 1:
-            raise InputError(f"matching by index needs the same vertex count in every key, got {sorted(counts)}; "
-                             "'auto' resamples and aligns them", "match")
+            raise InputError(
+                f"matching by index needs the same vertex count in every key, got {sorted(counts)}; "
+                "'auto' resamples and aligns them",
+                "match",
+            )
         if match == "auto" or len(counts) > 1:
             n = max(counts)
             keys = [sh.resample(keys[0], n)] + [None] * (len(keys) - 1)
@@ -39,7 +44,9 @@ class ShapeTrack:
         self.times, self.keys, self.method = t, np.array(keys), method
         self.value_shape = self.keys.shape[1:]
         self.discrete = False
-        self._easing = SegmentEasing(list(eases or []), np.diff(t), paths=[f"keys[{i}].ease" for i in range(len(t) - 1)])
+        self._easing = SegmentEasing(
+            list(eases or []), np.diff(t), paths=[f"keys[{i}].ease" for i in range(len(t) - 1)]
+        )
         self._arap = {}
         if method == "arap":  # prefactored now, so that an outline it cannot morph is refused at load
             for k in range(len(t) - 1):

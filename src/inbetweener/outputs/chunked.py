@@ -51,8 +51,15 @@ def draw(scene, plan: Plan, indices, workers: int = 1, step=None):
     from .render import keeps_alpha
 
     alpha = keeps_alpha(plan.kind, scene)
-    stream = film_frames(scene, list(indices), workers, plan.settings["scale"], plan.settings["motion_blur"],
-                         yuv=plan.kind in VIDEO and not alpha, video=plan.kind in VIDEO)
+    stream = film_frames(
+        scene,
+        list(indices),
+        workers,
+        plan.settings["scale"],
+        plan.settings["motion_blur"],
+        yuv=plan.kind in VIDEO and not alpha,
+        video=plan.kind in VIDEO,
+    )
     for img in stream:
         yield img
         if step:
@@ -74,13 +81,18 @@ def _run(scene, task: Task, workers: int, step):
     from .pool import _prefetch
     from .segments import segment_metadata
 
-    differs = version_difference(task.versions, versions(), here="the client has") if task.versions is not None else None
+    differs = (
+        version_difference(task.versions, versions(), here="the client has") if task.versions is not None else None
+    )
     if differs:
-        raise InputError(f"the worker on {socket.gethostname()} has {differs}: install the same versions on every worker")
+        raise InputError(
+            f"the worker on {socket.gethostname()} has {differs}: install the same versions on every worker"
+        )
     for path, where in assets(scene):
         if not os.path.exists(path):
-            raise InputError(f"missing asset {path!r} on {socket.gethostname()} ({where}): put it on a path every "
-                             "worker sees")
+            raise InputError(
+                f"missing asset {path!r} on {socket.gethostname()} ({where}): put it on a path every worker sees"
+            )
     plan = task.plan
     frames = draw(scene, plan, list(task.indices), workers, step)
     if plan.kind == "gif":
@@ -91,9 +103,17 @@ def _run(scene, task: Task, workers: int, step):
         from .render import keeps_alpha
 
         buf = io.BytesIO()
-        encode_video(buf, _prefetch(frames), scene.fps, CODECS[plan.kind], alpha=keeps_alpha(plan.kind, scene),
-                     keyint=plan.chunk_frames, profile=plan.settings["profile"], container_format=plan.kind,
-                     metadata=segment_metadata(plan, task.start, task.stop, scene.fps))
+        encode_video(
+            buf,
+            _prefetch(frames),
+            scene.fps,
+            CODECS[plan.kind],
+            alpha=keeps_alpha(plan.kind, scene),
+            keyint=plan.chunk_frames,
+            profile=plan.settings["profile"],
+            container_format=plan.kind,
+            metadata=segment_metadata(plan, task.start, task.stop, scene.fps),
+        )
         data = buf.getvalue()
     else:
         data = [png_bytes(img) for img in frames]
@@ -146,9 +166,20 @@ def parts_folder(out: Path) -> Path:
     return out.parent / f".{out.name}.parts"
 
 
-def render_chunked(scene, output: str, chunk_frames: int = CHUNK_FRAMES, frames: tuple[int, int] | None = None,
-                   scale: float = 1.0, motion_blur: int = 1, resume: bool = False, profile: str = "crf",
-                   workers: int = 1, runner=None, transfer: str = "auto", progress: bool = True) -> int:
+def render_chunked(
+    scene,
+    output: str,
+    chunk_frames: int = CHUNK_FRAMES,
+    frames: tuple[int, int] | None = None,
+    scale: float = 1.0,
+    motion_blur: int = 1,
+    resume: bool = False,
+    profile: str = "crf",
+    workers: int = 1,
+    runner=None,
+    transfer: str = "auto",
+    progress: bool = True,
+) -> int:
     """Render ``scene`` to ``output`` in chunks of ``chunk_frames`` (see the module's docstring);
     ``runner(scene, tasks, bar)`` runs the tasks and yields ``(start, result)`` as each ends (default:
     :func:`run_here` with ``workers``); ``transfer``: ``auto`` (write into the output folder when the
@@ -163,16 +194,26 @@ def render_chunked(scene, output: str, chunk_frames: int = CHUNK_FRAMES, frames:
         raise InputError(f"unknown transfer {transfer!r}; expected auto or bytes", "transfer")
     count = scene.frame_count()
     indices = frame_indices(count, None, frames, single=False)
-    plan = make_plan(scene, kind, indices[0], indices[-1] + 1, chunk_frames, scale=scale, motion_blur=motion_blur,
-                     profile=profile if kind in VIDEO else None)
+    plan = make_plan(
+        scene,
+        kind,
+        indices[0],
+        indices[-1] + 1,
+        chunk_frames,
+        scale=scale,
+        motion_blur=motion_blur,
+        profile=profile if kind in VIDEO else None,
+    )
     from ..render.raster import frame_size
 
     frame_size(scene, scale)  # a frame larger than a render may draw is refused before any work
     folder = parts_folder(out) if kind in VIDEO else Path(pattern).parent if kind == "sequence" else None
     todo = _todo(scene, plan, kind, pattern, out, folder, resume)
     with folder_token(folder if transfer == "auto" else None) as token:
-        tasks = [Task(plan, a, b, tuple(ix), target, token, versions() if runner is not None else None)
-                 for a, b, ix, target in todo]
+        tasks = [
+            Task(plan, a, b, tuple(ix), target, token, versions() if runner is not None else None)
+            for a, b, ix, target in todo
+        ]
         drawn = sum(len(t.indices) for t in tasks)
         bar = Progress(drawn) if progress and drawn else None
         run = runner or (lambda scene, tasks, bar: run_here(scene, tasks, workers, bar))
@@ -196,8 +237,16 @@ def render_chunked(scene, output: str, chunk_frames: int = CHUNK_FRAMES, frames:
     return drawn if kind == "sequence" else len(indices)
 
 
-def render_segment(scene, output: str, frames: tuple[int, int] | None, chunk_frames: int = CHUNK_FRAMES,
-                   scale: float = 1.0, motion_blur: int = 1, profile: str = "crf", workers: int = 1) -> int:
+def render_segment(
+    scene,
+    output: str,
+    frames: tuple[int, int] | None,
+    chunk_frames: int = CHUNK_FRAMES,
+    scale: float = 1.0,
+    motion_blur: int = 1,
+    profile: str = "crf",
+    workers: int = 1,
+) -> int:
     """Frames ``frames`` of ``scene`` as one self-contained segment of the film (for a render farm
     that runs the chunks itself; ``join`` makes the film of them).  Returns the number of frames."""
     from .render import frame_indices, output_kind
@@ -228,11 +277,22 @@ def _todo(scene, plan: Plan, kind: str, pattern, out: Path, folder, resume: bool
     if kind == "gif":
         return [(a, b, range(a, b), None) for a, b in chunks]
     if kind == "sequence":
-        missing = set(_resumable(scene, pattern, list(range(plan.start, plan.stop)), plan.settings["scale"],
-                                 plan.settings["motion_blur"], resume))
+        missing = set(
+            _resumable(
+                scene,
+                pattern,
+                list(range(plan.start, plan.stop)),
+                plan.settings["scale"],
+                plan.settings["motion_blur"],
+                resume,
+            )
+        )
         target = str(Path(pattern).resolve())
-        return [(a, b, [i for i in range(a, b) if i in missing], target) for a, b in chunks
-                if any(i in missing for i in range(a, b))]
+        return [
+            (a, b, [i for i in range(a, b) if i in missing], target)
+            for a, b in chunks
+            if any(i in missing for i in range(a, b))
+        ]
     record = folder / "plan.json"
     kept = set()
     if resume and record.exists():
@@ -241,8 +301,11 @@ def _todo(scene, plan: Plan, kind: str, pattern, out: Path, folder, resume: bool
         except (OSError, ValueError, AttributeError):
             before = None
         if before != plan.id:
-            raise InputError(f"the segments in {str(folder)!r} belong to another render (another scene, settings or "
-                             "version); resume with the same ones, or render without --resume", "resume")
+            raise InputError(
+                f"the segments in {str(folder)!r} belong to another render (another scene, settings or "
+                "version); resume with the same ones, or render without --resume",
+                "resume",
+            )
         kept = {a for a, b in chunks if _whole(folder / _segment_name(a, kind), plan, a, b)}
     elif folder.exists():
         shutil.rmtree(folder)

@@ -38,7 +38,9 @@ def yuv_frame(planes: np.ndarray):
     frame = av.VideoFrame(w, h, "yuv420p")
     chroma = planes[h:].reshape(-1)
     n = (h // 2) * (w // 2)
-    for plane, data in zip(frame.planes, (planes[:h], chroma[:n].reshape(h // 2, w // 2), chroma[n:].reshape(h // 2, w // 2))):
+    for plane, data in zip(
+        frame.planes, (planes[:h], chroma[:n].reshape(h // 2, w // 2), chroma[n:].reshape(h // 2, w // 2))
+    ):
         full = np.zeros((plane.buffer_size // plane.line_size, plane.line_size), np.uint8)
         full[: data.shape[0], : data.shape[1]] = data
         plane.update(full)
@@ -83,8 +85,17 @@ def gif_bytes(frames, fps: float) -> bytes:
         images.append(im)
     buf = io.BytesIO()
     extra = {"transparency": 255, "disposal": 2} if alpha else {"disposal": 0}
-    images[0].save(buf, format="GIF", save_all=True, append_images=images[1:], duration=gif_delays(len(images), fps),
-                   loop=0, optimize=False, palette=bytes(colors), **extra)
+    images[0].save(
+        buf,
+        format="GIF",
+        save_all=True,
+        append_images=images[1:],
+        duration=gif_delays(len(images), fps),
+        loop=0,
+        optimize=False,
+        palette=bytes(colors),
+        **extra,
+    )
     return buf.getvalue()
 
 
@@ -164,8 +175,18 @@ def _video(out: Path, stream, fps: float, codec: str, bar, alpha: bool = False) 
         encode_video(tmp, stream, fps, codec, bar, alpha)
 
 
-def encode_video(target, stream, fps: float, codec: str, bar=None, alpha: bool = False, keyint: int | None = None,
-                 profile: str = "crf", metadata: dict | None = None, container_format: str | None = None) -> int:
+def encode_video(
+    target,
+    stream,
+    fps: float,
+    codec: str,
+    bar=None,
+    alpha: bool = False,
+    keyint: int | None = None,
+    profile: str = "crf",
+    metadata: dict | None = None,
+    container_format: str | None = None,
+) -> int:
     """Encode frames with PyAV into ``target`` (a path or a binary file): yuv420p, which plays in
     browsers (frames as RGB(A), or yuv420p planes from :func:`to_yuv420p`); with ``alpha``, VP9's
     yuva420p from RGBA frames.  ``keyint``: a segment (see :func:`codec_options`), encoded by one
@@ -181,7 +202,11 @@ def encode_video(target, stream, fps: float, codec: str, bar=None, alpha: bool =
         for img in stream:
             planes = img if alpha or img.ndim == 2 else to_yuv420p(img)  # (3H/2, W) yuv420p
             if vs is None:
-                w, h = (img.shape[1] // 2 * 2, img.shape[0] // 2 * 2) if alpha else (planes.shape[1], planes.shape[0] * 2 // 3)
+                w, h = (
+                    (img.shape[1] // 2 * 2, img.shape[0] // 2 * 2)
+                    if alpha
+                    else (planes.shape[1], planes.shape[0] * 2 // 3)
+                )
                 vs = container.add_stream(codec, rate=rate, options=codec_options(codec, w, h, keyint, profile))
                 vs.width, vs.height, vs.pix_fmt = w, h, "yuva420p" if alpha else "yuv420p"
                 if keyint:

@@ -50,8 +50,16 @@ def render_one(source, output: str, settings: dict, workers: int = 1):
         return output, e.at(file=e.file or str(source))
 
 
-def render_many(sources: list[str], folder: str | Path, fmt: str = "mp4", runner=None, transfer: str = "auto",
-                progress: bool = True, workers: int = 1, **settings) -> list[str]:
+def render_many(
+    sources: list[str],
+    folder: str | Path,
+    fmt: str = "mp4",
+    runner=None,
+    transfer: str = "auto",
+    progress: bool = True,
+    workers: int = 1,
+    **settings,
+) -> list[str]:
     """Render every scene file of ``sources`` to FOLDER/STEM.FMT; ``runner(jobs)`` runs the jobs
     ``(source, output, settings)`` and yields ``(output, result)`` as each ends (default: one after
     the other, here, drawn by ``workers`` processes).  Returns the outputs written."""
@@ -60,8 +68,10 @@ def render_many(sources: list[str], folder: str | Path, fmt: str = "mp4", runner
 
     outs = outputs(sources, folder, fmt)
     with folder_token(Path(folder) if transfer == "auto" else None) as token:
-        jobs = [(str(Path(src).resolve()), str(Path(out).resolve()), dict(settings, token=token))
-                for src, out in zip(sources, outs)]
+        jobs = [
+            (str(Path(src).resolve()), str(Path(out).resolve()), dict(settings, token=token))
+            for src, out in zip(sources, outs)
+        ]
         by_output = dict(zip((j[1] for j in jobs), outs))
         bar = Progress(len(jobs), unit="scenes") if progress and jobs else None
         run = runner or (lambda jobs: (render_one(*job, workers=workers) for job in jobs))

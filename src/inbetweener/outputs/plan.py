@@ -32,8 +32,12 @@ def versions() -> dict:
 
     from .. import __version__
 
-    return {"inbetweener": __version__, "skia": skia.__version__, "av": av.__version__,
-            "libavcodec": ".".join(map(str, av.library_versions["libavcodec"]))}
+    return {
+        "inbetweener": __version__,
+        "skia": skia.__version__,
+        "av": av.__version__,
+        "libavcodec": ".".join(map(str, av.library_versions["libavcodec"])),
+    }
 
 
 def version_difference(mine: dict, theirs: dict, here: str = "here") -> str | None:
@@ -97,6 +101,9 @@ def make_plan(scene, kind: str, start: int, stop: int, chunk_frames: int = CHUNK
         except OSError as e:
             raise InputError(f"cannot read the asset {path!r}: {e.strerror or e}", "scene") from None
     # not the frame range: the segments of one film, rendered by separate commands, share the id
-    digest.update(json.dumps({"kind": kind, "chunk_frames": chunk_frames,
-                              "settings": settings, "versions": versions()}, sort_keys=True).encode())
+    digest.update(
+        json.dumps(
+            {"kind": kind, "chunk_frames": chunk_frames, "settings": settings, "versions": versions()}, sort_keys=True
+        ).encode()
+    )
     return Plan(digest.hexdigest(), kind, start, stop, scene.frame_count(), chunk_frames, dict(settings))

@@ -57,7 +57,7 @@ def _tasks(times, first: int = 0, film=None) -> list[tuple]:
     evaluated whole even where the part begins or ends inside it, and each frame is the very frame
     a render of the whole film draws (else a window is clipped to the part)."""
     n = len(times)
-    if film is not None and [float(t) for t in film[first:first + n]] != [float(t) for t in times]:
+    if film is not None and [float(t) for t in film[first : first + n]] != [float(t) for t in times]:
         raise ValueError("the times are not the film's frames first, first + 1, ...")
     cuts = [0] + list(range(-first % _BATCH or _BATCH, n, _BATCH)) + [n]
     tasks, start, stop, window = [], 0, 0, ()
@@ -71,7 +71,7 @@ def _tasks(times, first: int = 0, film=None) -> list[tuple]:
                 window = tuple(float(t) for t in film[lo:hi])
             else:
                 lo, hi = max(lo, first), min(first + n, lo + _WINDOW)
-                window = tuple(float(t) for t in times[lo - first:hi - first])
+                window = tuple(float(t) for t in times[lo - first : hi - first])
             start, stop = lo - first, hi - first  # where the window lies in ``times`` (it may start before)
         tasks.append((window, a - start, b - start))
     return tasks
@@ -83,15 +83,24 @@ def _consecutive(indices) -> bool:
     return len(indices) > 0 and list(indices) == list(range(indices[0], indices[0] + len(indices)))
 
 
-def film_frames(scene, indices, workers: int, scale: float, motion_blur: int = 1, yuv: bool = False,
-                video: bool = False):
+def film_frames(
+    scene, indices, workers: int, scale: float, motion_blur: int = 1, yuv: bool = False, video: bool = False
+):
     """The film's frames ``indices``, in order, through :func:`_frames`: frames a, a + 1, ... are
     drawn as the whole film draws them; ``video``: for an encoder, whose look-ahead is not counted
     when choosing workers.  One definition for a render and for a cluster's chunk."""
     film = scene.frame_times()
-    return _frames(scene, [float(film[i]) for i in indices], workers, scale, motion_blur, yuv,
-                   first=indices[0] if len(indices) else 0, settle=LOOKAHEAD if video else 0,
-                   film=film if _consecutive(indices) else None)
+    return _frames(
+        scene,
+        [float(film[i]) for i in indices],
+        workers,
+        scale,
+        motion_blur,
+        yuv,
+        first=indices[0] if len(indices) else 0,
+        settle=LOOKAHEAD if video else 0,
+        film=film if _consecutive(indices) else None,
+    )
 
 
 _PRELOAD = ["inbetweener.render.raster", "inbetweener.outputs.pool", "inbetweener.scene", "av", "skia"]
@@ -135,8 +144,17 @@ def warm_up() -> None:
     threading.Thread(target=forkserver.ensure_running, daemon=True).start()
 
 
-def _frames(scene, times, workers: int, scale: float, motion_blur: int = 1, yuv: bool = False, first: int = 0,
-            settle: int = 0, film=None):
+def _frames(
+    scene,
+    times,
+    workers: int,
+    scale: float,
+    motion_blur: int = 1,
+    yuv: bool = False,
+    first: int = 0,
+    settle: int = 0,
+    film=None,
+):
     """Frames in order (RGBA, or yuv420p planes), drawn in this process, and by up to ``workers``
     processes when one is not enough; theirs come back through shared memory, not by pickle.
     ``first``: the film's frame number of ``times[0]``; batches end at the same frames as a render
@@ -160,8 +178,12 @@ def _frames(scene, times, workers: int, scale: float, motion_blur: int = 1, yuv:
             t1 = time.perf_counter()
             yield from frames
             k += 1
-            if (workers > 1 and starting is None and balance.drawing_is_slower(t1 - t0, time.perf_counter() - t1)
-                    and balance.worth_it(len(batches) - k)):
+            if (
+                workers > 1
+                and starting is None
+                and balance.drawing_is_slower(t1 - t0, time.perf_counter() - t1)
+                and balance.worth_it(len(batches) - k)
+            ):
                 starting = _Starting(workers, initargs)
         if starting is None:
             return
@@ -293,8 +315,11 @@ class _Workers:
         from ..errors import InputError
 
         self.procs[w].join(1)
-        raise InputError(f"a render worker stopped (exit code {self.procs[w].exitcode}): it was killed, "
-                         "or the machine ran out of memory", "workers")
+        raise InputError(
+            f"a render worker stopped (exit code {self.procs[w].exitcode}): it was killed, "
+            "or the machine ran out of memory",
+            "workers",
+        )
 
     def result(self, w: int):
         """The result of the oldest task sent to worker ``w`` (its error raised here)."""
@@ -397,7 +422,7 @@ def reclaim_leftovers() -> int:
     shm = Path("/dev/shm")
     for prefix, folder in ((SHM_PREFIX, shm), (MP_PREFIX, Path(tempfile.gettempdir()))):
         for left in folder.glob(f"{prefix}*") if folder.is_dir() else []:
-            pid = left.name[len(prefix):].split("-", 1)[0]
+            pid = left.name[len(prefix) :].split("-", 1)[0]
             if pid.isdigit() and not pid_alive(int(pid)):
                 if left.is_dir():
                     shutil.rmtree(left, ignore_errors=True)
@@ -428,8 +453,12 @@ def _through_shared_memory(pool, batches, slots: int, frame_bytes: int):
     from multiprocessing import shared_memory
 
     reclaim_leftovers()
-    blocks = [shared_memory.SharedMemory(create=True, size=frame_bytes * _BATCH, name=f"{SHM_PREFIX}{os.getpid()}-{k}-{os.urandom(3).hex()}")
-              for k in range(min(slots, len(batches)))]
+    blocks = [
+        shared_memory.SharedMemory(
+            create=True, size=frame_bytes * _BATCH, name=f"{SHM_PREFIX}{os.getpid()}-{k}-{os.urandom(3).hex()}"
+        )
+        for k in range(min(slots, len(batches)))
+    ]
     _LIVE.update(blocks)
     try:
         pending: deque = deque()

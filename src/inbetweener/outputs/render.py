@@ -41,7 +41,9 @@ class Progress:
         if tty or end:
             note = f"  {note}" if note and not end else ""
             clear = "\033[K" if tty else ""  # a shorter line overwrites all of the longer one
-            self.stream.write(f"\r[{bar:<30s}] {self.done}/{self.total} {self.unit}  {rate:.1f} {self.unit}/s  {left:.0f} s left{note}{clear}{end}")
+            self.stream.write(
+                f"\r[{bar:<30s}] {self.done}/{self.total} {self.unit}  {rate:.1f} {self.unit}/s  {left:.0f} s left{note}{clear}{end}"
+            )
             self.stream.flush()
 
 
@@ -58,9 +60,17 @@ def keeps_alpha(kind: str, scene) -> bool:
     return kind == "webm" and transparent(scene)
 
 
-def render(scene, output: str, workers: int = 1, frames: tuple[int, int] | None = None,
-           frame: int | None = None, scale: float = 1.0, resume: bool = False, progress: "bool | Progress" = True,
-           motion_blur: int = 1) -> int:
+def render(
+    scene,
+    output: str,
+    workers: int = 1,
+    frames: tuple[int, int] | None = None,
+    frame: int | None = None,
+    scale: float = 1.0,
+    resume: bool = False,
+    progress: "bool | Progress" = True,
+    motion_blur: int = 1,
+) -> int:
     """Render a loaded ``scene`` to ``output``; returns the number of frames.  ``workers``: at most
     that many worker processes, started when the drawing is slower than the output (see
     :func:`.pool.film_frames`).  ``progress``: a bar on stderr (True), none, or a :class:`Progress` of
@@ -140,10 +150,16 @@ def _resumable(scene, pattern: str, indices: list[int], scale: float, motion_blu
 
     folder = Path(pattern).parent
     if (folder.exists() or folder.is_symlink()) and not folder.is_dir():
-        raise InputError(f"the output {str(folder)!r} is there and is not a folder: a name without an extension is a folder "
-                         "of frames; name a file with its extension (.png, .gif, .mp4, .webm)", "output")
-    settings = {"scale": scale, "motion_blur": motion_blur,
-                "scene": hashlib.sha256(dumps(scene).encode()).hexdigest() if scene.model is not None else None}
+        raise InputError(
+            f"the output {str(folder)!r} is there and is not a folder: a name without an extension is a folder "
+            "of frames; name a file with its extension (.png, .gif, .mp4, .webm)",
+            "output",
+        )
+    settings = {
+        "scale": scale,
+        "motion_blur": motion_blur,
+        "scene": hashlib.sha256(dumps(scene).encode()).hexdigest() if scene.model is not None else None,
+    }
     record = folder / ".inbetweener-render.json"
     if resume and record.exists():
         try:
@@ -153,8 +169,11 @@ def _resumable(scene, pattern: str, indices: list[int], scale: float, motion_blu
         changed = [k for k in settings if before.get(k) != settings[k]]
         if changed:
             what = ", ".join("the scene" if k == "scene" else f"{k.replace('_', '-')} {before.get(k)}" for k in changed)
-            raise InputError(f"the frames in {str(folder)!r} were rendered with other settings ({what}); resume with "
-                             "the same ones, or render without --resume", "resume")
+            raise InputError(
+                f"the frames in {str(folder)!r} were rendered with other settings ({what}); resume with "
+                "the same ones, or render without --resume",
+                "resume",
+            )
     write_atomic(record, json.dumps(settings) + "\n")
     if not resume:
         return indices
@@ -187,15 +206,20 @@ def output_kind(out: Path) -> tuple[str, str | None]:
     suffix = out.suffix.lower()
     if fields and fields != ["%"] * len(fields):
         if len(fields) != 1 or "%" in fields:
-            raise InputError(f"{out.name!r} is not a frame-number pattern: it needs exactly one %d or %04d field "
-                             "(write %% for a percent sign)", "output")
+            raise InputError(
+                f"{out.name!r} is not a frame-number pattern: it needs exactly one %d or %04d field "
+                "(write %% for a percent sign)",
+                "output",
+            )
         if suffix != ".png":
             raise InputError(f"unsupported image format {out.suffix or '(none)'!r}: frame sequences are .png", "output")
         return "sequence", str(out)
     if suffix == "":
         return "sequence", str(out / "frame_%04d.png")
     if suffix not in VIDEO_SUFFIXES:
-        raise InputError(f"unsupported output {out.suffix!r}: use .png, a folder or name_%04d.png, .gif, .mp4 or .webm", "output")
+        raise InputError(
+            f"unsupported output {out.suffix!r}: use .png, a folder or name_%04d.png, .gif, .mp4 or .webm", "output"
+        )
     return VIDEO_SUFFIXES[suffix], None
 
 
@@ -211,7 +235,9 @@ def frame_indices(count: int, frame: int | None, frames: tuple | None, single: b
     a, b = frames if frames is not None else (0, None)
     b = count if b is None else b
     if not 0 <= a < b <= count:
-        raise InputError(f"{a}:{b} is not a range of the scene's {count} frames (0:{count}; A < B, B excluded)", "frames")
+        raise InputError(
+            f"{a}:{b} is not a range of the scene's {count} frames (0:{count}; A < B, B excluded)", "frames"
+        )
     if single and frames is not None and b - a > 1:
         raise InputError(f"a .png holds one frame, not {b - a}: write to a folder or name_%04d.png", "frames")
     return [a] if single else list(range(a, b))

@@ -64,8 +64,17 @@ def read_segment(path: str | Path) -> Segment:
     except (av.FFmpegError, IndexError, ValueError, OSError) as e:
         raise InputError(f"cannot read the segment: {e}", file=path) from None
     try:
-        return Segment(path, str(info["plan"]), int(info["start"]), int(info["stop"]), tuple(map(int, info["film"])),
-                       float(info["fps"]), len(packets), header, bool(packets) and packets[0].is_keyframe)
+        return Segment(
+            path,
+            str(info["plan"]),
+            int(info["start"]),
+            int(info["stop"]),
+            tuple(map(int, info["film"])),
+            float(info["fps"]),
+            len(packets),
+            header,
+            bool(packets) and packets[0].is_keyframe,
+        )
     except (KeyError, TypeError, ValueError):
         raise InputError("its segment metadata are incomplete", file=path) from None
 
@@ -79,10 +88,14 @@ def check_segments(segments: list[Segment]) -> list[Segment]:
     first = segs[0]
     for s in segs:
         if s.plan != first.plan:
-            raise InputError(f"belongs to another render than {first.path!r} (another scene, settings or version)", file=s.path)
+            raise InputError(
+                f"belongs to another render than {first.path!r} (another scene, settings or version)", file=s.path
+            )
         if s.frames != s.stop - s.start:
-            raise InputError(f"holds {s.frames} frames, not the {s.stop - s.start} of frames {s.start}:{s.stop} "
-                             "(cut short?)", file=s.path)
+            raise InputError(
+                f"holds {s.frames} frames, not the {s.stop - s.start} of frames {s.start}:{s.stop} (cut short?)",
+                file=s.path,
+            )
         if not s.starts_with_keyframe:
             raise InputError("does not start with a keyframe", file=s.path)
         if s.header != first.header:

@@ -19,7 +19,6 @@ from ..curves.quadrature import ORDER, gauss_legendre
 from ..errors import InputError
 
 
-
 class ArcLength:
     """Exact arc-length parameterization of a :class:`~inbetweener.path.Path`."""
 
@@ -156,6 +155,7 @@ def _joined(paths):
 # ``owner[i]`` is the path that segment i belongs to: the same kernels build one path's table, or the
 # tables of many paths joined into one (see :func:`prepare_all`), each to its own tolerance.
 
+
 def _gl(path, seg, a, b) -> np.ndarray:
     """Σ_j w_j |p'(v_j)| (b - a)/2 over 10 Gauss–Legendre nodes, for many intervals at once."""
     if len(seg) == 0:
@@ -259,13 +259,28 @@ def _pieces(path, seg, v0, v1, h) -> np.ndarray:
         d0 = du - m0 * h - a0 * h * h / 2
         dd1 = m1 - m0 - a0 * h
         dd2 = a1 - a0
-        quintic = np.stack([(12 * d0 - 6 * dd1 * h + dd2 * h * h) / (2 * h**5),
-                            (-30 * d0 + 14 * dd1 * h - 2 * dd2 * h * h) / (2 * h**4),
-                            (20 * d0 - 8 * dd1 * h + dd2 * h * h) / (2 * h**3), a0 / 2, m0, v0])
+        quintic = np.stack(
+            [
+                (12 * d0 - 6 * dd1 * h + dd2 * h * h) / (2 * h**5),
+                (-30 * d0 + 14 * dd1 * h - 2 * dd2 * h * h) / (2 * h**4),
+                (20 * d0 - 8 * dd1 * h + dd2 * h * h) / (2 * h**3),
+                a0 / 2,
+                m0,
+                v0,
+            ]
+        )
         lm0 = np.minimum(np.where(sp0 > 0, m0, np.inf), 3 * secant)
         lm1 = np.minimum(np.where(sp1 > 0, m1, np.inf), 3 * secant)
-        cubic = np.stack([np.zeros_like(h), np.zeros_like(h), (lm0 + lm1 - 2 * secant) / h**2,
-                          (3 * secant - 2 * lm0 - lm1) / h, lm0, v0])
+        cubic = np.stack(
+            [
+                np.zeros_like(h),
+                np.zeros_like(h),
+                (lm0 + lm1 - 2 * secant) / h**2,
+                (3 * secant - 2 * lm0 - lm1) / h,
+                lm0,
+                v0,
+            ]
+        )
     smooth = np.isfinite(quintic).all(axis=0) & (sp0 * secant > 1e-9) & (sp1 * secant > 1e-9)
     return np.where(smooth[None], quintic, cubic)
 

@@ -256,7 +256,7 @@ class Path:
         c = np.asarray(center, dtype=float)
         if radius <= 0 or not np.isfinite(radius):
             raise InputError(f"an arc needs a positive radius, got {radius}")
-        a0, a1 = (np.radians([start, end]) if degrees else (start, end))
+        a0, a1 = np.radians([start, end]) if degrees else (start, end)
         return cls([Arc(c, np.array([radius, 0.0]), np.array([0.0, radius]), float(a0), float(a1 - a0))], 2)
 
     @classmethod

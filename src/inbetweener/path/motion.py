@@ -31,15 +31,20 @@ class Channel:
     @property
     def times(self) -> np.ndarray:
         """The times of the speed curve's keys (none for a preset: its start)."""
-        return np.asarray(getattr(self.path_motion.speed, "times", [0.0]), dtype=float) if self.path_motion else np.zeros(1)
+        return (
+            np.asarray(getattr(self.path_motion.speed, "times", [0.0]), dtype=float)
+            if self.path_motion
+            else np.zeros(1)
+        )
 
     def __call__(self, t, order: int = 0):
         check_order(self, order)
         return self.fn(np.asarray(t, dtype=float))
 
 
-def path_channels(path, motion: PathMotion, orient: str | None, offset_angle: float = 0.0,
-                  up=(0.0, 0.0, 1.0), bank_gain: float = 0.0) -> dict[str, Channel]:
+def path_channels(
+    path, motion: PathMotion, orient: str | None, offset_angle: float = 0.0, up=(0.0, 0.0, 1.0), bank_gain: float = 0.0
+) -> dict[str, Channel]:
     """``position`` and, with ``orient``, ``rotation`` (2-D, degrees) or ``orientation`` (3-D, quaternions)."""
     out = {"position": Channel(motion.position, (path.dim,), path=path, path_motion=motion)}
     if orient is None:

@@ -127,7 +127,9 @@ class PathMotion:
 
     def _check(self, x, lo, hi, what):
         if self.outside == "error" and (np.any(x < lo - 1e-9 * max(1, hi)) or np.any(x > hi + 1e-9 * max(1, hi))):
-            raise InputError(f"the speed curve leaves the path: {what} {x.min():.6g}..{x.max():.6g} outside [{lo:g}, {hi:g}]")
+            raise InputError(
+                f"the speed curve leaves the path: {what} {x.min():.6g}..{x.max():.6g} outside [{lo:g}, {hi:g}]"
+            )
         return np.clip(x, lo, hi)
 
     def position(self, t) -> np.ndarray:

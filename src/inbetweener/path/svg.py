@@ -24,12 +24,10 @@ def _tokens(d: str):
         m = _TOKEN.match(d, pos)
         if not m or m.end() == pos:
             bad = pos + len(d[pos:]) - len(d[pos:].lstrip(" \t\r\n,"))  # the offending character itself
-            raise InputError(f"malformed SVG path data at character {bad}: unexpected {d[bad:bad + 12]!r}")
+            raise InputError(f"malformed SVG path data at character {bad}: unexpected {d[bad : bad + 12]!r}")
         start = m.start(1) if m.group(1) else m.start(2)
         yield (m.group(1), None, start) if m.group(1) else (None, m.group(2), start)
         pos = m.end()
-
-
 
 
 def parse_svg(d: str) -> tuple[list, list[int]]:
@@ -91,7 +89,9 @@ def parse_svg(d: str) -> tuple[list, list[int]]:
             for j in range(count):
                 if k >= len(toks) or toks[k][0] is not None:
                     where = toks[k][2] if k < len(toks) else len(d)
-                    raise InputError(f"malformed SVG path data at character {where}: command {cmd!r} needs {count} numbers")
+                    raise InputError(
+                        f"malformed SVG path data at character {where}: command {cmd!r} needs {count} numbers"
+                    )
                 args.append(float(toks[k][1]))
                 k += 1
         base = cur if rel else np.zeros(2)

@@ -147,7 +147,9 @@ def frame_size(scene, scale: float = 1.0) -> tuple[int, int]:
     """Width and height in pixels of the scene's frames at ``scale`` (at least 1 x 1, at most MAX_PIXELS)."""
     w, h = max(1, int(round(scene.canvas.width * scale))), max(1, int(round(scene.canvas.height * scale)))
     if w * h > MAX_PIXELS:
-        raise InputError(f"a frame of {w}x{h} pixels is larger than the {MAX_PIXELS:,} pixels a frame may have", "scale")
+        raise InputError(
+            f"a frame of {w}x{h} pixels is larger than the {MAX_PIXELS:,} pixels a frame may have", "scale"
+        )
     return w, h
 
 
@@ -166,7 +168,9 @@ def _background(scene, scale: float) -> np.ndarray:
     def make():
         w, h = frame_size(scene, scale)
         pixels = np.zeros((h, w, 4), np.uint8)
-        surface = skia.Surface(pixels, colorType=skia.ColorType.kRGBA_8888_ColorType, alphaType=skia.AlphaType.kPremul_AlphaType)
+        surface = skia.Surface(
+            pixels, colorType=skia.ColorType.kRGBA_8888_ColorType, alphaType=skia.AlphaType.kPremul_AlphaType
+        )
         canvas = surface.getCanvas()
         if is_gradient(spec):
             colors = [skia.Color4f(*_rgba(c)).toColor() for c in spec]
@@ -190,11 +194,15 @@ def _draw_image(canvas, obj, shape, t, opacity):
     pixels = morph.frame(t) if morph is not None and morph.kind == "image" else load_image(shape.src)
     rgba = np.ascontiguousarray((np.clip(pixels, 0, 1) * 255).round().astype(np.uint8))
     h, w = rgba.shape[:2]
-    img = skia.Image.fromarray(rgba, colorType=skia.ColorType.kRGBA_8888_ColorType, alphaType=skia.AlphaType.kUnpremul_AlphaType)
+    img = skia.Image.fromarray(
+        rgba, colorType=skia.ColorType.kRGBA_8888_ColorType, alphaType=skia.AlphaType.kUnpremul_AlphaType
+    )
     dw = float(w if shape.width is None else shape.width)
     dh = float(dw * h / w if shape.height is None else shape.height)
     paint = skia.Paint(AntiAlias=True, Alphaf=opacity)
-    canvas.drawImageRect(img, skia.Rect.MakeXYWH(-dw / 2, -dh / 2, dw, dh), skia.SamplingOptions(skia.FilterMode.kLinear), paint)
+    canvas.drawImageRect(
+        img, skia.Rect.MakeXYWH(-dw / 2, -dh / 2, dw, dh), skia.SamplingOptions(skia.FilterMode.kLinear), paint
+    )
 
 
 def _text_layout(shape):
@@ -233,7 +241,9 @@ class _Frame:
 
     def __init__(self, scene, t: float, batch: dict, i: int, camera: dict | None, window: dict):
         self.t, self.batch, self.i = t, batch, i
-        self.window = window  # shared by the frames evaluated together: {"frames": [...]}, and what is computed for all of them
+        self.window = (
+            window  # shared by the frames evaluated together: {"frames": [...]}, and what is computed for all of them
+        )
         self.paths: dict = {}  # skia paths by object id, see _path_of
         self.camera = None
         if camera is not None:
@@ -281,7 +291,9 @@ def _draw_object(canvas, scene, frame: _Frame, obj, flat: bool = True, shade: fl
         canvas.scale(*_pair(frame.get(obj, "scale")))
     ax, ay = _pair(frame.get(obj, "anchor"))
     canvas.translate(-ax, -ay)
-    children = _cached(scene, ("drawn children", obj.id), lambda: [c for c in scene.children(obj.id) if c.shape is not None])
+    children = _cached(
+        scene, ("drawn children", obj.id), lambda: [c for c in scene.children(obj.id) if c.shape is not None]
+    )
     layered = bool(children) and opacity < 1
     if layered:  # the group fades as a whole: children composited together, then faded
         canvas.saveLayer(None, skia.Paint(Alphaf=opacity))
@@ -323,7 +335,9 @@ def _path_of(obj, frame: _Frame):
     if obj.id not in frame.paths:
         name = "outline" if frame.has(obj, "outline") else "morph"
         value = frame.get(obj, name) if frame.has(obj, name) else None
-        frame.paths[obj.id] = shape_path(obj.shape, value) if value is not None and np.ndim(value) == 2 else static_path(obj.shape)
+        frame.paths[obj.id] = (
+            shape_path(obj.shape, value) if value is not None and np.ndim(value) == 2 else static_path(obj.shape)
+        )
     return frame.paths[obj.id]
 
 
@@ -343,7 +357,9 @@ def _place_cards(frames: list[_Frame], cards: list) -> list[list]:
     if not cards:
         return [[] for _ in frames]
     if frames[0].camera is None:
-        raise InputError(f"object {cards[0].id!r} is a card in 3-D (a 3-D position or an orientation); the scene needs a 'camera'")
+        raise InputError(
+            f"object {cards[0].id!r} is a card in 3-D (a 3-D position or an orientation); the scene needs a 'camera'"
+        )
     T = len(frames)
     K, V, eye = (np.stack([f.camera[j] for f in frames]) for j in range(3))  # (T, 3, 3), (T, 3, 3), (T, 3)
     K, V, eye = K[:, None], V[:, None], eye[:, None]  # against (T, C, ...)
@@ -353,19 +369,32 @@ def _place_cards(frames: list[_Frame], cards: list) -> list[list]:
     H = cam.card_homography(K, V, eye, positions, R, scales)  # (T, C, 3, 3)
     l, t, r, b = np.moveaxis(np.stack([_card_bounds(o, frames) for o in cards], axis=1), -1, 0)  # each (T, C)
     one = np.ones_like(l)
-    corners = np.stack([np.stack(c, axis=-1) for c in ((l, t, one), (r, t, one), (l, b, one), (r, b, one))], axis=-2)  # (T, C, 4, 3)
+    corners = np.stack(
+        [np.stack(c, axis=-1) for c in ((l, t, one), (r, t, one), (l, b, one), (r, b, one))], axis=-2
+    )  # (T, C, 4, 3)
     w = np.einsum("...ij,...kj->...ki", H, corners)[..., 2]
     depth = np.einsum("...j,...j->...", positions - eye, V[..., 2, :])
     to_camera = eye - positions
-    facing = np.einsum("...i,...i->...", cam.card_normal(R), to_camera) / np.maximum(np.linalg.norm(to_camera, axis=-1), 1e-12)
+    facing = np.einsum("...i,...i->...", cam.card_normal(R), to_camera) / np.maximum(
+        np.linalg.norm(to_camera, axis=-1), 1e-12
+    )
     strength = np.array([float(o.shape.shade) for o in cards])
     shade = 1 - strength + strength * np.abs(facing)
     behind = (w <= 1e-6 * K[..., 0, 0, None]).any(axis=-1)  # some of the card is behind the camera
     scale22 = H[..., 2, 2, None, None]
-    m = np.where(np.abs(scale22) > 1e-12, H / np.where(scale22 == 0, 1.0, scale22), H).reshape(T, len(cards), 9).tolist()
+    m = (
+        np.where(np.abs(scale22) > 1e-12, H / np.where(scale22 == 0, 1.0, scale22), H)
+        .reshape(T, len(cards), 9)
+        .tolist()
+    )
     depth, shade, back, behind = depth.tolist(), shade.tolist(), (facing < 0).tolist(), behind.tolist()
-    return [[None if behind[i][k] else (skia.Matrix.MakeAll(*m[i][k]), depth[i][k], shade[i][k], back[i][k])
-             for k in range(len(cards))] for i in range(T)]
+    return [
+        [
+            None if behind[i][k] else (skia.Matrix.MakeAll(*m[i][k]), depth[i][k], shade[i][k], back[i][k])
+            for k in range(len(cards))
+        ]
+        for i in range(T)
+    ]
 
 
 def _card_positions(obj, frames: list[_Frame]) -> np.ndarray:
@@ -376,7 +405,9 @@ def _card_positions(obj, frames: list[_Frame]) -> np.ndarray:
         p = np.asarray(f.batch[obj.id]["position"], dtype=float)
         ok = p.shape == (T, 3)
     else:
-        p = np.asarray(f.get(obj, "position") if "position" in obj.shape.model_fields_set else (0.0, 0.0, 0.0), dtype=float)
+        p = np.asarray(
+            f.get(obj, "position") if "position" in obj.shape.model_fields_set else (0.0, 0.0, 0.0), dtype=float
+        )
         ok = p.shape == (3,)
     if not ok:
         raise InputError(f"object {obj.id!r}: a card's position must be [x, y, z]")
@@ -438,7 +469,7 @@ def evaluate_frames(scene, times, motion_blur: int = 1, shutter: float = 0.5) ->
     offsets = ((np.arange(n) + 0.5) / n - 0.5) * shutter / scene.fps if n > 1 else np.zeros(1)
     sub = (np.asarray(times, dtype=float)[:, None] + offsets).ravel()
     frames = _Frame.at(scene, sub)
-    return [frames[k * n:(k + 1) * n] for k in range(len(times))]
+    return [frames[k * n : (k + 1) * n] for k in range(len(times))]
 
 
 def draw_evaluated(scene, sub: list[_Frame], scale: float = 1.0) -> np.ndarray:
@@ -467,7 +498,9 @@ def _draw(scene, frame: _Frame, scale: float) -> np.ndarray:
     skia = _skia()
     # skia draws straight into this array (premultiplied RGBA), which starts as the background
     pixels = _background(scene, scale).copy()
-    surface = skia.Surface(pixels, colorType=skia.ColorType.kRGBA_8888_ColorType, alphaType=skia.AlphaType.kPremul_AlphaType)
+    surface = skia.Surface(
+        pixels, colorType=skia.ColorType.kRGBA_8888_ColorType, alphaType=skia.AlphaType.kPremul_AlphaType
+    )
     canvas = surface.getCanvas()
     canvas.scale(scale, scale)
     flat, cards = _cached(scene, "layers", lambda: _split_cards(scene))

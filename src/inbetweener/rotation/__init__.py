@@ -50,6 +50,7 @@ def squad(times, quats) -> OrientationTrack:
     """``squad(times, quats)(t)``: Shoemake's spline through the keys, as an OrientationTrack."""
     return OrientationTrack(times, quats, "squad")
 
+
 __all__ = [
     "GimbalLockWarning",
     "IDENTITY",

@@ -98,10 +98,18 @@ def from_matrix(m, orthogonality_tolerance: float = 1e-3) -> np.ndarray:
     trace = m00 + m11 + m22
     choice = np.argmax(np.stack([trace, m00, m11, m22], axis=-1), axis=-1)
     q = np.empty(m.shape[:-2] + (4,))
-    w_b = np.stack([1 + trace, m[..., 2, 1] - m[..., 1, 2], m[..., 0, 2] - m[..., 2, 0], m[..., 1, 0] - m[..., 0, 1]], -1)
-    x_b = np.stack([m[..., 2, 1] - m[..., 1, 2], 1 + m00 - m11 - m22, m[..., 0, 1] + m[..., 1, 0], m[..., 0, 2] + m[..., 2, 0]], -1)
-    y_b = np.stack([m[..., 0, 2] - m[..., 2, 0], m[..., 0, 1] + m[..., 1, 0], 1 - m00 + m11 - m22, m[..., 1, 2] + m[..., 2, 1]], -1)
-    z_b = np.stack([m[..., 1, 0] - m[..., 0, 1], m[..., 0, 2] + m[..., 2, 0], m[..., 1, 2] + m[..., 2, 1], 1 - m00 - m11 + m22], -1)
+    w_b = np.stack(
+        [1 + trace, m[..., 2, 1] - m[..., 1, 2], m[..., 0, 2] - m[..., 2, 0], m[..., 1, 0] - m[..., 0, 1]], -1
+    )
+    x_b = np.stack(
+        [m[..., 2, 1] - m[..., 1, 2], 1 + m00 - m11 - m22, m[..., 0, 1] + m[..., 1, 0], m[..., 0, 2] + m[..., 2, 0]], -1
+    )
+    y_b = np.stack(
+        [m[..., 0, 2] - m[..., 2, 0], m[..., 0, 1] + m[..., 1, 0], 1 - m00 + m11 - m22, m[..., 1, 2] + m[..., 2, 1]], -1
+    )
+    z_b = np.stack(
+        [m[..., 1, 0] - m[..., 0, 1], m[..., 0, 2] + m[..., 2, 0], m[..., 1, 2] + m[..., 2, 1], 1 - m00 - m11 + m22], -1
+    )
     q = np.select([choice[..., None] == k for k in range(4)], [w_b, x_b, y_b, z_b])
     return _canonical(q / np.linalg.norm(q, axis=-1, keepdims=True))
 
@@ -158,12 +166,16 @@ def reparameterize(v) -> np.ndarray:
 def parse_sequence(seq: str) -> tuple[list[int], bool]:
     """Axis indices and whether the sequence is intrinsic; errors on anything else."""
     if not isinstance(seq, str) or len(seq) != 3 or not (seq.isupper() or seq.islower()):
-        raise InputError(f"unknown Euler order {seq!r}: expected 3 axis letters, all upper case (intrinsic) or all lower case (extrinsic)")
+        raise InputError(
+            f"unknown Euler order {seq!r}: expected 3 axis letters, all upper case (intrinsic) or all lower case (extrinsic)"
+        )
     axes = [_AXES.get(c.lower()) for c in seq]
     if None in axes:
         raise InputError(f"unknown Euler order {seq!r}: axes are x, y and z")
     if axes[0] == axes[1] or axes[1] == axes[2]:
-        raise InputError(f"meaningless Euler order {seq!r}: two successive rotations about the same axis are one rotation")
+        raise InputError(
+            f"meaningless Euler order {seq!r}: two successive rotations about the same axis are one rotation"
+        )
     return axes, seq.isupper()
 
 
@@ -250,8 +262,11 @@ def to_euler(q, seq: str, degrees: bool = False, return_lock: bool = False):
         angles = angles[..., ::-1]
     angles = wrap_angle(angles)
     if np.any(locked):
-        warnings.warn(f"gimbal lock in {np.count_nonzero(locked)} rotation(s) for order {seq!r}: the third angle is set to 0",
-                      GimbalLockWarning, stacklevel=2)
+        warnings.warn(
+            f"gimbal lock in {np.count_nonzero(locked)} rotation(s) for order {seq!r}: the third angle is set to 0",
+            GimbalLockWarning,
+            stacklevel=2,
+        )
     if degrees:
         angles = np.degrees(angles)
     return (angles, locked) if return_lock else angles

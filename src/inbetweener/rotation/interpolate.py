@@ -109,8 +109,6 @@ def catmull_rom(q_prev, q0, q1, q_next, u) -> np.ndarray:
     return slerp(b1, b2, u, shortest=False)
 
 
-
-
 def kochanek_bartels_controls(q: np.ndarray, tension, continuity, bias) -> tuple[np.ndarray, np.ndarray]:
     """Inner Bézier control points of Kochanek–Bartels segments on S³ (per-key T, C, B).
 

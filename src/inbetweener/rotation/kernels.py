@@ -74,7 +74,9 @@ class BsplineSegments:
         for j in range(3):
             ang = basis[j] * self.angles[j].take(i)
             s = np.sin(ang)
-            factors.append((np.cos(ang), s * self.axes[j][0].take(i), s * self.axes[j][1].take(i), s * self.axes[j][2].take(i)))
+            factors.append(
+                (np.cos(ang), s * self.axes[j][0].take(i), s * self.axes[j][1].take(i), s * self.axes[j][2].take(i))
+            )
         return factors
 
     def __call__(self, i: np.ndarray, u: np.ndarray):
@@ -88,7 +90,10 @@ class BsplineSegments:
         turns at B̃_j' · 2ω_j about its own axis, seen through the factors after it."""
         e1, e2, e3 = (np.stack(f, axis=-1) for f in self._factors(i, u))
         d = ((3 - 6 * u + 3 * u * u) / 6, (3 + 6 * u - 6 * u * u) / 6, 3 * u * u / 6)
-        w = [2 * d[j][:, None] * self.angles[j].take(i)[:, None] * np.stack([a.take(i) for a in self.axes[j]], -1) for j in range(3)]
+        w = [
+            2 * d[j][:, None] * self.angles[j].take(i)[:, None] * np.stack([a.take(i) for a in self.axes[j]], -1)
+            for j in range(3)
+        ]
         body = w[2] + qt.rotate(qt.conjugate(e3), w[1]) + qt.rotate(qt.conjugate(qt.mul(e2, e3)), w[0])
         q = np.stack(self(i, u), axis=-1)
         return qt.rotate(q, body)

@@ -22,8 +22,19 @@ from . import interpolate as it
 from . import kernels
 from . import quaternion as qt
 
-MODES = ("slerp", "nlerp", "squad", "catmull-rom", "kochanek-bartels", "bspline", "expmap", "euler", "matrix", "step",
-         "cubic")
+MODES = (
+    "slerp",
+    "nlerp",
+    "squad",
+    "catmull-rom",
+    "kochanek-bartels",
+    "bspline",
+    "expmap",
+    "euler",
+    "matrix",
+    "step",
+    "cubic",
+)
 
 
 class OrientationTrack:
@@ -62,7 +73,10 @@ class OrientationTrack:
         bias=0.0,
     ):
         if interpolation not in MODES:
-            raise InputError(f"unknown orientation interpolation {interpolation!r}; expected one of {', '.join(MODES)}", "interpolation")
+            raise InputError(
+                f"unknown orientation interpolation {interpolation!r}; expected one of {', '.join(MODES)}",
+                "interpolation",
+            )
         t = np.asarray(times, dtype=float)
         if t.ndim != 1 or t.size == 0 or not np.all(np.isfinite(t)):
             raise InputError("orientation key times must be a non-empty list of finite numbers", "keys")
@@ -83,14 +97,17 @@ class OrientationTrack:
         if spins is not None and t.size > 1:
             v = np.asarray(spins, dtype=float)
             if v.shape != (t.size - 1, 3):
-                raise InputError(f"expected one spin (rotation vector or NaNs) per segment, got shape {list(v.shape)}", "spins")
+                raise InputError(
+                    f"expected one spin (rotation vector or NaNs) per segment, got shape {list(v.shape)}", "spins"
+                )
             keyed = ~np.isnan(v).any(axis=1)
             if keyed.any():
                 turns = np.linalg.norm(np.nan_to_num(v), axis=1)
                 if interpolation != "slerp" and np.any(turns[keyed] > np.pi + 1e-9):
                     raise InputError(
                         f"keys turn {np.degrees(turns.max()):.4g}° in one segment; only 'slerp' follows turns of more "
-                        "than half a revolution as keyed", "interpolation",
+                        "than half a revolution as keyed",
+                        "interpolation",
                     )
                 if interpolation == "slerp":
                     self._spins = (keyed, np.nan_to_num(v))
@@ -109,7 +126,9 @@ class OrientationTrack:
         n = t.size
         if eases is not None and len(eases) != max(n - 1, 0):
             raise InputError(f"expected one ease per segment ({n - 1}), got {len(eases)}", "eases")
-        self._easing = SegmentEasing(list(eases or []), np.diff(t), paths=[f"keys[{i}].ease" for i in range(max(n - 1, 0))])
+        self._easing = SegmentEasing(
+            list(eases or []), np.diff(t), paths=[f"keys[{i}].ease" for i in range(max(n - 1, 0))]
+        )
         self._cyclic = False
         if n == 1:
             return
@@ -127,19 +146,27 @@ class OrientationTrack:
             self._kb = it.kochanek_bartels_controls(self.keys, tension, continuity, bias)
         elif interpolation == "bspline":
             if bspline_fit not in ("approximating", "interpolating"):
-                raise InputError(f"unknown bspline fit {bspline_fit!r}; expected 'approximating' or 'interpolating'", "bspline")
+                raise InputError(
+                    f"unknown bspline fit {bspline_fit!r}; expected 'approximating' or 'interpolating'", "bspline"
+                )
             ctrl = it.bspline_control_points(self.keys) if bspline_fit == "interpolating" else self.keys
             self._ext = it.reflect_ends(ctrl)
             self._bspline = kernels.BsplineSegments(self._ext)
         elif interpolation == "expmap":
             self._ref = self.keys[0]
-            v = np.asarray(rotvecs, dtype=float) if rotvecs is not None else _continuous_rotvecs(qt.mul(qt.conjugate(self._ref), self.keys))
+            v = (
+                np.asarray(rotvecs, dtype=float)
+                if rotvecs is not None
+                else _continuous_rotvecs(qt.mul(qt.conjugate(self._ref), self.keys))
+            )
             self._rotvec_track = Track([Key(float(a), b) for a, b in zip(t, v)], "catmull-rom")
         elif interpolation == "euler":
             convert.parse_sequence(euler_order)
             self._order = euler_order
             e = convert.to_euler(self.keys, euler_order)
-            self._euler = e[:1] + np.concatenate([np.zeros((1, 3)), np.cumsum(convert.wrap_angle(np.diff(e, axis=0)), axis=0)])
+            self._euler = e[:1] + np.concatenate(
+                [np.zeros((1, 3)), np.cumsum(convert.wrap_angle(np.diff(e, axis=0)), axis=0)]
+            )
         elif interpolation == "matrix":
             self._matrices = convert.to_matrix(self.keys)
         self._cyclic = any(m in CYCLIC for m in self.extrapolation)

@@ -5,5 +5,20 @@ from .compile import Scene, SceneObject, build_track, compile_scene
 from .io import dump, dumps, load_scene, parse_scene, read_document, save_scene
 from .schema import schema
 
-__all__ = ["Scene", "SceneObject", "bake", "bake_batch", "build_track", "compile_scene", "dump", "dumps", "load_scene",
-           "parse_scene", "read_document", "save_scene", "schema", "to_csv", "to_json"]
+__all__ = [
+    "Scene",
+    "SceneObject",
+    "bake",
+    "bake_batch",
+    "build_track",
+    "compile_scene",
+    "dump",
+    "dumps",
+    "load_scene",
+    "parse_scene",
+    "read_document",
+    "save_scene",
+    "schema",
+    "to_csv",
+    "to_json",
+]

@@ -11,6 +11,7 @@ import numpy as np
 from ..errors import InputError
 from .compile import Scene
 
+
 def _rotation_form(rotation: str) -> tuple[str, str | None]:
     """("quat" | "euler" | "matrix", Euler order) from ``quat``, ``euler:YXZ`` or ``matrix``."""
     form, _, order = rotation.partition(":")
@@ -24,7 +25,9 @@ def _rotation_form(rotation: str) -> tuple[str, str | None]:
         return form, order or "YXZ"
     if form in ("quat", "matrix") and not order:
         return form, None
-    raise InputError(f"unknown rotation form {rotation!r}; expected quat, euler:ORDER (e.g. euler:YXZ) or matrix", "rotation")
+    raise InputError(
+        f"unknown rotation form {rotation!r}; expected quat, euler:ORDER (e.g. euler:YXZ) or matrix", "rotation"
+    )
 
 
 def _as_rotation(q: np.ndarray, form: str, order: str | None) -> np.ndarray:
@@ -62,8 +65,10 @@ def bake_camera(scene: Scene, times) -> dict[str, np.ndarray] | None:
     if scene.camera is None:
         return None
     times = np.asarray(times, dtype=float).reshape(-1)
-    return {k: np.asarray(v(times)) if callable(v) else np.broadcast_to(v, times.shape + np.shape(v))
-            for k, v in scene.camera.items()}
+    return {
+        k: np.asarray(v(times)) if callable(v) else np.broadcast_to(v, times.shape + np.shape(v))
+        for k, v in scene.camera.items()
+    }
 
 
 def bake(scene: Scene, times: np.ndarray, rotation: str = "quat") -> dict:
@@ -80,9 +85,11 @@ def bake(scene: Scene, times: np.ndarray, rotation: str = "quat") -> dict:
         for name, v in channels.items():
             if v.dtype.kind == "f" and not np.isfinite(v).all():
                 bad = int(np.flatnonzero(~np.isfinite(v.reshape(len(times), -1)).all(axis=1))[0])
-                raise InputError(f"the value at t = {times.reshape(-1)[bad]:.6g} is not finite "
-                                 "(keys too close together, or values too large to interpolate)",
-                                 f"objects.{oid}.tracks.{name}")
+                raise InputError(
+                    f"the value at t = {times.reshape(-1)[bad]:.6g} is not finite "
+                    "(keys too close together, or values too large to interpolate)",
+                    f"objects.{oid}.tracks.{name}",
+                )
     out = {"times": times.tolist(), "objects": {oid: {k: v.tolist() for k, v in d.items()} for oid, d in batch.items()}}
     camera = bake_camera(scene, times)
     if camera is not None:
@@ -97,8 +104,11 @@ def to_json(baked: dict) -> str:
 def to_csv(baked: dict, scene: Scene, rotation: str = "quat") -> str:
     """One row per time; a column per scalar, per component (``.x``, ``.r``, ``.w``, numbered beyond)."""
     columns: list[tuple[str, list]] = [("time", baked["times"])]
-    series = [(f"{obj.id}.{name}", track, baked["objects"][obj.id][name]) for obj in scene.objects
-              for name, track in obj.tracks.items()]
+    series = [
+        (f"{obj.id}.{name}", track, baked["objects"][obj.id][name])
+        for obj in scene.objects
+        for name, track in obj.tracks.items()
+    ]
     series += [(f"camera.{key}", None, data) for key, data in baked.get("camera", {}).items()]
     for label, track, data in series:
         if track is not None and not track.value_shape:

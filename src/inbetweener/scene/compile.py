@@ -69,8 +69,11 @@ class Scene:
         """round(duration · fps) frames (at least one): a 2 s film at 30 fps is 60 frames, as editors count."""
         n = self.duration * (self.fps if fps is None else fps)
         if n > MAX_FRAMES:
-            raise InputError(f"{n:.3g} frames ({self.duration:g} s at {self.fps if fps is None else fps:g} fps) are more "
-                             f"than the {MAX_FRAMES:,} a scene may have", "duration")
+            raise InputError(
+                f"{n:.3g} frames ({self.duration:g} s at {self.fps if fps is None else fps:g} fps) are more "
+                f"than the {MAX_FRAMES:,} a scene may have",
+                "duration",
+            )
         return max(1, int(round(n)))
 
     def frame_times(self, fps: float | None = None, include_end: bool = False) -> np.ndarray:
@@ -109,8 +112,10 @@ def compile_scene(model: m.Scene, base: str | Path = ".", source: str | None = N
         for i, o in enumerate(model.objects):
             obj = next(c for c in objects if c.id == o.id)
             if is_card(obj):
-                raise InputError(f"object {o.id!r} is a card in 3-D (a 3-D position or an orientation); "
-                                 "the scene needs a 'camera'", f"objects[{i}]")
+                raise InputError(
+                    f"object {o.id!r} is a card in 3-D (a 3-D position or an orientation); the scene needs a 'camera'",
+                    f"objects[{i}]",
+                )
     return scene
 
 
@@ -142,8 +147,16 @@ def _reused_track(spec, base: Path, color: bool):
     return hit if hit is not None else _TRACKS.put(key, build_track(spec, base, color=color))
 
 
-def _object(o: m.SceneObject, path: str, parent: str | None, base: Path, scene_duration: float,
-            objects: list, last_key: list, curves: dict) -> None:
+def _object(
+    o: m.SceneObject,
+    path: str,
+    parent: str | None,
+    base: Path,
+    scene_duration: float,
+    objects: list,
+    last_key: list,
+    curves: dict,
+) -> None:
     """Compile one object (and, depth first, its children) and append it to ``objects``."""
     tracks = {}
     for tname, spec in o.tracks.items():
@@ -161,7 +174,9 @@ def _object(o: m.SceneObject, path: str, parent: str | None, base: Path, scene_d
             raise _at(e, ppath) from None
         for cname in channels:
             if cname in tracks:
-                raise InputError(f"the path makes '{cname}'; the object also has a '{cname}' track", f"{path}.tracks.{cname}")
+                raise InputError(
+                    f"the path makes '{cname}'; the object also has a '{cname}' track", f"{path}.tracks.{cname}"
+                )
         tracks.update(channels)
         curves[ppath] = channels["position"].path
     shape = o.shape
@@ -200,7 +215,11 @@ def _shape(shape: m.Shape, path: str, tracks: dict, base: Path) -> m.Shape:
         from ..morph.imagetrack import ImageMorphTrack
         from ..morph.track import ShapeTrack
 
-        want, what = (ImageMorphTrack, "an 'image-morph' track") if shape.kind == "image" else (ShapeTrack, "a 'shape' track of outlines")
+        want, what = (
+            (ImageMorphTrack, "an 'image-morph' track")
+            if shape.kind == "image"
+            else (ShapeTrack, "a 'shape' track of outlines")
+        )
         if not isinstance(tracks["morph"], want):
             raise InputError(f"the 'morph' of a {shape.kind} must be {what}", path.rsplit(".", 1)[0] + ".tracks.morph")
     return shape
@@ -255,8 +274,19 @@ def _key(k: m.Key, path: str, registered: dict):
     given = {n: v for n, v in (k.__pydantic_extra__ or {}).items() if n in registered}
     extra = {n: v for n, v in given.items() if n in KEY_ATTRIBUTES}  # Key's own fields
     params = {n: v for n, v in given.items() if n not in KEY_ATTRIBUTES}  # a registered mode's others
-    return Key(k.t, k.v, interpolation=k.interpolation, ease=k.ease, left=left, right=right,
-               back=k.back, amplitude=k.amplitude, period=k.period, params=params, **extra)
+    return Key(
+        k.t,
+        k.v,
+        interpolation=k.interpolation,
+        ease=k.ease,
+        left=left,
+        right=right,
+        back=k.back,
+        amplitude=k.amplitude,
+        period=k.period,
+        params=params,
+        **extra,
+    )
 
 
 def _extrapolation(spec) -> tuple[str, str]:
@@ -278,12 +308,28 @@ def build_value_track(spec: m.ValueTrack, color: bool = False):
     # the last key's interpolation picks Blender's rule for linear extrapolation; otherwise it is inert
     check_leaving(len(keys), keys[-1].ease, keys[-1].interpolation if extrapolation[1] != "linear" else None)
     given = spec.__pydantic_extra__ or {}
-    named = {"alpha": "alpha", "tension": "tension", "continuity": "continuity", "bias": "bias",
-             "slopes": "slopes", "bspline": "bspline_fit", "smoothing": "smoothing"}
+    named = {
+        "alpha": "alpha",
+        "tension": "tension",
+        "continuity": "continuity",
+        "bias": "bias",
+        "slopes": "slopes",
+        "bspline": "bspline_fit",
+        "smoothing": "smoothing",
+    }
     kwargs: dict[str, Any] = {named[n]: (tuple(v) if n == "slopes" else v) for n, v in given.items() if n in named}
     params = {n: v for n, v in given.items() if n not in named}
-    kwargs.update(interpolation=spec.interpolation, ease=spec.ease, back=spec.back, amplitude=spec.amplitude,
-                  period=spec.period, params=params, wrap=spec.wrap, angle=spec.angle, extrapolation=extrapolation)
+    kwargs.update(
+        interpolation=spec.interpolation,
+        ease=spec.ease,
+        back=spec.back,
+        amplitude=spec.amplitude,
+        period=spec.period,
+        params=params,
+        wrap=spec.wrap,
+        angle=spec.angle,
+        extrapolation=extrapolation,
+    )
     asked = color or spec.space is not None or spec.hue is not None  # a color track by its property or its space
     by_key = next((i for i, k in enumerate(spec.keys) if is_color(k.v)), None)
     if asked or by_key is not None:
@@ -328,9 +374,15 @@ def build_orientation_track(spec: m.OrientationTrack):
             if k.in_tangent is not None or k.out_tangent is not None:
                 raise InputError("in_tangent / out_tangent apply to the 'cubic' interpolation", f"keys[{i}]")
     return OrientationTrack(
-        times, np.array(quats), spec.interpolation, eases=eases[:-1], extrapolation=_extrapolation(spec), spins=spins,
+        times,
+        np.array(quats),
+        spec.interpolation,
+        eases=eases[:-1],
+        extrapolation=_extrapolation(spec),
+        spins=spins,
         tangents=tangents,
-        bspline_fit=given.get("bspline", "approximating"), euler_order=spec.order,
+        bspline_fit=given.get("bspline", "approximating"),
+        euler_order=spec.order,
         **{name: float(given[name]) for name in ("tension", "continuity", "bias") if name in given},
     )
 
@@ -356,8 +408,15 @@ def build_image_morph_track(spec: m.ImageMorphTrack, base: Path):
     from ..morph.imagetrack import ImageMorphTrack
 
     files = [_asset(p, f"images[{i}]", base) for i, p in enumerate(spec.images)]
-    value = build_value_track(m.ValueTrack(**{k: getattr(spec, k) for k in ("keys", "interpolation", "ease", "extrapolation")
-                                              if k in spec.model_fields_set}))
+    value = build_value_track(
+        m.ValueTrack(
+            **{
+                k: getattr(spec, k)
+                for k in ("keys", "interpolation", "ease", "extrapolation")
+                if k in spec.model_fields_set
+            }
+        )
+    )
     return ImageMorphTrack(value, files, spec.method, spec.lines, spec.points)
 
 
@@ -397,7 +456,9 @@ def build_path(spec: m.PathSpec, duration: float = 1.0) -> dict:
             prog = preset(sp.preset, sp.duration or duration, sp.profile, float(sp.accel))
         except InputError as e:
             raise e.at("speed") from None
-        total = curve.length if spec.progress == "distance" else (curve.domain[1] if spec.progress == "parameter" else 1.0)
+        total = (
+            curve.length if spec.progress == "distance" else (curve.domain[1] if spec.progress == "parameter" else 1.0)
+        )
         speed = Scaled(prog, total)
     else:
         try:

@@ -29,12 +29,22 @@ _STYLE = {
     "leaves": {
         "background": ["#8fb0cc", "#d9c9a8", "#e9b57c"],
         "colors": ["#b8361f", "#d2571b", "#e58e1a", "#eab52b", "#9c4a1a", "#7f2a17", "#c9782f"],
-        "size": (40, 70), "count": 60, "fall": (130, 230), "sway": (40, 110), "step": 0.7, "shade": 0.45,
+        "size": (40, 70),
+        "count": 60,
+        "fall": (130, 230),
+        "sway": (40, 110),
+        "step": 0.7,
+        "shade": 0.45,
     },
     "petals": {
         "background": ["#c7ddf0", "#eef1f6", "#f7e3ea"],
         "colors": ["#f7c6d9", "#f3a9c4", "#fbdde8", "#f09bb9", "#fff0f5", "#eab0c8"],
-        "size": (26, 40), "count": 80, "fall": (70, 140), "sway": (50, 130), "step": 0.55, "shade": 0.25,
+        "size": (26, 40),
+        "count": 80,
+        "fall": (70, 140),
+        "sway": (50, 130),
+        "step": 0.55,
+        "shade": 0.25,
     },
 }
 
@@ -64,7 +74,7 @@ def leaf_outline(kind: int, size: float, n: int = 72) -> np.ndarray:
 def petal_outline(size: float, n: int = 48) -> np.ndarray:
     """A cherry petal: a rounded blade narrowing to its base, with a notch at the tip."""
     a = np.linspace(0, 2 * np.pi, n, endpoint=False)
-    r = 0.5 * (0.75 + 0.25 * np.cos(a)) * (1 - 0.3 * np.exp(-(np.angle(np.exp(1j * a)) / 0.18) ** 2))
+    r = 0.5 * (0.75 + 0.25 * np.cos(a)) * (1 - 0.3 * np.exp(-((np.angle(np.exp(1j * a)) / 0.18) ** 2)))
     x, y = 0.8 * r * np.sin(a), -r * np.cos(a)
     return np.c_[x, y] * size
 
@@ -79,21 +89,32 @@ def swing_speeds(points: list[np.ndarray], times: list[np.ndarray], slow: float 
     for path, p, tt in zip(paths, points, times):
         s = path.arc_length(np.arange(len(p), dtype=float)) / path.length
         secant = np.gradient(s, tt)  # central differences inside, one-sided at the ends
-        out.append([m.Key(t=round(float(t), 4), v=round(float(v), 6), tangent=round(float(slow * d), 6))
-                    for t, v, d in zip(tt, s, secant)])
+        out.append(
+            [
+                m.Key(t=round(float(t), 4), v=round(float(v), 6), tangent=round(float(slow * d), 6))
+                for t, v, d in zip(tt, s, secant)
+            ]
+        )
     return out
 
 
 def _mix(hex_color: str, toward: float, amount: float) -> str:
     """The color moved ``amount`` of the way toward white (toward = 255) or black (0)."""
-    rgb = np.array([int(hex_color[i:i + 2], 16) for i in (1, 3, 5)], dtype=float)
+    rgb = np.array([int(hex_color[i : i + 2], 16) for i in (1, 3, 5)], dtype=float)
     out = rgb + (toward - rgb) * amount
     return "#" + "".join(f"{int(round(c)):02x}" for c in out)
 
 
 # --------------------------------------------------------------------------- the scene
-def falling_scene(kind: str = "leaves", count: int | None = None, seed: int = 7, width: int = 1280, height: int = 720,
-                  fps: float = 30.0, duration: float = 6.0) -> m.Scene:
+def falling_scene(
+    kind: str = "leaves",
+    count: int | None = None,
+    seed: int = 7,
+    width: int = 1280,
+    height: int = 720,
+    fps: float = 30.0,
+    duration: float = 6.0,
+) -> m.Scene:
     """A scene of ``count`` leaves or petals drifting down (``inbetweener.dump`` gives its file)."""
     if kind not in KINDS:
         raise ValueError(f"unknown demo {kind!r}; expected one of {', '.join(KINDS)}")
@@ -117,7 +138,11 @@ def falling_scene(kind: str = "leaves", count: int | None = None, seed: int = 7,
         n_keys = int(np.ceil(duration / step)) + 2
         times = np.arange(n_keys) * step
         side = rng.choice([-1.0, 1.0])
-        xs = x0 + side * sway * (-1.0) ** np.arange(n_keys) * rng.uniform(0.6, 1.0, n_keys) + rng.normal(0, 8, n_keys).cumsum()
+        xs = (
+            x0
+            + side * sway * (-1.0) ** np.arange(n_keys) * rng.uniform(0.6, 1.0, n_keys)
+            + rng.normal(0, 8, n_keys).cumsum()
+        )
         ys = y0 - speed * times - rng.normal(0, 6, n_keys) * np.arange(n_keys) ** 0.5
         zs = z + rng.normal(0, 15, n_keys).cumsum()
         points = np.c_[xs, ys, zs]
@@ -128,30 +153,55 @@ def falling_scene(kind: str = "leaves", count: int | None = None, seed: int = 7,
         color = style["colors"][int(rng.integers(len(style["colors"])))]
         if kind == "leaves":
             outline = leaf_outline(int(rng.integers(4)), size)
-            vein = m.SceneObject(id=f"vein{i}", shape=m.shapes.PathShape(
-                kind="path", svg=f"M0,{0.5 * size:.2f} L0,{-0.42 * size:.2f}", fill=None, stroke=_mix(color, 0, 0.45),
-                stroke_width=max(1.0, size / 40)))
+            vein = m.SceneObject(
+                id=f"vein{i}",
+                shape=m.shapes.PathShape(
+                    kind="path",
+                    svg=f"M0,{0.5 * size:.2f} L0,{-0.42 * size:.2f}",
+                    fill=None,
+                    stroke=_mix(color, 0, 0.45),
+                    stroke_width=max(1.0, size / 40),
+                ),
+            )
             children = [vein]
         else:
             outline = petal_outline(size)
             children = []
         leaves.append((i, outline, color, points, times, yaw, pitch, roll, children))
     speeds = swing_speeds([np.round(leaf[3], 2) for leaf in leaves], [leaf[4] for leaf in leaves])
-    objects = [m.SceneObject(
-        id=f"{kind[:-1] if kind == 'petals' else 'leaf'}{i}",
-        shape=m.shapes.Polygon(kind="polygon", points=_round(outline, 2), fill=color, back=_mix(color, 255, 0.35),
-                               shade=style["shade"]),
-        path=m.PathSpec(points=_round(points, 2), curve="catmull-rom", alpha=0.5, progress="normalized",
-                        speed=m.ValueTrack(interpolation="hermite", keys=speed)),
-        tracks={"orientation": m.OrientationTrack(interpolation="squad", order="YXZ", keys=[
-            m.OrientationKey(t=round(float(t), 4), euler=_round([yw, pt, rl], 1))
-            for t, yw, pt, rl in zip(times, yaw, pitch, roll)])},
-        **({"children": children} if children else {}),
-    ) for (i, outline, color, points, times, yaw, pitch, roll, children), speed in zip(leaves, speeds)]
+    objects = [
+        m.SceneObject(
+            id=f"{kind[:-1] if kind == 'petals' else 'leaf'}{i}",
+            shape=m.shapes.Polygon(
+                kind="polygon", points=_round(outline, 2), fill=color, back=_mix(color, 255, 0.35), shade=style["shade"]
+            ),
+            path=m.PathSpec(
+                points=_round(points, 2),
+                curve="catmull-rom",
+                alpha=0.5,
+                progress="normalized",
+                speed=m.ValueTrack(interpolation="hermite", keys=speed),
+            ),
+            tracks={
+                "orientation": m.OrientationTrack(
+                    interpolation="squad",
+                    order="YXZ",
+                    keys=[
+                        m.OrientationKey(t=round(float(t), 4), euler=_round([yw, pt, rl], 1))
+                        for t, yw, pt, rl in zip(times, yaw, pitch, roll)
+                    ],
+                )
+            },
+            **({"children": children} if children else {}),
+        )
+        for (i, outline, color, points, times, yaw, pitch, roll, children), speed in zip(leaves, speeds)
+    ]
     return m.Scene(
-        inbetweener=SCENE_VERSION, name=f"falling {kind} (seed {seed})",
+        inbetweener=SCENE_VERSION,
+        name=f"falling {kind} (seed {seed})",
         canvas=m.Canvas(width=width, height=height, background=style["background"]),
-        fps=fps, duration=duration,
+        fps=fps,
+        duration=duration,
         camera=m.Camera(position=[0, 0, CAMERA_Z], look_at=[0, 0, 0], fov=FOV),
         objects=objects,
     )

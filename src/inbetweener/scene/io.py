@@ -87,7 +87,11 @@ def _json(node, indent: str) -> str:
     if isinstance(node, dict) and node:
         if _flat(node) and len(node) <= 6:
             return json.dumps(node, ensure_ascii=False, separators=(", ", ": "))
-        return "{\n" + ",\n".join(f"{inner}{json.dumps(k, ensure_ascii=False)}: {_json(v, inner)}" for k, v in node.items()) + f"\n{indent}}}"
+        return (
+            "{\n"
+            + ",\n".join(f"{inner}{json.dumps(k, ensure_ascii=False)}: {_json(v, inner)}" for k, v in node.items())
+            + f"\n{indent}}}"
+        )
     if isinstance(node, list) and node:
         if all(_flat(v) and not isinstance(v, dict) for v in node):
             return json.dumps(node, ensure_ascii=False, separators=(", ", ": "))

@@ -50,13 +50,18 @@ def _value_track(spec: dict, tr, fps: float, tolerance: float):
     v = np.asarray(tr(t), dtype=float).reshape(len(t), -1)
     mode, new, chosen, key_values = reduce_keys_auto(t, v, tolerance, candidates=WITH_BEZIER)
     check = _check(t)
-    err = float(np.linalg.norm(np.asarray(new(check)).reshape(len(check), -1) - np.asarray(tr(check)).reshape(len(check), -1),
-                               axis=1).max())
+    err = float(
+        np.linalg.norm(
+            np.asarray(new(check)).reshape(len(check), -1) - np.asarray(tr(check)).reshape(len(check), -1), axis=1
+        ).max()
+    )
     scalar = tr.value_shape == ()
     keys = []
     for k in new.keys:
         key = {"t": k.t, "v": k.v if not scalar else float(np.asarray(k.v).reshape(-1)[0])}
-        handles = {side: {"type": "free", "dt": h.dt, "dv": h.dv} for side, h in (("left", k.left), ("right", k.right)) if h}
+        handles = {
+            side: {"type": "free", "dt": h.dt, "dv": h.dv} for side, h in (("left", k.left), ("right", k.right)) if h
+        }
         if handles:
             key["handles"] = handles
         keys.append(key)
@@ -100,8 +105,15 @@ def _orientation_track(spec: dict, tr, fps: float, tolerance: float):
         err = float(angle(fit(check), truth).max())
         if err <= tolerance:
             if (len(idx), err) < best[0]:
-                keys = [{"t": float(t[i]), "quat": [float(x) for x in kv[k, :4]], "in_tangent": [float(x) for x in kv[k, 4:]],
-                         "out_tangent": [float(x) for x in kv[k, 4:]]} for k, i in enumerate(idx)]
+                keys = [
+                    {
+                        "t": float(t[i]),
+                        "quat": [float(x) for x in kv[k, :4]],
+                        "in_tangent": [float(x) for x in kv[k, 4:]],
+                        "out_tangent": [float(x) for x in kv[k, 4:]],
+                    }
+                    for k, i in enumerate(idx)
+                ]
                 best = ((len(idx), err), "cubic", keys)
             break
         component /= 2

@@ -54,7 +54,9 @@ def _tracks(o: dict) -> dict:
 def _track(doc: dict, oid: str, name: str) -> dict:
     tracks = _tracks(_object(doc, oid))
     if name not in tracks:
-        raise InputError(f"object {oid!r} has no track {name!r}; it has {', '.join(map(repr, tracks)) or 'none'}", "track")
+        raise InputError(
+            f"object {oid!r} has no track {name!r}; it has {', '.join(map(repr, tracks)) or 'none'}", "track"
+        )
     return tracks[name]
 
 
@@ -108,12 +110,19 @@ def _set_handle(doc, key, side, **fields):
         else:
             handle[name] = value
     other = k["handles"].get("right" if side == "left" else "left") or {}
-    if (handle.get("type") == other.get("type") == "aligned" and fields.get("dt") and other.get("dt") is not None
-            and other.get("dv") is not None and handle.get("dv") is not None):
+    if (
+        handle.get("type") == other.get("type") == "aligned"
+        and fields.get("dt")
+        and other.get("dt") is not None
+        and other.get("dv") is not None
+        and handle.get("dv") is not None
+    ):
         reach = -abs(float(other["dt"]) / float(fields["dt"]))
         other["dt"] = round(reach * float(handle["dt"]), 12)
         dv = handle["dv"]
-        other["dv"] = [round(reach * float(c), 12) for c in dv] if isinstance(dv, list) else round(reach * float(dv), 12)
+        other["dv"] = (
+            [round(reach * float(c), 12) for c in dv] if isinstance(dv, list) else round(reach * float(dv), 12)
+        )
 
 
 def _paste_keys(doc, keys, at):
@@ -197,8 +206,11 @@ def _delete_object(doc, object):  # noqa: A002
     _object(doc, object)
 
     def prune(items):
-        return [dict(o, children=prune(o.get("children", []))) if o.get("children") else o
-                for o in items if o["id"] != object]
+        return [
+            dict(o, children=prune(o.get("children", []))) if o.get("children") else o
+            for o in items
+            if o["id"] != object
+        ]
 
     doc["objects"] = prune(doc.get("objects", []))
 
@@ -219,10 +231,16 @@ OPERATIONS = {
     "set_interpolation": lambda d, a: _set_key(d, a["key"], interpolation=a.get("interpolation")),
     "set_ease": lambda d, a: _set_key(d, a["key"], ease=a.get("ease")),
     "set_fields": lambda d, a: _set_key(d, a["key"], **a["fields"]),
-    "set_handle": lambda d, a: _set_handle(d, a["key"], a["side"], dt=a.get("dt"), dv=a.get("dv"),
-                                           **({"type": a["type"]} if "type" in a else {})),
-    "set_handle_type": lambda d, a: _set_handle(d, a["key"], a["side"], type=a["type"],
-                                                **({"dt": None, "dv": None} if a["type"] not in ("free", "aligned") else {})),
+    "set_handle": lambda d, a: _set_handle(
+        d, a["key"], a["side"], dt=a.get("dt"), dv=a.get("dv"), **({"type": a["type"]} if "type" in a else {})
+    ),
+    "set_handle_type": lambda d, a: _set_handle(
+        d,
+        a["key"],
+        a["side"],
+        type=a["type"],
+        **({"dt": None, "dv": None} if a["type"] not in ("free", "aligned") else {}),
+    ),
     "add_key": lambda d, a: _add_key(d, a["object"], a["track"], a["t"], a["v"], **a.get("fields", {})),
     "delete_keys": lambda d, a: _delete_keys(d, a["keys"]),
     "add_track": lambda d, a: _add_track(d, a["object"], a["track"], a["spec"]),
@@ -261,8 +279,10 @@ def _inserted(doc: dict, scene, op: dict) -> dict:
     for ref in op["tracks"]:
         channel = channel_of(scene, ref["object"], ref["track"])
         if not isinstance(channel, (Track, ColorTrack, OrientationTrack)):
-            raise InputError(f"{ref['object']}.{ref['track']} is not a track of values or orientations: "
-                             "set its keys by hand", "tracks")
+            raise InputError(
+                f"{ref['object']}.{ref['track']} is not a track of values or orientations: set its keys by hand",
+                "tracks",
+            )
         value = np.asarray(channel([float(t)]), dtype=float)[0]
         plain = lambda x: round(float(x), 12) if np.ndim(x) == 0 else [round(float(c), 12) for c in x]  # noqa: E731
         if isinstance(channel, OrientationTrack):
@@ -271,7 +291,9 @@ def _inserted(doc: dict, scene, op: dict) -> dict:
             key = {"t": t, "v": plain(value)}
             spec = _track(doc, ref["object"], ref["track"])
             before = [k for k in spec["keys"] if k["t"] <= t] or spec["keys"][:1]
-            if (before[-1].get("interpolation") or spec.get("interpolation")) == "hermite":  # its keys carry their slope
+            if (
+                before[-1].get("interpolation") or spec.get("interpolation")
+            ) == "hermite":  # its keys carry their slope
                 key["tangent"] = plain(np.asarray(channel([float(t)], 1), dtype=float)[0])
         keys.append({"object": ref["object"], "track": ref["track"], "key": key})
     return {"op": "paste_keys", "keys": keys, "at": t}
@@ -290,9 +312,13 @@ class Document:
             if self.path.exists():
                 doc = dump(load_scene(self.path))
             else:  # a new scene: a canvas and an empty object, created when first saved
-                doc = {"inbetweener": 1, "canvas": {"width": 1280, "height": 720, "fps": 30, "duration": 2},
-                       "objects": [{"id": "object", "shape": {"kind": "rect", "width": 100, "height": 100,
-                                                              "position": [640, 360]}}]}
+                doc = {
+                    "inbetweener": 1,
+                    "canvas": {"width": 1280, "height": 720, "fps": 30, "duration": 2},
+                    "objects": [
+                        {"id": "object", "shape": {"kind": "rect", "width": 100, "height": 100, "position": [640, 360]}}
+                    ],
+                }
         self._compiled = (doc, self._check(doc))
         self.doc, self.revision = doc, 0
         self.saved_revision = 0 if self.path.exists() else -1
@@ -317,7 +343,9 @@ class Document:
     def _applied(self, doc: dict, op: dict) -> dict:
         name = op.get("op") if isinstance(op, dict) else None
         if name not in OPERATIONS and name != "insert_key":
-            raise InputError(f"unknown operation {name!r}; expected one of {', '.join([*OPERATIONS, 'insert_key'])}", "op")
+            raise InputError(
+                f"unknown operation {name!r}; expected one of {', '.join([*OPERATIONS, 'insert_key'])}", "op"
+            )
         new = copy.deepcopy(doc)
         try:
             if name == "insert_key":  # it needs the curve as it is: evaluated here, then pasted
@@ -335,8 +363,9 @@ class Document:
     def based_on(self, revision) -> None:
         """Refuse (HTTP 409) what was based on a revision that is no longer the document's."""
         if revision != self.revision:
-            raise StaleRevision(f"the edit was based on revision {revision}, the document is at {self.revision}: "
-                                "reload it", "revision")
+            raise StaleRevision(
+                f"the edit was based on revision {revision}, the document is at {self.revision}: reload it", "revision"
+            )
 
     def apply(self, op: dict, revision: int) -> int:
         """Apply one operation (one undo step); returns the new revision."""
@@ -429,7 +458,9 @@ class Document:
 
         self.based_on(revision)
         if self._fingerprint() != self._disk:
-            raise StaleRevision(f"{str(self.path)!r} changed on disk since it was read: reload it or overwrite it", "file")
+            raise StaleRevision(
+                f"{str(self.path)!r} changed on disk since it was read: reload it or overwrite it", "file"
+            )
         text = dumps(parse_scene(self.doc, str(self.path)))
         if self.path.exists():
             old = self.path.read_bytes()

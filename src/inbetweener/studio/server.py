@@ -36,8 +36,12 @@ def _choices() -> dict:
     from ..easing import PRESETS
     from ..model.tracks import ValueTrack
 
-    return {"interpolation": list(registry.names("value")), "ease": list(PRESETS), "handle": list(HANDLE_TYPES),
-            "params": {p: ValueTrack.model_fields[p].default for p in ("back", "amplitude", "period")}}
+    return {
+        "interpolation": list(registry.names("value")),
+        "ease": list(PRESETS),
+        "handle": list(HANDLE_TYPES),
+        "params": {p: ValueTrack.model_fields[p].default for p in ("back", "amplitude", "period")},
+    }
 
 
 def create_app(document: Document, token: str, host: str = "127.0.0.1", port: int = 8765):
@@ -131,7 +135,13 @@ def create_app(document: Document, token: str, host: str = "127.0.0.1", port: in
     @app.get("/api/state")
     async def state():
         scene = document.scene()
-        return {**document.state(), "document": document.doc, "duration": scene.duration, "fps": scene.fps, "choices": _choices()}
+        return {
+            **document.state(),
+            "document": document.doc,
+            "duration": scene.duration,
+            "fps": scene.fps,
+            "choices": _choices(),
+        }
 
     @app.post("/api/edit")
     async def edit(request: Request):
@@ -139,8 +149,12 @@ def create_app(document: Document, token: str, host: str = "127.0.0.1", port: in
 
     @app.post("/api/drag/{phase}")
     async def drag(phase: str, request: Request):
-        actions = {"begin": lambda b: document.begin(b.get("revision")), "update": lambda b: document.update(b.get("op") or {}),
-                   "commit": lambda b: document.commit(), "cancel": lambda b: document.cancel()}
+        actions = {
+            "begin": lambda b: document.begin(b.get("revision")),
+            "update": lambda b: document.update(b.get("op") or {}),
+            "commit": lambda b: document.commit(),
+            "cancel": lambda b: document.cancel(),
+        }
         if phase not in actions:
             return refuse(404, "not found")
         return await answer(actions[phase], request)
@@ -214,8 +228,13 @@ def create_app(document: Document, token: str, host: str = "127.0.0.1", port: in
             while True:
                 state = job.get("state")
                 bar = job.get("bar")
-                report = {"state": state, "done": bar.done if bar else 0, "total": bar.total if bar else 0,
-                          "file": job.get("file"), "error": job.get("error")}
+                report = {
+                    "state": state,
+                    "done": bar.done if bar else 0,
+                    "total": bar.total if bar else 0,
+                    "file": job.get("file"),
+                    "error": job.get("error"),
+                }
                 yield f"data: {json.dumps(report)}\n\n"
                 if state != "running":
                     return
@@ -235,12 +254,19 @@ def create_app(document: Document, token: str, host: str = "127.0.0.1", port: in
         times = np.linspace(0.0, scene.duration, n)
         keys = np.asarray(channel.times, dtype=float)
         at_keys = np.asarray(channel(keys), dtype=float)
-        out = {"revision": document.revision, "times": times.tolist(), "values": np.asarray(channel(times)).tolist(),
-               "keys": keys.tolist(), "key_values": at_keys.tolist()}
+        out = {
+            "revision": document.revision,
+            "times": times.tolist(),
+            "values": np.asarray(channel(times)).tolist(),
+            "keys": keys.tolist(),
+            "key_values": at_keys.tolist(),
+        }
         handles = getattr(channel, "handles", None)
         values = getattr(channel, "values", None)
         # Bézier handles, where the track's own values are what it shows (not a color in another space)
-        shows_own = values is not None and values.size == at_keys.size and np.allclose(values.reshape(at_keys.shape), at_keys)
+        shows_own = (
+            values is not None and values.size == at_keys.size and np.allclose(values.reshape(at_keys.shape), at_keys)
+        )
         if handles is not None and shows_own:
             lx, ly, rx, ry = (np.asarray(h, dtype=float).reshape(at_keys.shape) for h in handles)
             out["handles"] = {"left": [lx.tolist(), ly.tolist()], "right": [rx.tolist(), ry.tolist()]}
