@@ -18,8 +18,8 @@ from scipy.ndimage import gaussian_filter, map_coordinates
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "src"))
 sys.path.insert(0, os.path.dirname(__file__))
-from timing import best_times  # noqa: E402
 from inbetweener.morph import image  # noqa: E402
+from timing import best_times  # noqa: E402
 
 SIZE, LINES, POINTS, T = 1024, 20, 100, 0.5
 

@@ -18,8 +18,8 @@ import splines
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "src"))
 sys.path.insert(0, os.path.dirname(__file__))
-from timing import best_times  # noqa: E402
 from inbetweener.path import Path  # noqa: E402
+from timing import best_times  # noqa: E402
 
 N, N_PEER = 1_000_000, 2_000
 

@@ -17,9 +17,9 @@ import time
 from pathlib import Path
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "src"))
+from inbetweener.outputs.encode import to_yuv420p  # noqa: E402
 from inbetweener.outputs.pool import _frames  # noqa: E402
 from inbetweener.outputs.render import render  # noqa: E402
-from inbetweener.outputs.encode import to_yuv420p  # noqa: E402
 from inbetweener.scene import load_scene  # noqa: E402
 from inbetweener.scene.falling import falling_scene  # noqa: E402
 

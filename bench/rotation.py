@@ -17,8 +17,8 @@ from scipy.spatial.transform import RotationSpline, Slerp
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "src"))
 sys.path.insert(0, os.path.dirname(__file__))
-from timing import best_times  # noqa: E402
 from inbetweener import rotation as rot  # noqa: E402
+from timing import best_times  # noqa: E402
 
 N_KEYS, N_SAMPLES, REPEAT = 1_000, 1_000_000, 3
 

@@ -19,8 +19,8 @@ from scipy.interpolate import CubicSpline, PchipInterpolator  # noqa: E402
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "src"))
 sys.path.insert(0, os.path.dirname(__file__))
-from timing import best_times  # noqa: E402
 from inbetweener import Handle, Key, Track  # noqa: E402
+from timing import best_times  # noqa: E402
 
 N_KEYS, N_SAMPLES, REPEAT = 1_000, 1_000_000, 5
 

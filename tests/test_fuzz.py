@@ -17,7 +17,6 @@ from inbetweener import InputError, load_scene
 from inbetweener.errors import MAX_MESSAGE
 from inbetweener.render.raster import draw_frame
 from inbetweener.scene import bake
-
 from scenes import document_paths
 
 ROOT = Path(__file__).resolve().parents[1]

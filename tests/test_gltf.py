@@ -211,6 +211,7 @@ def _mutations():
 def test_the_gltf_reader_never_crashes_on_mutated_files(tmp_path):
     """Random edits anywhere in a .gltf document: a located error or a scene, never a traceback."""
     from hypothesis import HealthCheck, given, settings
+
     from scenes import document_paths
 
     sample_file(tmp_path / "s.gltf")

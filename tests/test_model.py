@@ -17,8 +17,8 @@ from inbetweener.cli import demo_scene_path, main
 from inbetweener.model import Scene as SceneModel
 from inbetweener.scene import bake, dump, dumps, parse_scene, save_scene, schema
 from inbetweener.scene.schema import shipped_schema_text
-
-from scenes import mutated_scene, scene as scenes
+from scenes import mutated_scene
+from scenes import scene as scenes
 
 ROOT = Path(__file__).resolve().parents[1]
 EXAMPLES = sorted((ROOT / "examples").glob("*.json")) + [ROOT / "examples" / "ball.yaml", demo_scene_path()]

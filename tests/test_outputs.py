@@ -11,11 +11,12 @@ import sys
 import time
 from pathlib import Path
 
-from conftest import WORKERS_AT_ONCE
 import numpy as np
-from hypothesis import given, settings, strategies as st
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from PIL import Image
 
+from conftest import WORKERS_AT_ONCE
 from inbetweener.cli import main
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -136,9 +137,9 @@ def test_a_killed_render_leaves_nothing_the_next_run_keeps(tmp_path):
             assert not left and not shm and not out.exists()
     assert left  # SIGKILL cannot be caught: the next run cleans up
     assert semaphores() - before == set()
-    from inbetweener.outputs.pool import reclaim_leftovers
-
     import tempfile
+
+    from inbetweener.outputs.pool import reclaim_leftovers
 
     assert list(Path(tempfile.gettempdir()).glob(f"inbetweener-mp-{p.pid}-*"))  # the fork server's folder, left too
     reclaim_leftovers()

@@ -5,8 +5,8 @@ revisions, atomic saves with a .bak, and the file changed on disk."""
 from __future__ import annotations
 
 import json
-import re
 import os
+import re
 
 import numpy as np
 import pytest

@@ -690,8 +690,8 @@ def _cmd_demo(args) -> int:
         plot_scene(scene, out / "demo.png")
         print(f"wrote {out / 'demo.csv'} and {out / 'demo.png'}")
         return 0
-    from .outputs.sheet import contact_sheet
     from .outputs.render import render
+    from .outputs.sheet import contact_sheet
     from .scene import load_scene, save_scene
     from .scene.falling import falling_scene
 
@@ -758,10 +758,9 @@ def build_parser() -> argparse.ArgumentParser:
     from .channels import registry
 
     MODES = registry.names()
+    from . import __version__
     from .outputs.encode import PROFILES
     from .outputs.many import FORMATS
-
-    from . import __version__
 
     p = _Parser(prog="inbetweener", description="Keyframes in, in-between frames out.")
     p.add_argument("--version", action="version", version=f"inbetweener {__version__}")

@@ -21,8 +21,8 @@ from __future__ import annotations
 
 import math
 import re
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Callable
 
 import numpy as np
 
@@ -259,7 +259,7 @@ class CSSEasing:
         self,
         text: str,
         fn: Callable[[np.ndarray], np.ndarray],
-        params: "PennerParams | None" = None,
+        params: PennerParams | None = None,
         duration: float = 1.0,
     ):
         self.text = text

@@ -23,7 +23,7 @@ class InputError(ValueError):
         parts = [p for p in (self.file, self.path) if p]
         return ": ".join(parts + [self.message])
 
-    def at(self, path: str = "", file: str | None = None) -> "InputError":
+    def at(self, path: str = "", file: str | None = None) -> InputError:
         """Return a copy placed under ``path`` (prefixed) and/or in ``file``."""
         if path and self.path:
             sep = "" if self.path.startswith("[") else "."

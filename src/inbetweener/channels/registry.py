@@ -15,8 +15,9 @@ power coefficients (4, n - 1, D) of every segment in the local parameter u (see
 
 from __future__ import annotations
 
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
-from typing import Any, Callable, Mapping
+from typing import Any
 
 from ..errors import InputError
 

@@ -3,7 +3,7 @@ local parameter u (CSS easing functions or Penner's, as Blender evaluates them).
 
 from __future__ import annotations
 
-from typing import Sequence
+from collections.abc import Sequence
 
 import numpy as np
 

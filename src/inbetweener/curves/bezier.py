@@ -254,7 +254,7 @@ class BezierSegments:
         self.table_s = np.concatenate([ss[:, :-1].ravel()[keep], [float(nseg)]])
         self.nseg = nseg
 
-    def direct(self, tol: float, rounds: int = 14) -> "DirectBezier":
+    def direct(self, tol: float, rounds: int = 14) -> DirectBezier:
         """y as a piecewise polynomial in x itself, within ``tol`` of the curve: quintic Hermite pieces
         between points of the curve (y, dy/dx and d²y/dx² there, from the cubics x(u) and y(u)), each
         checked at a quarter, the middle and three quarters of its parameter range against the curve's

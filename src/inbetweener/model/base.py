@@ -7,7 +7,6 @@ from pydantic import BaseModel, ConfigDict, model_validator
 from ..errors import InputError
 from .fields import kind_of
 
-
 _FIELD_NAMES: dict = {}  # (model class, fields version) -> field names
 
 

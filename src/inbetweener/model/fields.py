@@ -9,7 +9,6 @@ places under the field's own JSON path.
 import math
 from typing import Annotated, Any
 
-
 from ..errors import InputError
 
 MAX_STRING = 100_000  # characters in any string of a scene file (SVG data included)

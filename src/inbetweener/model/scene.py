@@ -6,7 +6,7 @@ unknown field, every easing string and SVG path) and keeps the values as written
 channels and reads and writes files.
 """
 
-from typing import Annotated, Any, ClassVar, Literal, Union
+from typing import Annotated, Any, ClassVar, Literal
 
 from pydantic import Discriminator, Field, Tag, model_validator
 
@@ -52,7 +52,7 @@ class PathSpec(Model):
     alpha: UnitNumber = 0.5
     speed: (
         Annotated[
-            Union[Annotated[SpeedPreset, Tag("~preset")], Annotated[ValueTrack, Tag("~track")]],
+            Annotated[SpeedPreset, Tag("~preset")] | Annotated[ValueTrack, Tag("~track")],
             Discriminator(_speed_kind),
         ]
         | None
@@ -81,13 +81,13 @@ class Camera(Model):
 
     what: ClassVar[str] = "a camera object with position, look_at and fov"
     position: Annotated[
-        Union[Annotated[Vector3, Tag("~vector")], Annotated[Track, Tag("~track")]], _by_type("~vector")
+        Annotated[Vector3, Tag("~vector")] | Annotated[Track, Tag("~track")], _by_type("~vector")
     ] = (0.0, 0.0, 1000.0)
     look_at: Annotated[
-        Union[Annotated[Vector3, Tag("~vector")], Annotated[Track, Tag("~track")]], _by_type("~vector")
+        Annotated[Vector3, Tag("~vector")] | Annotated[Track, Tag("~track")], _by_type("~vector")
     ] = (0.0, 0.0, 0.0)
     fov: Annotated[
-        Union[Annotated[PositiveNumber, Tag("~number")], Annotated[Track, Tag("~track")]], _by_type("~number")
+        Annotated[PositiveNumber, Tag("~number")] | Annotated[Track, Tag("~track")], _by_type("~number")
     ] = 40.0
     up: Vector3 = (0.0, 1.0, 0.0)
 

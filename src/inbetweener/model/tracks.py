@@ -7,7 +7,7 @@ morph.  Fields that belong to one interpolation mode (``alpha``, ``tension``, a 
 fields are accepted, checked and described in the schema like the built-in ones.
 """
 
-from typing import Annotated, Any, ClassVar, Literal, Union
+from typing import Annotated, Any, ClassVar, Literal
 
 from pydantic import Discriminator, Field, StrictBool, Tag, TypeAdapter, model_validator
 from pydantic_core import core_schema
@@ -137,7 +137,7 @@ class ExtrapolationPair(Model):
 
 ExtrapolationName = Literal[EXTRAPOLATIONS]
 Extrapolation = Annotated[
-    Union[Annotated[ExtrapolationName, Tag("~name")], Annotated[ExtrapolationPair, Tag("~pair")]],
+    Annotated[ExtrapolationName, Tag("~name")] | Annotated[ExtrapolationPair, Tag("~pair")],
     Discriminator(lambda v: "~name" if isinstance(v, str) else "~pair"),
 ]
 
@@ -296,12 +296,7 @@ def track_kind(v: Any) -> str:
 
 
 Track = Annotated[
-    Union[
-        Annotated[ValueTrack, Tag("~value")],
-        Annotated[OrientationTrack, Tag("~orientation")],
-        Annotated[ShapeTrack, Tag("~shape")],
-        Annotated[ImageMorphTrack, Tag("~image-morph")],
-    ],
+    Annotated[ValueTrack, Tag("~value")] | Annotated[OrientationTrack, Tag("~orientation")] | Annotated[ShapeTrack, Tag("~shape")] | Annotated[ImageMorphTrack, Tag("~image-morph")],
     Discriminator(
         track_kind,
         custom_error_type="track_type",

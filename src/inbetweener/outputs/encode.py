@@ -191,8 +191,9 @@ def encode_video(
     browsers (frames as RGB(A), or yuv420p planes from :func:`to_yuv420p`); with ``alpha``, VP9's
     yuva420p from RGBA frames.  ``keyint``: a segment (see :func:`codec_options`), encoded by one
     thread.  Returns the number of frames."""
-    import av
     from fractions import Fraction
+
+    import av
 
     rate = Fraction(fps).limit_denominator(1000)
     count = 0

@@ -256,7 +256,7 @@ class _Starting:
     def ready(self) -> bool:
         return not self._thread.is_alive()
 
-    def pool(self) -> "_Workers":
+    def pool(self) -> _Workers:
         """The started workers (waiting for them), or the error that stopped their start."""
         self._thread.join()
         if self._error is not None:

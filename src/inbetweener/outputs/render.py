@@ -68,7 +68,7 @@ def render(
     frame: int | None = None,
     scale: float = 1.0,
     resume: bool = False,
-    progress: "bool | Progress" = True,
+    progress: bool | Progress = True,
     motion_blur: int = 1,
 ) -> int:
     """Render a loaded ``scene`` to ``output``; returns the number of frames.  ``workers``: at most

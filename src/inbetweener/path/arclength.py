@@ -46,7 +46,7 @@ class ArcLength:
         c[-1] = seg + v0  # the global parameter u = segment + v
         self._table = Piecewise(c, np.concatenate([self.s0, [self.length]]))
 
-    def prepare(self) -> "ArcLength":
+    def prepare(self) -> ArcLength:
         """Build the inverse table now (before the path is handed to render workers by pickle)."""
         _ = self._inverse
         return self

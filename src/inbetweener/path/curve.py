@@ -205,7 +205,7 @@ class Path:
         return p
 
     @classmethod
-    def joined(cls, paths: list["Path"]) -> "Path":
+    def joined(cls, paths: list[Path]) -> Path:
         """One path of the segments of ``paths`` (of one dimension) in turn, each a subpath."""
         segments, breaks = [], []
         for p in paths:
@@ -214,12 +214,12 @@ class Path:
         return cls(segments, paths[0].dim, breaks)
 
     @classmethod
-    def polyline(cls, points) -> "Path":
+    def polyline(cls, points) -> Path:
         p = cls._points(points)
         return cls([bernstein_to_power(p[i : i + 2]) for i in range(len(p) - 1)], p.shape[1])
 
     @classmethod
-    def bezier(cls, ctrl, degree: int = 3) -> "Path":
+    def bezier(cls, ctrl, degree: int = 3) -> Path:
         """A chain of Bézier segments sharing end points: 3k+1 points (cubic) or 2k+1 (quadratic)."""
         p = cls._points(ctrl, degree + 1)
         if (len(p) - 1) % degree:
@@ -227,21 +227,21 @@ class Path:
         return cls([bernstein_to_power(p[i : i + degree + 1]) for i in range(0, len(p) - 1, degree)], p.shape[1])
 
     @classmethod
-    def catmull_rom(cls, points, alpha: float = 0.5) -> "Path":
+    def catmull_rom(cls, points, alpha: float = 0.5) -> Path:
         """Through the points; knots spaced |ΔP|^alpha (0 uniform, 0.5 centripetal, 1 chordal)."""
         p = cls._points(points)
         c = _tangents.catmull_rom(np.arange(len(p), dtype=float), p, alpha)
         return cls([c[:, i] for i in range(c.shape[1])], p.shape[1])
 
     @classmethod
-    def bspline(cls, points) -> "Path":
+    def bspline(cls, points) -> Path:
         """Uniform cubic B-spline with the points as control points (ends met)."""
         p = cls._points(points)
         c = _bspline.approximating(np.arange(len(p), dtype=float), p)
         return cls([c[:, i] for i in range(c.shape[1])], p.shape[1])
 
     @classmethod
-    def hermite(cls, points, tangents) -> "Path":
+    def hermite(cls, points, tangents) -> Path:
         """Hermite chain: positions and tangents dp/du at the points."""
         p = cls._points(points)
         m = np.asarray(tangents, dtype=float)
@@ -251,7 +251,7 @@ class Path:
         return cls([c[:, i] for i in range(c.shape[1])], p.shape[1])
 
     @classmethod
-    def arc(cls, center, radius: float, start: float, end: float, degrees: bool = True) -> "Path":
+    def arc(cls, center, radius: float, start: float, end: float, degrees: bool = True) -> Path:
         """A circular arc in the plane from angle ``start`` to ``end`` (counter-clockwise if end > start)."""
         c = np.asarray(center, dtype=float)
         if radius <= 0 or not np.isfinite(radius):
@@ -260,7 +260,7 @@ class Path:
         return cls([Arc(c, np.array([radius, 0.0]), np.array([0.0, radius]), float(a0), float(a1 - a0))], 2)
 
     @classmethod
-    def from_svg(cls, d: str) -> "Path":
+    def from_svg(cls, d: str) -> Path:
         """SVG path data (M, L, H, V, C, S, Q, T, A, Z, absolute and relative, several subpaths)."""
         from .svg import parse_svg
 

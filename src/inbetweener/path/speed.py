@@ -80,7 +80,7 @@ class Scaled:
         return self.progress(t) * self.factor
 
 
-def integrate_velocity(track, t0: float) -> "Integral":
+def integrate_velocity(track, t0: float) -> Integral:
     """s(t) = ∫_{t0}^{t} v, for a velocity track v(t) (10-point Gauss–Legendre per key interval)."""
     knots = np.unique(np.concatenate([[t0], track.times]))
     cum = np.concatenate([[0.0], np.cumsum(gauss_legendre(track, knots[:-1], knots[1:]))])

@@ -17,10 +17,10 @@ from pathlib import Path
 import numpy as np
 
 from ..color import is_gradient, parse_color
+from ..curves.piecewise import power_to_bernstein
 from ..errors import InputError
 from ..lru import LRU
 from ..rotation.convert import to_matrix
-from ..curves.piecewise import power_to_bernstein
 from ..scene.compile import is_card
 from . import camera as cam
 

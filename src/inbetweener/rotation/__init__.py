@@ -21,6 +21,8 @@ from .convert import (
     to_matrix4,
     to_rotvec,
 )
+from .interpolate import bezier, bspline_segment, catmull_rom, euler_lerp, matrix_lerp, nlerp, slerp, squad_controls
+from .interpolate import squad as squad_segment
 from .quaternion import (
     IDENTITY,
     add,
@@ -41,8 +43,6 @@ from .quaternion import (
     scale,
     to_xyzw,
 )
-from .interpolate import bezier, bspline_segment, catmull_rom, euler_lerp, matrix_lerp, nlerp, slerp, squad_controls
-from .interpolate import squad as squad_segment
 from .track import OrientationTrack
 
 

@@ -8,7 +8,8 @@ only, or between two axis–angle keys about the same axis, turns by the keyed d
 
 from __future__ import annotations
 
-from typing import Any, Mapping
+from collections.abc import Mapping
+from typing import Any
 
 import numpy as np
 

@@ -8,7 +8,7 @@ follows the curve continuously in time — baked samples have no sign jumps.
 
 from __future__ import annotations
 
-from typing import Sequence
+from collections.abc import Sequence
 
 import numpy as np
 
@@ -17,9 +17,8 @@ from ..channels.segments import SegmentEasing, finite_times, segment_coordinates
 from ..curves.piecewise import hermite_coeffs, horner, horner_du
 from ..errors import InputError
 from ..track import CYCLIC, Key, Track, extrapolation_pair, map_cyclic_time
-from . import convert
+from . import convert, kernels
 from . import interpolate as it
-from . import kernels
 from . import quaternion as qt
 
 MODES = (

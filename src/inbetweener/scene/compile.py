@@ -23,7 +23,6 @@ from ..channels.segments import check_leaving
 from ..errors import InputError
 from ..lru import LRU
 
-
 MAX_FRAMES = 1_000_000  # frames of one render or bake (9 h at 30 fps)
 
 

@@ -9,8 +9,9 @@ own form), and ``save_scene`` writes it atomically as JSON or YAML by the file's
 from __future__ import annotations
 
 import json
+from collections.abc import Mapping
 from pathlib import Path
-from typing import Any, Mapping
+from typing import Any
 
 from ..errors import InputError
 from ..fileio import YAML_SUFFIXES, read_document

@@ -127,9 +127,9 @@ def _orientation_track(spec: dict, tr, fps: float, tolerance: float):
 def simplify(scene, tolerance: float):
     """(the simplified scene model, a :class:`Reduced` per track) of a compiled ``scene``; ``tolerance``
     is absolute, in each track's units (radians for orientations)."""
+    from ..rotation.track import OrientationTrack
     from ..scene.io import document_objects, dump, parse_scene
     from ..track import Track
-    from ..rotation.track import OrientationTrack
 
     if not tolerance > 0:
         raise InputError(f"the tolerance must be positive, got {tolerance!r}", "tolerance")
