@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from hypothesis import assume, given, settings
+from hypothesis import assume, example, given, settings
 from hypothesis import strategies as st
 from scipy.interpolate import BSpline, CubicSpline, PchipInterpolator, make_interp_spline
 
@@ -441,6 +441,7 @@ def test_small_and_large_evaluations_use_kernels_that_agree(n, seed):
 
 @settings(max_examples=40, deadline=None)
 @given(st.integers(2, 30), st.integers(0, 2**32 - 1), st.booleans())
+@example(2, 20747, True)  # a zero-length handle: one Newton step left 5e-10 of the range in the solve itself
 def test_large_bezier_evaluations_match_the_exact_solve(n, seed, zero_handles):
     """A large array is evaluated from y(t) tables (quintic pieces); they stay within 1e-9 of the range of
     the exact solve of x(u) = t, also where a zero-length handle makes y ~ sqrt near a key."""

@@ -331,7 +331,12 @@ class BezierSegments:
             step = f / df
         u -= step
         np.clip(u, 0.0, 1.0, out=u)
-        bad = ~(np.abs(step) <= 1e-6)  # left after this step: ~ step² · x''/2x'; also catches NaN (df = 0)
+        # what this step leaves is ~ step² · x''/2x' in u: small but for a vanishing x' (a zero-length
+        # handle), where it reached 5e-10 of the range; those, and NaN (df = 0), go to the bracketed solve
+        a3, a2 = self.px[3].take(i), self.px[2].take(i)
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            left = step * step * np.abs(3 * a3 * u + a2) / np.abs(df)
+        bad = ~((np.abs(step) <= 1e-6) & (left <= 1e-15))
         if bad.any():
             idx = np.flatnonzero(bad)
             u[idx] = self._bracketed(t[idx], i[idx])

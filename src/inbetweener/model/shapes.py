@@ -5,7 +5,7 @@ on the object's origin.  The placement and paint fields (``position``, ``rotatio
 are the static values of properties that tracks of the same name animate.
 """
 
-from typing import Annotated, Any, ClassVar, Literal
+from typing import Annotated, Any, ClassVar, Literal, Union
 
 from pydantic import Discriminator, Field, Tag, model_validator
 
@@ -136,11 +136,13 @@ def shape_kind(v: Any) -> str:
 
 
 AnyShape = Annotated[
-    (tuple(
+    Union[  # noqa: UP007 - a union of a generated tuple of types
+        tuple(
             Annotated[cls, Tag("~" + kind)]
             for kind, cls in zip(
                 SHAPE_KINDS, (Rect, Ellipse, Polygon, Regular, Star, PathShape, Image, TextShape, Group)
             )
-        )),
+        )
+    ],
     Discriminator(shape_kind, custom_error_type="shape_kind", custom_error_message="unknown shape kind"),
 ]
