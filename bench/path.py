@@ -18,7 +18,7 @@ import splines
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "src"))
 sys.path.insert(0, os.path.dirname(__file__))
-from inbetweener.path import Path  # noqa: E402
+from inbetweener.path import Curve  # noqa: E402
 from timing import best_times  # noqa: E402
 
 N, N_PEER = 1_000_000, 2_000
@@ -34,12 +34,12 @@ def main() -> None:
         best = float("inf")
         for _ in range(9):
             t0 = time.perf_counter()
-            Path.catmull_rom(points, alpha=0.5).with_tolerance(tol).arclength.prepare()
+            Curve.catmull_rom(points, alpha=0.5).with_tolerance(tol).arclength.prepare()
             best = min(best, time.perf_counter() - t0)
         return best
 
     build, build_scene = table(1e-11), table(1e-9)
-    path = Path.catmull_rom(points, alpha=0.5)
+    path = Curve.catmull_rom(points, alpha=0.5)
     path.arclength.prepare()
     length = path.length
     s = np.linspace(0, length, N)

@@ -17,7 +17,8 @@ from gltf_files import Builder, sample_file, unit
 from inbetweener.cli import main
 from inbetweener.errors import InputError
 from inbetweener.interop.gltf import import_gltf
-from inbetweener.scene import bake, load_scene
+from inbetweener import load_scene
+from inbetweener.scene import bake
 
 ROOT = Path(__file__).resolve().parents[1]
 NODE_DIR = ROOT / ".node"

@@ -11,7 +11,8 @@ import pygltflib
 from gltf_files import sample_file
 from inbetweener.cli import main
 from inbetweener.interop.gltf_export import export_gltf
-from inbetweener.scene import bake, load_scene
+from inbetweener import load_scene
+from inbetweener.scene import bake
 from inbetweener.scene.falling import falling_scene
 from test_gltf import needs_node, rotation_error, three, validate
 

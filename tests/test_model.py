@@ -109,7 +109,7 @@ def test_the_model_and_the_schema_accept_and_refuse_the_same_documents(doc):
 def test_a_mode_registered_in_a_test_is_usable_in_scene_files_and_the_schema():
     """A toy mode: each segment is a straight line scaled by the key's 'wobble' (default 1)."""
     from inbetweener.channels import registry
-    from inbetweener.model.fields import Number
+    from inbetweener.values import Number
 
     def toy(track):
         t, p = track.times, track.values

@@ -10,7 +10,7 @@ from hypothesis import strategies as st
 
 from inbetweener import InputError, load_scene
 from inbetweener import rotation as rot
-from inbetweener.path import ArcLengthTable, Path
+from inbetweener.path import ArcLengthTable, Curve
 from inbetweener.path.frames import frenet, heading, rmf
 from inbetweener.path.speed import PathMotion, integrate_velocity, preset
 from inbetweener.track import Key, Track
@@ -34,16 +34,16 @@ def helix(n=400, r=2.0, c=0.5, turns=2):
     pts = np.c_[r * np.cos(th), r * np.sin(th), c * th]
     dth = th[1] - th[0]
     tan = np.c_[-r * np.sin(th), r * np.cos(th), np.full_like(th, c)] * dth  # dp/du with u = point index
-    return Path.hermite(pts, tan), th, r, c
+    return Curve.hermite(pts, tan), th, r, c
 
 
 def test_closed_form_lengths():
-    assert Path.polyline([[0, 0], [3, 4], [3, 4], [6, 8]]).length == pytest.approx(10, abs=1e-12)
-    assert Path.arc([1, 2], 2.0, 10, 280).length == pytest.approx(2.0 * np.radians(270), rel=1e-13)
-    circle = Path.from_svg("M 0 0 A 3 3 0 0 1 6 0 A 3 3 0 0 1 0 0")
+    assert Curve.polyline([[0, 0], [3, 4], [3, 4], [6, 8]]).length == pytest.approx(10, abs=1e-12)
+    assert Curve.arc([1, 2], 2.0, 10, 280).length == pytest.approx(2.0 * np.radians(270), rel=1e-13)
+    circle = Curve.from_svg("M 0 0 A 3 3 0 0 1 6 0 A 3 3 0 0 1 0 0")
     assert circle.length == pytest.approx(6 * np.pi, rel=1e-13)
     f = lambda x: 0.5 * x * np.sqrt(1 + x * x) + 0.5 * np.arcsinh(x)  # noqa: E731  ∫ sqrt(1 + x²)
-    parabola = Path.from_svg("M 0 0 Q 1 2 2 0")  # y = x(2 - x): length = ½ ∫_{-2}^{2} sqrt(1 + w²) dw
+    parabola = Curve.from_svg("M 0 0 Q 1 2 2 0")  # y = x(2 - x): length = ½ ∫_{-2}^{2} sqrt(1 + w²) dw
     assert parabola.length == pytest.approx((f(2) - f(-2)) / 2, rel=1e-13)
     h, th, r, c = helix()
     assert h.length == pytest.approx(np.hypot(r, c) * th[-1], rel=1e-8)
@@ -51,7 +51,7 @@ def test_closed_form_lengths():
 
 def test_the_thrown_peach():
     p0, p1, p2 = np.array([100.0, 600]), np.array([400.0, 100]), np.array([700.0, 600])
-    path = Path.from_svg("M 100 600 Q 400 100 700 600")
+    path = Curve.from_svg("M 100 600 Q 400 100 700 600")
     t = np.array([0, 0.25, 0.5, 0.75, 1])
     expected = (1 - t)[:, None] ** 2 * p0 + 2 * (t * (1 - t))[:, None] * p1 + (t**2)[:, None] * p2
     np.testing.assert_allclose(path.point(t), expected, atol=1e-12)
@@ -65,7 +65,7 @@ def test_the_thrown_peach():
 
 @pytest.mark.parametrize("d", SVG_SAMPLES)
 def test_svg_matches_svgpathtools(d):
-    ours = Path.from_svg(d)
+    ours = Curve.from_svg(d)
     ref = svgpathtools.parse_path(d)
     ref_segments = [s for s in ref if abs(s.end - s.start) > 0 or not isinstance(s, svgpathtools.Line)]
     ref_segments = [s for s in ref_segments if s.length() > 0]
@@ -97,20 +97,20 @@ def test_svg_matches_svgpathtools(d):
 )
 def test_malformed_svg_names_the_offset(d, where):
     with pytest.raises(InputError, match=f"character {where}"):
-        Path.from_svg(d)
+        Curve.from_svg(d)
 
 
 def test_bad_paths():
     with pytest.raises(InputError, match="at least 2 points"):
-        Path.polyline([[0, 0]])
+        Curve.polyline([[0, 0]])
     with pytest.raises(InputError, match="point 1 is not finite"):
-        Path.catmull_rom([[0, 0], [np.nan, 1], [2, 2]])
+        Curve.catmull_rom([[0, 0], [np.nan, 1], [2, 2]])
     with pytest.raises(InputError, match="empty SVG"):
-        Path.from_svg("   ")
+        Curve.from_svg("   ")
     with pytest.raises(InputError, match="no segment of positive length"):
-        Path.from_svg("M 1 1 L 1 1")
+        Curve.from_svg("M 1 1 L 1 1")
     with pytest.raises(InputError, match="zero length"):
-        Path.polyline([[1, 1], [1, 1]]).length
+        Curve.polyline([[1, 1], [1, 1]]).length
 
 
 rng_points = st.integers(3, 12).flatmap(
@@ -124,7 +124,7 @@ def test_arc_length_properties(points, alpha):
     p = np.array(points)
     if np.min(np.linalg.norm(np.diff(p, axis=0), axis=1)) < 1e-3:
         return
-    path = Path.catmull_rom(p, alpha)
+    path = Curve.catmull_rom(p, alpha)
     u = np.linspace(*path.domain, 500)
     s = path.arc_length(u)
     assert np.all(np.diff(s) >= -1e-12)  # A(u) monotone
@@ -145,7 +145,7 @@ def test_the_inverse_table_keeps_its_tolerance(points, alpha, tol):
     p = np.array(points)
     if np.min(np.linalg.norm(np.diff(p, axis=0), axis=1)) < 1e-3:
         return
-    path = Path.catmull_rom(p, alpha).with_tolerance(tol)
+    path = Curve.catmull_rom(p, alpha).with_tolerance(tol)
     s = np.linspace(0, path.length, 4001)
     err = np.abs(path.arc_length(path.parameter_at(s)) - s).max()
     assert err <= tol * path.length
@@ -159,9 +159,9 @@ def test_tables_built_together_are_the_tables_built_alone():
     tols = [1e-9, 1e-11, 1e-7]
     walks = [np.cumsum(np.random.default_rng(n).normal(size=(n, 3)) * 50, axis=0) for n in (2, 5, 30)]
     fresh = lambda: (
-        [Path.from_svg(d).with_tolerance(tols[i % 3]) for i, d in enumerate(SVG_SAMPLES)]
+        [Curve.from_svg(d).with_tolerance(tols[i % 3]) for i, d in enumerate(SVG_SAMPLES)]
         + [  # noqa: E731
-            Path.catmull_rom(w, 0.5).with_tolerance(tols[len(w) % 3]) for w in walks
+            Curve.catmull_rom(w, 0.5).with_tolerance(tols[len(w) % 3]) for w in walks
         ]
     )
     alone, together = fresh(), fresh()
@@ -177,12 +177,12 @@ def test_tables_built_together_are_the_tables_built_alone():
         np.testing.assert_allclose(b.arc_length(b.parameter_at(s)), s, rtol=0, atol=b.arclength_tol * b.length)
     with pytest.raises(InputError, match=r"^objects\[1\]\.path: the path has zero length"):
         prepare_all(
-            [Path.polyline([[0, 0], [1, 1]]), Path.polyline([[1, 1], [1, 1]])], ["objects[0].path", "objects[1].path"]
+            [Curve.polyline([[0, 0], [1, 1]]), Curve.polyline([[1, 1], [1, 1]])], ["objects[0].path", "objects[1].path"]
         )
 
 
 def test_forward_difference_table_is_close_but_not_exact():
-    path = Path.from_svg("M 0 0 Q 1 2 2 0")
+    path = Curve.from_svg("M 0 0 Q 1 2 2 0")
     table = ArcLengthTable(path, samples_per_segment=200)
     assert table.length == pytest.approx(path.length, rel=1e-5)
     assert table.length < path.length  # chords are shorter than the arc
@@ -211,7 +211,7 @@ def test_frames_on_a_helix():
 
 
 def test_speed_control():
-    path = Path.polyline([[0, 0], [10, 0]])
+    path = Curve.polyline([[0, 0], [10, 0]])
     for name, expected_mid in (
         ("ease-in", 1 - np.cos(np.pi / 4)),
         ("ease-out", np.sin(np.pi / 4)),
@@ -271,7 +271,7 @@ def test_objects_on_paths_in_scenes():
 
 
 def test_arc_length_methods_and_the_tangent_frame():
-    path = Path.catmull_rom([[0, 0, 0], [1, 2, 0], [3, 1, 1], [4, 3, 2]])
+    path = Curve.catmull_rom([[0, 0, 0], [1, 2, 0], [3, 1, 1], [4, 3, 2]])
     s = np.linspace(0, path.length, 40)
     fd = path.parameter_at(s, method="table")
     assert np.abs(fd - path.parameter_at(s)).max() < 1e-4
@@ -287,7 +287,7 @@ def test_arc_length_methods_and_the_tangent_frame():
 
 
 def test_unit_speed_deviation_is_reported_and_small():
-    path = Path.catmull_rom(np.cumsum(np.random.default_rng(4).normal(size=(30, 3)), axis=0), alpha=0.5)
+    path = Curve.catmull_rom(np.cumsum(np.random.default_rng(4).normal(size=(30, 3)), axis=0), alpha=0.5)
     dev = path.speed_deviation(5000)
     assert 0 < dev < 1e-3  # the tabulated inverse is not exactly unit speed between its nodes, but close
     pts = path.unit_speed(400)

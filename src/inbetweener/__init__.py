@@ -13,8 +13,8 @@ __version__ = "0.1.0"
 
 
 def load_scene(source, base=None):
-    """Load a scene: a file path (JSON or YAML), a parsed mapping or a scene model (see :mod:`inbetweener.scene`)."""
-    from .scene import load_scene as _load
+    """Load a scene: a scene file (JSON or YAML), a glTF file, a parsed mapping or a scene model."""
+    from .interop.sources import load_scene as _load
 
     return _load(source, base)
 

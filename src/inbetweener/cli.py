@@ -81,7 +81,8 @@ def demo_scene_path() -> Path:
 
 def _cmd_bake(args) -> int:
     from .fileio import write_atomic
-    from .scene import bake, load_scene, to_csv, to_json
+    from .interop.sources import load_scene
+    from .scene import bake, to_csv, to_json
 
     scene = load_scene(args.scene)
     times = args.times if args.times is not None else scene.frame_times(args.fps, include_end=args.include_end)
@@ -97,7 +98,7 @@ def _cmd_bake(args) -> int:
 
 def _cmd_plot(args) -> int:
     from .figures.curves import plot_scene
-    from .scene import load_scene
+    from .interop.sources import load_scene
 
     plot_scene(load_scene(args.scene), args.output)
     return 0
@@ -139,7 +140,8 @@ def _cmd_inbetween(args) -> int:
 def _orientation_keys(args):
     """(times, quaternions, keyed turns, order, label) from a scene's orientation track or a keys file."""
     from .rotation.keys import key_quaternion, keyed_spins
-    from .scene import load_scene, read_document
+    from .interop.sources import load_scene
+    from .scene import read_document
 
     doc = read_document(args.source)
     if isinstance(doc, list):  # a bare list of orientation keys
@@ -183,7 +185,7 @@ def _cmd_rotations(args) -> int:
 
 def _cmd_path(args) -> int:
     from .figures.path import plot_path
-    from .scene import load_scene
+    from .interop.sources import load_scene
 
     scene = load_scene(args.scene)
     for obj in scene.objects:
@@ -293,7 +295,7 @@ def _workers(args, warm: bool = True) -> int:
 
 def _cmd_render(args) -> int:
     from .outputs.render import frame_indices, output_kind, render, require_drawable
-    from .scene import load_scene
+    from .interop.sources import load_scene
 
     if (args.output is None) == (args.segment_out is None):
         raise InputError("give -o OUTPUT, or --segment-out PART for one chunk of a film", "output")
@@ -400,7 +402,7 @@ def _cmd_export(args) -> int:
 
 def _export_gltf(args) -> int:
     from .interop.gltf_export import export_gltf
-    from .scene import load_scene
+    from .interop.sources import load_scene
 
     scene = load_scene(args.scene)
     report = export_gltf(scene, args.output, args.tolerance)
@@ -416,7 +418,8 @@ def _export_gltf(args) -> int:
 
 
 def _cmd_simplify(args) -> int:
-    from .scene import load_scene, save_scene
+    from .interop.sources import load_scene
+    from .scene import save_scene
     from .scene.simplify import simplify
 
     model, report = simplify(load_scene(args.scene), args.tolerance)
@@ -438,7 +441,7 @@ def _cmd_simplify(args) -> int:
 def _export_web(args) -> int:
     from .fileio import write_atomic
     from .interop.css import page, stylesheet
-    from .scene import load_scene
+    from .interop.sources import load_scene
 
     make = page if Path(args.output).suffix.lower() == ".html" else stylesheet
     text, report = make(load_scene(args.scene), args.tolerance)
@@ -453,7 +456,7 @@ def _export_lottie(args) -> int:
 
     from .fileio import write_atomic
     from .interop.lottie import export_lottie
-    from .scene import load_scene
+    from .interop.sources import load_scene
 
     doc, report = export_lottie(load_scene(args.scene), args.tolerance)
     _print_report(report)
@@ -477,7 +480,7 @@ def _export_blender(args) -> int:
 
     from .fileio import write_atomic
     from .interop.blender_export import export_blender
-    from .scene import load_scene
+    from .interop.sources import load_scene
 
     doc, report = export_blender(load_scene(args.scene), args.tolerance)
     _print_report(report)
@@ -682,7 +685,8 @@ def _cmd_demo(args) -> int:
 
     if args.which == "curves":
         from .figures.curves import plot_scene
-        from .scene import bake, load_scene, to_csv
+        from .interop.sources import load_scene
+        from .scene import bake, to_csv
 
         scene = load_scene(demo_scene_path())
         out = Path(args.output or "out")
@@ -692,7 +696,8 @@ def _cmd_demo(args) -> int:
         return 0
     from .outputs.render import render
     from .outputs.sheet import contact_sheet
-    from .scene import load_scene, save_scene
+    from .interop.sources import load_scene
+    from .scene import save_scene
     from .scene.falling import falling_scene
 
     if len(args.seed) > 1:  # a dataset of variations: scene files, for render-many

@@ -14,7 +14,7 @@ import numpy as np
 from pydantic import BeforeValidator
 
 from ..errors import InputError
-from ..model.fields import Number, NumberArray, UnitNumber, Value
+from ..values import Number, NumberArray, UnitNumber, Value
 from .registry import Interpolator, register
 
 Fit = Literal["approximating", "interpolating"]

@@ -191,7 +191,7 @@ def clip_names(doc) -> list[str]:
 def import_gltf(path: str | Path, animation: str | int | None = None, fps: float | None = None) -> Imported:
     """Animation ``animation`` (a name or an index; default the first) of the glTF file ``path``,
     as a scene model; its duration is the clip's last key time."""
-    from ..scene.io import parse_scene
+    from ..model.parse import parse_scene
 
     path = Path(path)
     doc = read(path)

@@ -5,7 +5,7 @@ from typing import Any, ClassVar
 from pydantic import BaseModel, ConfigDict, model_validator
 
 from ..errors import InputError
-from .fields import kind_of
+from ..values import kind_of
 
 _FIELD_NAMES: dict = {}  # (model class, fields version) -> field names
 

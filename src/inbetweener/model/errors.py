@@ -5,7 +5,7 @@ from __future__ import annotations
 from typing import Any
 
 from ..errors import InputError
-from .fields import kind_of
+from ..values import kind_of
 
 _MAX_SHOWN = 60  # characters of a user's value quoted back in a message
 

@@ -12,7 +12,7 @@ from pydantic import Discriminator, Field, Tag, model_validator
 
 from ..errors import InputError
 from .base import Model
-from .fields import Background, Number, NumberArray, PositiveNumber, SvgData, Text, UnitNumber
+from ..values import Background, Number, NumberArray, PositiveNumber, SvgData, Text, UnitNumber
 from .shapes import AnyShape
 from .tracks import Track, ValueTrack
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import json
 
-from .fields import ARRAY_MARK, NUMBER_ARRAY_SCHEMA
+from ..values import ARRAY_MARK, NUMBER_ARRAY_SCHEMA
 
 
 def json_schema() -> dict:

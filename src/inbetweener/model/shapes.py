@@ -11,7 +11,7 @@ from pydantic import Discriminator, Field, Tag, model_validator
 
 from ..errors import InputError
 from .base import Model
-from .fields import Color, Number, NumberArray, PositiveNumber, SvgData, Text, UnitNumber, WholeNumber
+from ..values import Color, Number, NumberArray, PositiveNumber, SvgData, Text, UnitNumber, WholeNumber
 
 SHAPE_KINDS = ("rect", "ellipse", "polygon", "regular", "star", "path", "image", "text", "group")
 MAX_SIDES = 10_000

@@ -23,7 +23,7 @@ from ..morph.image import METHODS as IMAGE_METHODS
 from ..rotation.keys import KEY_FORMS as ORIENTATION_FORMS
 from ..track import EXTRAPOLATIONS
 from .base import Model
-from .fields import Easing, Number, NumberArray, Text, Value, WholeNumber, kind_of
+from ..values import Easing, Number, NumberArray, Text, Value, WholeNumber, kind_of
 
 MAX_KEYS = 100_000  # keys in one track
 

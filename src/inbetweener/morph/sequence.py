@@ -16,7 +16,7 @@ def read_outline(source: str, path_id: str | None = None, samples: int = 64) -> 
     """An outline (N, 2) from ``star`` / ``sword`` (the chapter's), an .svg file (its first <path>, or
     the one with id ``path_id``, sampled at ``samples`` points at equal distances), or a JSON / YAML
     file of points, ``{"points": [...]}`` or ``{"svg": path data}``."""
-    from ..path import Path as Curve
+    from ..path import Curve
     from . import shape as sh
 
     if source in sh.EXAMPLES:

@@ -337,19 +337,19 @@ def blend_curves(P, Q, t, fit: str = "catmull-rom"):
     """The chapter's curve in-between: R_i = (1 - t) P_i + t Q_i, then the same fit as the keys.
 
     P and Q are the two key curves' points (control points for ``bezier``/``bspline``, points
-    the curve passes through for ``catmull-rom``); returns the :class:`~inbetweener.path.Path`
+    the curve passes through for ``catmull-rom``); returns the :class:`~inbetweener.path.Curve`
     fitted to R.
     """
-    from ..path import Path
+    from ..path import Curve
 
     P, Q = np.asarray(P, dtype=float), np.asarray(Q, dtype=float)
     if P.shape != Q.shape:
         raise InputError(f"the two curves need the same number of points, got {len(P)} and {len(Q)}")
     R = (1 - t) * P + t * Q
     if fit == "catmull-rom":
-        return Path.catmull_rom(R, alpha=0.5)
+        return Curve.catmull_rom(R, alpha=0.5)
     if fit == "bezier":
-        return Path.bezier(R, 3)
+        return Curve.bezier(R, 3)
     if fit == "bspline":
-        return Path.bspline(R)
+        return Curve.bspline(R)
     raise InputError(f"unknown curve fit {fit!r}; expected 'catmull-rom', 'bezier' or 'bspline'")

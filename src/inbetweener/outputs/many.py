@@ -31,7 +31,7 @@ def render_one(source, output: str, settings: dict, workers: int = 1):
     or ``(output, InputError)`` for bad input, which a cluster does not retry."""
     import tempfile
 
-    from ..scene import load_scene
+    from ..interop.sources import load_scene
     from .chunked import _sees
     from .render import render
 

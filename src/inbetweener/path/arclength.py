@@ -20,7 +20,7 @@ from ..errors import InputError
 
 
 class ArcLength:
-    """Exact arc-length parameterization of a :class:`~inbetweener.path.Path`."""
+    """Exact arc-length parameterization of a :class:`~inbetweener.path.Curve`."""
 
     def __init__(self, path, tol: float = 1e-11, max_rounds: int = 40):
         self._measured(path, tol, *_quadrature(path, np.zeros(path.n_segments, np.intp), np.array([tol]), max_rounds))
@@ -142,12 +142,12 @@ def _tabulate(tables: list[ArcLength]) -> None:
 def _joined(paths):
     """Per dimension: the paths, one path of all their segments, each segment's path (its index in
     the group) and where each path's segments start."""
-    from .curve import Path
+    from .segments import Segments
 
     for dim in sorted({p.dim for p in paths}):
         group = [p for p in paths if p.dim == dim]
         counts = [p.n_segments for p in group]
-        joined = group[0] if len(group) == 1 else Path.joined(group)
+        joined = group[0] if len(group) == 1 else Segments.joined(group)
         yield group, joined, np.repeat(np.arange(len(group)), counts), np.concatenate([[0], np.cumsum(counts)])
 
 

@@ -9,7 +9,7 @@ import numpy as np
 
 from ..curves.piecewise import bernstein_to_power
 from ..errors import InputError
-from .curve import Arc
+from .segments import Arc
 
 _TOKEN = re.compile(r"\s*,?\s*(?:([MmLlHhVvCcSsQqTtAaZz])|([+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?))")
 _ARGS = {"m": 2, "l": 2, "h": 1, "v": 1, "c": 6, "s": 4, "q": 4, "t": 2, "a": 7, "z": 0}

@@ -389,7 +389,7 @@ def build_orientation_track(spec: m.OrientationTrack):
 def build_shape_track(spec: m.ShapeTrack):
     """A shape track: keys are outlines (points or SVG path data), blended by ``method``."""
     from ..morph.track import ShapeTrack
-    from ..path import Path as Curve
+    from ..path import Curve
 
     outlines = []
     for i, k in enumerate(spec.keys):
@@ -425,7 +425,7 @@ def build_path(spec: m.PathSpec, duration: float = 1.0) -> dict:
     Without a speed curve the object travels the whole path at constant speed over ``duration``
     (the scene's); a preset without its own duration uses it too.
     """
-    from ..path import Path as Curve
+    from ..path import Curve
     from ..path.motion import path_channels
     from ..path.speed import PathMotion, Scaled, integrate_velocity, preset
 

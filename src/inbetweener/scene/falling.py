@@ -19,7 +19,7 @@ import numpy as np
 
 from .. import model as m
 from ..model import SCENE_VERSION
-from ..path import Path
+from ..path import Curve
 from ..path.arclength import measure_all
 
 KINDS = ("leaves", "petals")
@@ -83,7 +83,7 @@ def swing_speeds(points: list[np.ndarray], times: list[np.ndarray], slow: float 
     """For each path (its key points and times), speed-curve keys (progress 0 -> 1 by arc length)
     reaching each path key at its time, with the speed there ``slow`` times the mean of the two
     segments beside it (monotone: 0 < slow < 3); the paths measured together (measure_all)."""
-    paths = [Path.catmull_rom(p, 0.5).with_tolerance(1e-9) for p in points]  # the keys are rounded to 1e-6 anyway
+    paths = [Curve.catmull_rom(p, 0.5).with_tolerance(1e-9) for p in points]  # the keys are rounded to 1e-6 anyway
     measure_all(paths)
     out = []
     for path, p, tt in zip(paths, points, times):

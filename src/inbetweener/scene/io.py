@@ -15,40 +15,23 @@ from typing import Any
 
 from ..errors import InputError
 from ..fileio import YAML_SUFFIXES, read_document
+from ..model.parse import parse_scene
 from .compile import Scene, compile_scene
 
 
-def parse_scene(doc: Any, file: str | None = None):
-    """A document (a parsed scene file) as a :class:`inbetweener.model.Scene`, or a located error."""
-    from ..model import Scene as SceneModel
-    from ..model.errors import first_error
-
-    try:
-        return SceneModel.model_validate(doc)
-    except InputError as e:
-        raise e.at(file=file) from None
-    except ValueError as e:  # pydantic's ValidationError
-        raise first_error(e, file) from None
-
-
 def load_scene(source: str | Path | Mapping | Any, base: str | Path | None = None) -> Scene:
-    """Load a scene from a file path (a scene file, or a .gltf / .glb file: its first animation), an
-    already-parsed mapping or a scene model; asset paths are
-    relative to ``base`` (default: the file's folder, or the working folder for a mapping or model)."""
+    """Load a scene from a scene file (JSON or YAML), an already-parsed mapping or a scene model;
+    asset paths are relative to ``base`` (default: the file's folder, or the working folder for a
+    mapping or model).  Files of other tools (glTF) are read by :func:`inbetweener.load_scene`."""
     from ..model import Scene as SceneModel
 
     if isinstance(source, SceneModel):
         model, name, base = source, None, base or "."
     elif isinstance(source, Mapping):
         model, name, base = parse_scene(dict(source)), None, base or "."
-    elif Path(source).suffix.lower() in (".gltf", ".glb"):  # a glTF file's first animation
-        from ..interop.gltf import import_gltf
-
-        name = str(source)
-        model, base = import_gltf(source).model, str(Path(name).parent)
     else:
         name = str(source)
-        model, base = parse_scene(read_document(source), name), str(Path(name).parent)
+        model, base = parse_scene(read_document(source), name), base or str(Path(name).parent)
     try:
         return compile_scene(model, base, name)
     except InputError as e:

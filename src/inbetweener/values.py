@@ -9,7 +9,7 @@ places under the field's own JSON path.
 import math
 from typing import Annotated, Any
 
-from ..errors import InputError
+from .errors import InputError
 
 MAX_STRING = 100_000  # characters in any string of a scene file (SVG data included)
 MAX_MAGNITUDE = 1e12  # of any number in a scene file: beyond it, cubic coefficients and pixels overflow
@@ -114,7 +114,7 @@ def _array(x: list, depth: int, count: list) -> tuple:
 
 
 def check_color(x: Any) -> Any:
-    from ..color import parse_color
+    from .color import parse_color
 
     if isinstance(x, list):
         if not 3 <= len(x) <= 4:
@@ -136,20 +136,20 @@ def _each(items: list, check) -> list:
 
 def check_background(x: Any) -> Any:
     """One color, or a list of two or more colors (a vertical gradient, top to bottom)."""
-    from ..color import is_gradient
+    from .color import is_gradient
 
     return _each(x, check_color) if is_gradient(x) else check_color(x)
 
 
 def check_easing(x: Any) -> str:
-    from ..easing import easing
+    from .easing import easing
 
     easing(check_string(x))  # parses CSS easing strings and Penner names; raises a one-line error
     return x
 
 
 def check_svg(x: Any) -> str:
-    from ..path.svg import parse_svg
+    from .path.svg import parse_svg
 
     parse_svg(check_string(x))
     return x
