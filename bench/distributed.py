@@ -23,7 +23,7 @@ from inbetweener.outputs import segments  # noqa: E402
 from inbetweener.outputs.chunked import render_chunked  # noqa: E402
 from inbetweener.outputs.render import render  # noqa: E402
 from inbetweener.scene import load_scene  # noqa: E402
-from inbetweener.scene.falling import falling_scene  # noqa: E402
+from inbetweener.demos.falling import falling_scene  # noqa: E402
 
 SECONDS, SCALE = 20.0, 1.5  # 1280x720 x 1.5 = 1920x1080
 

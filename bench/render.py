@@ -21,7 +21,7 @@ from inbetweener.outputs.encode import to_yuv420p  # noqa: E402
 from inbetweener.outputs.pool import _frames  # noqa: E402
 from inbetweener.outputs.render import render  # noqa: E402
 from inbetweener.scene import load_scene  # noqa: E402
-from inbetweener.scene.falling import falling_scene  # noqa: E402
+from inbetweener.demos.falling import falling_scene  # noqa: E402
 
 SECONDS = 6.0
 

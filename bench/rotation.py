@@ -18,6 +18,7 @@ from scipy.spatial.transform import RotationSpline, Slerp
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "src"))
 sys.path.insert(0, os.path.dirname(__file__))
 from inbetweener import rotation as rot  # noqa: E402
+from inbetweener.channels.orientation import OrientationChannel  # noqa: E402
 from timing import best_times  # noqa: E402
 
 N_KEYS, N_SAMPLES, REPEAT = 1_000, 1_000_000, 3
@@ -29,9 +30,9 @@ def main() -> None:
     keys = rot.from_rotvec(np.cumsum(rng.normal(0, 0.4, (N_KEYS, 3)), axis=0))
     scipy_keys = R.from_quat(rot.to_xyzw(keys))
     ts = np.sort(rng.uniform(times[0], times[-1], N_SAMPLES))
-    slerp = rot.OrientationTrack(times, keys, "slerp")
-    squad = rot.OrientationTrack(times, keys, "squad")
-    bspline = rot.OrientationTrack(times, keys, "bspline")
+    slerp = OrientationChannel(times, keys, "slerp")
+    squad = OrientationChannel(times, keys, "squad")
+    bspline = OrientationChannel(times, keys, "bspline")
     scipy_slerp = Slerp(times, scipy_keys)
     spline = RotationSpline(times, scipy_keys)
     angles = rng.uniform(-np.pi, np.pi, (N_SAMPLES, 3))

@@ -11,7 +11,7 @@ import pytest
 from inbetweener import InputError, load_scene
 from inbetweener.capture import follow_color, follow_roi, read_video, reduce_keys
 from inbetweener.cli import main
-from inbetweener.track import Key, Track
+from inbetweener import Key, Track
 
 LEAF = "#d2571b"
 

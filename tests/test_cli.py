@@ -135,8 +135,8 @@ BAD = [
     ),
     (
         "htype.json",
-        _with_key({"handles": {"left": {"type": "auto", "dt": -0.2, "dv": 1}}}, index=1, interpolation="bezier"),
-        "objects[0].tracks.x.keys[1].handles.left: a 'auto' handle is computed",
+        _with_key({"handles": {"left": {"type": "free", "dt": -0.2}}}, index=1, interpolation="bezier"),
+        "objects[0].tracks.x.keys[1].handles.left: a 'free' handle needs both dt and dv",
     ),
     (
         "hname.json",
@@ -353,33 +353,48 @@ def test_frames_are_counted_as_editors_do(tmp_path, capsys):
     assert json.loads((tmp_path / "e.json").read_text())["times"][-1] == 2.0
 
 
-@pytest.mark.parametrize(
-    "track, message",
-    [
-        ({"keys": [{"t": 0, "v": 0}, {"t": 1, "v": 5, "ease": "bogus"}]}, "keys[1].ease: unknown easing 'bogus'"),
-        (
-            {"keys": [{"t": 0, "v": 0}, {"t": 1, "v": 5, "ease": "ease-in"}]},
-            "keys[1].ease: keys[1] is the last key: a key's ease shapes the segment leaving it, and no segment leaves this one; put it on keys[0]",
-        ),
-        (
-            {"keys": [{"t": 0, "v": 0}, {"t": 1, "v": 5, "interpolation": "bezier"}]},
-            "keys[1].interpolation: keys[1] is the last key",
-        ),
-        (
-            {
-                "type": "orientation",
-                "keys": [{"t": 0, "euler": [0, 0, 0]}, {"t": 1, "euler": [0, 90, 0], "ease": "ease-in"}],
-            },
-            "keys[1].ease: keys[1] is the last key",
-        ),
-    ],
-)
-def test_an_ease_no_segment_leaves_is_refused(tmp_path, capsys, track, message):
+def test_an_unknown_ease_on_the_last_key_is_refused(tmp_path, capsys):
     scene = tmp_path / "s.json"
+    track = {"keys": [{"t": 0, "v": 0}, {"t": 1, "v": 5, "ease": "bogus"}]}
     scene.write_text(json.dumps({"inbetweener": 1, "objects": [{"id": "a", "tracks": {"x": track}}]}))
     assert main(["bake", str(scene)]) == 2
-    err = capsys.readouterr().err
-    assert f"objects[0].tracks.x.{message}" in err and len(err.strip().splitlines()) == 1
+    assert "keys[1].ease: unknown easing 'bogus'" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(
+    "last",
+    [
+        {"ease": "ease-in"},
+        {"interpolation": "bezier"},
+        {"interpolation": "linear", "ease": "elastic-out", "back": 2.0, "amplitude": 1.5, "period": 0.3},
+        {"handles": {"left": {"type": "auto-clamped"}, "right": {"type": "free", "dt": 0.4, "dv": 3}}},
+    ],
+)
+def test_what_blender_stores_on_the_last_key_loads_inert(tmp_path, last):
+    """Blender keeps interpolation, easing (and its parameters) and both handles on every key, the last
+    one included: they load, and shape nothing, since no segment leaves the last key."""
+    plain = {"keys": [{"t": 0, "v": 0}, {"t": 1, "v": 5}]}
+    stored = {"keys": [{"t": 0, "v": 0}, {"t": 1, "v": 5, **last}]}
+    out = {}
+    for name, track in (("plain", plain), ("stored", stored)):
+        scene = tmp_path / f"{name}.json"
+        scene.write_text(json.dumps({"inbetweener": 1, "objects": [{"id": "a", "tracks": {"x": track}}]}))
+        assert main(["bake", str(scene), "--include-end", "-o", str(tmp_path / f"{name}.out.json")]) == 0
+        out[name] = json.loads((tmp_path / f"{name}.out.json").read_text())
+    assert out["stored"] == out["plain"]
+
+
+def test_what_blender_stores_on_the_last_orientation_key_loads_inert(tmp_path):
+    keys = [{"t": 0, "euler": [0, 0, 0]}, {"t": 1, "euler": [0, 90, 0]}]
+    scene = {"inbetweener": 1, "objects": [{"id": "a", "tracks": {"x": {"type": "orientation", "keys": keys}}}]}
+    baked = []
+    for ease in (None, "ease-in"):
+        if ease:
+            keys[-1]["ease"] = ease
+        (tmp_path / "s.json").write_text(json.dumps(scene))
+        assert main(["bake", str(tmp_path / "s.json"), "-o", str(tmp_path / "b.json")]) == 0
+        baked.append(json.loads((tmp_path / "b.json").read_text()))
+    assert baked[0] == baked[1]
 
 
 def test_the_last_keys_interpolation_acts_with_linear_extrapolation():

@@ -10,7 +10,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from inbetweener import InputError, Key
-from inbetweener.color import ColorTrack, from_srgb, parse_color, to_hex, to_srgb
+from inbetweener.channels.color import ColorChannel
+from inbetweener.color import from_srgb, parse_color, to_hex, to_srgb
 
 
 @pytest.mark.parametrize(
@@ -67,7 +68,7 @@ def test_round_trip(space):
 
 def test_chapter_rgb_formula():
     c0, c1 = np.array([0.2, 0.6, 0.1]), np.array([0.9, 0.8, 0.7])  # frog green -> prince
-    tr = ColorTrack([Key(0.0, list(c0)), Key(1.0, list(c1))], space="srgb")
+    tr = ColorChannel([Key(0.0, list(c0)), Key(1.0, list(c1))], space="srgb")
     for t in (0.2, 0.4, 0.6, 0.8):
         np.testing.assert_allclose(tr(t)[:3], (1 - t) * c0 + t * c1, atol=1e-12)  # R(t) = (1-t) R0 + t R1 ...
 
@@ -82,20 +83,20 @@ def test_hue_methods_in_oklch():
         "decreasing": (h_red + h_blue + 360) / 2 % 360,
     }
     for method, mid in expected_mid.items():
-        tr = ColorTrack([Key(0.0, "#ff0000"), Key(1.0, "#0000ff")], space="oklch", hue=method)
+        tr = ColorChannel([Key(0.0, "#ff0000"), Key(1.0, "#0000ff")], space="oklch", hue=method)
         hue = tr.track(0.5)[2] % 360  # in the interpolation space: the sRGB result is gamut-clipped
         assert hue == pytest.approx(mid, abs=1e-9), method
 
 
 def test_alpha_is_premultiplied():
     # opaque red to transparent blue: halfway is still red (at half alpha), not purple
-    tr = ColorTrack([Key(0.0, "rgb(255 0 0 / 1)"), Key(1.0, "rgb(0 0 255 / 0)")])
+    tr = ColorChannel([Key(0.0, "rgb(255 0 0 / 1)"), Key(1.0, "rgb(0 0 255 / 0)")])
     np.testing.assert_allclose(tr(0.5), [1.0, 0.0, 0.0, 0.5], atol=1e-12)
 
 
 def test_achromatic_hue_is_powerless():
     # white has no hue: white -> blue in oklch keeps blue's hue all the way
-    tr = ColorTrack([Key(0.0, "#ffffff"), Key(1.0, "#0000ff")], space="oklch")
+    tr = ColorChannel([Key(0.0, "#ffffff"), Key(1.0, "#0000ff")], space="oklch")
     h_blue = from_srgb(parse_color("#0000ff")[None, :3], "oklch")[0, 2]
     np.testing.assert_allclose(tr.track([0.0, 0.5, 1.0])[:, 2], h_blue, atol=1e-9)
 
@@ -107,9 +108,9 @@ def test_to_hex():
 
 def test_bad_color_track_input_names_the_key():
     with pytest.raises(InputError, match=r"keys\[1\].v: malformed color"):
-        ColorTrack([Key(0.0, "#ff0000"), Key(1.0, "#12")])
+        ColorChannel([Key(0.0, "#ff0000"), Key(1.0, "#12")])
     with pytest.raises(InputError, match="hue method only applies"):
-        ColorTrack([Key(0.0, "#ff0000"), Key(1.0, "#00ff00")], space="oklab", hue="longer")
+        ColorChannel([Key(0.0, "#ff0000"), Key(1.0, "#00ff00")], space="oklab", hue="longer")
 
 
 def test_a_value_that_is_no_color_says_which_key_made_the_track_a_color_track():
@@ -132,11 +133,11 @@ def test_a_value_that_is_no_color_says_which_key_made_the_track_a_color_track():
 
 
 def test_a_color_on_a_key_bakes_exactly_in_every_space():
-    from inbetweener.color import ColorTrack
-    from inbetweener.track import Key
+    from inbetweener.channels.color import ColorChannel
+    from inbetweener import Key
 
     for space in ("srgb", "linear-srgb", "oklab", "oklch", "hsl"):
-        tr = ColorTrack([Key(0, "#ff0000"), Key(1, "#ff8800"), Key(2, "rebeccapurple")], space=space)
+        tr = ColorChannel([Key(0, "#ff0000"), Key(1, "#ff8800"), Key(2, "rebeccapurple")], space=space)
         out = tr(np.array([-1.0, 0.0, 1.0, 2.0, 5.0]))
         np.testing.assert_array_equal(out[[0, 1, 4]], [[1, 0, 0, 1], [1, 0, 0, 1], [0.4, 0.2, 0.6, 1]])
         np.testing.assert_array_equal(out[2], [1, 0x88 / 255, 0, 1])

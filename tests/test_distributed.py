@@ -30,7 +30,7 @@ from inbetweener.outputs.encode import encode_video
 from inbetweener.outputs.plan import chunks, make_plan
 from inbetweener.outputs.segments import read_segment
 from inbetweener.scene import load_scene, save_scene
-from inbetweener.scene.falling import falling_scene
+from inbetweener.demos.falling import falling_scene
 
 distributed = pytest.importorskip("distributed")
 import dask  # noqa: E402

@@ -246,7 +246,7 @@ def test_the_gltf_reader_never_crashes_on_mutated_files(tmp_path):
 
 def test_a_blender_sampled_gltf_simplifies_to_a_handful_of_keys(tmp_path, capsys):
     from conftest import _blender_python
-    from inbetweener.scene.simplify import simplify
+    from inbetweener.capture.simplify import simplify
 
     py = _blender_python()
     if not py.exists():

@@ -13,7 +13,7 @@ from inbetweener.cli import main
 from inbetweener.interop.gltf_export import export_gltf
 from inbetweener import load_scene
 from inbetweener.scene import bake
-from inbetweener.scene.falling import falling_scene
+from inbetweener.demos.falling import falling_scene
 from test_gltf import needs_node, rotation_error, three, validate
 
 SPIN = {

@@ -141,6 +141,8 @@ def test_a_mode_registered_in_a_test_is_usable_in_scene_files_and_the_schema():
             "minimum": -1e12,
             "maximum": 1e12,
             "default": 1.0,
+            "x-modes": ["toy"],  # which modes read it, and that it is a mode field (the studio's inspector)
+            "x-stored": False,
         }
         jsonschema.Draft202012Validator(s).validate(doc)
         x = load_scene(doc).objects[0].tracks["x"]

@@ -13,7 +13,7 @@ from inbetweener import rotation as rot
 from inbetweener.path import ArcLengthTable, Curve
 from inbetweener.path.frames import frenet, heading, rmf
 from inbetweener.path.speed import PathMotion, integrate_velocity, preset
-from inbetweener.track import Key, Track
+from inbetweener import Key, Track
 
 SVG_SAMPLES = [
     "M 0 0 C 10 0 10 10 20 10",

@@ -294,7 +294,7 @@ def test_demo_video_decodes_to_the_frames_of_the_scene(tmp_path):
         frames = [f.to_ndarray(format="rgb24") for f in c.decode(s)]
         assert s.average_rate == 30 and s.codec_context.pix_fmt == "yuv420p"
     assert len(frames) == 30 and frames[0].shape == (360, 640, 3)
-    from inbetweener.scene.falling import falling_scene
+    from inbetweener.demos.falling import falling_scene
 
     png = draw_frame(load_scene(falling_scene("petals", count=30, duration=1)), 10 / 30, 0.5)[..., :3].astype(float)
     assert np.abs(frames[10].astype(float) - png).mean() < 2.0  # H.264 at its default quality
@@ -398,7 +398,7 @@ def test_the_leaves_tumble_without_flips_or_jumps():
     """Keyed as Euler angles, interpolated by squad: from frame to frame every leaf turns a little,
     the quaternions never change hemisphere, and nothing jumps where naive Euler interpolation would."""
     from inbetweener.rotation import angle_between
-    from inbetweener.scene.falling import falling_scene
+    from inbetweener.demos.falling import falling_scene
 
     scene = load_scene(falling_scene("leaves", count=30))
     times = scene.frame_times()
@@ -417,7 +417,7 @@ def test_the_leaves_tumble_without_flips_or_jumps():
 
 
 def test_a_leaf_reaches_each_path_key_on_time_and_slows_there():
-    from inbetweener.scene.falling import falling_scene
+    from inbetweener.demos.falling import falling_scene
 
     model = falling_scene("leaves", count=5)
     scene = load_scene(model)
@@ -502,7 +502,7 @@ def test_gif_timing_averages_the_frame_rate_and_transparency_is_kept(tmp_path):
 def test_a_gif_maps_every_frame_to_one_palette_of_all_their_colors(tmp_path):
     from inbetweener.outputs.encode import gif_bytes
     from inbetweener.render.raster import draw_frames
-    from inbetweener.scene.falling import falling_scene
+    from inbetweener.demos.falling import falling_scene
 
     scene = load_scene(falling_scene("leaves", count=10, seed=2, duration=1.0))
     frames = [f[..., :3] for f in draw_frames(scene, scene.frame_times()[::6], 0.25)]

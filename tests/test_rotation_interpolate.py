@@ -11,7 +11,10 @@ from scipy.spatial.transform import Slerp
 
 from inbetweener import InputError
 from inbetweener import rotation as rot
-from inbetweener.rotation.track import MODES
+from inbetweener.channels import registry
+from inbetweener.channels.orientation import OrientationChannel
+
+MODES = registry.names("orientation")
 
 RNG = np.random.default_rng(17)
 T = np.cumsum(RNG.uniform(0.5, 2.0, 12))
@@ -27,7 +30,7 @@ def test_slerp_matches_scipy():
     Q = R.random(40, random_state=3)
     t = np.cumsum(RNG.uniform(0.3, 2, 40))
     ts = np.linspace(t[0], t[-1], 5001)
-    ours = rot.OrientationTrack(t, rot.from_xyzw(Q.as_quat()), "slerp")(ts)
+    ours = OrientationChannel(t, rot.from_xyzw(Q.as_quat()), "slerp")(ts)
     assert angle(ours, rot.from_xyzw(Slerp(t, Q)(ts).as_quat())).max() < 1e-12
 
 
@@ -68,19 +71,19 @@ def test_slerp_properties(v):
 
 @pytest.mark.parametrize("mode", ["slerp", "nlerp", "squad", "catmull-rom", "expmap", "euler", "matrix"])
 def test_interpolating_modes_pass_through_the_keys(mode):
-    tr = rot.OrientationTrack(T, KEYS, mode)
+    tr = OrientationChannel(T, KEYS, mode)
     assert angle(tr(T), KEYS).max() < 1e-9
 
 
 def test_bsplines_approximate_or_interpolate():
-    approx = rot.OrientationTrack(T, KEYS, "bspline")
+    approx = OrientationChannel(T, KEYS, "bspline")
     assert angle(approx(T[[0, -1]]), KEYS[[0, -1]]).max() < 1e-12  # ends are met
     assert angle(approx(T[1:-1]), KEYS[1:-1]).max() > 1e-3  # the inside is approximated
-    interp = rot.OrientationTrack(T, KEYS, "bspline", bspline_fit="interpolating")
+    interp = OrientationChannel(T, KEYS, "bspline", bspline="interpolating")
     assert angle(interp(T), KEYS).max() < 1e-9
     far = rot.from_xyzw(R.random(6, random_state=0).as_quat())
     with pytest.raises(InputError, match="did not converge"):
-        rot.OrientationTrack(np.arange(6.0), far, "bspline", bspline_fit="interpolating")
+        OrientationChannel(np.arange(6.0), far, "bspline", bspline="interpolating")
 
 
 def _jump(track, at, order):
@@ -100,15 +103,15 @@ def test_continuity_c1_and_c2_numerically():
         ("bspline", "interpolating", 2, 5e-2),
         ("catmull-rom", "approximating", 1, 1e-2),
     ]:
-        tr = rot.OrientationTrack(even, KEYS, mode, bspline_fit=fit)
+        tr = OrientationChannel(even, KEYS, mode, **({"bspline": fit} if mode == "bspline" else {}))
         assert _jump(tr, even[1:-1], order) < tol, (mode, fit)
     # slerp is only C0: its velocity jumps at the keys
-    assert _jump(rot.OrientationTrack(even, KEYS, "slerp"), even[1:-1], 1) > 0.1
+    assert _jump(OrientationChannel(even, KEYS, "slerp"), even[1:-1], 1) > 0.1
 
 
 @pytest.mark.parametrize("mode", MODES)
 def test_angular_velocity_matches_the_rotation_rate(mode):
-    tr = rot.OrientationTrack(T, KEYS, mode)
+    tr = OrientationChannel(T, KEYS, mode)
     ts = np.linspace(T[0] + 0.01, T[-1] - 0.01, 301)
     ts = ts[np.min(np.abs(ts[:, None] - T[None, :]), axis=1) > 1e-2]
     w = tr.angular_velocity(ts)
@@ -119,7 +122,7 @@ def test_angular_velocity_matches_the_rotation_rate(mode):
 
 
 def test_slerp_angular_velocity_is_constant_per_segment():
-    tr = rot.OrientationTrack(T[:2], KEYS[:2], "slerp")
+    tr = OrientationChannel(T[:2], KEYS[:2], "slerp")
     w = tr.angular_velocity(np.linspace(T[0], T[1], 7))
     np.testing.assert_allclose(
         w, np.tile(rot.to_rotvec(rot.mul(KEYS[1], rot.conjugate(KEYS[0]))) / (T[1] - T[0]), (7, 1)), atol=1e-12
@@ -131,7 +134,7 @@ def test_euler_interpolation_has_uneven_angular_speed():
     keys = rot.from_euler([[0, 0, 0], [170, 85, 120]], "YXZ", degrees=True)  # passing near gimbal lock
     ts = np.linspace(0.01, 0.99, 99)
     speed = {
-        m: np.linalg.norm(rot.OrientationTrack([0.0, 1.0], keys, m).angular_velocity(ts), axis=-1)
+        m: np.linalg.norm(OrientationChannel([0.0, 1.0], keys, m).angular_velocity(ts), axis=-1)
         for m in ("euler", "slerp")
     }
     assert speed["euler"].max() / speed["euler"].min() > 2.0  # measured: 2.24
@@ -140,7 +143,7 @@ def test_euler_interpolation_has_uneven_angular_speed():
 
 def test_expmap_with_given_rotation_vectors_spins_twice():
     rv = np.array([[0, 0, 0], [0, 0, 4 * np.pi]])  # 0° -> 720° about z, as keyed
-    tr = rot.OrientationTrack([0.0, 1.0], rot.from_rotvec(rv), "expmap", rotvecs=rv)
+    tr = OrientationChannel([0.0, 1.0], rot.from_rotvec(rv), "expmap", rotvecs=rv)
     w = tr.angular_velocity(np.linspace(0.1, 0.9, 9))
     np.testing.assert_allclose(w[:, 2], 4 * np.pi, rtol=1e-6)
 
@@ -159,28 +162,28 @@ def test_squad_and_bezier_helpers():
     np.testing.assert_allclose(rot.squad_segment(KEYS[3], KEYS[4], c[3], c[4], u)[[0, -1]], KEYS[[3, 4]], atol=1e-12)
     b = rot.bezier(KEYS[:4], u)
     assert angle(b[[0, -1]], KEYS[[0, 3]]).max() < 1e-12
-    track = rot.squad(T, KEYS)
+    track = OrientationChannel(T, KEYS, "squad")
     assert angle(track(T), KEYS).max() < 1e-9
 
 
 def test_bad_orientation_input():
     with pytest.raises(InputError, match="increase strictly"):
-        rot.OrientationTrack([0, 0], KEYS[:2])
+        OrientationChannel([0, 0], KEYS[:2])
     with pytest.raises(InputError, match="zero"):
-        rot.OrientationTrack([0, 1], [[1, 0, 0, 0], [0, 0, 0, 0]])
-    with pytest.raises(InputError, match="unknown orientation interpolation"):
-        rot.OrientationTrack([0, 1], KEYS[:2], "quartic")
+        OrientationChannel([0, 1], [[1, 0, 0, 0], [0, 0, 0, 0]])
+    with pytest.raises(InputError, match="unknown orientation interpolation 'quartic'"):
+        OrientationChannel([0, 1], KEYS[:2], "quartic")
 
 
 def test_results_are_continuous_in_sign():
     for mode in set(MODES) - {"step", "cubic"}:  # a hold jumps; glTF's cubic follows the keys' signs as given
-        out = rot.OrientationTrack(T, KEYS, mode)(np.linspace(T[0], T[-1], 2000))
+        out = OrientationChannel(T, KEYS, mode)(np.linspace(T[0], T[-1], 2000))
         assert rot.dot(out[1:], out[:-1]).min() > 0.9, mode
 
 
 @pytest.mark.parametrize("ext", ["cycle", "cycle-offset", "ping-pong", "linear"])
 def test_orientation_extrapolation(ext):
-    tr = rot.OrientationTrack(T[:4], KEYS[:4], "slerp", extrapolation=ext)
+    tr = OrientationChannel(T[:4], KEYS[:4], "slerp", extrapolation=ext)
     period = T[3] - T[0]
     inner = np.linspace(T[0] + 0.01, T[3] - 0.01, 50)
     if ext == "cycle":
@@ -199,20 +202,20 @@ def test_orientation_extrapolation(ext):
 
 def test_kochanek_bartels_on_quaternions():
     even = np.arange(12.0)
-    kb = rot.OrientationTrack(even, KEYS, "kochanek-bartels")
+    kb = OrientationChannel(even, KEYS, "kochanek-bartels")
     assert angle(kb(even), KEYS).max() < 1e-12
     assert _jump(kb, even[1:-1], 1) < 2e-2  # C1 with continuity 0
-    tight = rot.OrientationTrack(even, KEYS, "kochanek-bartels", tension=1.0)
+    tight = OrientationChannel(even, KEYS, "kochanek-bartels", tension=1.0)
     # tension 1: zero tangents, the motion stops at every key
     assert np.linalg.norm(tight.angular_velocity(even[1:-1] + 1e-3), axis=-1).max() < 0.05
-    corner = rot.OrientationTrack(even, KEYS, "kochanek-bartels", continuity=-1.0)
+    corner = OrientationChannel(even, KEYS, "kochanek-bartels", continuity=-1.0)
     assert _jump(corner, even[1:-1], 1) > 0.05
 
 
 @pytest.mark.parametrize("mode", ["slerp", "bspline", "squad", "euler"])
 def test_angular_velocity_of_eased_segments(mode):
     eases = ["ease-in-out", None, "back-out"] + [None] * 8
-    tr = rot.OrientationTrack(T, KEYS, mode, eases=eases)
+    tr = OrientationChannel(T, KEYS, mode, eases=eases)
     ts = np.linspace(T[0] + 0.02, T[3] - 0.02, 97)
     ts = ts[np.min(np.abs(ts[:, None] - T[None, :]), axis=1) > 2e-2]
     h = 1e-6
@@ -227,13 +230,13 @@ def test_step_holds_each_key_and_cubic_is_gltfs_hermite_on_the_components():
     q /= np.linalg.norm(q, axis=1, keepdims=True)
     q[2] *= -1  # a sign as a file may give it: the cubic must not flip it
     t = np.array([0.0, 0.5, 1.25, 2.0])
-    step = rot.OrientationTrack(t, q, "step")
+    step = OrientationChannel(t, q, "step")
     tt = np.array([0.0, 0.3, 0.5, 1.0, 1.9, 2.0])
     expected = [q[0], q[0], q[1], q[1], q[2], q[3]]
     for got, want in zip(step(tt), expected):
         assert abs(abs(np.dot(got, want)) - 1) < 1e-12
     a, b = rng.normal(size=(2, 4, 4))  # in and out tangents, dq/dt
-    cubic = rot.OrientationTrack(t, q, "cubic", tangents=[a, b])
+    cubic = OrientationChannel(t, q, "cubic", key_fields={"in_tangent": a, "out_tangent": b})
     u = np.linspace(0, 1, 7)
     for k in range(3):
         d = t[k + 1] - t[k]
@@ -251,5 +254,5 @@ def test_step_holds_each_key_and_cubic_is_gltfs_hermite_on_the_components():
     w = 2 * np.array([rot.mul(x, rot.conjugate(y))[1:] for x, y in zip(dq, cubic(s))])
     np.testing.assert_allclose(cubic(s, order=1), w, atol=1e-6)
     assert np.all(step(s, order=1) == 0)
-    with pytest.raises(InputError, match="tangents apply to the 'cubic' interpolation"):
-        rot.OrientationTrack(t, q, "slerp", tangents=[a, b])
+    with pytest.raises(InputError, match="in_tangent applies to 'cubic'; this key's segments are 'slerp'"):
+        OrientationChannel(t, q, "slerp", key_fields={"in_tangent": a, "out_tangent": b})

@@ -74,8 +74,8 @@ def test_an_edit_changes_what_bakes_and_undo_redo_walk_the_history(doc):
         ),
         ({"op": "move_keys", "keys": [key(index=0)], "dt": 1.0}, "must increase strictly"),
         (
-            {"op": "set_handle", "key": key(), "side": "left", "dt": -0.3, "dv": [1, 1]},
-            "dt and dv are only for 'free' and 'aligned'",
+            {"op": "set_handle", "key": key(), "side": "left", "dt": 0.3, "dv": [1, 1], "type": "free"},
+            "a left handle's dt must be <= 0",
         ),
         ({"op": "set_interpolation", "key": key(index=0), "interpolation": "wobbly"}, "unknown interpolation 'wobbly'"),
         ({"op": "set_value", "key": key(index=7), "value": 1}, "key 7 does not exist (3 keys)"),

@@ -390,7 +390,7 @@ def test_the_readme_screenshot_of_the_studio_editing_the_falling_leaves(studio):
 
     from PIL import Image
 
-    from inbetweener.scene.falling import falling_scene
+    from inbetweener.demos.falling import falling_scene
     from inbetweener.scene.io import dump
 
     doc, page = studio(dump(falling_scene("leaves", count=8, seed=3, duration=4)), width=1400, height=1240)

@@ -48,7 +48,7 @@ def test_interpolating_bspline_matches_scipy_with_natural_ends():
     t, v = _random_keys(14, even=True)
     ts = np.linspace(t[0], t[-1], 1001)
     ref = make_interp_spline(t, v, k=3, bc_type="natural")
-    np.testing.assert_allclose(Track(_keys(t, v), "bspline", bspline_fit="interpolating")(ts), ref(ts), atol=1e-12)
+    np.testing.assert_allclose(Track(_keys(t, v), "bspline", bspline="interpolating")(ts), ref(ts), atol=1e-12)
 
 
 def test_approximating_bspline_matches_scipy_bspline_with_uniform_knots():
@@ -254,7 +254,7 @@ def _track(mode, t, v, **kw):
 @given(key_sets(), st.sampled_from(INTERPOLATING + ["bspline"]), st.sampled_from([0.0, 0.5, 1.0]))
 def test_interpolating_modes_pass_through_every_key(keys, mode, alpha):
     t, v = keys
-    kw = {"alpha": alpha} if mode == "catmull-rom" else {"bspline_fit": "interpolating"} if mode == "bspline" else {}
+    kw = {"alpha": alpha} if mode == "catmull-rom" else {"bspline": "interpolating"} if mode == "bspline" else {}
     tr = _track(mode, t, v, **kw)
     np.testing.assert_allclose(tr(t), v, atol=1e-9 * (1 + np.abs(v).max()))
 
@@ -296,7 +296,7 @@ def test_continuity_c1_and_c2(keys):
     tr = _track("natural", t, v)
     assert _jumps(tr, t[1:-1], 2).max() < 2e-1 * scale / min(1, np.diff(t).min()) ** 2
     even = np.arange(len(t), dtype=float)
-    for mode, kw in (("bspline", {}), ("bspline", {"bspline_fit": "interpolating"})):
+    for mode, kw in (("bspline", {}), ("bspline", {"bspline": "interpolating"})):
         tr = _track(mode, even, v, **kw)
         assert _jumps(tr, even[1:-1], 2).max() < 2e-1 * scale, mode
     assert _jumps(_track("catmull-rom", even, v), even[1:-1], 1).max() < 1e-2 * scale
@@ -380,18 +380,21 @@ def test_per_key_modes_and_vector_shapes():
     [
         (lambda: Track(_keys([0, 1, 1], [0, 1, 2])), r"keys\[2\].t: key times must increase"),
         (lambda: Track(_keys([0, 2, 1], [0, 1, 2])), r"keys\[2\].t"),
-        (lambda: Track(_keys([0, 1], [0, float("nan")])), r"keys\[1\].v: value must be finite"),
-        (lambda: Track(_keys([0, float("inf")], [0, 1])), r"keys\[1\].t: must be finite"),
+        (lambda: Track(_keys([0, 1], [0, float("nan")])), r"^v: expected a finite number"),
+        (lambda: Track(_keys([0, float("inf")], [0, 1])), r"^t: expected a finite number"),
+        (lambda: Track([(0, 0), (1, float("nan"))]), r"keys\[1\].v: value must be finite"),
+        (lambda: Track([(0, 0), (float("inf"), 1)]), r"keys\[1\].t: must be finite"),
         (lambda: Track(_keys([0, 1], [[0, 1], [0, 1, 2]])), r"keys\[1\].v: value has shape \[3\]"),
         (lambda: Track(_keys([0, 1], [0, 1]), "cubic"), r"interpolation: unknown interpolation 'cubic'"),
-        (lambda: Track([Key(0, 0, ease="ease-inn"), Key(1, 1)]), r"keys\[0\].ease: unknown easing"),
-        (lambda: Track([Key(0, 0, ease="cubic-bezier(2,0,1,1)"), Key(1, 1)]), r"keys\[0\].ease: cubic-bezier x1 = 2"),
+        (lambda: Track([Key(0, 0, ease="ease-inn"), Key(1, 1)]), r"^ease: unknown easing"),
+        (lambda: Track([Key(0, 0, ease="cubic-bezier(2,0,1,1)"), Key(1, 1)]), r"^ease: cubic-bezier x1 = 2"),
+        (lambda: Track([{"t": 0, "v": 0, "ease": "ease-inn"}, {"t": 1, "v": 1}]), r"keys\[0\].ease: unknown easing"),
         (
             lambda: Track([Key(0, 0, left=Handle("free", 0.5, 1)), Key(1, 1)], "bezier"),
             r"handles.left.dt: a left handle's dt must be <= 0",
         ),
         (lambda: Handle("free", 0.5), r"needs both dt and dv"),
-        (lambda: Handle("auto", 0.5, 1.0), r"computed"),
+        (lambda: Track([Key(0, 0, interpolation="bezier", tension=0.5), Key(1, 1)]), r"keys\[0\].tension: tension applies"),
         (lambda: Track([Key(0, 0), Key(1, 1)], "hermite"), r"keys\[0\]: a hermite key needs"),
         (lambda: Track([]), r"at least one key"),
     ],
@@ -399,6 +402,17 @@ def test_per_key_modes_and_vector_shapes():
 def test_bad_input_names_the_path(make, match):
     with pytest.raises(InputError, match=match):
         make()
+
+
+def test_a_computed_handle_keeps_the_offset_blender_stores_inert():
+    """Blender stores both handles' positions on every key, the computed (auto, vector) ones too: they
+    load, and the curve is the one of the handle type alone."""
+    plain = Track([Key(0, 0, right=Handle("auto")), Key(1, 1, left=Handle("vector")), Key(2, 0)], "bezier")
+    stored = Track(
+        [Key(0, 0, right=Handle("auto", 0.5, 1.0)), Key(1, 1, left=Handle("vector", -0.2, 3.0)), Key(2, 0)], "bezier"
+    )
+    ts = np.linspace(0, 2, 41)
+    np.testing.assert_array_equal(stored(ts), plain(ts))
 
 
 def test_a_discrete_value_among_numbers_is_named():

@@ -120,7 +120,7 @@ def _parse_value(text: str):
 
 def _cmd_inbetween(args) -> int:
     from .color import to_hex
-    from .track import inbetweens
+    from .inbetween import inbetweens
 
     a, a_color = _parse_value(args.a)
     b, b_color = _parse_value(args.b)
@@ -165,8 +165,9 @@ def _orientation_keys(args):
     scene = load_scene(args.source)
     for obj in scene.objects:
         for name, tr in obj.tracks.items():
-            if tr.kind == "orientation" and hasattr(tr, "keys") and (args.track in (None, f"{obj.id}.{name}")):
-                return tr.times, tr.keys, tr.spins, args.order, f"{obj.id}.{name}"
+            d = tr.describe()
+            if tr.kind == "orientation" and d.values is not None and (args.track in (None, f"{obj.id}.{name}")):
+                return d.times, d.values, tr.spins, args.order, f"{obj.id}.{name}"
     raise InputError(f"no orientation track{' ' + args.track if args.track else ''} in the scene", file=args.source)
 
 
@@ -190,16 +191,17 @@ def _cmd_path(args) -> int:
     scene = load_scene(args.scene)
     for obj in scene.objects:
         ch = obj.tracks.get("position")
-        if getattr(ch, "path", None) is not None and args.object in (None, obj.id):
+        curve = ch.describe().params.get("curve") if ch is not None else None
+        if curve is not None and args.object in (None, obj.id):
             ratios = plot_path(
-                ch.path,
+                curve,
                 args.output,
                 n=args.samples,
-                title=f"{obj.id}: length {ch.path.length:.6g}",
+                title=f"{obj.id}: length {curve.length:.6g}",
                 position=ch,
                 duration=scene.duration,
             )
-            print(f"{obj.id}: length {ch.path.length:.10g}")
+            print(f"{obj.id}: length {curve.length:.10g}")
             for name, r in ratios.items():
                 print(f"  {name}: speed max/min {r:.6g}")
             return 0
@@ -420,7 +422,7 @@ def _export_gltf(args) -> int:
 def _cmd_simplify(args) -> int:
     from .interop.sources import load_scene
     from .scene import save_scene
-    from .scene.simplify import simplify
+    from .capture.simplify import simplify
 
     model, report = simplify(load_scene(args.scene), args.tolerance)
     width = max([len(f"{r.object}.{r.track}") for r in report] + [5])
@@ -698,7 +700,7 @@ def _cmd_demo(args) -> int:
     from .outputs.sheet import contact_sheet
     from .interop.sources import load_scene
     from .scene import save_scene
-    from .scene.falling import falling_scene
+    from .demos.falling import falling_scene
 
     if len(args.seed) > 1:  # a dataset of variations: scene files, for render-many
         if not args.save_scene or args.output or args.contact_sheet:

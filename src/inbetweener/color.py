@@ -1,4 +1,4 @@
-"""Colors: parsing, color spaces, and color tracks interpolated as CSS Color 4 does.
+"""Colors: parsing and color spaces, as CSS Color 4 defines them (color channels: :mod:`inbetweener.channels.color`).
 
 Conventions
 -----------
@@ -17,19 +17,16 @@ from __future__ import annotations
 
 import re
 from collections.abc import Sequence
-from dataclasses import replace
 from typing import Any
 
 import numpy as np
 
-from .channels.protocol import check_order
 from .colornames import NAMED_COLORS
 from .errors import InputError
-from .track import Key, Track
 
 SPACES = ("srgb", "linear-srgb", "oklab", "oklch", "hsl")
 HUE_METHODS = ("shorter", "longer", "increasing", "decreasing")
-_POLAR = {"oklch": 2, "hsl": 0}  # index of the hue channel
+POLAR = {"oklch": 2, "hsl": 0}  # index of the hue channel
 
 _NUM = r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?"
 
@@ -246,7 +243,7 @@ def fix_hues(hue: np.ndarray, method: str) -> np.ndarray:
     return out
 
 
-def _fill_powerless(hue: np.ndarray) -> np.ndarray:
+def fill_powerless(hue: np.ndarray) -> np.ndarray:
     """Missing hues take the next key's hue, else the previous one's (CSS 'missing' components)."""
     hue = hue.copy()
     known = np.flatnonzero(~np.isnan(hue))
@@ -256,70 +253,3 @@ def _fill_powerless(hue: np.ndarray) -> np.ndarray:
         after = known[known > i]
         hue[i] = hue[after[0]] if after.size else hue[known[known < i][-1]]
     return hue
-
-
-class ColorTrack:
-    """A track of colors: ``ColorTrack(keys, space="oklch")(times) -> (..., 4)`` sRGB RGBA."""
-
-    def __init__(self, keys: Sequence[Key], space: str = "srgb", hue: str = "shorter", **track_kwargs):
-        if space not in SPACES:
-            raise InputError(f"unknown color space {space!r}; expected one of {', '.join(SPACES)}", "space")
-        if hue not in HUE_METHODS:
-            raise InputError(f"unknown hue method {hue!r}; expected one of {', '.join(HUE_METHODS)}", "hue")
-        if hue != "shorter" and space not in _POLAR:
-            raise InputError(f"a hue method only applies to the polar spaces oklch and hsl, not {space!r}", "hue")
-        keys = [k if isinstance(k, Key) else Key(*k) for k in keys]
-        rgba = []
-        for i, k in enumerate(keys):
-            try:
-                rgba.append(parse_color(k.v))
-            except InputError as e:
-                raise e.at(f"keys[{i}].v") from None
-        for i, k in enumerate(keys):
-            if k.left is not None and k.left.dv is not None or k.right is not None and k.right.dv is not None:
-                raise InputError("free/aligned handles are not supported on color tracks", f"keys[{i}].handles")
-        rgba = np.array(rgba)
-        coords = from_srgb(rgba[:, :3], space)
-        alpha = rgba[:, 3:4]
-        if space in _POLAR:
-            hi = _POLAR[space]
-            coords[:, hi] = fix_hues(_fill_powerless(coords[:, hi]), hue)
-            pre = np.ones(3, bool)
-            pre[hi] = False
-        else:
-            pre = np.ones(3, bool)
-        coords[:, pre] *= alpha  # premultiply all but the hue
-        self.space, self.hue, self._pre = space, hue, pre
-        self._key_rgba = np.clip(rgba, 0.0, 1.0)  # a key's own color, returned exactly where the track holds it
-        values = np.concatenate([coords, alpha], axis=1)
-        self.track = Track([replace(k, v=v) for k, v in zip(keys, values)], **track_kwargs)
-        self.keys = self.track.keys
-        self.times = self.track.times
-        self.value_shape = (4,)
-        self.discrete = False
-
-    kind = "color"
-
-    def __call__(self, times, order: int = 0) -> np.ndarray:
-        check_order(self, order)
-        raw = np.asarray(self.track(times), dtype=float)
-        shape = raw.shape
-        raw = raw.reshape(-1, 4)
-        alpha = np.clip(raw[:, 3:4], 0.0, 1.0)
-        coords = raw[:, :3].copy()
-        safe = np.where(alpha > 0, alpha, 1.0)
-        coords[:, self._pre] /= safe
-        rgb = to_srgb(coords, self.space)
-        out = np.clip(np.concatenate([rgb, alpha], axis=1), 0.0, 1.0)
-        if (
-            self.space != "srgb"
-        ):  # the round trip through another space is inexact: where the track is on a key, the key
-            t = np.asarray(times, dtype=float).reshape(-1)
-            after = np.clip(np.searchsorted(self.track.times, t), 0, len(self.track.times) - 1)
-            for k in (after, np.maximum(after - 1, 0)):
-                on = (raw == self.track.values[k]).all(axis=1)
-                out[on] = self._key_rgba[k[on]]
-        return out.reshape(shape)
-
-    def __repr__(self) -> str:
-        return f"ColorTrack({len(self.keys)} keys, space={self.space!r}, hue={self.hue!r})"

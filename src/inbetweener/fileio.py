@@ -3,6 +3,8 @@ file beside the target, flushed to disk, renamed when complete)."""
 
 from __future__ import annotations
 
+from functools import lru_cache
+
 import codecs
 import hashlib
 import json
@@ -276,3 +278,13 @@ def read_image(path: str | Path):
         raise InputError("no such image file", file=str(path)) from None
     except OSError as e:
         raise InputError(f"cannot read the image: {e}", file=str(path)) from None
+
+
+@lru_cache(maxsize=32)
+def read_rgba(path: str):
+    """An image file as floats (H, W, 4) in [0, 1] (RGBA: opaque where the file has no alpha), cached
+    per process (sprites and morph images are read again for every frame)."""
+    import numpy as np
+
+    pixels = read_image(path)
+    return pixels if pixels.shape[-1] == 4 else np.concatenate([pixels, np.ones(pixels.shape[:2] + (1,))], axis=-1)

@@ -7,7 +7,7 @@ places under the field's own JSON path.
 """
 
 import math
-from typing import Annotated, Any
+from typing import Annotated, Any, Literal
 
 from .errors import InputError
 
@@ -216,3 +216,15 @@ NUMBER_ARRAY_SCHEMA = _VALUE_ARRAY  # the $defs entry every NumberArray referenc
 
 def _not_list(x):
     raise InputError(f"expected a list of numbers, got {kind_of(x)}")
+
+
+def _fixed_list(n: int):
+    """A list of exactly ``n`` numbers (a 3-vector, a quaternion)."""
+    from pydantic import Field
+
+    return Annotated[list[Number], Field(min_length=n, max_length=n)]
+
+
+Vector3 = _fixed_list(3)
+Quaternion = _fixed_list(4)  # (w, x, y, z)
+BsplineFit = Literal["approximating", "interpolating"]  # a B-spline through its keys, or near them

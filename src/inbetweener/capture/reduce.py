@@ -15,16 +15,16 @@ import numpy as np
 
 from ..curves.piecewise import HERMITE_POWER
 from ..errors import InputError
-from ..track import Handle, Key, Track
+from ..channels.value import ValueChannel
 
 
-def _track(times, values, interpolation: str) -> Track:
+def _track(times, values, interpolation: str) -> ValueChannel:
     if interpolation == "bezier":  # values and slopes side by side, (K, 2D)
         return _bezier_track(times, values)
-    return Track([Key(float(t), v) for t, v in zip(times, values)], interpolation=interpolation)
+    return ValueChannel([(float(t), v) for t, v in zip(times, values)], interpolation=interpolation)
 
 
-def _bezier_track(times, values_slopes) -> Track:
+def _bezier_track(times, values_slopes) -> ValueChannel:
     """Blender-style Bézier keys with free handles a third of the way to each neighbour, along the
     key's slope: the C1 cubic through the keys with those slopes (x(u) is linear, so y(t) is cubic)."""
     d = values_slopes.shape[1] // 2
@@ -32,15 +32,13 @@ def _bezier_track(times, values_slopes) -> Track:
     t = np.asarray(times, dtype=float)
     keys = []
     for k in range(len(t)):
-        left = right = None
-        if k > 0:
-            dt = -(t[k] - t[k - 1]) / 3
-            left = Handle("free", dt, (m[k] * dt).tolist() if d > 1 else float(m[k, 0] * dt))
-        if k < len(t) - 1:
-            dt = (t[k + 1] - t[k]) / 3
-            right = Handle("free", dt, (m[k] * dt).tolist() if d > 1 else float(m[k, 0] * dt))
-        keys.append(Key(float(t[k]), v[k].tolist() if d > 1 else float(v[k, 0]), left=left, right=right))
-    return Track(keys, interpolation="bezier")
+        handles = {}
+        for side, near in (("left", k - 1), ("right", k + 1)):
+            if 0 <= near < len(t):
+                dt = (t[near] - t[k]) / 3
+                handles[side] = {"type": "free", "dt": dt, "dv": (m[k] * dt).tolist() if d > 1 else float(m[k, 0] * dt)}
+        keys.append({"t": float(t[k]), "v": v[k].tolist() if d > 1 else float(v[k, 0]), "handles": handles})
+    return ValueChannel(keys, interpolation="bezier")
 
 
 def _hermite_fit(times, values, key_times) -> tuple[np.ndarray, np.ndarray]:
@@ -108,7 +106,7 @@ WITH_BEZIER = ("bezier",) + AUTO_CANDIDATES  # and free slopes first: the C1 cub
 
 def reduce_keys_auto(
     times, values, tolerance: float | None = 1.0, max_keys: int | None = None, candidates=AUTO_CANDIDATES
-) -> tuple[str, Track, np.ndarray, np.ndarray]:
+) -> tuple[str, ValueChannel, np.ndarray, np.ndarray]:
     """:func:`reduce_keys` under each candidate interpolator; the one that needs the fewest keys (then the
     smallest worst error) wins: (its name, track, key sample indices, key values)."""
     best = None
@@ -127,7 +125,7 @@ def reduce_keys_auto(
 
 def reduce_keys(
     times, values, interpolation: str = "catmull-rom", tolerance: float | None = 1.0, max_keys: int | None = None
-) -> tuple[Track, np.ndarray, np.ndarray]:
+) -> tuple[ValueChannel, np.ndarray, np.ndarray]:
     """The fitted track through a few of the sample times (times (N,), values (N, D); NaN rows are
     skipped), the indices of the samples whose times became keys, and the keys' values (K, D)."""
     times, values = np.asarray(times, dtype=float), np.asarray(values, dtype=float)

@@ -6,16 +6,13 @@ from pathlib import Path
 
 import numpy as np
 
-from ..color import ColorTrack
 from ..errors import InputError
-from ..path.motion import Channel
-from ..rotation.track import OrientationTrack
 from ..scene.bake import component_names
-from ..scene.compile import Scene
+from ..scene.compile import CompiledScene
 from .figure import canvas_axes, pyplot, save_figure
 
 
-def plot_scene(scene: Scene, path: str | Path, samples: int = 600, dpi: int = 100) -> None:
+def plot_scene(scene: CompiledScene, path: str | Path, samples: int = 600, dpi: int = 100) -> None:
     """Draw every track of ``scene`` to the figure at ``path`` (.png, .svg, .pdf or .jpg; written atomically)."""
     plt = pyplot()
 
@@ -40,39 +37,42 @@ def plot_scene(scene: Scene, path: str | Path, samples: int = 600, dpi: int = 10
 def _panel(tr):
     """How a channel is drawn, by its kind (see inbetweener.channels.protocol)."""
     if tr.kind == "value":
-        return _sampled_panel if isinstance(tr, Channel) else _discrete_panel if tr.discrete else _value_panel
+        d = tr.describe()
+        return _sampled_panel if d.values is None else _discrete_panel if d.discrete else _value_panel
     return {"color": _color_panel, "orientation": _orientation_panel, "image": _image_panel}[tr.kind]
 
 
 def _image_panel(ax, tr, t):
     """An image morph: its progress v(t), image k at v = k."""
-    _value_panel(ax, tr.value, t)
+    _value_panel(ax, tr.progress, t)
     ax.set_ylabel("image", fontsize=8)
 
 
 def _value_panel(ax, tr, t):
+    d = tr.describe()
     v = np.asarray(tr(t), dtype=float).reshape(len(t), -1)
-    keys_v = tr.values
-    names = component_names(tr) or [f"[{d}]" for d in range(v.shape[1])]  # as bake's CSV columns name them
-    for d in range(v.shape[1]):
-        (line,) = ax.plot(t, v[:, d], lw=1.6, label=names[d] if v.shape[1] > 1 else None)
-        ax.plot(tr.times, keys_v[:, d], "o", ms=5, color=line.get_color(), mec="black", mew=0.6)
-        handles = getattr(tr, "handles", None)
-        if handles is not None:
-            lx, ly, rx, ry = (h[:, d] for h in handles)
-            for k, mode in enumerate(tr.modes):
-                if mode == "bezier" or (k > 0 and tr.modes[k - 1] == "bezier"):
-                    ax.plot([lx[k], tr.times[k], rx[k]], [ly[k], keys_v[k, d], ry[k]], "-", color="0.45", lw=0.8)
-                    ax.plot([lx[k], rx[k]], [ly[k], ry[k]], "s", ms=3, color="0.35")
+    keys_v = d.values
+    names = component_names(tr) or [f"[{c}]" for c in range(v.shape[1])]  # as bake's CSV columns name them
+    bezier_keys = [
+        k for k in range(len(d.times)) if "bezier" in [d.modes[j] for j in (k - 1, k) if 0 <= j < len(d.modes)]
+    ]
+    for c in range(v.shape[1]):
+        (line,) = ax.plot(t, v[:, c], lw=1.6, label=names[c] if v.shape[1] > 1 else None)
+        ax.plot(d.times, keys_v[:, c], "o", ms=5, color=line.get_color(), mec="black", mew=0.6)
+        if d.handles is not None:
+            lx, ly, rx, ry = (h[:, c] for h in d.handles)
+            for k in bezier_keys:
+                ax.plot([lx[k], d.times[k], rx[k]], [ly[k], keys_v[k, c], ry[k]], "-", color="0.45", lw=0.8)
+                ax.plot([lx[k], rx[k]], [ly[k], ry[k]], "s", ms=3, color="0.35")
     if v.shape[1] > 1 and v.shape[1] <= 8:
         ax.legend(fontsize=7, loc="best")
-    modes = sorted(set(tr.modes[:-1] or tr.modes))
-    eases = sorted({k.ease or tr.ease for k in tr.keys[:-1]} - {None})
+    modes = sorted(set(d.modes or (d.params["last_mode"],)))
+    eases = sorted(set(d.eases) - {None})
     label = ", ".join(modes) + (f"  ·  ease {', '.join(eases)}" if eases else "")
     ax.text(0.99, 0.04, label, transform=ax.transAxes, ha="right", fontsize=8, color="0.3")
 
 
-def _color_panel(ax, tr: ColorTrack, t):
+def _color_panel(ax, tr, t):
     rgba = tr(t)
     ax.imshow(rgba[None, :, :], aspect="auto", extent=(t[0], t[-1], 0, 1))
     for j, c in enumerate("rgb"):
@@ -83,7 +83,7 @@ def _color_panel(ax, tr: ColorTrack, t):
     ax.text(
         0.99,
         0.04,
-        f"{tr.space}, hue {tr.hue}",
+        "{space}, hue {hue}".format(**tr.describe().params),
         transform=ax.transAxes,
         ha="right",
         fontsize=8,
@@ -92,14 +92,14 @@ def _color_panel(ax, tr: ColorTrack, t):
     )  # legible on any color
 
 
-def _orientation_panel(ax, tr: OrientationTrack, t):
+def _orientation_panel(ax, tr, t):
     q = tr(t)
     for j, name in enumerate("wxyz"):
         (line,) = ax.plot(t, q[:, j], lw=1.4, label=name)
         ax.plot(tr.times, tr(tr.times)[:, j], "o", ms=4, color=line.get_color(), mec="black", mew=0.5)
     ax.set_ylim(-1.05, 1.05)
     ax.legend(fontsize=7, loc="upper left", ncol=4)
-    ax.text(0.99, 0.04, f"quaternion, {tr.interpolation}", transform=ax.transAxes, ha="right", fontsize=8, color="0.3")
+    ax.text(0.99, 0.04, f"quaternion, {tr.describe().params['interpolation']}", transform=ax.transAxes, ha="right", fontsize=8, color="0.3")
 
 
 def _shape_panel(ax, tr, t):
@@ -117,7 +117,7 @@ def _shape_panel(ax, tr, t):
     canvas_axes(ax)
     ax.set_ylim(bottom + 0.08 * span, top - 0.3 * span)  # room above the outlines for their times, inside the panel
     ax.set_xticks([])
-    ax.text(0.99, 0.04, f"shape, {tr.method}", transform=ax.transAxes, ha="right", fontsize=8, color="0.3")
+    ax.text(0.99, 0.04, f"shape, {tr.describe().params['method']}", transform=ax.transAxes, ha="right", fontsize=8, color="0.3")
 
 
 def plt_color(x: float):
@@ -137,8 +137,9 @@ def _sampled_panel(ax, tr, t):
 
 def _discrete_panel(ax, tr, t):
     v = np.asarray(tr(t))
-    labels = list(dict.fromkeys(str(x) for x in tr.discrete_values))  # in order of first appearance
+    keys = tr.describe().values
+    labels = list(dict.fromkeys(str(x) for x in keys))  # in order of first appearance
     index = {s: i for i, s in enumerate(labels)}
     ax.step(t, [index[str(x)] for x in v], where="post")
     ax.set_yticks(range(len(labels)), labels)
-    ax.plot(tr.times, [index[str(k.v)] for k in tr.keys], "o", ms=5, mec="black")
+    ax.plot(tr.times, [index[str(x)] for x in keys], "o", ms=5, mec="black")

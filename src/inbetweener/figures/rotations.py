@@ -9,19 +9,19 @@ import numpy as np
 
 from ..errors import InputError
 from ..rotation import quaternion as qt
-from ..rotation.track import OrientationTrack
+from ..channels.orientation import OrientationChannel
 from .figure import pyplot, save_figure
 
 METHODS = ("euler", "matrix", "slerp", "squad", "bspline")
 
 
-def tracks(times, keys, euler_order: str = "YXZ", spins=None) -> dict[str, OrientationTrack | str]:
+def tracks(times, keys, euler_order: str = "YXZ", spins=None) -> dict[str, OrientationChannel | str]:
     """The same keys under each method, turning as keyed (``spins``, as bake and render do); a method
     that cannot follow the keyed turns gives the reason instead of a track."""
     out = {}
     for m in METHODS:
         try:
-            out[m] = OrientationTrack(times, keys, m, euler_order=euler_order, spins=spins)
+            out[m] = OrientationChannel(times, keys, m, euler_order=euler_order, spins=spins)
         except InputError as e:
             out[m] = e.message
     return out

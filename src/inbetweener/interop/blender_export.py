@@ -57,13 +57,12 @@ def _targets(name: str, dim: int) -> tuple[str, list[int], float]:
     return f'["{name}"]', list(range(dim)), 1.0
 
 
-def _keys_exact(tr, fps: float, k: int, scale: float) -> list[dict] | None:
-    """Component ``k`` of a value track as Blender keys, or None where Blender cannot hold it."""
-    from ..track import Track
-
-    if type(tr) is not Track or tr.discrete:  # a color track interpolates in its own space: sampled
+def _keys_exact(d, fps: float, k: int, scale: float) -> list[dict] | None:
+    """Component ``k`` of a value channel (its description ``d``) as Blender keys, or None where
+    Blender cannot hold it."""
+    if d.kind != "value" or d.values is None or d.discrete:  # a color interpolates in its own space: sampled
         return None
-    t, v = tr.times, tr.values[:, k] * scale
+    t, v = d.times, d.values[:, k] * scale
     n = len(t)
     keys = [
         {
@@ -77,12 +76,11 @@ def _keys_exact(tr, fps: float, k: int, scale: float) -> list[dict] | None:
     ]
     if n == 1:
         return keys
-    handles = tr.handles if "bezier" in tr.modes else None
     converted: set = set()
-    c = tr.coeffs[:, :, k] * scale
+    c = d.coeffs[:, :, k] * scale
+    left_types, right_types = d.handle_types
     for i in range(n - 1):
-        mode, key, nxt, h = tr.modes[i], tr.keys[i], tr.keys[i + 1], t[i + 1] - t[i]
-        ease = key.ease if key.ease is not None else tr.ease
+        mode, ease, h = d.modes[i], d.eases[i], t[i + 1] - t[i]
         if mode == "step" and ease is None:
             keys[i]["interpolation"] = "CONSTANT"
         elif mode == "linear":
@@ -92,19 +90,16 @@ def _keys_exact(tr, fps: float, k: int, scale: float) -> list[dict] | None:
             if penner is None:
                 return None
             keys[i]["interpolation"], keys[i]["easing"] = penner
-            defaults = tr._penner_defaults
             for name in ("back", "amplitude", "period"):
-                own = getattr(key, name)
-                value = float(own if own is not None else getattr(defaults, name))
+                value = float(getattr(d.ease_params[i], name))
                 keys[i][name] = value * fps if name == "period" else value  # a time: s -> frames
         elif ease is not None:
             return None  # an ease warping a curve's parameter: Blender has no such segment
         elif mode == "bezier":
-            lx, ly, rx, ry = handles
+            lx, ly, rx, ry = d.handles
             keys[i]["interpolation"] = "BEZIER"
-            for j, side, hx, hy, handle in ((i, "right", rx, ry, key.right), (i + 1, "left", lx, ly, nxt.left)):
-                kind = (handle.type if handle is not None else "auto-clamped").upper().replace("-", "_")
-                keys[j][f"handle_{side}_type"] = kind
+            for j, side, hx, hy, kind in ((i, "right", rx, ry, right_types[i]), (i + 1, "left", lx, ly, left_types[i + 1])):
+                keys[j][f"handle_{side}_type"] = kind.upper().replace("-", "_")
                 keys[j][f"handle_{side}"] = [float(hx[j, k] * fps), float(hy[j, k] * scale)]
         else:  # a cubic in time: Bézier with free handles at thirds
             converted.update({(i, "right"), (i + 1, "left")})
@@ -114,8 +109,7 @@ def _keys_exact(tr, fps: float, k: int, scale: float) -> list[dict] | None:
             keys[i]["handle_right"] = [float((t[i] + h / 3) * fps), float(v[i] + out_slope * h / 3)]
             keys[i + 1]["handle_left_type"] = "FREE"
             keys[i + 1]["handle_left"] = [float((t[i + 1] - h / 3) * fps), float(v[i + 1] - in_slope * h / 3)]
-    last = tr.modes[-1]  # the last key's own mode steers a linear extrapolation, in Blender as here
-    ease = tr.keys[-1].ease if tr.keys[-1].ease is not None else tr.ease
+    last, ease = d.params["last_mode"], d.params["last_ease"]  # they steer a linear extrapolation, in Blender as here
     keys[-1]["interpolation"] = (
         "CONSTANT" if last == "step" else (_penner(ease) or ("LINEAR",))[0] if last == "linear" else "BEZIER"
     )
@@ -129,8 +123,8 @@ def _keys_exact(tr, fps: float, k: int, scale: float) -> list[dict] | None:
     return keys
 
 
-def _extrapolation(tr) -> tuple[str, list | None] | None:
-    before, after = tr.extrapolation
+def _extrapolation(d) -> tuple[str, list | None] | None:
+    before, after = d.extrapolation
     cyc = [CYCLES.get(before, "NONE"), CYCLES.get(after, "NONE")]
     plain = {e for e in (before, after) if e not in CYCLES}
     if len(plain) > 1:
@@ -140,8 +134,6 @@ def _extrapolation(tr) -> tuple[str, list | None] | None:
 
 def export_blender(scene, tolerance: float = 1e-4) -> tuple[dict, list]:
     """The ``.blend.json`` document of ``scene`` and a report: (object, track, how, keys)."""
-    from ..rotation.track import OrientationTrack
-
     if not tolerance > 0:
         raise InputError(f"the tolerance must be positive, got {tolerance!r}", "tolerance")
     fps, duration = scene.fps, scene.duration
@@ -149,20 +141,20 @@ def export_blender(scene, tolerance: float = 1e-4) -> tuple[dict, list]:
     for obj in scene.objects:
         curves = []
         for name, tr in obj.tracks.items():
+            d = tr.describe()
             if tr.kind == "orientation":
-                f = (lambda t, tr=tr: tr(t)) if isinstance(tr, OrientationTrack) else tr
-                times, values, worst = resample(f, 0.0, duration, fps, tolerance, np.asarray(tr.times))
+                times, values, worst = resample(tr, 0.0, duration, fps, tolerance, np.asarray(tr.times))
                 for k in range(4):
                     curves.append(_sampled("rotation_quaternion", k, times, values[:, k], fps))
                 report.append((obj.id, name, "resampled", len(times), worst))
                 continue
-            if tr.kind not in ("value", "color") or getattr(tr, "discrete", False):
+            if tr.kind not in ("value", "color") or d.discrete:
                 report.append((obj.id, name, "not exported", 0, None))
                 continue
             dim = int(np.prod(tr.value_shape)) if tr.value_shape else 1
             path, indices, scale = _targets(name, dim)
-            ends = _extrapolation(tr) if hasattr(tr, "extrapolation") else None
-            exact = [_keys_exact(tr, fps, k, scale) for k in range(dim)] if ends is not None else [None]
+            ends = _extrapolation(d) if d.values is not None else None
+            exact = [_keys_exact(d, fps, k, scale) for k in range(dim)] if ends is not None else [None]
             if all(e is not None for e in exact):
                 for k, keys in zip(indices, exact):
                     curves.append(
@@ -171,7 +163,7 @@ def export_blender(scene, tolerance: float = 1e-4) -> tuple[dict, list]:
                             "array_index": k,
                             "extrapolation": ends[0],
                             "cycles": ends[1],
-                            "auto_smoothing": SMOOTHING.get(tr.smoothing, "NONE"),
+                            "auto_smoothing": SMOOTHING.get(d.smoothing, "NONE"),
                             "keys": keys,
                         }
                     )

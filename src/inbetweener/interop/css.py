@@ -65,7 +65,7 @@ def keyframes(tr, prop: str, duration: float, fps: float, tolerance: float):
     easings = [standard_easing(inner, i) for i in range(len(t) - 1)] if plain else [None]
     approximate = False
     if plain and inner.value_shape == () and None in easings:  # a number's other segments: linear() easings
-        easings = [e if e is not None else _linear_easing(inner, i, fps, tolerance) for i, e in enumerate(easings)]
+        easings = [e if e is not None else _linear_easing(tr, inner, i, fps, tolerance) for i, e in enumerate(easings)]
         approximate = all(e is not None for e in easings)
     if plain and all(e is not None for e in easings):
         frames = []
@@ -96,14 +96,15 @@ def _resampled(tr, duration: float, fps: float, tolerance: float, key: str, css)
     return [{"offset": float(a / duration), "easing": "linear", key: css(v)} for a, v in zip(times, values)], worst
 
 
-def _linear_easing(tr, i: int, fps: float, tolerance: float) -> str | None:
-    """CSS ``linear()`` with enough stops that segment ``i`` of a number track stays within the
-    tolerance (of the track's range), or None when the segment starts and ends at one value."""
-    t0, t1 = float(tr.times[i]), float(tr.times[i + 1])
-    v0, v1 = float(tr.values[i, 0]), float(tr.values[i + 1, 0])
+def _linear_easing(tr, d, i: int, fps: float, tolerance: float) -> str | None:
+    """CSS ``linear()`` with enough stops that segment ``i`` of a number channel ``tr`` (described by
+    ``d``) stays within the tolerance (of the track's range), or None when the segment starts and ends
+    at one value."""
+    t0, t1 = float(d.times[i]), float(d.times[i + 1])
+    v0, v1 = float(d.values[i, 0]), float(d.values[i + 1, 0])
     if v1 == v0:
         return None
-    span = max(float(np.ptp(tr.values)), 1e-12)
+    span = max(float(np.ptp(d.values)), 1e-12)
 
     def progress(s):
         return ((np.asarray(tr(s), dtype=float).reshape(-1) - v0) / (v1 - v0))[:, None]
@@ -120,21 +121,22 @@ class _Distance:
 
     def __init__(self, path, motion):
         self.path, self.motion = path, motion
-        self.times = np.asarray(getattr(motion.speed, "times", [0.0]), dtype=float)
+        self.times = np.asarray(motion.speed.times if hasattr(motion.speed, "times") else [0.0], dtype=float)
 
     def __call__(self, t):
         return self.path.arc_length(self.motion.parameter(np.asarray(t, dtype=float)))
 
 
 def _motion_path(o):
-    """(SVG path data, the path channel) when ``o`` moves along a 2-D path that CSS can take as
-    ``offset-path``: cubic pieces (no arcs), and no animated scale or anchor (CSS applies those before
-    the motion path; ours after).  Else None."""
+    """(SVG path data, the path's curve and motion) when ``o`` moves along a 2-D path that CSS can take
+    as ``offset-path``: cubic pieces (no arcs), and no animated scale or anchor (CSS applies those
+    before the motion path; ours after).  Else None."""
     tr = o.tracks.get("position")
-    curve = getattr(tr, "path", None)
-    if curve is None or curve.dim != 2 or curve._is_arc.any() or "scale" in o.tracks or "anchor" in o.tracks:
+    params = tr.describe().params if tr is not None else {}
+    curve = params.get("curve")
+    if curve is None or curve.dim != 2 or curve.is_arc.any() or "scale" in o.tracks or "anchor" in o.tracks:
         return None
-    c = curve._poly  # power coefficients per segment: p(v) = c0 + c1 v + c2 v² + c3 v³
+    c = curve.poly  # power coefficients per segment: p(v) = c0 + c1 v + c2 v² + c3 v³
     starts = set(curve.subpath_starts)
     parts = []
     for i in range(curve.n_segments):
@@ -143,7 +145,7 @@ def _motion_path(o):
         if i in starts:
             parts.append(f"M{_n(p0[0])} {_n(p0[1])}")
         parts.append("C" + " ".join(f"{_n(x)} {_n(y)}" for x, y in (p1, p2, p3)))
-    return " ".join(parts), tr
+    return " ".join(parts), curve, params["motion"]
 
 
 def _svg_d(path) -> str:
@@ -239,9 +241,8 @@ def plan(scene, tolerance: float = 1e-4):
     for o in scene.objects:
         motion = motions.get(o.id)
         if motion is not None:
-            tr = motion[1]
             frames, worst = _resampled(
-                _Distance(tr.path, tr.path_motion),
+                _Distance(motion[1], motion[2]),
                 duration,
                 fps,
                 tolerance,
@@ -270,7 +271,7 @@ def plan(scene, tolerance: float = 1e-4):
                 continue
             prop = PROPERTIES.get(name)
             if prop is None:
-                report.append((o.id, name, "not in CSS", len(getattr(tr, "times", [])), None))
+                report.append((o.id, name, "not in CSS", len(tr.times), None))
                 continue
             frames, exact, worst = keyframes(tr, prop, duration, fps, tolerance)
             animations.append({"id": ids[o.id], "object": o.id, "track": name, "property": prop, "keyframes": frames})

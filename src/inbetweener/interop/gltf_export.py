@@ -37,7 +37,7 @@ TOLERANCE = 1e-4  # of the track's range (rotations: radians)
 
 
 @dataclass
-class Channel:
+class Sampled:
     """One sampler and channel of the export: node, glTF path, interpolation, times and the values
     (for CUBICSPLINE (n, 3, D): in-tangent, value, out-tangent)."""
 
@@ -67,19 +67,18 @@ class Line:
 
 
 def _exact_value(tr, m: np.ndarray, offset: np.ndarray):
-    """``(interpolation, times, values)`` writing the value track ``tr`` mapped by v -> m v + offset
+    """``(interpolation, times, values)`` writing the value channel ``tr`` mapped by v -> m v + offset
     exactly, or None where glTF cannot hold it."""
-    from ..track import Track
-
-    if not isinstance(tr, Track):  # a path's motion, a morph: sampled
+    d = tr.describe()
+    if d.kind != "value" or d.values is None:  # a path's motion: sampled
         return None
-    t, n = tr.times, len(tr.times)
-    if tr.discrete or tr._ease_groups or any(e != "constant" for e in tr.extrapolation):
+    t, n = d.times, len(d.times)
+    if d.discrete or d.eased or not d.held_ends:
         return None
-    vals = tr.values @ m.T + offset
+    vals = d.values @ m.T + offset
     if n == 1:
         return "STEP", t, vals
-    modes = set(tr.modes[:-1])
+    modes = set(d.modes)
     if modes == {"step"}:
         return "STEP", t, vals
     if modes == {"linear"}:
@@ -87,43 +86,44 @@ def _exact_value(tr, m: np.ndarray, offset: np.ndarray):
     if "step" in modes:
         return None
     h = np.diff(t)[:, None]
-    c = tr.coeffs  # power coefficients in u per segment, (4, n-1, D)
+    c = d.coeffs  # power coefficients in u per segment, (4, n-1, D)
     out_t = c[1] / h
     in_t = (c[1] + 2 * c[2] + 3 * c[3]) / h
-    if tr._bezier_sel.any():
-        lx, ly, rx, ry = tr.handles
-        sel = tr._bezier_sel
-        thirds = np.abs(rx[:-1][sel] - (t[:-1, None][sel] + h[sel] / 3)) + np.abs(
-            lx[1:][sel] - (t[1:, None][sel] - h[sel] / 3)
+    bez = ~d.cubic
+    if bez.any():
+        lx, ly, rx, ry = d.handles
+        thirds = np.abs(rx[:-1][bez] - (t[:-1, None][bez] + h[bez] / 3)) + np.abs(
+            lx[1:][bez] - (t[1:, None][bez] - h[bez] / 3)
         )
-        if np.any(thirds > 1e-9 * h[sel]):
+        if np.any(thirds > 1e-9 * h[bez]):
             return None  # x(u) is not linear: y(t) is no cubic
-        out_t[sel] = (3 * (ry[:-1] - tr.values[:-1]) / h)[sel]
-        in_t[sel] = (3 * (tr.values[1:] - ly[1:]) / h)[sel]
+        out_t[bez] = (3 * (ry[:-1] - d.values[:-1]) / h)[bez]
+        in_t[bez] = (3 * (d.values[1:] - ly[1:]) / h)[bez]
     tangents_in = np.vstack([np.zeros((1, vals.shape[1] if vals.ndim > 1 else 1)), in_t @ m.T])
     tangents_out = np.vstack([out_t @ m.T, np.zeros((1, tangents_in.shape[1]))])
     return "CUBICSPLINE", t, np.stack([tangents_in, vals, tangents_out], axis=1)
 
 
 def _weights_channel(tr, duration, fps, tol):
-    """A vertex-blend shape track as morph-target weights: target j is key j + 1 minus key 0, so that
+    """A vertex-blend shape channel as morph-target weights: target j is key j + 1 minus key 0, so that
     at key j the weights are one-hot and between keys they blend two outlines as the track does —
     exactly, as LINEAR weights, unless a segment is eased."""
     from ..channels.segments import segment_coordinates
 
-    k = len(tr.times)
+    d = tr.describe()
+    k = len(d.times)
 
     def weights(t):
-        i, u = segment_coordinates(tr.times, np.clip(np.asarray(t, float), tr.times[0], tr.times[-1]))
-        u = tr._easing.eased(i, u)[0]
+        i, u = segment_coordinates(d.times, np.clip(np.asarray(t, float), d.times[0], d.times[-1]))
+        u = d.easing.eased(i, u)[0]
         w = np.zeros((len(u), k))
         w[np.arange(len(u)), i] = 1 - u
         w[np.arange(len(u)), i + 1] += u
         return w[:, 1:]
 
-    if not tr._easing:
-        return "LINEAR", tr.times, weights(tr.times), True, None
-    times, values, worst = resample(weights, 0.0, duration, fps, tol, tr.times)
+    if not d.eased:
+        return "LINEAR", d.times, weights(d.times), True, None
+    times, values, worst = resample(weights, 0.0, duration, fps, tol, d.times)
     return "LINEAR", times, values, False, worst
 
 
@@ -148,10 +148,11 @@ def _angle_channel(tr, duration, fps, tol):
         half = np.radians(np.asarray(deg, dtype=float).reshape(-1)) / 2
         return np.stack([np.cos(half), np.zeros_like(half), np.zeros_like(half), np.sin(half)], axis=-1)
 
-    modes = set(tr.modes[:-1]) if len(tr.times) > 1 else {"step"}
-    plain = not tr._ease_groups and all(e == "constant" for e in tr.extrapolation)
+    d = tr.describe()
+    modes = set(d.modes) if len(d.times) > 1 else {"step"}
+    plain = d.values is not None and not d.eased and d.held_ends
     if plain and modes <= {"step", "linear"} and len(modes) == 1:
-        t, a = tr.times, tr.values[:, 0]
+        t, a = d.times, d.values[:, 0]
         if modes == {"step"}:
             return "STEP", t, _xyzw(quat(a)), True, None
         # split each segment so that no piece turns more than 90°
@@ -162,29 +163,27 @@ def _angle_channel(tr, duration, fps, tol):
 
 
 def _orientation_channel(tr, duration, fps, tol):
-    """An orientation track as glTF rotations (x, y, z, w)."""
-    from ..rotation.track import OrientationTrack
-
-    if not isinstance(tr, OrientationTrack):  # a heading along a path: sampled
-        times, values, worst = resample(tr, 0.0, duration, fps, tol, np.asarray(tr.times), rotation=True)
+    """An orientation channel as glTF rotations (x, y, z, w)."""
+    d = tr.describe()
+    if d.values is None:  # a heading along a path: sampled
+        times, values, worst = resample(tr, 0.0, duration, fps, tol, np.asarray(d.times), rotation=True)
         return "LINEAR", times, _xyzw(values), False, worst
-    plain = not tr._easing and all(e == "constant" for e in tr.extrapolation) and tr._spins is None
-    if plain and len(tr.times) == 1:
-        return "STEP", tr.times, _xyzw(tr.keys), True, None
-    if plain and tr.interpolation == "step":
-        return "STEP", tr.times, _xyzw(tr.keys), True, None
-    if plain and tr.interpolation == "cubic":
-        a, b = tr.tangents
-        v = np.stack([a, tr.raw, b], axis=1)
-        return "CUBICSPLINE", tr.times, _xyzw(v), True, None
-    if plain and tr.interpolation == "slerp":
+    mode = d.params["interpolation"]
+    plain = not d.eased and d.held_ends and d.params["spins"] is None
+    if plain and (len(d.times) == 1 or mode == "step"):
+        return "STEP", d.times, _xyzw(d.values), True, None
+    if plain and mode == "cubic":
+        a, b = d.params["tangents"]
+        v = np.stack([a, d.params["raw"], b], axis=1)
+        return "CUBICSPLINE", d.times, _xyzw(v), True, None
+    if plain and mode == "slerp":
         from ..rotation import quaternion as qt
 
-        q = tr.keys  # canonical: each segment the short way, as glTF's LINEAR
+        q = d.values  # canonical: each segment the short way, as glTF's LINEAR
         turns = qt.angle_between(q[:-1], q[1:])
-        times = _split(tr.times, turns / MAX_TURN)
+        times = _split(d.times, turns / MAX_TURN)
         return "LINEAR", times, _xyzw(qt.canonicalize(tr(times))), True, None
-    times, values, worst = resample(tr, 0.0, duration, fps, tol, tr.times, rotation=True)
+    times, values, worst = resample(tr, 0.0, duration, fps, tol, d.times, rotation=True)
     return "LINEAR", times, _xyzw(values), False, worst
 
 
@@ -206,12 +205,12 @@ def _is_card(obj) -> bool:
     return obj.shape is not None and is_card(obj)
 
 
-def plan(scene, tolerance: float = TOLERANCE) -> tuple[list[dict], list[Channel], list[Line]]:
+def plan(scene, tolerance: float = TOLERANCE) -> tuple[list[dict], list[Sampled], list[Line]]:
     """The glTF nodes (as dicts), animation channels and report of ``scene``."""
     if not tolerance > 0:
         raise InputError(f"the tolerance must be positive, got {tolerance!r}", "tolerance")
     nodes: list[dict] = []
-    channels: list[Channel] = []
+    channels: list[Sampled] = []
     report: list[Line] = []
     duration, fps = scene.duration, scene.fps
     flat_root = None
@@ -324,11 +323,12 @@ def plan(scene, tolerance: float = TOLERANCE) -> tuple[list[dict], list[Channel]
                     _value_channel(tr, m, np.zeros(3), duration, fps, tolerance),
                     len(tr.times),
                 )
-            elif tname == "outline" and getattr(tr, "method", None) == "linear" and len(tr.times) > 1:
-                nodes[inner]["mesh"] = {"base": tr.keys[0], "targets": tr.keys[1:] - tr.keys[0]}
+            elif tname == "outline" and tr.kind == "shape" and tr.describe().modes[:1] == ("linear",):
+                outlines = tr.describe().values
+                nodes[inner]["mesh"] = {"base": outlines[0], "targets": outlines[1:] - outlines[0]}
                 animate(obj, tname, inner, "weights", _weights_channel(tr, duration, fps, tolerance), len(tr.times))
             else:
-                report.append(Line(obj.id, tname, "-", "not in glTF", len(getattr(tr, "times", [])), 0, None))
+                report.append(Line(obj.id, tname, "-", "not in glTF", len(tr.times), 0, None))
     if scene.camera is not None:
         _camera(scene, nodes, channels, report, tolerance, add)
     return nodes, channels, report
@@ -421,7 +421,7 @@ def _camera(scene, nodes, channels, report, tolerance, add) -> None:
 
 def _add(channels, report, nodes, oid, tname, node, path, result, keys_before, pointer=None) -> None:
     interp, times, values, exact, worst = result
-    channels.append(Channel(node, path, interp, np.asarray(times, float), np.asarray(values, float), pointer))
+    channels.append(Sampled(node, path, interp, np.asarray(times, float), np.asarray(values, float), pointer))
     target = pointer if pointer else f"{nodes[node]['name']}.{path}"
     report.append(Line(oid, tname, target, f"exact {interp}" if exact else "resampled", keys_before, len(times), worst))
 

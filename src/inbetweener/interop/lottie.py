@@ -187,7 +187,7 @@ def _sprite(o, shape, index, ks, frames, assets, report) -> list[dict]:
     and height and centred, below a null layer that carries the object's transform."""
     import base64
 
-    from ..morph.imagetrack import load_image
+    from ..fileio import read_rgba as load_image
     from ..outputs.encode import png_bytes
 
     if "morph" in o.tracks:
@@ -365,7 +365,7 @@ def export_lottie(scene, tolerance: float = 1e-4) -> tuple[dict, list]:
         items.append(_UNMOVED)
         for name in o.tracks:
             if name not in props and name not in ("fill", "stroke"):
-                report.append((o.id, name, "not in Lottie", len(getattr(o.tracks[name], "times", [])), None))
+                report.append((o.id, name, "not in Lottie", len(o.tracks[name].times), None))
         layer = {
             "ddd": 0,
             "ind": index[o.id],

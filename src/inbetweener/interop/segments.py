@@ -10,13 +10,11 @@ def _n(x: float) -> str:
     return f"{float(x):.9g}"
 
 
-def standard_easing(tr, i: int):
+def standard_easing(d, i: int):
     """The CSS easing (``linear``, ``steps(1, end)``, a CSS easing, ``cubic-bezier()``) that makes
-    segment ``i`` of a track exactly, or None: curves only for number tracks (CSS and Lottie ease a
-    vector as a whole)."""
-    mode = tr.modes[i]
-    key = tr.keys[i]
-    ease = key.ease if key.ease is not None else tr.ease
+    segment ``i`` of a value channel's description ``d`` exactly, or None: curves only for numbers
+    (CSS and Lottie ease a vector as a whole)."""
+    mode, ease = d.modes[i], d.eases[i]
     if mode == "step":
         return "steps(1, end)" if ease is None else None
     if mode == "linear":
@@ -31,20 +29,20 @@ def standard_easing(tr, i: int):
         if ease.startswith(("cubic-bezier", "steps", "ease", "linear")):  # the keywords ease, ease-in ... included
             return ease  # a CSS easing, which CSS applies as we do
         return None
-    if ease is not None or tr.value_shape != ():
+    if ease is not None or d.value_shape != ():
         return None
-    v0, v1 = float(tr.values[i, 0]), float(tr.values[i + 1, 0])
+    v0, v1 = float(d.values[i, 0]), float(d.values[i + 1, 0])
     if v1 == v0:
         return None
-    h = tr.times[i + 1] - tr.times[i]
+    h = d.times[i + 1] - d.times[i]
     if mode == "bezier":
-        lx, ly, rx, ry = (a[:, 0] for a in tr.handles)
-        x1, x2 = (rx[i] - tr.times[i]) / h, (lx[i + 1] - tr.times[i]) / h
+        lx, ly, rx, ry = (a[:, 0] for a in d.handles)
+        x1, x2 = (rx[i] - d.times[i]) / h, (lx[i + 1] - d.times[i]) / h
         y1, y2 = (ry[i] - v0) / (v1 - v0), (ly[i + 1] - v0) / (v1 - v0)
         if not (0 <= x1 <= 1 and 0 <= x2 <= 1):
             return None
     else:  # a cubic in time: handles at thirds
-        c = tr.coeffs[:, i, 0]
+        c = d.coeffs[:, i, 0]
         x1, x2 = 1 / 3, 2 / 3
         y1 = (c[1] / 3) / (v1 - v0)
         y2 = 1 - ((c[1] + 2 * c[2] + 3 * c[3]) / 3) / (v1 - v0)
@@ -52,16 +50,21 @@ def standard_easing(tr, i: int):
 
 
 def keyed(tr):
-    """``(the track whose segments are eased, its keys' values)`` when a web player can take ``tr``
-    key by key — a number or vector track holding its ends, or a color track interpolating in sRGB
-    (CSS and Lottie interpolate colors there, premultiplied, as it does) —; else None."""
-    from ..color import ColorTrack
-    from ..track import Track
-
-    inner, values = (tr.track, tr._key_rgba) if isinstance(tr, ColorTrack) and tr.space == "srgb" else (tr, None)
-    if type(inner) is not Track or inner.discrete or any(e != "constant" for e in inner.extrapolation):
+    """``(the description whose segments are eased, its keys' values)`` when a web player can take
+    ``tr`` key by key — a number or vector channel holding its ends, or a color channel interpolating in
+    sRGB (CSS and Lottie interpolate colors there, premultiplied, as it does) —; else None."""
+    d = tr.describe()
+    if d.kind == "color":
+        if d.params.get("space") != "srgb":
+            return None
+        inner, values = d.inner, d.values
+    elif d.kind == "value":
+        inner, values = d, d.values
+    else:
         return None
-    return inner, inner.values if values is None else values
+    if inner.values is None or inner.discrete or not inner.held_ends:
+        return None
+    return inner, values
 
 
 def require_flat(scene, why: str) -> None:

@@ -7,7 +7,9 @@
 from .base import Model
 from .scene import SCENE_VERSION, Camera, Canvas, PathSpec, Scene, SceneObject, SpeedPreset
 from .shapes import SHAPE_KINDS, AnyShape, Shape
+from .parse import parse_scene
 from .tracks import (
+    AnyTrack,
     Handle,
     Handles,
     ImageMorphTrack,
@@ -16,12 +18,13 @@ from .tracks import (
     OrientationTrack,
     ShapeKey,
     ShapeTrack,
-    Track,
     ValueTrack,
 )
 
 __all__ = [
+    "AnyTrack",
     "Model",
+    "parse_scene",
     "SCENE_VERSION",
     "Camera",
     "Canvas",
@@ -40,6 +43,5 @@ __all__ = [
     "OrientationTrack",
     "ShapeKey",
     "ShapeTrack",
-    "Track",
     "ValueTrack",
 ]

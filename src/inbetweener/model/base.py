@@ -31,6 +31,33 @@ class Model(BaseModel):
         frozenset()
     )  # fields where null means something (no fill); elsewhere leave a field out
 
+    def __init__(self, /, **data: Any):
+        """Built in code: the same checks as a file's, and a refusal is the same one-line located error."""
+        from pydantic import ValidationError
+
+        # numpy arrays and numbers, as code passes them, are the lists and numbers a file would hold; a
+        # keyword given None is a field left out (where None does not mean something of its own)
+        data = {
+            k: v.tolist() if hasattr(v, "tolist") and not isinstance(v, (str, bytes)) else v
+            for k, v in data.items()
+            if v is not None or k in self.nullable
+        }
+        try:
+            super().__init__(**data)
+        except ValidationError as e:
+            from .errors import first_error
+
+            raise first_error(e) from None
+
+    def get(self, name: str, default: Any = None) -> Any:
+        """A field by name as a scene file says it, or ``default`` where it says nothing (as a mapping's
+        ``get``: a mode's own fields, which a key keeps beside its own, included)."""
+        if name in type(self).model_fields:
+            value = getattr(self, name)
+        else:
+            value = (self.__pydantic_extra__ or {}).get(name)
+        return default if value is None else value
+
     @classmethod
     def field_names(cls) -> frozenset[str]:
         """The fields a file may give (made once per class, and again when ``fields_version`` changes)."""

@@ -14,7 +14,7 @@ from ..errors import InputError
 from .base import Model
 from ..values import Background, Number, NumberArray, PositiveNumber, SvgData, Text, UnitNumber
 from .shapes import AnyShape
-from .tracks import Track, ValueTrack
+from .tracks import AnyTrack, ValueTrack
 
 SCENE_VERSION = 1
 MAX_OBJECTS = 100_000
@@ -81,13 +81,13 @@ class Camera(Model):
 
     what: ClassVar[str] = "a camera object with position, look_at and fov"
     position: Annotated[
-        Annotated[Vector3, Tag("~vector")] | Annotated[Track, Tag("~track")], _by_type("~vector")
+        Annotated[Vector3, Tag("~vector")] | Annotated[AnyTrack, Tag("~track")], _by_type("~vector")
     ] = (0.0, 0.0, 1000.0)
     look_at: Annotated[
-        Annotated[Vector3, Tag("~vector")] | Annotated[Track, Tag("~track")], _by_type("~vector")
+        Annotated[Vector3, Tag("~vector")] | Annotated[AnyTrack, Tag("~track")], _by_type("~vector")
     ] = (0.0, 0.0, 0.0)
     fov: Annotated[
-        Annotated[PositiveNumber, Tag("~number")] | Annotated[Track, Tag("~track")], _by_type("~number")
+        Annotated[PositiveNumber, Tag("~number")] | Annotated[AnyTrack, Tag("~track")], _by_type("~number")
     ] = 40.0
     up: Vector3 = (0.0, 1.0, 0.0)
 
@@ -108,7 +108,7 @@ class SceneObject(Model):
 
     what: ClassVar[str] = "an object with 'id' and 'tracks'"
     id: Text
-    tracks: dict[str, Track] = Field(default_factory=dict)
+    tracks: dict[str, AnyTrack] = Field(default_factory=dict)
     path: PathSpec | None = None
     shape: AnyShape | None = None
     children: list["SceneObject"] = Field(default_factory=list)

@@ -13,6 +13,7 @@ from pydantic import Discriminator, Field, StrictBool, Tag, TypeAdapter, model_v
 from pydantic_core import core_schema
 
 from ..channels import registry
+from ..channels.segments import EXTRAPOLATIONS
 
 # each set of names is defined once, where its meaning is implemented
 from ..color import HUE_METHODS
@@ -21,7 +22,6 @@ from ..curves.bezier import HANDLE_TYPES
 from ..errors import InputError
 from ..morph.image import METHODS as IMAGE_METHODS
 from ..rotation.keys import KEY_FORMS as ORIENTATION_FORMS
-from ..track import EXTRAPOLATIONS
 from .base import Model
 from ..values import Easing, Number, NumberArray, Text, Value, WholeNumber, kind_of
 
@@ -77,10 +77,10 @@ class _Registered(Model):
     @classmethod
     def _registered_fields(cls, data: Any) -> Any:
         if isinstance(data, dict):
-            for name, (tp, _) in cls.extra_fields().items():
+            for name, f in cls.extra_fields().items():
                 if name in data:
                     try:
-                        _adapter(tp).validate_python(data[name])
+                        _adapter(f.type).validate_python(data[name])
                     except InputError as e:
                         raise e.at(name) from None
                     except Exception as e:  # a registered type's own validation error
@@ -92,10 +92,14 @@ class _Registered(Model):
     @classmethod
     def _registered_schema(cls, schema: dict) -> None:
         props = schema.setdefault("properties", {})
-        for name, (tp, default) in cls.extra_fields().items():
-            sub = _adapter(tp).json_schema(ref_template="#/$defs/{model}")
-            if default is not None:
-                sub = {**sub, "default": list(default) if isinstance(default, tuple) else default}
+        for name, f in cls.extra_fields().items():
+            sub = _adapter(f.type).json_schema(ref_template="#/$defs/{model}")
+            if f.default is not None:
+                sub = {**sub, "default": list(f.default) if isinstance(f.default, tuple) else f.default}
+            if f.doc:
+                sub = {**sub, "description": f.doc}
+            users = registry.users(name, cls.where, cls.channel)
+            sub = {**sub, "x-modes": users, "x-stored": f.stored}  # which modes read it: the studio's inspector
             props[name] = sub
         schema["additionalProperties"] = False
 
@@ -115,12 +119,23 @@ _REGISTERED = {"extra": "allow", "json_schema_extra": lambda schema, cls: cls._r
 
 
 class Handle(Model):
-    """A Bézier handle: its type, and for ``free``/``aligned`` its offset (dt, dv) from the key."""
+    """A Bézier handle: its type, and for ``free``/``aligned`` its offset (dt, dv) from the key (what
+    Blender stores for the computed types too: kept, inert)."""
 
     what: ClassVar[str] = "a handle object with 'type' (and 'dt', 'dv' for free/aligned)"
     type: Literal[HANDLE_TYPES] = "auto-clamped"
     dt: Number | None = None
     dv: Value | None = None
+
+    def __init__(self, type: str | None = None, dt=None, dv=None, /, **data: Any):  # noqa: A002 - the file's name
+        positional = {k: v for k, v in (("type", type), ("dt", dt), ("dv", dv)) if v is not None}
+        super().__init__(**positional, **data)
+
+    @model_validator(mode="after")
+    def _offset(self):
+        if self.type in ("free", "aligned") and (self.dt is None or self.dv is None):
+            raise InputError(f"a {self.type!r} handle needs both dt and dv")
+        return self
 
 
 class Handles(Model):
@@ -143,7 +158,11 @@ Extrapolation = Annotated[
 
 
 class Key(_Registered):
-    """One keyframe of a value track: time ``t``, value ``v`` and per-key overrides."""
+    """One keyframe of a value track: time ``t``, value ``v`` and per-key overrides.
+
+    In code, ``Key(0.5, [1, 2], ease="ease-in")``, and a Bézier key's handles as ``left=`` / ``right=``
+    (each a :class:`Handle`); a mode's own per-key fields (``tension``, ``tangent`` ...) by name.
+    """
 
     model_config = {**Model.model_config, **_REGISTERED}
     what: ClassVar[str] = "a key object with 't' and 'v'"
@@ -157,6 +176,15 @@ class Key(_Registered):
     amplitude: Number | None = None
     period: Number | None = None
 
+    def __init__(self, t=None, v=None, /, *, left: Handle | None = None, right: Handle | None = None, **data: Any):
+        if t is not None:
+            data["t"] = t
+        if v is not None:
+            data["v"] = v
+        if left is not None or right is not None:
+            data["handles"] = Handles(**{k: h for k, h in (("left", left), ("right", right)) if h is not None})
+        super().__init__(**data)
+
 
 class ValueTrack(_Registered):
     """Keys of numbers, vectors, angles or colors, and how to get from each key to the next."""
@@ -164,6 +192,7 @@ class ValueTrack(_Registered):
     model_config = {**Model.model_config, **_REGISTERED}
     what: ClassVar[str] = "a track object with 'keys'"
     kind: ClassVar[str] = "value"
+    file_type: ClassVar[str | None] = None  # the ``type`` a file gives a track of this kind
     keys: list[Key] = Field(min_length=1, max_length=MAX_KEYS)
     interpolation: ModeName = "linear"
     extrapolation: Extrapolation = "constant"
@@ -180,16 +209,16 @@ class ValueTrack(_Registered):
 EulerAngles = Annotated[list[Number], Field(min_length=3, max_length=3)]
 
 
-class OrientationKey(Model):
+class OrientationKey(_Registered):
     """One orientation key: exactly one of Euler angles, a quaternion (w, x, y, z), a matrix, or axis + angle."""
 
     model_config = {
         **Model.model_config,
-        "json_schema_extra": {
-            "oneOf": [{"required": [f]} for f in ORIENTATION_FORMS],
-            "dependentRequired": {"axis": ["angle"]},
-        },
+        **_REGISTERED,
+        "json_schema_extra": lambda schema, cls: cls._orientation_schema(schema),
     }
+    channel: ClassVar[str] = "orientation"
+    where: ClassVar[str] = "key"
     what: ClassVar[str] = "a key object with 't' and one of euler, quat, matrix, axis"
     t: Number
     euler: EulerAngles | None = None
@@ -200,11 +229,6 @@ class OrientationKey(Model):
     axis: EulerAngles | None = None
     angle: Number | None = None
     ease: Easing | None = None
-    # the 'cubic' interpolation's tangents (glTF CUBICSPLINE): dq/dt arriving at and leaving the key,
-    # on the quaternion (w, x, y, z) as given
-    in_tangent: Annotated[list[Number], Field(min_length=4, max_length=4)] | None = None
-    out_tangent: Annotated[list[Number], Field(min_length=4, max_length=4)] | None = None
-
     @model_validator(mode="after")
     def _one_form(self):
         forms = [f for f in ORIENTATION_FORMS if getattr(self, f) is not None]
@@ -216,6 +240,12 @@ class OrientationKey(Model):
             raise InputError("an axis key needs 'angle' too", "axis")
         return self
 
+    @classmethod
+    def _orientation_schema(cls, schema: dict) -> None:
+        cls._registered_schema(schema)
+        schema["oneOf"] = [{"required": [f]} for f in ORIENTATION_FORMS]
+        schema["dependentRequired"] = {"axis": ["angle"]}
+
 
 class OrientationTrack(_Registered):
     """Orientation keys, interpolated on the sphere of rotations (slerp by default)."""
@@ -224,6 +254,7 @@ class OrientationTrack(_Registered):
     what: ClassVar[str] = "a track object with 'keys'"
     channel: ClassVar[str] = "orientation"
     kind: ClassVar[str] = "orientation"
+    file_type: ClassVar[str] = "orientation"
     type: Literal["orientation"] = "orientation"
     keys: list[OrientationKey] = Field(min_length=1, max_length=MAX_KEYS)
     interpolation: OrientationModeName = "slerp"
@@ -257,18 +288,21 @@ class ShapeTrack(Model):
 
     what: ClassVar[str] = "a track object with 'keys'"
     kind: ClassVar[str] = "shape"
+    file_type: ClassVar[str] = "shape"
     type: Literal["shape"]
     keys: list[ShapeKey] = Field(min_length=1, max_length=MAX_KEYS)
     method: ShapeModeName = "linear"
     match: Literal["index", "auto"] | None = None
     ease: Easing | None = None
+    extrapolation: Extrapolation = "constant"
 
 
 class ImageMorphTrack(Model):
     """An image morph: ``images`` (files beside the scene), ``method``, and a value track 0 -> n-1 as ``keys``."""
 
     what: ClassVar[str] = "a track object with 'images' and 'keys'"
-    kind: ClassVar[str] = "image-morph"
+    kind: ClassVar[str] = "image"
+    file_type: ClassVar[str] = "image-morph"
     type: Literal["image-morph"]
     images: list[Text] = Field(min_length=2)
     method: Literal[IMAGE_METHODS] = "dissolve"
@@ -283,7 +317,7 @@ class ImageMorphTrack(Model):
 def track_kind(v: Any) -> str:
     """Which kind of track a description is: by ``type``, else orientation if a key has an orientation form."""
     if isinstance(v, Model):
-        return "~" + v.kind
+        return "~" + (getattr(v, "file_type", None) or "value")
     if not isinstance(v, dict):
         return "~value"  # the value track's own check names what was expected
     t = v.get("type")
@@ -295,7 +329,7 @@ def track_kind(v: Any) -> str:
     return "~value"
 
 
-Track = Annotated[
+AnyTrack = Annotated[
     Annotated[ValueTrack, Tag("~value")] | Annotated[OrientationTrack, Tag("~orientation")] | Annotated[ShapeTrack, Tag("~shape")] | Annotated[ImageMorphTrack, Tag("~image-morph")],
     Discriminator(
         track_kind,

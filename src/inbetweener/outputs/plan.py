@@ -55,7 +55,8 @@ def assets(scene) -> list[tuple[str, str]]:
         if shape is not None and shape.kind == "image" and shape.src is not None:
             out.append((shape.src, f"object {obj.id!r}: shape.src"))
         morph = obj.tracks.get("morph")
-        for k, path in enumerate(getattr(morph, "images", None) or []):
+        images = morph.describe().params.get("images") if morph is not None else None
+        for k, path in enumerate(images or []):
             out.append((path, f"object {obj.id!r}: tracks.morph.images[{k}]"))
     return out
 

@@ -36,7 +36,7 @@ def _unit(v):
     return v / np.where(n > 0, n, 1)
 
 
-def _frame_quat(t, r):
+def frame_quaternion(t, r):
     """Quaternion of the frame with columns (t, r, t × r)."""
     return convert.from_matrix(np.stack([t, r, np.cross(t, r)], axis=-1))
 
@@ -93,7 +93,7 @@ def rmf(path, u, up=(0.0, 0.0, 1.0)) -> np.ndarray:
     prefix = _prefix_product(step)
     r = np.concatenate([r0[None], qt.rotate(prefix, np.broadcast_to(r0, (len(prefix), 3)))])
     r = _unit(r - np.einsum("ij,ij->i", r, t)[:, None] * t)
-    return qt.canonicalize(_frame_quat(t, r))
+    return qt.canonicalize(frame_quaternion(t, r))
 
 
 def along_tangent(path, u, up=(0.0, 0.0, 1.0)) -> np.ndarray:
@@ -115,7 +115,7 @@ def along_tangent(path, u, up=(0.0, 0.0, 1.0)) -> np.ndarray:
     nearest = good[np.clip(np.searchsorted(good, np.arange(len(ok))), 0, len(good) - 1)]
     r = np.where(ok[:, None], r, r[nearest])
     r = _unit(r - np.einsum("ij,ij->i", r, t)[:, None] * t)
-    return qt.canonicalize(_frame_quat(t, r))
+    return qt.canonicalize(frame_quaternion(t, r))
 
 
 def _prefix_product(q: np.ndarray) -> np.ndarray:

@@ -188,7 +188,7 @@ def _background(scene, scale: float) -> np.ndarray:
 def _draw_image(canvas, obj, shape, t, opacity):
     """A sprite centred on the object's origin (or the blend of its morph track), scaled to width/height."""
     skia = _skia()
-    from ..morph.imagetrack import load_image
+    from ..fileio import read_rgba as load_image
 
     morph = obj.tracks.get("morph")
     pixels = morph.frame(t) if morph is not None and morph.kind == "image" else load_image(shape.src)

@@ -1,4 +1,5 @@
-"""Orientation: quaternion algebra, conversions between every representation, interpolation.
+"""Orientation: quaternion algebra, conversions between every representation, interpolation kernels
+(the orientation channel that uses them: :mod:`inbetweener.channels.orientation`).
 
 Quaternions are (w, x, y, z); see :mod:`.quaternion` and :mod:`.convert` for the conventions.
 """
@@ -43,18 +44,11 @@ from .quaternion import (
     scale,
     to_xyzw,
 )
-from .track import OrientationTrack
-
-
-def squad(times, quats) -> OrientationTrack:
-    """``squad(times, quats)(t)``: Shoemake's spline through the keys, as an OrientationTrack."""
-    return OrientationTrack(times, quats, "squad")
 
 
 __all__ = [
     "GimbalLockWarning",
     "IDENTITY",
-    "OrientationTrack",
     "add",
     "angle_between",
     "bezier",
@@ -87,7 +81,6 @@ __all__ = [
     "rotate",
     "scale",
     "slerp",
-    "squad",
     "squad_controls",
     "squad_segment",
     "to_axis_angle",

@@ -9,7 +9,7 @@ import json
 import numpy as np
 
 from ..errors import InputError
-from .compile import Scene
+from .compile import CompiledScene
 
 
 def _rotation_form(rotation: str) -> tuple[str, str | None]:
@@ -53,14 +53,14 @@ def component_names(channel, rotation: str = "quat") -> list[str] | None:
     return None
 
 
-def bake_batch(scene: Scene, times) -> dict[str, dict[str, np.ndarray]]:
+def bake_batch(scene: CompiledScene, times) -> dict[str, dict[str, np.ndarray]]:
     """Every channel of every object at ``times``: ``{id: {property: array (len(times), *value_shape)}}``,
     each channel evaluated once for all the times."""
     times = np.asarray(times, dtype=float).reshape(-1)
     return {obj.id: {name: np.asarray(tr(times)) for name, tr in obj.tracks.items()} for obj in scene.objects}
 
 
-def bake_camera(scene: Scene, times) -> dict[str, np.ndarray] | None:
+def bake_camera(scene: CompiledScene, times) -> dict[str, np.ndarray] | None:
     """The camera's position, look_at, up and fov at ``times`` as arrays (len(times), ...), or None."""
     if scene.camera is None:
         return None
@@ -71,7 +71,7 @@ def bake_camera(scene: Scene, times) -> dict[str, np.ndarray] | None:
     }
 
 
-def bake(scene: Scene, times: np.ndarray, rotation: str = "quat") -> dict:
+def bake(scene: CompiledScene, times: np.ndarray, rotation: str = "quat") -> dict:
     """``{"times": [...], "objects": {id: {track: values}}, "camera": {...}}`` with values as nested lists;
     orientations as ``quat`` (w, x, y, z), ``euler:ORDER`` (degrees) or ``matrix`` (3 x 3)."""
     times = np.asarray(times, dtype=float)
@@ -101,7 +101,7 @@ def to_json(baked: dict) -> str:
     return json.dumps(baked, separators=(",", ":"), allow_nan=False) + "\n"
 
 
-def to_csv(baked: dict, scene: Scene, rotation: str = "quat") -> str:
+def to_csv(baked: dict, scene: CompiledScene, rotation: str = "quat") -> str:
     """One row per time; a column per scalar, per component (``.x``, ``.r``, ``.w``, numbered beyond)."""
     columns: list[tuple[str, list]] = [("time", baked["times"])]
     series = [

@@ -1,11 +1,11 @@
 """Compiling a scene model into channels: every track becomes an object that evaluates arrays.
 
 :func:`compile_scene` takes a validated :class:`inbetweener.model.Scene` and returns a
-:class:`Scene` whose objects map property names to channels (:class:`~inbetweener.track.Track`,
-:class:`~inbetweener.color.ColorTrack`, :class:`~inbetweener.rotation.track.OrientationTrack`,
-shape and image morphs, path motion).  What the model's types cannot check (key times that
-must increase, an ease on a key no segment leaves, a card without a camera, a sprite that does
-not decode) is checked here, so that everything that can fail fails at load.
+:class:`CompiledScene` whose objects map property names to channels (:mod:`inbetweener.channels`:
+value, color, orientation, shape and image channels, and the channels of motion along a path).
+What the model's types cannot check (key times that must increase, a field of another mode, a card
+without a camera, a sprite that does not decode) is checked here, so that everything that can fail
+fails at load.
 """
 
 from __future__ import annotations
@@ -19,7 +19,7 @@ from typing import Any
 import numpy as np
 
 from .. import model as m
-from ..channels.segments import check_leaving
+from ..channels.protocol import Channel
 from ..errors import InputError
 from ..lru import LRU
 
@@ -27,17 +27,17 @@ MAX_FRAMES = 1_000_000  # frames of one render or bake (9 h at 30 fps)
 
 
 @dataclass(frozen=True)
-class SceneObject:
+class CompiledObject:
     """An animated object: an id, its channels by property name, and (to be drawn) a shape."""
 
     id: str
-    tracks: dict[str, Any]
+    tracks: dict[str, Channel]
     shape: m.Shape | None = None
     parent: str | None = None  # the id of the group it moves with (its transform is relative to the parent's)
 
 
 @dataclass(frozen=True, eq=False)
-class Scene:
+class CompiledScene:
     """A compiled scene: frame rate, duration, canvas, camera and objects with their channels.
 
     ``model`` is the scene model it was compiled from (what :func:`inbetweener.dump` writes);
@@ -46,14 +46,14 @@ class Scene:
 
     fps: float
     duration: float
-    objects: tuple[SceneObject, ...]
+    objects: tuple[CompiledObject, ...]
     canvas: m.Canvas
     camera: dict | None = None  # position, look_at, fov: constants or channels; up: a constant
     model: m.Scene | None = field(default=None, repr=False)
     source: str | None = None
     base: str = "."
 
-    def children(self, parent: str | None) -> list[SceneObject]:
+    def children(self, parent: str | None) -> list[CompiledObject]:
         """The objects whose parent is ``parent`` (None: the top level), in file order."""
         return self._children.get(parent, [])
 
@@ -87,14 +87,14 @@ def _at(e: InputError, path: str) -> InputError:
     return e if e.path.startswith(path) else e.at(path)
 
 
-def compile_scene(model: m.Scene, base: str | Path = ".", source: str | None = None) -> Scene:
+def compile_scene(model: m.Scene, base: str | Path = ".", source: str | None = None) -> CompiledScene:
     """The channels of every object of ``model`` (asset paths relative to ``base``)."""
     from ..path.arclength import prepare_all
 
     base = Path(base)
     fps = model.frame_rate
     duration = model.duration or (model.canvas.duration if model.canvas else None)
-    objects: list[SceneObject] = []
+    objects: list[CompiledObject] = []
     last_key = [0.0]
     curves: dict[str, object] = {}  # the paths objects move along, by their place in the document
     for i, o in enumerate(model.objects):
@@ -105,7 +105,7 @@ def compile_scene(model: m.Scene, base: str | Path = ".", source: str | None = N
         duration = max(last_key[0], 1.0 / fps)
     canvas = model.canvas or m.Canvas()
     camera = _camera(model.camera, base) if model.camera is not None else None
-    scene = Scene(float(fps), float(duration), tuple(objects), canvas, camera, model, source, str(base))
+    scene = CompiledScene(float(fps), float(duration), tuple(objects), canvas, camera, model, source, str(base))
     scene.frame_count()  # a film of more frames than a render may have is refused now
     if camera is None:
         for i, o in enumerate(model.objects):
@@ -118,7 +118,7 @@ def compile_scene(model: m.Scene, base: str | Path = ".", source: str | None = N
     return scene
 
 
-def is_card(obj: SceneObject) -> bool:
+def is_card(obj: CompiledObject) -> bool:
     """A planar object in 3-D (drawn through the camera): a 3-D position (track or constant) or an orientation."""
     if obj.shape is None:
         return False
@@ -183,7 +183,7 @@ def _object(
         shape = m.shapes.Group(kind="group")
     if shape is not None:
         shape = _shape(shape, f"{path}.shape", tracks, base)
-    objects.append(SceneObject(o.id, tracks, shape, parent))
+    objects.append(CompiledObject(o.id, tracks, shape, parent))
     for j, child in enumerate(o.children):
         _object(child, f"{path}.children[{j}]", o.id, base, scene_duration, objects, last_key, curves)
 
@@ -202,7 +202,7 @@ def _shape(shape: m.Shape, path: str, tracks: dict, base: Path) -> m.Shape:
         if shape.src is None and "morph" not in tracks:
             raise InputError("an image needs 'src' (or a 'morph' track)", f"{path}.src")
         if shape.src is not None:
-            from ..morph.imagetrack import load_image
+            from ..fileio import read_rgba as load_image
 
             src = _asset(shape.src, f"{path}.src", base)
             try:
@@ -211,15 +211,12 @@ def _shape(shape: m.Shape, path: str, tracks: dict, base: Path) -> m.Shape:
                 raise InputError(e.message, f"{path}.src") from None
             shape = shape.model_copy(update={"src": src})
     if "morph" in tracks:
-        from ..morph.imagetrack import ImageMorphTrack
-        from ..morph.track import ShapeTrack
-
         want, what = (
-            (ImageMorphTrack, "an 'image-morph' track")
+            ("image", "an 'image-morph' track")
             if shape.kind == "image"
-            else (ShapeTrack, "a 'shape' track of outlines")
+            else ("shape", "a 'shape' track of outlines")
         )
-        if not isinstance(tracks["morph"], want):
+        if tracks["morph"].kind != want:
             raise InputError(f"the 'morph' of a {shape.kind} must be {what}", path.rsplit(".", 1)[0] + ".tracks.morph")
     return shape
 
@@ -252,101 +249,51 @@ def build_track(spec: m.Model, base: Path | None = None, color: bool = False):
     return build_value_track(spec, color)
 
 
-def _handle(h: m.Handle | None, path: str):
-    from ..track import Handle
-
-    if h is None:
-        return None
-    try:
-        return Handle(h.type, h.dt, h.dv)
-    except InputError as e:
-        raise e.at(path) from None
-
-
-def _key(k: m.Key, path: str, registered: dict):
-    from ..track import KEY_ATTRIBUTES, Key
-
-    left = right = None
-    if k.handles is not None:
-        left = _handle(k.handles.left, f"{path}.handles.left")
-        right = _handle(k.handles.right, f"{path}.handles.right")
-    given = {n: v for n, v in (k.__pydantic_extra__ or {}).items() if n in registered}
-    extra = {n: v for n, v in given.items() if n in KEY_ATTRIBUTES}  # Key's own fields
-    params = {n: v for n, v in given.items() if n not in KEY_ATTRIBUTES}  # a registered mode's others
-    return Key(
-        k.t,
-        k.v,
-        interpolation=k.interpolation,
-        ease=k.ease,
-        left=left,
-        right=right,
-        back=k.back,
-        amplitude=k.amplitude,
-        period=k.period,
-        params=params,
-        **extra,
-    )
-
-
 def _extrapolation(spec) -> tuple[str, str]:
     """(before, after) from a track's ``extrapolation``: one name for both sides, or the pair."""
-    ext = spec.extrapolation
-    return (ext, ext) if isinstance(ext, str) else (ext.before, ext.after)
+    from ..channels.segments import extrapolation_pair
+
+    return extrapolation_pair(spec.extrapolation)
+
+
+def _given(spec) -> dict:
+    """A track's mode fields as the file gives them (the registry's, kept beside the model's own)."""
+    return dict(spec.__pydantic_extra__ or {})
 
 
 def build_value_track(spec: m.ValueTrack, color: bool = False):
-    """A Track (numbers, vectors, angles) or a ColorTrack (for a color property, or when a key is a
-    color string or a color space is given)."""
-    from ..channels import registry
-    from ..color import ColorTrack, is_color
-    from ..track import Track
+    """A ValueChannel (numbers, vectors, angles) or a ColorChannel (for a color property, or when a
+    key is a color string or a color space is given)."""
+    from ..channels.color import ColorChannel
+    from ..channels.value import PENNER, ValueChannel
+    from ..color import is_color
 
-    key_fields = registry.fields("key")
-    keys = [_key(k, f"keys[{i}]", key_fields) for i, k in enumerate(spec.keys)]
-    extrapolation = _extrapolation(spec)
-    # the last key's interpolation picks Blender's rule for linear extrapolation; otherwise it is inert
-    check_leaving(len(keys), keys[-1].ease, keys[-1].interpolation if extrapolation[1] != "linear" else None)
-    given = spec.__pydantic_extra__ or {}
-    named = {
-        "alpha": "alpha",
-        "tension": "tension",
-        "continuity": "continuity",
-        "bias": "bias",
-        "slopes": "slopes",
-        "bspline": "bspline_fit",
-        "smoothing": "smoothing",
-    }
-    kwargs: dict[str, Any] = {named[n]: (tuple(v) if n == "slopes" else v) for n, v in given.items() if n in named}
-    params = {n: v for n, v in given.items() if n not in named}
-    kwargs.update(
+    args: dict[str, Any] = dict(
         interpolation=spec.interpolation,
+        extrapolation=_extrapolation(spec),
         ease=spec.ease,
-        back=spec.back,
-        amplitude=spec.amplitude,
-        period=spec.period,
-        params=params,
-        wrap=spec.wrap,
-        angle=spec.angle,
-        extrapolation=extrapolation,
+        **{n: getattr(spec, n) for n in PENNER if n in spec.model_fields_set},
+        **_given(spec),
     )
     asked = color or spec.space is not None or spec.hue is not None  # a color track by its property or its space
     by_key = next((i for i, k in enumerate(spec.keys) if is_color(k.v)), None)
     if asked or by_key is not None:
         try:
-            return ColorTrack(keys, space=spec.space or "srgb", hue=spec.hue or "shorter", **kwargs)
+            return ColorChannel(spec.keys, space=spec.space or "srgb", hue=spec.hue or "shorter", **args)
         except InputError as e:
             if asked or e.path == f"keys[{by_key}].v":
                 raise
             # a value that is no color, in a track that one key's color made a color track: say which
             why = f"keys[{by_key}].v is the color {spec.keys[by_key].v!r}, which makes the track a color track"
             raise InputError(f"{e.message} ({why})", e.path, e.file) from None
-    return Track(keys, **kwargs)
+    return ValueChannel(spec.keys, wrap=spec.wrap, angle=spec.angle, **args)
 
 
 def build_orientation_track(spec: m.OrientationTrack):
-    """An orientation track: keys as Euler angles, quaternions, matrices or axis–angle."""
+    """An orientation channel: keys as Euler angles, quaternions, matrices or axis–angle."""
+    from ..channels import registry
+    from ..channels.orientation import OrientationChannel
     from ..rotation.keys import euler_keys, key_quaternion, keyed_spins
-    from ..rotation.track import OrientationTrack
 
     times = [float(k.t) for k in spec.keys]
     quats = turns = None
@@ -361,34 +308,28 @@ def build_orientation_track(spec: m.OrientationTrack):
             q, turn = key_quaternion(k.dump(), spec.order, spec.degrees, f"keys[{i}]")
             quats.append(q)
             turns.append(turn)
-    spins = keyed_spins(turns)
-    check_leaving(len(spec.keys), spec.keys[-1].ease, None)
     eases = [k.ease if k.ease is not None else spec.ease for k in spec.keys]
-    given = spec.__pydantic_extra__ or {}
-    tangents = None
-    if spec.interpolation == "cubic":
-        tangents = [[k.in_tangent or [0.0] * 4 for k in spec.keys], [k.out_tangent or [0.0] * 4 for k in spec.keys]]
-    else:
-        for i, k in enumerate(spec.keys):
-            if k.in_tangent is not None or k.out_tangent is not None:
-                raise InputError("in_tangent / out_tangent apply to the 'cubic' interpolation", f"keys[{i}]")
-    return OrientationTrack(
+    per_key = {
+        name: [k.get(name) for k in spec.keys]
+        for name in registry.fields("key", "orientation")
+        if any(k.get(name) is not None for k in spec.keys)
+    }
+    return OrientationChannel(
         times,
         np.array(quats),
         spec.interpolation,
         eases=eases[:-1],
         extrapolation=_extrapolation(spec),
-        spins=spins,
-        tangents=tangents,
-        bspline_fit=given.get("bspline", "approximating"),
+        spins=keyed_spins(turns),
+        key_fields=per_key,
         euler_order=spec.order,
-        **{name: float(given[name]) for name in ("tension", "continuity", "bias") if name in given},
+        **_given(spec),
     )
 
 
 def build_shape_track(spec: m.ShapeTrack):
-    """A shape track: keys are outlines (points or SVG path data), blended by ``method``."""
-    from ..morph.track import ShapeTrack
+    """A shape channel: keys are outlines (points or SVG path data), blended by ``method``."""
+    from ..channels.shape import ShapeChannel
     from ..path import Curve
 
     outlines = []
@@ -397,26 +338,23 @@ def build_shape_track(spec: m.ShapeTrack):
             outlines.append(Curve.from_svg(k.svg).outline(k.samples) if k.svg is not None else k.points)
         except InputError as e:
             raise e.at(f"keys[{i}].svg") from None
-    check_leaving(len(spec.keys), spec.keys[-1].ease, None)
     eases = [k.ease if k.ease is not None else spec.ease for k in spec.keys]
-    return ShapeTrack([k.t for k in spec.keys], outlines, spec.method, spec.match, eases[:-1])
+    return ShapeChannel(
+        [k.t for k in spec.keys], outlines, spec.method, spec.match, eases[:-1], extrapolation=_extrapolation(spec)
+    )
 
 
 def build_image_morph_track(spec: m.ImageMorphTrack, base: Path):
     """An image morph: ``images`` (files), ``method``, and a value track 0 -> n-1 as ``keys``."""
-    from ..morph.imagetrack import ImageMorphTrack
+    from ..channels.image import ImageChannel
 
     files = [_asset(p, f"images[{i}]", base) for i, p in enumerate(spec.images)]
-    value = build_value_track(
+    progress = build_value_track(
         m.ValueTrack(
-            **{
-                k: getattr(spec, k)
-                for k in ("keys", "interpolation", "ease", "extrapolation")
-                if k in spec.model_fields_set
-            }
+            **{k: getattr(spec, k) for k in ("keys", "interpolation", "ease", "extrapolation") if k in spec.model_fields_set}
         )
     )
-    return ImageMorphTrack(value, files, spec.method, spec.lines, spec.points)
+    return ImageChannel(progress, files, spec.method, spec.lines, spec.points)
 
 
 def build_path(spec: m.PathSpec, duration: float = 1.0) -> dict:
@@ -426,7 +364,7 @@ def build_path(spec: m.PathSpec, duration: float = 1.0) -> dict:
     (the scene's); a preset without its own duration uses it too.
     """
     from ..path import Curve
-    from ..path.motion import path_channels
+    from ..channels.path import path_channels
     from ..path.speed import PathMotion, Scaled, integrate_velocity, preset
 
     try:

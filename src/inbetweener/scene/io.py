@@ -16,10 +16,10 @@ from typing import Any
 from ..errors import InputError
 from ..fileio import YAML_SUFFIXES, read_document
 from ..model.parse import parse_scene
-from .compile import Scene, compile_scene
+from .compile import CompiledScene, compile_scene
 
 
-def load_scene(source: str | Path | Mapping | Any, base: str | Path | None = None) -> Scene:
+def load_scene(source: str | Path | Mapping | Any, base: str | Path | None = None) -> CompiledScene:
     """Load a scene from a scene file (JSON or YAML), an already-parsed mapping or a scene model;
     asset paths are relative to ``base`` (default: the file's folder, or the working folder for a
     mapping or model).  Files of other tools (glTF) are read by :func:`inbetweener.load_scene`."""

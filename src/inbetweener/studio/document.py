@@ -260,7 +260,9 @@ def channel_of(scene, oid: str, name: str):
     if obj is None:
         return None
     if name == SPEED:
-        return getattr(obj.tracks.get("position"), "path_motion", None) and obj.tracks["position"].path_motion.speed
+        position = obj.tracks.get("position")
+        motion = position.describe().params.get("motion") if position is not None else None
+        return motion.speed if motion is not None else None
     return obj.tracks.get(name)
 
 
@@ -269,23 +271,20 @@ def _inserted(doc: dict, scene, op: dict) -> dict:
     the track has there now, so the curve still passes where it did (Blender's Insert Keyframe)."""
     import numpy as np
 
-    from ..color import ColorTrack
-    from ..rotation.track import OrientationTrack
-    from ..track import Track
-
     keys, t = [], op["t"]
     if not isinstance(t, (int, float)) or isinstance(t, bool) or not np.isfinite(t):
         raise InputError(f"a key's time is a number, got {t!r}", "t")
     for ref in op["tracks"]:
         channel = channel_of(scene, ref["object"], ref["track"])
-        if not isinstance(channel, (Track, ColorTrack, OrientationTrack)):
+        keyed = channel is not None and channel.kind in ("value", "color", "orientation")
+        if not keyed or channel.describe().values is None or channel.describe().discrete:
             raise InputError(
                 f"{ref['object']}.{ref['track']} is not a track of values or orientations: set its keys by hand",
                 "tracks",
             )
         value = np.asarray(channel([float(t)]), dtype=float)[0]
         plain = lambda x: round(float(x), 12) if np.ndim(x) == 0 else [round(float(c), 12) for c in x]  # noqa: E731
-        if isinstance(channel, OrientationTrack):
+        if channel.kind == "orientation":
             key = {"t": t, "quat": plain(value)}
         else:
             key = {"t": t, "v": plain(value)}

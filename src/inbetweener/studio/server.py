@@ -261,11 +261,14 @@ def create_app(document: Document, token: str, host: str = "127.0.0.1", port: in
             "keys": keys.tolist(),
             "key_values": at_keys.tolist(),
         }
-        handles = getattr(channel, "handles", None)
-        values = getattr(channel, "values", None)
+        described = channel.describe()
+        handles, values = described.handles, described.values
         # Bézier handles, where the track's own values are what it shows (not a color in another space)
         shows_own = (
-            values is not None and values.size == at_keys.size and np.allclose(values.reshape(at_keys.shape), at_keys)
+            values is not None
+            and not described.discrete
+            and values.size == at_keys.size
+            and np.allclose(values.reshape(at_keys.shape), at_keys)
         )
         if handles is not None and shows_own:
             lx, ly, rx, ry = (np.asarray(h, dtype=float).reshape(at_keys.shape) for h in handles)

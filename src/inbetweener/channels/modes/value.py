@@ -1,9 +1,8 @@
-"""The built-in interpolation modes, each registered once with its fields and its segments.
+"""The built-in value interpolation modes, each registered once with its fields and its segments.
 
 Value modes reduce every segment to a cubic in the local parameter u (see
 :mod:`inbetweener.curves.piecewise`); ``bezier`` is Blender's F-curve, solved for x(u) = t by
-the track itself, so it registers its fields only.  Orientation and shape modes register their
-names and fields; their math lives in :mod:`inbetweener.rotation` and :mod:`inbetweener.morph`.
+the track itself, so it registers its fields only.
 """
 
 from __future__ import annotations
@@ -13,52 +12,52 @@ from typing import Annotated, Literal
 import numpy as np
 from pydantic import BeforeValidator
 
-from ..errors import InputError
-from ..values import Number, NumberArray, UnitNumber, Value
-from .registry import Interpolator, register
+from ...errors import InputError
+from ...values import Number, NumberArray, UnitNumber, Value
+from ..registry import Field, Interpolator, register
 
 Fit = Literal["approximating", "interpolating"]
 Smoothing = Literal["none", "continuous-acceleration"]
 
 
 def _step(tr):
-    from ..curves import tangents
+    from ...curves import tangents
 
     return tangents.step(tr.times, tr.values)
 
 
 def _linear(tr):
-    from ..curves import tangents
+    from ...curves import tangents
 
     return tangents.linear(tr.times, tr.values)
 
 
 def _catmull_rom(tr):
-    from ..curves import tangents
+    from ...curves import tangents
 
     return tangents.catmull_rom(tr.times, tr.values, tr.param("alpha"))
 
 
 def _cardinal(tr):
-    from ..curves import tangents
+    from ...curves import tangents
 
     return tangents.cardinal(tr.times, tr.values, tr.per_key("tension"))
 
 
 def _kochanek_bartels(tr):
-    from ..curves import tangents
+    from ...curves import tangents
 
     return tangents.kochanek_bartels(tr.times, tr.values, *(tr.per_key(n) for n in ("tension", "continuity", "bias")))
 
 
 def _natural(tr):
-    from ..curves import spline
+    from ...curves import spline
 
     return spline.natural(tr.times, tr.values)
 
 
 def _clamped(tr):
-    from ..curves import spline
+    from ...curves import spline
 
     s0, s1 = tr.param("slopes")
     return spline.clamped(
@@ -67,7 +66,7 @@ def _clamped(tr):
 
 
 def _bspline(tr):
-    from ..curves import bspline
+    from ...curves import bspline
 
     return (bspline.interpolating if tr.param("bspline") == "interpolating" else bspline.approximating)(
         tr.times, tr.values
@@ -75,21 +74,22 @@ def _bspline(tr):
 
 
 def _monotone(tr):
-    from ..curves import tangents
+    from ...curves import tangents
 
     return tangents.monotone(tr.times, tr.values)
 
 
 def _hermite(tr):
-    from ..curves import tangents
+    from ...curves import tangents
 
     p, n = tr.values, len(tr.times)
     out_t, in_t = np.zeros_like(p), np.zeros_like(p)
-    for i, k in enumerate(tr.keys):
+    for i in range(n):
         leaving = i < n - 1 and tr.modes[i] == "hermite"
         arriving = i > 0 and tr.modes[i - 1] == "hermite"
-        o = k.out_tangent if k.out_tangent is not None else k.tangent
-        a = k.in_tangent if k.in_tangent is not None else k.tangent
+        tangent, o, a = (tr.key_field(i, name) for name in ("tangent", "out_tangent", "in_tangent"))
+        o = tangent if o is None else o
+        a = tangent if a is None else a
         if leaving:
             if o is None:
                 raise InputError("a hermite key needs 'tangent' or 'out_tangent' (dv/dt leaving the key)", f"keys[{i}]")
@@ -104,14 +104,15 @@ def _hermite(tr):
 
 
 def _quadratic_bezier(tr):
-    from ..curves import tangents
+    from ...curves import tangents
 
     ctrl = np.zeros_like(tr.values)
-    for i, k in enumerate(tr.keys[:-1]):
+    for i in range(len(tr.times) - 1):
         if tr.modes[i] == "quadratic-bezier":
-            if k.control is None:
+            control = tr.key_field(i, "control")
+            if control is None:
                 raise InputError("a quadratic-bezier key needs 'control', the middle control point", f"keys[{i}]")
-            ctrl[i] = tr.key_vector(i, "control", k.control)
+            ctrl[i] = tr.key_vector(i, "control", control)
     return tangents.quadratic_bezier(tr.times, tr.values, ctrl)
 
 
@@ -130,7 +131,7 @@ for _mode in (
     Interpolator(
         "bezier",
         None,
-        track_fields={"smoothing": (Smoothing, "continuous-acceleration")},
+        track_fields={"smoothing": Field(Smoothing, "continuous-acceleration", stored=True, doc="Blender's auto-handle smoothing, which it stores on every F-curve")},
         doc="Blender's F-curve Bézier: handles per key, solved for x(u) = t",
     ),
     Interpolator("hermite", _hermite, key_fields=_TANGENTS, doc="cubic Hermite with the keys' tangents dv/dt"),
@@ -167,21 +168,3 @@ for _mode in (
     ),
 ):
     register(_mode)
-
-for _name, _fields in (
-    ("slerp", {}),
-    ("nlerp", {}),
-    ("squad", {}),
-    ("catmull-rom", {}),
-    ("kochanek-bartels", _TCB),
-    ("bspline", {"bspline": (Fit, "approximating")}),
-    ("expmap", {}),
-    ("euler", {}),
-    ("matrix", {}),
-    ("step", {}),
-    ("cubic", {}),
-):
-    register(Interpolator(_name, None, kind="orientation", track_fields=_fields))
-
-for _name in ("linear", "intrinsic", "arap"):
-    register(Interpolator(_name, None, kind="shape"))

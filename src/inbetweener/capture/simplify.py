@@ -55,12 +55,17 @@ def _value_track(spec: dict, tr, fps: float, tolerance: float):
             np.asarray(new(check)).reshape(len(check), -1) - np.asarray(tr(check)).reshape(len(check), -1), axis=1
         ).max()
     )
+    from ..channels.value import handle
+
     scalar = tr.value_shape == ()
     keys = []
     for k in new.keys:
-        key = {"t": k.t, "v": k.v if not scalar else float(np.asarray(k.v).reshape(-1)[0])}
+        v = k.get("v")
+        key = {"t": k.get("t"), "v": v if not scalar else float(np.asarray(v).reshape(-1)[0])}
         handles = {
-            side: {"type": "free", "dt": h.dt, "dv": h.dv} for side, h in (("left", k.left), ("right", k.right)) if h
+            side: {"type": "free", "dt": h[1], "dv": h[2]}
+            for side in ("left", "right")
+            if (h := handle(k, side)) is not None
         }
         if handles:
             key["handles"] = handles
@@ -72,8 +77,8 @@ def _value_track(spec: dict, tr, fps: float, tolerance: float):
 
 
 def _orientation_track(spec: dict, tr, fps: float, tolerance: float):
+    from ..channels.orientation import OrientationChannel
     from ..rotation import quaternion as qt
-    from ..rotation.track import OrientationTrack
 
     t = _samples(tr, fps)
     q = tr(t)
@@ -88,7 +93,7 @@ def _orientation_track(spec: dict, tr, fps: float, tolerance: float):
     # error), then normalized; tightened until the angle is within the tolerance
     chosen = np.array([0, len(t) - 1])
     while True:
-        fit = OrientationTrack(t[chosen], q[chosen], "slerp")
+        fit = OrientationChannel(t[chosen], q[chosen], "slerp")
         e = angle(fit(t), q)
         worst = int(np.argmax(e))
         if e[worst] <= tolerance or worst in chosen:
@@ -101,7 +106,9 @@ def _orientation_track(spec: dict, tr, fps: float, tolerance: float):
     component = tolerance / 2
     for _ in range(4):
         _, idx, kv = reduce_keys(t, q, "bezier", component, best[0][0])
-        fit = OrientationTrack(t[idx], kv[:, :4], "cubic", tangents=[kv[:, 4:], kv[:, 4:]])
+        fit = OrientationChannel(
+            t[idx], kv[:, :4], "cubic", key_fields={"in_tangent": kv[:, 4:], "out_tangent": kv[:, 4:]}
+        )
         err = float(angle(fit(check), truth).max())
         if err <= tolerance:
             if (len(idx), err) < best[0]:
@@ -127,9 +134,7 @@ def _orientation_track(spec: dict, tr, fps: float, tolerance: float):
 def simplify(scene, tolerance: float):
     """(the simplified scene model, a :class:`Reduced` per track) of a compiled ``scene``; ``tolerance``
     is absolute, in each track's units (radians for orientations)."""
-    from ..rotation.track import OrientationTrack
     from ..scene.io import document_objects, dump, parse_scene
-    from ..track import Track
 
     if not tolerance > 0:
         raise InputError(f"the tolerance must be positive, got {tolerance!r}", "tolerance")
@@ -139,9 +144,10 @@ def simplify(scene, tolerance: float):
         for name, spec in list(spec_obj.get("tracks", {}).items()):
             tr = obj.tracks.get(name)
             before = len(spec.get("keys", []))
-            if isinstance(tr, Track) and not tr.discrete and type(tr) is Track and before > 2:
+            keyed = tr is not None and tr.describe().values is not None
+            if keyed and tr.kind == "value" and not tr.describe().discrete and before > 2:
                 new, mode, err = _value_track(spec, tr, scene.fps, tolerance)
-            elif isinstance(tr, OrientationTrack) and before > 2:
+            elif keyed and tr.kind == "orientation" and before > 2:
                 new, mode, err = _orientation_track(spec, tr, scene.fps, tolerance)
             else:
                 report.append(Reduced(obj.id, name, before, before, None, None))

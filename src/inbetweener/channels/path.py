@@ -1,4 +1,5 @@
-"""Objects moving along paths: the position and orientation channels a scene bakes."""
+"""Objects moving along paths: the position and orientation channels a scene bakes, computed from
+time (the speed curve's progress along the curve), not keyed."""
 
 from __future__ import annotations
 
@@ -7,23 +8,23 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..channels.protocol import check_order
 from ..errors import InputError
-from ..rotation.track import OrientationTrack
-from . import frames
-from .speed import PathMotion
+from ..path import frames
+from ..path.speed import PathMotion
+from .orientation import OrientationChannel
+from .protocol import Description, check_order
 
 ORIENTS = ("tangent", "frenet", "rmf")
 
 
 @dataclass(frozen=True)
-class Channel:
-    """A baked quantity computed from time (not keyed): ``channel(t)`` -> (..., *value_shape)."""
+class PathChannel:
+    """A quantity computed from time along a path (not keyed): ``channel(t)`` -> (..., *value_shape)."""
 
     fn: Callable
     value_shape: tuple
     kind: str = "value"  # "value" (a position or a heading in degrees) or "orientation"
-    path: object = None  # the Path it moves along
+    path: object = None  # the Curve it moves along
     path_motion: PathMotion | None = None
     discrete: bool = False
     sampled: bool = True
@@ -41,12 +42,23 @@ class Channel:
         check_order(self, order)
         return self.fn(np.asarray(t, dtype=float))
 
+    def describe(self) -> Description:
+        """Not keyed: the path's ``curve`` and ``motion`` (its speed curve), for exporters that move an
+        element along a path themselves (CSS's ``offset-path``)."""
+        return Description(
+            kind=self.kind,
+            times=self.times,
+            values=None,
+            value_shape=tuple(self.value_shape),
+            params={"curve": self.path, "motion": self.path_motion},
+        )
+
 
 def path_channels(
     path, motion: PathMotion, orient: str | None, offset_angle: float = 0.0, up=(0.0, 0.0, 1.0), bank_gain: float = 0.0
-) -> dict[str, Channel]:
+) -> dict[str, PathChannel]:
     """``position`` and, with ``orient``, ``rotation`` (2-D, degrees) or ``orientation`` (3-D, quaternions)."""
-    out = {"position": Channel(motion.position, (path.dim,), path=path, path_motion=motion)}
+    out = {"position": PathChannel(motion.position, (path.dim,), path=path, path_motion=motion)}
     if orient is None:
         return out
     if orient not in ORIENTS:
@@ -57,7 +69,7 @@ def path_channels(
 
         if bank_gain:
             raise InputError("banking needs a 3-D path", "bank")
-        out["rotation"] = Channel(Heading(path, motion, offset_angle), (), path=path, path_motion=motion)
+        out["rotation"] = PathChannel(Heading(path, motion, offset_angle), (), path=path, path_motion=motion)
         return out
     # 3-D: frames on a dense grid of the path parameter, then slerped at u(t)
     grid = np.linspace(*path.domain, 64 * path.n_segments + 1)
@@ -65,13 +77,13 @@ def path_channels(
         q = frames.rmf(path, grid, up)
     elif orient == "frenet":
         t, n, b = frames.frenet(path, grid)
-        q = frames._frame_quat(t, n)
+        q = frames.frame_quaternion(t, n)
     else:  # tangent: body x along the path, body y kept towards 'up'
         q = frames.along_tangent(path, grid, up)
     if bank_gain:
         q = frames.bank(q, frames.signed_curvature(path, grid, up), bank_gain)
-    along = OrientationTrack(grid, q, "slerp")
-    out["orientation"] = Channel(Along(along, motion), (4,), kind="orientation", path=path, path_motion=motion)
+    along = OrientationChannel(grid, q, "slerp")
+    out["orientation"] = PathChannel(Along(along, motion), (4,), kind="orientation", path=path, path_motion=motion)
     return out
 
 
@@ -91,7 +103,7 @@ class Heading:
 class Along:
     """An orientation track over the path parameter, followed at the parameter the motion reaches."""
 
-    frames: OrientationTrack
+    frames: OrientationChannel
     motion: PathMotion
 
     def __call__(self, t):

@@ -1,15 +1,19 @@
-"""Keyframe tracks: keys (time, value) and how to get from each key to the next.
+"""Value channels: keys (time, value) of numbers or vectors, and how to get from each key to the next.
 
-A :class:`Track` is built once (tangents, spline systems and Bézier handles are solved in
+A :class:`ValueChannel` is built once (tangents, spline systems and Bézier handles are solved in
 the constructor) and then evaluates any array of times in one vectorized pass.
 
 Conventions
 -----------
-* The interpolation mode of a key governs the segment that *leaves* it; a key without
-  one uses the track's mode (default ``linear``).
+* Keys are key objects of the scene model (:class:`inbetweener.Key`), mappings as a scene file
+  writes them (``{"t": 0, "v": 1, "interpolation": "bezier", ...}``) or ``(t, v)`` pairs.
+* The interpolation mode of a key governs the segment that *leaves* it; a key without one uses the
+  track's mode (default ``linear``).  What Blender stores on every key — its interpolation, ease
+  (with ``back``, ``amplitude``, ``period``) and both handles — is kept inert where no segment uses
+  it (the last key included); a field of another mode (``tension`` on a catmull-rom key) is an error.
 * ``ease`` warps the local parameter u of the segment leaving the key.  With
-  ``interpolation: linear`` a Penner ease reproduces Blender's easing interpolation of
-  that name exactly (``elastic`` depends on the change, as in Blender).
+  ``interpolation: linear`` a Penner ease reproduces Blender's easing interpolation of that name
+  exactly (``elastic`` depends on the change, as in Blender).
 * Values are scalars or fixed-shape arrays; strings and booleans are discrete (step only).
 * Time units are arbitrary; Blender equivalence takes one unit as one frame.
 """
@@ -18,92 +22,64 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
-from . import easing as _easing
-from .channels import registry
-from .channels.protocol import check_order
-from .channels.segments import SegmentEasing, finite_times, segment_coordinates, with_nan
-from .curves import bezier, piecewise
-from .errors import InputError
+from .. import easing as _easing
+from ..curves import bezier, piecewise
+from ..errors import InputError
+from . import registry
+from .protocol import Description
+from .segments import (
+    CYCLIC,
+    Keyed,
+    SegmentEasing,
+    check_key_times,
+    extrapolation_pair,
+    map_cyclic_time,
+    segment_coordinates,
+)
 
-EXTRAPOLATIONS = ("constant", "linear", "cycle", "cycle-offset", "ping-pong")
-CYCLIC = ("cycle", "cycle-offset", "ping-pong")
-MIN_KEY_GAP = 1e-9  # the least time between two keys, relative to their magnitude (at least 1)
 SMOOTHINGS = ("none", "continuous-acceleration")  # Blender's F-curve auto-handle smoothing
+PENNER = {"back": 1.70158, "amplitude": 0.8, "period": 4.1}  # the easing parameters' defaults (Blender's)
 
 
-@dataclass(frozen=True)
-class Handle:
-    """A Bézier handle: its type, and for ``free``/``aligned`` its offset (dt, dv) from the key."""
-
-    type: str = "auto-clamped"
-    dt: float | None = None
-    dv: Any = None
-
-    def __post_init__(self):
-        if self.type not in bezier.HANDLE_TYPES:
-            raise InputError(
-                f"unknown handle type {self.type!r}; expected one of {', '.join(bezier.HANDLE_TYPES)}", "type"
-            )
-        given = self.dt is not None or self.dv is not None
-        if self.type in ("free", "aligned") and (self.dt is None or self.dv is None):
-            raise InputError(f"a {self.type!r} handle needs both dt and dv")
-        if self.type not in ("free", "aligned") and given:
-            raise InputError(f"a {self.type!r} handle is computed; dt and dv are only for 'free' and 'aligned' handles")
+def as_key(key) -> Mapping:
+    """A key as the channel reads it: a key object or mapping (anything with ``get``), or a (t, v) pair."""
+    if hasattr(key, "get"):
+        return key
+    try:
+        t, v = key
+    except (TypeError, ValueError):
+        raise InputError(f"expected a key (t, v) or a key object, got {key!r}"[:200], "keys") from None
+    return {"t": t, "v": v}
 
 
-@dataclass(frozen=True)
-class Key:
-    """One keyframe: time ``t``, value ``v``, and optional per-key overrides."""
+class _Revalued:
+    """A key whose value is replaced (a color's coordinates in its interpolation space)."""
 
-    t: float
-    v: Any
-    interpolation: str | None = None
-    ease: str | None = None
-    left: Handle | None = None
-    right: Handle | None = None
-    tangent: Any = None
-    in_tangent: Any = None
-    out_tangent: Any = None
-    tension: float | None = None
-    continuity: float | None = None
-    bias: float | None = None
-    control: Any = None
-    back: float | None = None
-    amplitude: float | None = None
-    period: float | None = None
-    params: Mapping[str, Any] = field(default_factory=dict)  # the fields of registered modes not named above
+    __slots__ = ("key", "v")
 
-    def get(self, name: str):
-        """A per-key field by name (None where the key does not set it)."""
-        return getattr(self, name) if name in KEY_ATTRIBUTES else self.params.get(name)
+    def __init__(self, key, v):
+        self.key, self.v = key, v
+
+    def get(self, name: str, default=None):
+        return self.v if name == "v" else self.key.get(name, default)
 
 
-KEY_ATTRIBUTES = frozenset(("tension", "continuity", "bias", "tangent", "in_tangent", "out_tangent", "control"))
+def with_value(key, v):
+    """``key`` read with the value ``v`` instead of its own."""
+    return _Revalued(as_key(key), v)
 
 
-def extrapolation_pair(extrapolation) -> tuple[str, str]:
-    if isinstance(extrapolation, str):
-        pair = (extrapolation, extrapolation)
-    elif isinstance(extrapolation, tuple) and len(extrapolation) == 2:
-        pair = extrapolation
-    elif isinstance(extrapolation, Mapping):
-        unknown = set(extrapolation) - {"before", "after"}
-        if unknown:
-            raise InputError(f"unknown field {sorted(unknown)[0]!r}; expected 'before' and/or 'after'", "extrapolation")
-        pair = (extrapolation.get("before", "constant"), extrapolation.get("after", "constant"))
-    else:
-        raise InputError("expected a string or {'before': ..., 'after': ...}", "extrapolation")
-    for side, mode in zip(("before", "after"), pair):
-        if mode not in EXTRAPOLATIONS:
-            raise InputError(
-                f"unknown extrapolation {mode!r}; expected one of {', '.join(EXTRAPOLATIONS)}", "extrapolation"
-            )
-    return pair
+def handle(key, side: str):
+    """(type, dt, dv) of a key's ``left`` or ``right`` handle, or None where the key gives none."""
+    handles = key.get("handles")
+    h = handles.get(side) if handles is not None else None
+    if h is None:
+        return None
+    return h.get("type") or "auto-clamped", h.get("dt"), h.get("dv")
 
 
 def _discrete_repr(v) -> str:
@@ -131,90 +107,72 @@ def _as_value_array(values: Sequence[Any]) -> np.ndarray | None:
     return np.stack(arrs)
 
 
-class Track:
-    """An animation curve: keys plus interpolation, easing and extrapolation.
+def _time(x, path: str) -> float:
+    if isinstance(x, bool) or not isinstance(x, (int, float, np.integer, np.floating)):
+        raise InputError(f"expected a number, got {x!r}", path)
+    return float(x)
 
-    ``Track(keys, interpolation="natural")(times)`` returns an array of shape
-    ``times.shape + value_shape``.  See the module docstring for the conventions.
+
+class ValueChannel(Keyed):
+    """An animation curve of numbers or vectors: keys plus interpolation, easing and extrapolation.
+
+    ``ValueChannel(keys, "natural")(times)`` returns an array of shape ``times.shape + value_shape``
+    (``inbetweener.Track`` is this class).  ``params`` are the track's mode fields by name (``alpha``,
+    ``tension``, ``slopes``, ``bspline``, ``smoothing``, a registered mode's own) and its easing
+    parameters (``back``, ``amplitude``, ``period``); ``angle`` (``deg``/``rad``) with ``wrap:
+    shortest`` turns each step of an angle the short way round.  See the module docstring.
     """
+
+    kind = "value"
 
     def __init__(
         self,
-        keys: Sequence[Key],
+        keys: Sequence,
         interpolation: str = "linear",
         extrapolation: str | Mapping[str, str] = "constant",
         ease: str | None = None,
         *,
-        alpha: float = 0.0,
-        tension: float = 0.0,
-        continuity: float = 0.0,
-        bias: float = 0.0,
-        slopes: tuple[Any, Any] = (0.0, 0.0),
-        bspline_fit: str = "approximating",
-        smoothing: str = "continuous-acceleration",
         angle: str | None = None,
         wrap: str = "none",
-        back: float = 1.70158,
-        amplitude: float = 0.8,
-        period: float = 4.1,
-        params: Mapping[str, Any] | None = None,
+        **params,
     ):
-        keys = [k if isinstance(k, Key) else Key(*k) for k in keys]
+        keys = [as_key(k) for k in keys]
         if not keys:
             raise InputError("a track needs at least one key", "keys")
         self.keys = tuple(keys)
         self.interpolation = interpolation
         self.extrapolation = extrapolation_pair(extrapolation)
         self.ease = ease
-        self.alpha = alpha
         self.angle = angle
         registry.get(interpolation)
-        if smoothing not in SMOOTHINGS:
-            raise InputError(
-                f"unknown auto smoothing {smoothing!r}; expected one of {', '.join(SMOOTHINGS)}", "smoothing"
-            )
-        self.smoothing = smoothing
-        if bspline_fit not in ("approximating", "interpolating"):
-            raise InputError(
-                f"unknown bspline fit {bspline_fit!r}; expected 'approximating' or 'interpolating'", "bspline"
-            )
+        self._params = self._checked_params(params)
         if angle not in (None, "deg", "rad"):
             raise InputError(f"unknown angle unit {angle!r}; expected 'deg' or 'rad'", "angle")
         if wrap not in ("none", "shortest"):
             raise InputError(f"unknown wrap {wrap!r}; expected 'none' or 'shortest'", "wrap")
 
-        t = np.array([self._number(k.t, f"keys[{i}].t") for i, k in enumerate(keys)])
-        bad = np.flatnonzero(np.diff(t) <= 0)
-        if bad.size:
-            i = bad[0] + 1
-            raise InputError(f"key times must increase strictly, but {t[i]:g} follows {t[i - 1]:g}", f"keys[{i}].t")
-        close = np.flatnonzero(np.diff(t) < MIN_KEY_GAP * np.maximum(1.0, np.abs(t[1:])))
-        if close.size:  # closer keys make segments whose slopes overflow
-            i = close[0] + 1
-            raise InputError(
-                f"keys {t[i - 1]:.17g} and {t[i]:.17g} are closer than {MIN_KEY_GAP:g} (relative to their time)",
-                f"keys[{i}].t",
-            )
-        self.times = t
-        self.modes = [k.interpolation or interpolation for k in keys]
+        self.times = check_key_times([_time(k.get("t"), f"keys[{i}].t") for i, k in enumerate(keys)])
+        self.modes = [k.get("interpolation") or interpolation for k in keys]
         for i, m in enumerate(self.modes):
             registry.get(m, path=f"keys[{i}].interpolation")
+        self._check_fields()
 
-        values = _as_value_array([k.v for k in keys])
+        values = _as_value_array([k.get("v") for k in keys])
         self.discrete = values is None
+        self.orders = 0 if self.discrete else 1
         if self.discrete:
-            self.discrete_values = np.array([k.v for k in keys], dtype=object)
+            self.discrete_values = np.array([k.get("v") for k in keys], dtype=object)
             for i, m in enumerate(self.modes[:-1]):
                 if m != "step":
-                    j = next(j for j, k in enumerate(keys) if isinstance(k.v, (str, bool, np.bool_)))
+                    j = next(j for j, k in enumerate(keys) if isinstance(k.get("v"), (str, bool, np.bool_)))
                     raise InputError(
                         f"discrete values (strings, booleans) can only use 'step', not {m!r} "
-                        f"(keys[{j}].v is {_discrete_repr(keys[j].v)}, which makes the track discrete)",
+                        f"(keys[{j}].v is {_discrete_repr(keys[j].get('v'))}, which makes the track discrete)",
                         f"keys[{i}].interpolation",
                     )
             self.value_shape: tuple[int, ...] = ()
             return
-        self.value_shape = np.asarray(keys[0].v, dtype=float).shape
+        self.value_shape = np.asarray(keys[0].get("v"), dtype=float).shape
         if wrap == "shortest":
             if angle is None:
                 raise InputError("'wrap': 'shortest' needs 'angle': 'deg' or 'rad'", "wrap")
@@ -223,26 +181,48 @@ class Track:
             step = full / 2 - np.mod(full / 2 - step, full)  # each turn in (-half, half]
             values = values[:1] + np.concatenate([np.zeros_like(values[:1]), np.cumsum(step, axis=0)])
         self.values = values
-        self._params = {
-            **(params or {}),
-            "alpha": alpha,
-            "tension": tension,
-            "continuity": continuity,
-            "bias": bias,
-            "slopes": slopes,
-            "bspline": bspline_fit,
-        }
-        self._penner_defaults = _easing.PennerParams(back, amplitude, period)
         self._build()
 
     # ------------------------------------------------------------------ construction
     @staticmethod
-    def _number(x, path: str) -> float:
-        if isinstance(x, bool) or not isinstance(x, (int, float, np.integer, np.floating)):
-            raise InputError(f"expected a number, got {x!r}", path)
-        if not math.isfinite(x):
-            raise InputError("must be finite (no NaN or inf)", path)
-        return float(x)
+    def _checked_params(params: dict) -> dict:
+        """The track's parameters, each a field some value mode (or easing) reads."""
+        known = {**registry.fields("key"), **registry.fields("track")}
+        for name, value in params.items():
+            if name not in known and name not in PENNER:
+                valid = ", ".join(sorted(set(known) | set(PENNER)))
+                raise InputError(f"unknown track field {name!r}; expected one of {valid}", name)
+        smoothing = params.get("smoothing", "continuous-acceleration")
+        if smoothing not in SMOOTHINGS:
+            raise InputError(f"unknown auto smoothing {smoothing!r}; expected one of {', '.join(SMOOTHINGS)}", "smoothing")
+        fit = params.get("bspline", "approximating")
+        if fit not in ("approximating", "interpolating"):
+            raise InputError(f"unknown bspline fit {fit!r}; expected 'approximating' or 'interpolating'", "bspline")
+        if "slopes" in params:
+            params = {**params, "slopes": tuple(params["slopes"])}
+        return dict(params)
+
+    def _check_fields(self) -> None:
+        """Refuse a mode field where no segment of a mode that reads it is (tension on a catmull-rom
+        key or track); fields Blender stores on every key are inert where unused."""
+        n = len(self.keys)
+        used = set(self.modes[:-1]) or {self.modes[0]}
+        for name in self._params:
+            why = registry.misplaced(name, "track", "value", used)
+            if why:
+                raise InputError(why, name)
+        key_fields = registry.fields("key")
+        for i, k in enumerate(self.keys):
+            here = {self.modes[j] for j in (i - 1, i) if 0 <= j < n - 1} or {self.modes[i]}
+            for name in key_fields:
+                if k.get(name) is not None:
+                    why = registry.misplaced(name, "key", "value", here)
+                    if why:
+                        raise InputError(why, f"keys[{i}].{name}")
+
+    def key_field(self, i: int, name: str):
+        """Key i's field ``name`` (a mode's per-key field), or None where the key does not set it."""
+        return self.keys[i].get(name)
 
     def key_vector(self, i: int | None, name: str, value) -> np.ndarray:
         """``value`` (a key's field ``name``, or a track's where i is None) broadcast to the value shape."""
@@ -255,6 +235,22 @@ class Track:
         if not np.all(np.isfinite(a)):
             raise InputError("must be finite (no NaN or inf)", where)
         return a
+
+    def param(self, name: str):
+        """A track-level field of the interpolation modes (``alpha``, ``slopes``, a registered mode's
+        own) or of the easing (``back``, ``amplitude``, ``period``): the track's, else its default."""
+        if name in self._params:
+            return self._params[name]
+        if name in PENNER:
+            return PENNER[name]
+        fields = {**registry.fields("key"), **registry.fields("track")}  # a per-key field's default stands for the track's
+        return fields[name].default
+
+    def per_key(self, name: str) -> np.ndarray:
+        """A per-key number (n,): the key's own value, else the track's."""
+        default = self.param(name)
+        own = [k.get(name) for k in self.keys]
+        return np.array([default if v is None else v for v in own], dtype=float)
 
     def _build(self) -> None:
         t, p = self.times, self.values
@@ -294,36 +290,28 @@ class Track:
             if dim == 1:
                 self._end_derivative = self._end_derivative[0]
 
-    def param(self, name: str):
-        """A track-level field of the interpolation modes (``alpha``, ``slopes``, a registered mode's own)."""
-        if name in self._params:
-            return self._params[name]
-        fields = {
-            **registry.fields("key"),
-            **registry.fields("track"),
-        }  # a per-key field's default stands for the track's
-        return fields[name][1]
-
-    def per_key(self, name: str) -> np.ndarray:
-        """A per-key number (n,): the key's own value, else the track's."""
-        default = self.param(name)
-        return np.array([default if k.get(name) is None else k.get(name) for k in self.keys], dtype=float)
-
     def _check_handles(self) -> None:
         for i, k in enumerate(self.keys):
             # Blender stores both handles on every key; they act only on a neighbouring Bézier segment
-            if k.left is None and k.right is None:
-                continue
-            for side, h in (("left", k.left), ("right", k.right)):
-                if h is None or h.dt is None:
+            for side in ("left", "right"):
+                h = handle(k, side)
+                if h is None:
                     continue
-                sign_ok = h.dt <= 0 if side == "left" else h.dt >= 0
+                kind, dt, dv = h
+                if kind not in bezier.HANDLE_TYPES:
+                    raise InputError(
+                        f"unknown handle type {kind!r}; expected one of {', '.join(bezier.HANDLE_TYPES)}",
+                        f"keys[{i}].handles.{side}.type",
+                    )
+                if dt is None:
+                    continue
+                sign_ok = dt <= 0 if side == "left" else dt >= 0
                 if not sign_ok:
                     raise InputError(
-                        f"a {side} handle's dt must be {'<= 0' if side == 'left' else '>= 0'}, got {h.dt:g}",
+                        f"a {side} handle's dt must be {'<= 0' if side == 'left' else '>= 0'}, got {dt:g}",
                         f"keys[{i}].handles.{side}.dt",
                     )
-                self.key_vector(i, f"handles.{side}.dv", h.dv)
+                self.key_vector(i, f"handles.{side}.dv", dv)
 
     def _build_bezier(self) -> None:
         t, p = self.times, self.values
@@ -342,20 +330,24 @@ class Track:
         self._bezier = [bezier.BezierSegments(x[:, :, d], y[:, :, d]) for d in range(dim)]
         self._direct_bezier = None  # y(t) tables, built for the first large evaluation (see _bezier_values)
 
+    def handle_types(self) -> tuple[list[str], list[str]]:
+        """Every key's (left, right) handle types (``auto-clamped`` where a key gives none)."""
+        types = [[(handle(k, side) or ("auto-clamped",))[0] for k in self.keys] for side in ("left", "right")]
+        return types[0], types[1]
+
     def _fcurve_handles(self):
         """Every key's Bézier handles, computed as Blender does (they also steer extrapolation)."""
         t, p = self.times, self.values
         n, dim = p.shape
-        lt, rt = [], []
         left = np.full((n, 2, dim), np.nan)
         right = np.full((n, 2, dim), np.nan)
         for i, k in enumerate(self.keys):
-            for side, h, types, arr in (("left", k.left, lt, left), ("right", k.right, rt, right)):
-                h = h or Handle()
-                types.append(h.type)
-                if h.dt is not None:
-                    arr[i, 0] = h.dt
-                    arr[i, 1] = self.key_vector(i, f"handles.{side}.dv", h.dv)
+            for side, arr in (("left", left), ("right", right)):
+                h = handle(k, side)
+                if h is not None and h[0] in ("free", "aligned"):  # a computed handle's stored offset is inert
+                    arr[i, 0] = h[1]
+                    arr[i, 1] = self.key_vector(i, f"handles.{side}.dv", h[2])
+        lt, rt = self.handle_types()
         before, after = self.extrapolation
         # Blender treats a curve as cyclic for its handles only when both sides repeat and
         # both end keys have two auto handles
@@ -367,31 +359,32 @@ class Track:
         )
         flat_ends = (before != "linear", after != "linear")
         return bezier.fcurve_handles(
-            t, p, lt, rt, left, right, flat_ends=flat_ends, cyclic=cyclic, smoothing=self.smoothing
+            t, p, lt, rt, left, right, flat_ends=flat_ends, cyclic=cyclic, smoothing=self.param("smoothing")
         )
+
+    def _segment_eases(self):
+        """(easing string or None, its Penner parameters, its path) of every segment."""
+        out = []
+        for i, k in enumerate(self.keys[:-1]):
+            own = k.get("ease")
+            prm = _easing.PennerParams(*(k.get(n) if k.get(n) is not None else self.param(n) for n in PENNER))
+            out.append((own if own is not None else self.ease, prm, f"keys[{i}].ease" if own is not None else "ease"))
+        return out
 
     def _build_easing(self) -> None:
         """The segments' easings: on a linear segment a Penner ease is Blender's easing formula on the
         values (``_direct``); every other ease warps the local parameter (``_easing``)."""
         specs, params, paths, direct = [], [], [], {}
-        for i, k in enumerate(self.keys[:-1]):
-            spec = k.ease if k.ease is not None else self.ease
-            prm = _easing.PennerParams(
-                k.back if k.back is not None else self._penner_defaults.back,
-                k.amplitude if k.amplitude is not None else self._penner_defaults.amplitude,
-                k.period if k.period is not None else self._penner_defaults.period,
-            )
+        for i, (spec, prm, path) in enumerate(self._segment_eases()):
             if spec not in (None, "linear") and self.modes[i] == "linear" and _easing.is_penner(spec):
                 direct.setdefault((spec, prm), []).append(i)
                 spec = None
             specs.append(spec)
             params.append(prm)
-            paths.append(f"keys[{i}].ease" if k.ease is not None else "ease")
+            paths.append(path)
         self._easing = SegmentEasing(specs, np.diff(self.times), params, paths)
         self._direct = [(spec, prm, np.array(segs)) for (spec, prm), segs in direct.items()]
         self._ease_groups = bool(self._easing) or bool(self._direct)
-
-    kind = "value"
 
     def _bezier_values(self, d: int, t: np.ndarray, derivative: bool) -> np.ndarray:
         """Component d of the F-curve at times t inside the keys: solved for x(u) = t, or for a large
@@ -408,38 +401,64 @@ class Track:
             ]
         return self._direct_bezier[d](t)
 
-    # ------------------------------------------------------------------ evaluation
-    def __call__(self, times, order: int = 0) -> np.ndarray:
-        """Values at ``times`` (any shape) -> ``times.shape + value_shape``; ``order=1``: dv/dt."""
-        check_order(self, order, 0 if self.discrete else 1)
-        t, bad = finite_times(times, self.times[0], self.times[-1], self.extrapolation)
-        return with_nan(self._evaluate(t, derivative=order == 1), bad)
+    # ------------------------------------------------------------------ what it is, for exporters
+    def describe(self) -> Description:
+        """The channel's public description (see :class:`~inbetweener.channels.protocol.Description`)."""
+        n = len(self.times)
+        eases = self._segment_eases()
+        cubic = None
+        if not self.discrete and n > 1:
+            cubic = ~self._bezier_sel
+        lt, rt = self.handle_types()
+        return Description(
+            kind=self.kind,
+            times=self.times,
+            values=self.discrete_values if self.discrete else self.values,
+            value_shape=tuple(self.value_shape),
+            modes=tuple(self.modes[:-1]),
+            eases=tuple(e for e, _, _ in eases),
+            ease_params=tuple(p for _, p, _ in eases),
+            easing=getattr(self, "_easing", None),
+            coeffs=getattr(self, "coeffs", None),
+            cubic=cubic,
+            handles=getattr(self, "handles", None),
+            handle_types=(tuple(lt), tuple(rt)),
+            extrapolation=self.extrapolation,
+            discrete=self.discrete,
+            smoothing=self.param("smoothing"),
+            params={
+                "interpolation": self.interpolation,
+                "last_mode": self.modes[-1],  # the last key's own mode and ease steer a linear extrapolation
+                "last_ease": self.ease_of(n - 1),
+                **self._params,
+            },
+        )
 
+    def ease_of(self, i: int) -> str | None:
+        """The easing string of segment i (the key's own, else the track's), or None."""
+        own = self.keys[i].get("ease")
+        return own if own is not None else self.ease
+
+    # ------------------------------------------------------------------ evaluation
     def derivative(self, times) -> np.ndarray:
         """First derivative dv/dt; step segments have derivative 0."""
-        if self.discrete:
-            raise TypeError("a discrete track has no derivative")
-        return self._evaluate(times, derivative=True)
+        return self(times, 1)
 
-    def _evaluate(self, times, derivative: bool) -> np.ndarray:
-        """Evaluate at any array of times (NaN times give NaN values, as numpy.interp does)."""
-        t = np.asarray(times, dtype=float)
-        shape = t.shape
-        t = t.reshape(-1)
+    def _extrapolated(self, t: np.ndarray, order: int) -> np.ndarray:
+        """Values at any flat array of times (see :class:`~inbetweener.channels.segments.Keyed`): the
+        fast kernels (numpy.interp, the compiled piecewise polynomial) carry the ends themselves."""
+        derivative = order == 1
         if self.discrete:
-            tm, _, _ = self._map_time(t)
+            tm, _, _ = map_cyclic_time(t, self.times[0], self.times[-1], self.extrapolation)
             idx = np.clip(np.searchsorted(self.times, tm, side="right") - 1, 0, len(self.times) - 1)
-            return self.discrete_values[idx].reshape(shape)
+            return self.discrete_values[idx]
         if self.n_segments == 0:
-            out = (
-                np.zeros((t.size,) + self.values.shape[1:])
-                if derivative
-                else np.broadcast_to(self.values[0], (t.size,) + self.values.shape[1:]).copy()
-            )
-            return out.reshape(shape + self.value_shape)
+            if derivative:
+                return np.zeros((t.size,) + self.value_shape)
+            return np.broadcast_to(self.values[0].reshape(self.value_shape), (t.size,) + self.value_shape).copy()
         cycles = sign = None
         if self._cyclic_side:
-            t, cycles, sign = self._map_time(t)
+            t, cycles, sign = map_cyclic_time(t, self.times[0], self.times[-1], self.extrapolation)
         if self._interp_only and not derivative:  # linear, held ends: numpy.interp is the kernel
             if self.values.shape[1] == 1:
                 v = np.interp(t, self.times, self.values[:, 0])
@@ -459,10 +478,7 @@ class Track:
                 v *= sign[:, None]
             elif cycles is not None:
                 v += cycles[:, None] * (self.values[-1] - self.values[0])
-        return v.reshape(shape + self.value_shape)
-
-    def _map_time(self, t: np.ndarray):
-        return map_cyclic_time(t, self.times[0], self.times[-1], self.extrapolation)
+        return v.reshape((t.size,) + self.value_shape)
 
     def _extend_linear(self, t: np.ndarray, v: np.ndarray, derivative: bool) -> np.ndarray:
         for side, mask in ((0, t < self.times[0]), (1, t > self.times[-1])):
@@ -484,7 +500,7 @@ class Track:
         t, p = self.times, self.values
         if mode == "step":
             return np.zeros(p.shape[1])
-        ease = self.keys[k].ease if self.keys[k].ease is not None else self.ease
+        ease = self.ease_of(k) if k < len(self.keys) else None
         blender_easing = ease is not None and _easing.is_penner(ease)  # an easing "interpolation" in Blender
         if mode == "linear" and not blender_easing:
             a, b = (0, 1) if side == 0 else (-2, -1)
@@ -530,7 +546,10 @@ class Track:
             t_local = tm[m] - x[seg]
             begin, change = self.values[seg], self.values[seg + 1] - self.values[seg]
             dur = h[seg][:, None]
-            f = lambda tl: _easing.penner(spec, tl[:, None], begin, change, dur, prm)  # noqa: E731
+
+            def f(tl, spec=spec, prm=prm, begin=begin, change=change, dur=dur):
+                return _easing.penner(spec, tl[:, None], begin, change, dur, prm)
+
             if derivative:
                 eps = 1e-6 * dur[:, 0]
                 lo, hi = np.maximum(t_local - eps, 0), np.minimum(t_local + eps, h[seg])
@@ -543,77 +562,6 @@ class Track:
 
     def __repr__(self) -> str:
         return (
-            f"Track({len(self.keys)} keys, interpolation={self.interpolation!r}, extrapolation={self.extrapolation!r})"
+            f"ValueChannel({len(self.keys)} keys, interpolation={self.interpolation!r}, "
+            f"extrapolation={self.extrapolation!r})"
         )
-
-
-def map_cyclic_time(t: np.ndarray, t0: float, t1: float, extrapolation: tuple[str, str]):
-    """Map times outside [t0, t1] into it for cyclic extrapolation (NaN stays NaN).
-
-    Returns the mapped times, the number of whole periods to offset the value by
-    (``cycle-offset``; else None) and the derivative sign (-1 on mirrored ping-pong laps).
-    """
-    period = t1 - t0
-    tm = t.copy()
-    cycles = None
-    sign = np.ones_like(t)
-    if period <= 0:
-        return np.full_like(t, t0), None, sign
-    for side, mask in (("before", t < t0), ("after", t > t1)):
-        mode = extrapolation[0 if side == "before" else 1]
-        if mode not in ("cycle", "cycle-offset", "ping-pong") or not mask.any():
-            continue
-        k = np.floor((t[mask] - t0) / period)
-        local = t[mask] - k * period
-        if side == "after":  # the end of a lap belongs to that lap, as in Blender's Cycles modifier
-            # (within rounding: a frame time in seconds, i / fps, lands a few ulps either side of the seam)
-            at_end = np.abs(local - t0) <= 8 * np.spacing(np.abs(t[mask]) + abs(period))
-            local = np.where(at_end, t1, local)
-            k = np.where(at_end, k - 1, k)
-        if mode == "ping-pong":
-            odd = np.mod(k, 2) == 1
-            local = np.where(odd, t0 + t1 - local, local)
-            sign[mask] = np.where(odd, -1.0, 1.0)
-        if mode == "cycle-offset":
-            if cycles is None:
-                cycles = np.zeros_like(t)
-            cycles[mask] = k
-        tm[mask] = local
-    return tm, cycles, sign
-
-
-def inbetweens(
-    p0, p1, n: int, interpolation: str = "linear", ease: str | None = None, space: str = "srgb"
-) -> np.ndarray:
-    """The chapter's n in-betweens of two keys at t = i/(n+1), i = 1..n -> (n, ...).
-
-    With the defaults, P(t) = (1-t) P0 + t P1.  ``ease`` warps t; colors (strings such as
-    ``"#ff0000"``) are interpolated in ``space`` and come back as sRGB RGBA.
-    """
-    if not isinstance(n, (int, np.integer)) or n < 0:
-        raise InputError(f"the number of in-betweens must be a whole number >= 0, got {n!r}")
-    from .color import ColorTrack, is_color
-
-    if ease is not None:
-        try:
-            _easing.easing(ease)
-        except InputError as e:
-            raise e.at("ease") from None
-    colors = is_color(p0), is_color(p1)
-    if colors[0] != colors[1]:
-        raise InputError("P0 and P1 must both be colors or both be numbers")
-    if not colors[0]:
-        a, b = np.asarray(p0, dtype=float), np.asarray(p1, dtype=float)
-        if a.shape != b.shape:
-            raise InputError(f"P0 has shape {list(a.shape)} but P1 has shape {list(b.shape)}")
-        if interpolation == "linear" and ease is None:
-            t = (np.arange(1, n + 1) / (n + 1)).reshape((n,) + (1,) * a.ndim)
-            return (1 - t) * a + t * b
-        p0, p1 = a, b
-    keys = [Key(0.0, p0, ease=ease), Key(1.0, p1)]
-    track = (
-        ColorTrack(keys, space=space, interpolation=interpolation)
-        if colors[0]
-        else Track(keys, interpolation=interpolation)
-    )
-    return track(np.arange(1, n + 1) / (n + 1))

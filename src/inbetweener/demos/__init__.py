@@ -1,0 +1,1 @@
+"""Demo scenes: the chapter's worked project (falling leaves and petals), generated as scene models."""
