@@ -9,6 +9,7 @@ import subprocess
 from pathlib import Path
 
 import pytest
+from oracle import missing, module
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -42,7 +43,7 @@ def blender():
     """``blender(specs) -> results``: evaluate F-curve specs in Blender (see oracles/blender_fcurve.py)."""
     py = _blender_python()
     if not py.exists():
-        pytest.skip(f"Blender oracle not installed ({py}); `make test` installs it")
+        missing(f"Blender oracle not installed ({py}); `make test` installs it")
 
     def run(specs):
         proc = subprocess.run(
@@ -64,8 +65,8 @@ def chromium_page():
     """A Playwright page in Debian's headless Chromium (never a downloaded browser)."""
     exe = shutil.which("chromium") or "/usr/bin/chromium"
     if not Path(exe).exists():
-        pytest.skip("Debian's chromium is not installed; `make test` installs it")
-    sync_api = pytest.importorskip("playwright.sync_api")
+        missing("Debian's chromium is not installed; `make test` installs it")
+    sync_api = module("playwright.sync_api")
     with sync_api.sync_playwright() as pw:
         browser = pw.chromium.launch(
             executable_path=exe,

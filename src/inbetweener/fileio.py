@@ -288,3 +288,14 @@ def read_rgba(path: str):
 
     pixels = read_image(path)
     return pixels if pixels.shape[-1] == 4 else np.concatenate([pixels, np.ones(pixels.shape[:2] + (1,))], axis=-1)
+
+
+def png_bytes(img) -> bytes:
+    """One uint8 frame (H, W, 3 or 4) as PNG file bytes."""
+    import io
+
+    from PIL import Image
+
+    buf = io.BytesIO()
+    Image.fromarray(img).save(buf, format="PNG")
+    return buf.getvalue()

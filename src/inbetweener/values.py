@@ -218,13 +218,15 @@ def _not_list(x):
     raise InputError(f"expected a list of numbers, got {kind_of(x)}")
 
 
-def _fixed_list(n: int):
-    """A list of exactly ``n`` numbers (a 3-vector, a quaternion)."""
+def fixed_list(n: int, most: int | None = None):
+    """A list of exactly ``n`` numbers (a 3-vector, a quaternion), or of ``n`` to ``most``."""
     from pydantic import Field
 
-    return Annotated[list[Number], Field(min_length=n, max_length=n)]
+    return Annotated[list[Number], Field(min_length=n, max_length=n if most is None else most)]
 
 
-Vector3 = _fixed_list(3)
-Quaternion = _fixed_list(4)  # (w, x, y, z)
+Vector3 = fixed_list(3)
+Quaternion = fixed_list(4)  # (w, x, y, z)
+# fields that hold a list of exactly this many numbers, for the error that says so
+FIXED_LENGTHS = {"euler": 3, "axis": 3, "quat": 4, "orientation": 4, "up": 3, "look_at": 3, "anchor": 2}
 BsplineFit = Literal["approximating", "interpolating"]  # a B-spline through its keys, or near them

@@ -148,33 +148,6 @@ def _motion_path(o):
     return " ".join(parts), curve, params["motion"]
 
 
-def _svg_d(path) -> str:
-    """SVG path data of a skia.Path (conics as quadratics)."""
-    import skia
-
-    out, it = [], skia.Path.Iter(path, False)
-    while True:
-        verb, pts = it.next()
-        if verb == skia.Path.Verb.kDone_Verb:
-            break
-        p = [(q.x(), q.y()) for q in pts]
-        if verb == skia.Path.Verb.kMove_Verb:
-            out.append(f"M{_n(p[0][0])} {_n(p[0][1])}")
-        elif verb == skia.Path.Verb.kLine_Verb:
-            out.append(f"L{_n(p[1][0])} {_n(p[1][1])}")
-        elif verb == skia.Path.Verb.kQuad_Verb:
-            out.append(f"Q{_n(p[1][0])} {_n(p[1][1])} {_n(p[2][0])} {_n(p[2][1])}")
-        elif verb == skia.Path.Verb.kConic_Verb:
-            q = skia.Path.ConvertConicToQuads(pts[0], pts[1], pts[2], it.conicWeight(), 2)
-            for a in range(1, len(q) - 1, 2):
-                out.append(f"Q{_n(q[a].x())} {_n(q[a].y())} {_n(q[a + 1].x())} {_n(q[a + 1].y())}")
-        elif verb == skia.Path.Verb.kCubic_Verb:
-            out.append("C" + " ".join(f"{_n(x)} {_n(y)}" for x, y in p[1:]))
-        elif verb == skia.Path.Verb.kClose_Verb:
-            out.append("Z")
-    return " ".join(out)
-
-
 def _color(value) -> str | None:
     if value is None:
         return None
@@ -186,8 +159,6 @@ def _color(value) -> str | None:
 
 def plan(scene, tolerance: float = 1e-4):
     """(svg markup, animations [{id, property, keyframes}], report [(object, track, how, keys, worst)])."""
-    from ..render.raster import shape_path
-
     if not tolerance > 0:
         raise InputError(f"the tolerance must be positive, got {tolerance!r}", "tolerance")
     require_flat(scene, "CSS and the Web Animations API place elements in the page's plane")
@@ -223,15 +194,11 @@ def plan(scene, tolerance: float = 1e-4):
             if getattr(shape, "stroke", None) is not None and "stroke_width" not in o.tracks:
                 style.append(f"stroke-width: {_n(shape.stroke_width)}")
         inner = ""
-        if shape is not None and shape.kind not in ("group", "text", "image"):
-            path = shape_path(shape)
-            if path is not None:
-                inner = f'<path d="{_svg_d(path)}"/>'
-        elif shape is not None and shape.kind == "text":
-            inner = (
-                f'<text text-anchor="middle" font-family="DejaVu Sans, sans-serif" font-size="{_n(shape.size)}">'
-                f"{html.escape(str(shape.text))}</text>"
-            )
+        outline = shape.outline() if shape is not None else None
+        if outline is not None:  # text too: its glyphs' outlines, placed as the renderer places them
+            label = f' aria-label="{html.escape(str(shape.text))}"' if shape.kind == "text" else ""
+            inner = f'<path d="{outline.svg_d(_n)}"{label}/>'
+
         kids = "".join(
             element(c) for c in sorted(scene.children(o.id), key=lambda c: float(getattr(c.shape, "z", 0) or 0))
         )

@@ -338,7 +338,7 @@ def _camera(scene, nodes, channels, report, tolerance, add) -> None:
     """The scene's camera as a glTF perspective camera on a node of its own: its translation the
     camera's position, its rotation from look_at and up (glTF's cameras look down -z with y up),
     its ``yfov`` (radians) animated through ``KHR_animation_pointer`` when the fov is a track."""
-    from ..render.camera import view_matrix
+    from ..camera import view_matrix
     from ..rotation import convert
     from ..rotation import quaternion as qt
 

@@ -109,46 +109,19 @@ def _fate(prop: dict, exact: bool, worst) -> tuple:
     return "exact" if exact else "resampled", len(prop["k"]) if prop["a"] else 1, worst
 
 
-def _contours(path) -> list[dict]:
-    """Lottie bezier shapes ({c, v, i, o}) of a skia.Path: one per contour."""
-    import skia
-
-    out, cur = [], None
-    it = skia.Path.Iter(path, False)
-
-    def cubic(p0, c1, c2, p3):
-        cur["o"][-1] = [c1[0] - p0[0], c1[1] - p0[1]]
-        cur["v"].append(list(p3))
-        cur["i"].append([c2[0] - p3[0], c2[1] - p3[1]])
-        cur["o"].append([0.0, 0.0])
-
-    while True:
-        verb, pts = it.next()
-        if verb == skia.Path.Verb.kDone_Verb:
-            break
-        p = [(float(q.x()), float(q.y())) for q in pts]
-        if verb == skia.Path.Verb.kMove_Verb:
-            cur = {"c": False, "v": [list(p[0])], "i": [[0.0, 0.0]], "o": [[0.0, 0.0]]}
-            out.append(cur)
-        elif verb == skia.Path.Verb.kLine_Verb:
-            cubic(p[0], p[0], p[1], p[1])
-        elif verb == skia.Path.Verb.kQuad_Verb:
-            q0, q1, q2 = (np.array(x) for x in p)
-            cubic(p[0], tuple(q0 + 2 / 3 * (q1 - q0)), tuple(q2 + 2 / 3 * (q1 - q2)), p[2])
-        elif verb == skia.Path.Verb.kConic_Verb:
-            q = skia.Path.ConvertConicToQuads(pts[0], pts[1], pts[2], it.conicWeight(), 2)
-            for a in range(0, len(q) - 2, 2):
-                q0, q1, q2 = (np.array([q[a + j].x(), q[a + j].y()]) for j in range(3))
-                cubic(tuple(q0), tuple(q0 + 2 / 3 * (q1 - q0)), tuple(q2 + 2 / 3 * (q1 - q2)), tuple(q2))
-        elif verb == skia.Path.Verb.kCubic_Verb:
-            cubic(p[0], p[1], p[2], p[3])
-        elif verb == skia.Path.Verb.kClose_Verb and cur is not None:
-            cur["c"] = True
-            if len(cur["v"]) > 1 and np.allclose(cur["v"][-1], cur["v"][0]):  # the closing point repeats the first
-                cur["i"][0] = cur["i"].pop()
-                cur["v"].pop()
-                cur["o"].pop()
-    return [c for c in out if len(c["v"]) > 1]
+def _contours(outline) -> list[dict]:
+    """Lottie bezier shapes ({c, v, i, o}) of an Outline: one per contour, every segment a cubic."""
+    out = []
+    for pts, closed in outline.cubic_contours():
+        v = pts[0::3]
+        o = [list(pts[3 * j + 1] - pts[3 * j]) for j in range(len(v) - 1)] + [[0.0, 0.0]]
+        i = [[0.0, 0.0]] + [list(pts[3 * j + 2] - pts[3 * j + 3]) for j in range(len(v) - 1)]
+        if closed and len(v) > 1 and np.allclose(v[-1], v[0]):  # the closing point repeats the first
+            i[0] = i.pop()
+            v, o = v[:-1], o[:-1]
+        if len(v) > 1:
+            out.append({"c": bool(closed), "v": [list(map(float, p)) for p in v], "i": i, "o": o})
+    return out
 
 
 class _Product:
@@ -187,15 +160,14 @@ def _sprite(o, shape, index, ks, frames, assets, report) -> list[dict]:
     and height and centred, below a null layer that carries the object's transform."""
     import base64
 
+    from ..fileio import png_bytes
     from ..fileio import read_rgba as load_image
-    from ..outputs.encode import png_bytes
 
     if "morph" in o.tracks:
         report.append((o.id, "morph", "not in Lottie", len(o.tracks["morph"].times), None))
     pixels = load_image(shape.src)
     h, w = pixels.shape[:2]
-    dw = float(w if shape.width is None else shape.width)
-    dh = float(dw * h / w if shape.height is None else shape.height)
+    dw, dh = shape.size(w, h)
     data = base64.b64encode(png_bytes((np.clip(pixels, 0, 1) * 255).round().astype(np.uint8))).decode()
     ref = f"image_{len(assets)}"
     assets.append({"id": ref, "w": w, "h": h, "u": "", "p": f"data:image/png;base64,{data}", "e": 1})
@@ -302,7 +274,6 @@ def _background(scene, frames: float) -> dict:
 def export_lottie(scene, tolerance: float = 1e-4) -> tuple[dict, list]:
     """The Lottie document of a 2-D ``scene`` and a report: (object, track, how, keys, worst error)."""
     from ..color import parse_color
-    from ..render.raster import shape_path, text_path
 
     if not tolerance > 0:
         raise InputError(f"the tolerance must be positive, got {tolerance!r}", "tolerance")
@@ -344,8 +315,8 @@ def export_lottie(scene, tolerance: float = 1e-4) -> tuple[dict, list]:
         if shape is not None and shape.kind == "image":
             layers.extend(_sprite(o, shape, index, ks, frames, assets, report))
             continue
-        if shape is not None and shape.kind not in ("group", "image"):
-            outline = text_path(shape) if shape.kind == "text" else shape_path(shape)
+        outline = shape.outline() if shape is not None else None
+        if outline is not None:
             for c in _contours(outline):
                 items.append({"ty": "sh", "nm": "outline", "ks": {"a": 0, "k": c}})
             for paint, ty in (("fill", "fl"), ("stroke", "st")):

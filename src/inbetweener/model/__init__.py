@@ -6,7 +6,7 @@
 
 from .base import Model
 from .scene import SCENE_VERSION, Camera, Canvas, PathSpec, Scene, SceneObject, SpeedPreset
-from .shapes import SHAPE_KINDS, AnyShape, Shape
+from .shapes import SHAPES, AnyShape, Shape, register_shape, shape_kinds
 from .parse import parse_scene
 from .tracks import (
     AnyTrack,
@@ -32,7 +32,9 @@ __all__ = [
     "Scene",
     "SceneObject",
     "SpeedPreset",
-    "SHAPE_KINDS",
+    "SHAPES",
+    "register_shape",
+    "shape_kinds",
     "AnyShape",
     "Shape",
     "Handle",

@@ -74,11 +74,6 @@ def _message(err: dict) -> tuple[str, str]:
             f"unknown track type {shown(value.get('type') if isinstance(value, dict) else value)}; expected 'orientation', 'shape' or 'image-morph'",
             "type",
         )
-    if kind == "shape_kind":
-        from .shapes import SHAPE_KINDS
-
-        got = value.get("kind") if isinstance(value, dict) else value
-        return f"unknown value {shown(got)}; expected one of {', '.join(SHAPE_KINDS)}", "kind"
     if kind == "value_error":
         return str(ctx.get("error", err["msg"])), ""
     return err["msg"], ""
@@ -102,6 +97,6 @@ def first_error(e: Exception, file: str | None = None) -> InputError:
 
 def _fixed(err: dict) -> int | None:
     """The length of a fixed-length list (a 3-vector, a quaternion) whose length was wrong."""
-    from .shapes import FIXED_LENGTHS
+    from ..values import FIXED_LENGTHS
 
     return FIXED_LENGTHS.get(str(err["loc"][-1]))

@@ -12,13 +12,12 @@ from pydantic import Discriminator, Field, Tag, model_validator
 
 from ..errors import InputError
 from .base import Model
-from ..values import Background, Number, NumberArray, PositiveNumber, SvgData, Text, UnitNumber
+from ..values import Vector3, Background, Number, NumberArray, PositiveNumber, SvgData, Text, UnitNumber
 from .shapes import AnyShape
 from .tracks import AnyTrack, ValueTrack
 
 SCENE_VERSION = 1
 MAX_OBJECTS = 100_000
-Vector3 = Annotated[list[Number], Field(min_length=3, max_length=3)]
 
 
 def _by_type(number_tag: str):

@@ -10,11 +10,21 @@ from ..values import ARRAY_MARK, NUMBER_ARRAY_SCHEMA
 
 def json_schema() -> dict:
     """The schema as a dict; registered interpolation modes and their fields are included."""
+    from pydantic.json_schema import models_json_schema
+
     from .scene import Scene
+    from .shapes import SHAPES, AnyShape
 
     schema = Scene.model_json_schema(by_alias=True, ref_template="#/$defs/{model}")
-    schema.setdefault("$defs", {})["NumberArray"] = NUMBER_ARRAY_SCHEMA
-    schema = _resolve(schema)
+    defs = schema.setdefault("$defs", {})
+    defs["NumberArray"] = NUMBER_ARRAY_SCHEMA
+    # the shape kinds registered now, each its own definition, one of them per shape field
+    refs, kinds = models_json_schema(
+        [(cls, "validation") for cls in SHAPES.values()], by_alias=True, ref_template="#/$defs/{model}"
+    )
+    defs.update(kinds.get("$defs", {}))
+    shape = {"oneOf": [refs[(cls, "validation")] for cls in SHAPES.values()]}
+    schema = _resolve(schema, {AnyShape.MARK["x-inbetweener"]: shape})
     return {
         "$schema": "https://json-schema.org/draft/2020-12/schema",
         "$id": "https://inbetweener.dev/scene-1.schema.json",
@@ -28,12 +38,16 @@ def schema_text() -> str:
     return json.dumps(json_schema(), indent=2, sort_keys=True, ensure_ascii=False) + "\n"
 
 
-def _resolve(node):
+def _resolve(node, marks: dict):
+    """The schema with its markers replaced: a nested list of numbers by a reference to its definition
+    (which refers to itself), a shape by the registered kinds (``marks``)."""
     ((mark, name),) = ARRAY_MARK.items()
     if isinstance(node, dict) and node.get(mark) == name:  # pydantic may have added a title beside it
         return {**{k: v for k, v in node.items() if k != mark}, "$ref": f"#/$defs/{name}"}
+    if isinstance(node, dict) and node.get(mark) in marks:
+        return {**{k: v for k, v in node.items() if k != mark}, **marks[node[mark]]}
     if isinstance(node, dict):
-        return {k: _resolve(v) for k, v in node.items()}
+        return {k: _resolve(v, marks) for k, v in node.items()}
     if isinstance(node, list):
-        return [_resolve(v) for v in node]
+        return [_resolve(v, marks) for v in node]
     return node

@@ -23,7 +23,7 @@ from ..errors import InputError
 from ..morph.image import METHODS as IMAGE_METHODS
 from ..rotation.keys import KEY_FORMS as ORIENTATION_FORMS
 from .base import Model
-from ..values import Easing, Number, NumberArray, Text, Value, WholeNumber, kind_of
+from ..values import Vector3, Easing, Number, NumberArray, Text, Value, WholeNumber, kind_of
 
 MAX_KEYS = 100_000  # keys in one track
 
@@ -206,7 +206,7 @@ class ValueTrack(_Registered):
     period: Number = 4.1
 
 
-EulerAngles = Annotated[list[Number], Field(min_length=3, max_length=3)]
+EulerAngles = Vector3
 
 
 class OrientationKey(_Registered):

@@ -23,7 +23,9 @@ from ..errors import InputError
 from ..fileio import write_atomic
 from .plan import CHUNK_FRAMES, Plan, assets, make_plan, version_difference, versions
 
-VIDEO = ("mp4", "webm")
+from .writers import WRITERS, segment_suffixes
+
+VIDEO = tuple(s[1:] for s in segment_suffixes())  # the kinds written as segments joined by stream copy
 _TOKEN = ".inbetweener-token"
 
 
@@ -50,7 +52,7 @@ def draw(scene, plan: Plan, indices, workers: int = 1, step=None):
     from .pool import film_frames
     from .render import keeps_alpha
 
-    alpha = keeps_alpha(plan.kind, scene)
+    alpha = keeps_alpha(WRITERS[plan.kind], scene)
     stream = film_frames(
         scene,
         list(indices),
@@ -77,7 +79,7 @@ def run_task(scene, task: Task, workers: int = 1, step=None):
 
 
 def _run(scene, task: Task, workers: int, step):
-    from .encode import CODECS, encode_video, png_bytes
+    from .encode import encode_video, png_bytes
     from .pool import _prefetch
     from .segments import segment_metadata
 
@@ -102,13 +104,15 @@ def _run(scene, task: Task, workers: int, step):
 
         from .render import keeps_alpha
 
+        writer = WRITERS[plan.kind]
+
         buf = io.BytesIO()
         encode_video(
             buf,
             _prefetch(frames),
             scene.fps,
-            CODECS[plan.kind],
-            alpha=keeps_alpha(plan.kind, scene),
+            writer.codec,
+            alpha=keeps_alpha(writer, scene),
             keyint=plan.chunk_frames,
             profile=plan.settings["profile"],
             container_format=plan.kind,

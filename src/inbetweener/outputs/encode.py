@@ -10,6 +10,8 @@ from pathlib import Path
 
 import numpy as np
 
+from ..fileio import png_bytes  # noqa: F401  (the outputs' PNG encoder)
+
 
 def to_yuv420p(img: np.ndarray) -> np.ndarray:
     """An RGB(A) uint8 frame (cropped to even size) as yuv420p planes, (3H/2, W) uint8, done by the
@@ -45,15 +47,6 @@ def yuv_frame(planes: np.ndarray):
         full[: data.shape[0], : data.shape[1]] = data
         plane.update(full)
     return frame
-
-
-def png_bytes(img: np.ndarray) -> bytes:
-    """One uint8 frame as PNG file bytes."""
-    from PIL import Image
-
-    buf = io.BytesIO()
-    Image.fromarray(img).save(buf, format="PNG")
-    return buf.getvalue()
 
 
 def gif_delays(n: int, fps: float) -> list[int]:
@@ -114,19 +107,21 @@ def _palette(frames, colors: int, most: int = 1 << 20):
 
 
 def write_frames(out: str | Path, images: list[np.ndarray], fps: float) -> None:
-    """uint8 images to ``out`` by its suffix: a folder of PNGs (frame_0001.png ...), .gif, .mp4 or .webm."""
+    """uint8 images to ``out`` by its writer: a folder of PNGs (frame_0001.png ...), or a film (.gif,
+    .mp4, .webm: what :mod:`.writers` writes)."""
     from ..fileio import write_atomic
+    from .writers import writer_for
 
     out = Path(out)
-    suffix = out.suffix.lower()
-    if suffix == ".gif":
-        write_atomic(out, gif_bytes(images, fps))
-    elif suffix in (".mp4", ".webm"):
-        rgb = [im[..., :3] if im.ndim == 3 else np.repeat(im[..., None], 3, axis=-1) for im in images]
-        write_video(out, rgb, fps=fps, codec=CODECS[suffix[1:]])
-    else:
+    writer, _ = writer_for(out)
+    if writer.kind == "sequence":
         for k, im in enumerate(images):
             write_atomic(out / f"frame_{k + 1:04d}.png", png_bytes(im))
+    elif writer.video:
+        rgb = [im[..., :3] if im.ndim == 3 else np.repeat(im[..., None], 3, axis=-1) for im in images]
+        write_video(out, rgb, fps=fps, codec=writer.codec)
+    else:
+        writer.write(out, iter(images), fps)
 
 
 def write_video(out, frames, fps: float, codec: str = "libx264") -> None:
@@ -134,7 +129,6 @@ def write_video(out, frames, fps: float, codec: str = "libx264") -> None:
     _video(Path(out), iter(frames), fps, codec, None)
 
 
-CODECS = {"mp4": "libx264", "webm": "libvpx-vp9"}
 LOOKAHEAD = 60  # frames an encoder takes before it works at its pace: x264's rc-lookahead (40) and frame threads
 PROFILES = ("crf", "constant-qp")  # the encoder's rate control: x264's default CRF 23, or a constant QP (for tests)
 

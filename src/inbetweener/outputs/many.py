@@ -8,7 +8,9 @@ from pathlib import Path
 from ..errors import InputError
 from ..fileio import write_atomic
 
-FORMATS = ("mp4", "webm", "gif")
+from .writers import film_kinds
+
+FORMATS = film_kinds()  # one file a scene: the writers of whole films
 
 
 def outputs(sources: list[str], folder: str | Path, fmt: str = "mp4") -> list[str]:

@@ -82,29 +82,43 @@ class Plan:
         return f"inbetweener-{self.id[:16]}-{start:09d}"
 
 
-def make_plan(scene, kind: str, start: int, stop: int, chunk_frames: int = CHUNK_FRAMES, **settings) -> Plan:
-    """The plan of rendering frames ``start:stop`` of ``scene`` to a ``kind`` output with ``settings``
-    (scale, motion blur, encoder profile); its id hashes the canonical scene, the assets' bytes, the
-    settings and :func:`versions`."""
+def identity(scene, kind: str, **settings) -> dict:
+    """What decides the frames (and a video's bytes) of a render of ``scene`` to a ``kind`` output,
+    part by part: the canonical scene, the bytes of its assets, the settings (scale, motion blur,
+    encoder profile), the libraries' :func:`versions` and the writer's own (codec settings, colour
+    conversion).  A resumed render keeps only what was written under the same identity; a chunked
+    render's plan is named by it."""
     from ..scene.io import dumps
+    from .writers import WRITERS
 
-    chunks(start, stop, chunk_frames)  # a bad chunk size is refused here
-    digest = hashlib.sha256()
+    scene_digest = hashlib.sha256()
     try:
-        digest.update(dumps(scene).encode())
+        scene_digest.update(dumps(scene).encode())
     except InputError:  # a scene built in code, not from a document: its pickle stands for it
         import pickle
 
-        digest.update(pickle.dumps(scene))
+        scene_digest.update(pickle.dumps(scene))
+    asset_digest = hashlib.sha256()
     for path, _ in assets(scene):
         try:
-            digest.update(Path(path).read_bytes())
+            asset_digest.update(Path(path).read_bytes())
         except OSError as e:
             raise InputError(f"cannot read the asset {path!r}: {e.strerror or e}", "scene") from None
+    return {
+        "scene": scene_digest.hexdigest(),
+        "assets": asset_digest.hexdigest(),
+        "kind": kind,
+        "writer": WRITERS[kind].version,
+        "settings": settings,
+        "versions": versions(),
+    }
+
+
+def make_plan(scene, kind: str, start: int, stop: int, chunk_frames: int = CHUNK_FRAMES, **settings) -> Plan:
+    """The plan of rendering frames ``start:stop`` of ``scene`` to a ``kind`` output with ``settings``
+    (scale, motion blur, encoder profile); its id hashes the render's :func:`identity` and the chunk size."""
+    chunks(start, stop, chunk_frames)  # a bad chunk size is refused here
     # not the frame range: the segments of one film, rendered by separate commands, share the id
-    digest.update(
-        json.dumps(
-            {"kind": kind, "chunk_frames": chunk_frames, "settings": settings, "versions": versions()}, sort_keys=True
-        ).encode()
-    )
-    return Plan(digest.hexdigest(), kind, start, stop, scene.frame_count(), chunk_frames, dict(settings))
+    parts = {**identity(scene, kind, **settings), "chunk_frames": chunk_frames}
+    digest = hashlib.sha256(json.dumps(parts, sort_keys=True).encode()).hexdigest()
+    return Plan(digest, kind, start, stop, scene.frame_count(), chunk_frames, dict(settings))

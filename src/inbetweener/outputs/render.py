@@ -14,8 +14,9 @@ from pathlib import Path
 
 from ..errors import InputError
 from ..fileio import write_atomic
-from .encode import CODECS, _video, gif_bytes, png_bytes
-from .pool import _prefetch, film_frames, release_shared_memory
+from .encode import png_bytes
+from .pool import film_frames, release_shared_memory
+from .writers import Writer, writer_for
 
 
 class Progress:
@@ -53,11 +54,12 @@ def require_drawable(scene, file: str) -> None:
         raise InputError("the scene has no object with a 'shape' to draw", file=file)
 
 
-def keeps_alpha(kind: str, scene) -> bool:
-    """Whether a ``kind`` output keeps the scene's transparency: VP9 does (yuva420p); H.264 has none."""
+def keeps_alpha(writer: Writer, scene) -> bool:
+    """Whether the output keeps the scene's transparency: its writer holds alpha (VP9's yuva420p; H.264
+    has none) and the canvas lets something through."""
     from ..render.raster import transparent
 
-    return kind == "webm" and transparent(scene)
+    return writer.alpha and transparent(scene)
 
 
 def render(
@@ -76,35 +78,23 @@ def render(
     :func:`.pool.film_frames`).  ``progress``: a bar on stderr (True), none, or a :class:`Progress` of
     one's own to watch (the studio's render button)."""
     out = Path(output)
-    kind, pattern = output_kind(out)
-    indices = frame_indices(scene.frame_count(), frame, frames, single=kind == "png")
-    if kind == "sequence":
+    writer, pattern = writer_for(out)
+    indices = frame_indices(scene.frame_count(), frame, frames, single=writer.kind == "png")
+    if writer.kind == "sequence":
         indices = _resumable(scene, pattern, indices, scale, motion_blur, resume)
     bar = progress if isinstance(progress, Progress) else Progress(len(indices)) if progress and indices else None
     workers = min(workers, max(len(indices) // 4, 1))
     from ..render.raster import frame_size
 
-    alpha = keeps_alpha(kind, scene)
-    yuv = kind in ("mp4", "webm") and not alpha  # the drawing side converts, the encoder only encodes
+    alpha = keeps_alpha(writer, scene)
+    yuv = writer.video and not alpha  # the drawing side converts, the encoder only encodes
     frame_size(scene, scale)  # a frame larger than a render may draw is refused before any work
-    stream = film_frames(scene, indices, workers, scale, motion_blur, yuv, video=kind in CODECS)
+    stream = film_frames(scene, indices, workers, scale, motion_blur, yuv, video=writer.video)
     try:
-        if kind == "png" and str(output) == "-":
-            sys.stdout.buffer.write(png_bytes(next(stream)))
-            sys.stdout.buffer.flush()
-        elif kind == "png":
-            write_atomic(out, png_bytes(next(stream)))
-        elif kind == "sequence":
+        if writer.kind == "sequence":
             _write_sequence(pattern, indices, stream, bar)
-        elif kind == "gif":
-            images = []
-            for img in stream:
-                images.append(img)
-                if bar:
-                    bar.step()
-            write_atomic(out, gif_bytes(images, scene.fps))
         else:
-            _video(out, _prefetch(stream), scene.fps, CODECS[kind], bar, alpha=alpha)
+            writer.write(output if str(output) == "-" else out, stream, scene.fps, bar, alpha=alpha)
     finally:
         release_shared_memory()  # however the render ends (a signal, a full disk)
     return len(indices)
@@ -139,14 +129,13 @@ def _write_sequence(pattern: str, indices: list[int], frames, bar, threads: int 
 
 
 def _resumable(scene, pattern: str, indices: list[int], scale: float, motion_blur: int, resume: bool) -> list[int]:
-    """The frames of a sequence still to draw.  The folder keeps the settings it was rendered with; a
-    resume with other settings is refused, and a kept frame that does not decode at the render's size
-    is drawn again."""
-    import hashlib
+    """The frames of a sequence still to draw.  The folder keeps the identity of the render that wrote
+    it (:func:`.plan.identity`); a resume with another scene, assets, settings or versions is refused,
+    and a kept frame that does not decode at the render's size is drawn again."""
     import json
 
     from ..render.raster import frame_size
-    from ..scene.io import dumps
+    from .plan import identity
 
     folder = Path(pattern).parent
     if (folder.exists() or folder.is_symlink()) and not folder.is_dir():
@@ -155,30 +144,44 @@ def _resumable(scene, pattern: str, indices: list[int], scale: float, motion_blu
             "of frames; name a file with its extension (.png, .gif, .mp4, .webm)",
             "output",
         )
-    settings = {
-        "scale": scale,
-        "motion_blur": motion_blur,
-        "scene": hashlib.sha256(dumps(scene).encode()).hexdigest() if scene.model is not None else None,
-    }
+    settings = {"scale": scale, "motion_blur": motion_blur}
     record = folder / ".inbetweener-render.json"
+    mine = identity(scene, "sequence", **settings)
     if resume and record.exists():
         try:
             before = json.loads(record.read_text())
         except (OSError, ValueError):
             before = {}
-        changed = [k for k in settings if before.get(k) != settings[k]]
+        before = before if isinstance(before, dict) else {}
+        changed = [k for k in mine if before.get(k) != mine[k]]
         if changed:
-            what = ", ".join("the scene" if k == "scene" else f"{k.replace('_', '-')} {before.get(k)}" for k in changed)
             raise InputError(
-                f"the frames in {str(folder)!r} were rendered with other settings ({what}); resume with "
-                "the same ones, or render without --resume",
+                f"the frames in {str(folder)!r} were rendered with other settings ({_changes(changed, before, mine)}); "
+                "resume with the same ones, or render without --resume",
                 "resume",
             )
-    write_atomic(record, json.dumps(settings) + "\n")
+    write_atomic(record, json.dumps(mine, sort_keys=True) + "\n")
     if not resume:
         return indices
     size = frame_size(scene, scale)
     return [i for i in indices if not _good_frame(pattern % i, size)]
+
+
+def _changes(changed: list[str], before: dict, now: dict) -> str:
+    """What differs between two render identities, as a message names it."""
+    out = []
+    for k in changed:
+        if k == "settings":
+            was = before.get(k) if isinstance(before.get(k), dict) else {}
+            out += [f"{n.replace('_', '-')} {was.get(n)}" for n, v in now[k].items() if was.get(n) != v]
+        elif k == "versions":
+            from .plan import version_difference
+
+            was = before.get(k) if isinstance(before.get(k), dict) else {}
+            out.append(version_difference(now[k], was, here="now") or "the versions")
+        else:
+            out.append({"scene": "the scene", "assets": "its assets", "writer": "the writer"}.get(k, k))
+    return ", ".join(out)
 
 
 def _good_frame(path: str, size: tuple[int, int]) -> bool:
@@ -193,34 +196,10 @@ def _good_frame(path: str, size: tuple[int, int]) -> bool:
         return False
 
 
-_FIELD = re.compile(r"%%|%0?\d*d|%")
-VIDEO_SUFFIXES = {".png": "png", ".gif": "gif", ".mp4": "mp4", ".webm": "webm"}
-
-
 def output_kind(out: Path) -> tuple[str, str | None]:
-    """What ``out`` asks for: ``png`` (one frame; ``-``: to standard output), ``sequence`` (a folder, or a name with one ``%d`` /
-    ``%04d`` field, ``%%`` for a percent sign), ``gif``, ``mp4`` or ``webm``; and the sequence's pattern."""
-    if str(out) == "-":  # standard output: one PNG frame
-        return "png", None
-    fields = [f for f in _FIELD.findall(out.name) if f != "%%"]
-    suffix = out.suffix.lower()
-    if fields and fields != ["%"] * len(fields):
-        if len(fields) != 1 or "%" in fields:
-            raise InputError(
-                f"{out.name!r} is not a frame-number pattern: it needs exactly one %d or %04d field "
-                "(write %% for a percent sign)",
-                "output",
-            )
-        if suffix != ".png":
-            raise InputError(f"unsupported image format {out.suffix or '(none)'!r}: frame sequences are .png", "output")
-        return "sequence", str(out)
-    if suffix == "":
-        return "sequence", str(out / "frame_%04d.png")
-    if suffix not in VIDEO_SUFFIXES:
-        raise InputError(
-            f"unsupported output {out.suffix!r}: use .png, a folder or name_%04d.png, .gif, .mp4 or .webm", "output"
-        )
-    return VIDEO_SUFFIXES[suffix], None
+    """The kind of writer ``out`` asks for (see :func:`.writers.writer_for`) and a sequence's pattern."""
+    writer, pattern = writer_for(out)
+    return writer.kind, pattern
 
 
 def frame_indices(count: int, frame: int | None, frames: tuple | None, single: bool) -> list[int]:

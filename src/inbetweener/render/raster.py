@@ -12,20 +12,15 @@ among the top-level flat objects.  A group with opacity < 1 is composited as one
 from __future__ import annotations
 
 from functools import lru_cache
-from pathlib import Path
 
 import numpy as np
 
 from ..color import is_gradient, parse_color
-from ..curves.piecewise import power_to_bernstein
 from ..errors import InputError
 from ..lru import LRU
 from ..rotation.convert import to_matrix
 from ..scene.compile import is_card
-from . import camera as cam
-
-FONT = Path(__file__).parent / "fonts" / "DejaVuSans.ttf"
-
+from .. import camera as cam
 
 def _skia():
     import skia
@@ -35,75 +30,44 @@ def _skia():
 
 @lru_cache(maxsize=1)
 def typeface():
-    """The bundled DejaVu Sans, so that text renders the same on every machine."""
+    """The bundled DejaVu Sans, for labels drawn beside frames (a contact sheet's)."""
+    from ..path.glyphs import FONT
+
     # through a font manager of no system fonts: skia's default one starts its bundled fontconfig,
     # which reads the system's configuration and warns on newer syntax ("unknown element reset-dirs")
     return _skia().FontMgr.New_Custom_Empty().makeFromFile(str(FONT))
 
 
-def _points(skia, pts):
-    return [skia.Point(float(x), float(y)) for x, y in np.asarray(pts, dtype=float)]
+def skia_path(outline):
+    """The skia.Path of an Outline (see :mod:`inbetweener.path.outline`)."""
+    skia = _skia()
+    p = skia.Path()
+    for c in outline.contours:
+        if c.is_polygon and c.closed:  # the usual: one call
+            p.addPoly([skia.Point(float(x), float(y)) for x, y in c.points], True)
+            continue
+        p.moveTo(float(c.points[0, 0]), float(c.points[0, 1]))
+        for verb, q, w in c.segments():
+            if verb == "L":
+                p.lineTo(float(q[1, 0]), float(q[1, 1]))
+            elif verb == "C":
+                p.cubicTo(*(float(v) for v in q[1:].ravel()))
+            elif verb == "Q":
+                p.quadTo(*(float(v) for v in q[1:].ravel()))
+            else:
+                p.conicTo(*(float(v) for v in q[1:].ravel()), float(w))
+        if c.closed:
+            p.close()
+    return p
 
 
 def shape_path(shape, outline: np.ndarray | None = None):
-    """The skia.Path of a shape (a :mod:`inbetweener.model.shapes` model) in its local coordinates
-    (None for text, images and groups)."""
-    skia = _skia()
-    p = skia.Path()
-    if outline is not None:
-        p.addPoly(_points(skia, outline), True)
-        return p
-    kind = shape.kind
-    if kind == "rect":
-        w, h, r = float(shape.width), float(shape.height), float(shape.radius)
-        rect = skia.Rect.MakeXYWH(-w / 2, -h / 2, w, h)
-        p.addRRect(skia.RRect.MakeRectXY(rect, r, r)) if r else p.addRect(rect)
-    elif kind == "ellipse":
-        w = float(shape.width)
-        h = w if shape.height is None else float(shape.height)
-        p.addOval(skia.Rect.MakeXYWH(-w / 2, -h / 2, w, h))
-    elif kind in ("regular", "star"):
-        n, r = int(shape.sides), float(shape.radius)
-        inner = (r / 2 if shape.inner is None else float(shape.inner)) if kind == "star" else r
-        count = 2 * n if kind == "star" else n
-        a = -np.pi / 2 + np.arange(count) * 2 * np.pi / count
-        rad = np.where(np.arange(count) % 2 == 0, r, inner) if kind == "star" else np.full(count, r)
-        p.addPoly(_points(skia, np.c_[rad * np.cos(a), rad * np.sin(a)]), True)
-    elif kind == "polygon":
-        p.addPoly(_points(skia, shape.points), True)
-    elif kind == "path":
-        p = svg_path(shape.svg)
-    elif kind in ("text", "group", "image"):
-        return None
-    else:
-        raise InputError(f"unknown shape kind {kind!r}")
-    return p
+    """The skia.Path of a shape (a :mod:`inbetweener.model.shapes` model) in its local coordinates,
+    from an animated outline (N, 2) when given, else the shape's own (None for images and groups)."""
+    from ..path.outline import Outline
 
-
-def svg_path(d: str):
-    """SVG path data as a skia.Path, through inbetweener's own parser: cubics stay cubics, arcs are
-    sampled finely enough (a point every 3°) that no chord is visible."""
-    from ..path.curve import Arc
-    from ..path.svg import parse_svg
-
-    skia = _skia()
-    segments, starts = parse_svg(d)
-    p = skia.Path()
-    for k, seg in enumerate(segments):
-        if isinstance(seg, Arc):
-            n = max(2, int(np.ceil(abs(np.degrees(seg.sweep)) / 3)))
-            th = seg.theta0 + seg.sweep * np.linspace(0, 1, n + 1)
-            pts = seg.center + np.outer(np.cos(th), seg.a) + np.outer(np.sin(th), seg.b)
-        else:
-            pts = power_to_bernstein(seg)
-        if k in starts:
-            p.moveTo(*map(float, pts[0]))
-        if isinstance(seg, Arc):
-            for x, y in pts[1:]:
-                p.lineTo(float(x), float(y))
-        else:
-            p.cubicTo(*(float(v) for v in pts[1:].ravel()))
-    return p
+    geometry = Outline.polygon(outline) if outline is not None else shape.outline()
+    return None if geometry is None else skia_path(geometry)
 
 
 @lru_cache(maxsize=1024)
@@ -186,7 +150,7 @@ def _background(scene, scale: float) -> np.ndarray:
 
 
 def _draw_image(canvas, obj, shape, t, opacity):
-    """A sprite centred on the object's origin (or the blend of its morph track), scaled to width/height."""
+    """A sprite centred on the object's origin (or the blend of its morph track), at the shape's size."""
     skia = _skia()
     from ..fileio import read_rgba as load_image
 
@@ -197,42 +161,11 @@ def _draw_image(canvas, obj, shape, t, opacity):
     img = skia.Image.fromarray(
         rgba, colorType=skia.ColorType.kRGBA_8888_ColorType, alphaType=skia.AlphaType.kUnpremul_AlphaType
     )
-    dw = float(w if shape.width is None else shape.width)
-    dh = float(dw * h / w if shape.height is None else shape.height)
+    dw, dh = shape.size(w, h)
     paint = skia.Paint(AntiAlias=True, Alphaf=opacity)
     canvas.drawImageRect(
         img, skia.Rect.MakeXYWH(-dw / 2, -dh / 2, dw, dh), skia.SamplingOptions(skia.FilterMode.kLinear), paint
     )
-
-
-def _text_layout(shape):
-    """(font, x, y): one line of text in the bundled font, its baseline's start at (x, y), so that its
-    middle (or end) is at the origin, centred on the glyphs' extent."""
-    skia = _skia()
-    font = skia.Font(typeface(), float(shape.size))
-    font.setEdging(skia.Font.Edging.kAntiAlias)
-    width = font.measureText(shape.text)
-    x = {"left": 0.0, "center": -width / 2, "right": -width}[shape.align]
-    metrics = font.getMetrics()
-    return font, x, -(metrics.fAscent + metrics.fDescent) / 2
-
-
-def _draw_text(canvas, shape, fill, opacity):
-    font, x, y = _text_layout(shape)
-    canvas.drawString(shape.text, x, y, font, _paint(fill, opacity))
-
-
-def text_path(shape):
-    """The outlines of a text shape's glyphs, placed as :func:`_draw_text` draws them (a skia.Path)."""
-    skia = _skia()
-    font, x, y = _text_layout(shape)
-    glyphs = font.textToGlyphs(shape.text)
-    path = skia.Path()
-    for glyph, dx in zip(glyphs, font.getXPos(glyphs)):
-        outline = font.getPath(glyph)
-        if outline is not None:
-            path.addPath(outline, x + float(dx), y)
-    return path
 
 
 class _Frame:
@@ -298,13 +231,9 @@ def _draw_object(canvas, scene, frame: _Frame, obj, flat: bool = True, shade: fl
     if layered:  # the group fades as a whole: children composited together, then faded
         canvas.saveLayer(None, skia.Paint(Alphaf=opacity))
     own = 1.0 if layered else opacity
-    kind = shape.kind
-    if kind == "image":
+    if shape.kind == "image":
         _draw_image(canvas, obj, shape, frame.t, own)
-    elif kind == "text":
-        _draw_text(canvas, shape, frame.get(obj, "fill"), own)
-    elif kind != "group":
-        path = _path_of(obj, frame)
+    elif (path := _path_of(obj, frame)) is not None:  # every kind with an outline, text included
         fill = frame.get(obj, "fill")
         if back and shape.back is not None:
             fill = shape.back

@@ -30,17 +30,32 @@ FRAMES_KEPT = 256  # viewport frames cached, by revision, time and scale
 
 
 def _choices() -> dict:
-    """What the page's menus offer, each list from where it is defined."""
+    """What the page's menus and fields offer, each from where it is defined: the modes of every kind
+    with their fields (the registry's), the shape kinds with theirs (the model's), easings, handles."""
     from ..channels import registry
     from ..curves.bezier import HANDLE_TYPES
     from ..easing import PRESETS
+    from ..model.shapes import SHAPES
     from ..model.tracks import ValueTrack
 
     return {
         "interpolation": list(registry.names("value")),
+        "orientation": list(registry.names("orientation")),
+        "modes": {kind: {m["name"]: m for m in registry.describe(kind)} for kind in registry.KINDS},
+        "shapes": {kind: _shape_fields(cls) for kind, cls in SHAPES.items()},
         "ease": list(PRESETS),
         "handle": list(HANDLE_TYPES),
         "params": {p: ValueTrack.model_fields[p].default for p in ("back", "amplitude", "period")},
+    }
+
+
+def _shape_fields(cls) -> dict:
+    """A shape kind's fields as the inspector edits them: name -> {schema, default}, ``kind`` left out."""
+    schema = cls.model_json_schema()
+    return {
+        name: {"schema": prop, "default": prop.get("default")}
+        for name, prop in schema.get("properties", {}).items()
+        if name != "kind"
     }
 
 

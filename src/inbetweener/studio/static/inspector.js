@@ -1,7 +1,9 @@
 // The inspector: the selected key's time, value (numbers, vectors, a color picker for colors, Euler
-// angles or a quaternion for orientation keys), interpolation to the next key, easing (a preset or any
-// CSS easing string, its error shown inline) and its parameters, handle types; and the object's shape
-// fields.  Each change is one operation sent to the server; a refused one shows the server's message.
+// angles or a quaternion for orientation keys), interpolation to the next key, the fields of the modes
+// its segments use (from the registry: every registered mode's own fields, as the server describes
+// them), easing (a preset or any CSS easing string, its error shown inline) and its parameters, handle
+// types; and every field of the object's shape kind (from the model).  Each change is one operation
+// sent to the server; a refused one shows the server's message.
 function el(tag, props = {}, ...kids) {
   const e = Object.assign(document.createElement(tag), props);
   e.append(...kids);
@@ -31,6 +33,22 @@ function choice(options, current, onChange, name) {
 }
 
 const isColor = (v) => typeof v === "string" && /^#[0-9a-f]{6}$/i.test(v);
+
+function modeFields(spec, index, choices) {
+  // [name, field, mode] of the per-key fields of the modes of the segments leaving and arriving at a key
+  const orientation = spec.type === "orientation";
+  const kind = orientation ? "orientation" : "value";
+  const modeOf = (i) => orientation ? spec.interpolation || "slerp" : (spec.keys[i] || {}).interpolation || spec.interpolation || "linear";
+  const n = spec.keys.length;
+  const modes = new Set(n === 1 ? [modeOf(0)] : [index, index - 1].filter((i) => i >= 0 && i < n - 1).map(modeOf));
+  const out = [], seen = new Set();
+  for (const mode of modes) {
+    for (const [name, f] of Object.entries((((choices.modes || {})[kind] || {})[mode] || {}).key_fields || {})) {
+      if (!seen.has(name)) { seen.add(name); out.push([name, f, mode]); }
+    }
+  }
+  return out;
+}
 
 export function inspector(panel, studio) {
   let problem = {where: null, text: ""};  // the last refused change, shown beside its field (the panel is rebuilt after each edit)
@@ -63,7 +81,8 @@ export function inspector(panel, studio) {
     }
     for (const form of ["euler", "quat", "axis"]) {
       if (Array.isArray(k[form])) {
-        const unit = form === "euler" ? ` (${k.degrees === false ? "rad" : "deg"}, ${k.order || "xyz"})` : "";
+        const order = k.order || spec.order || "YXZ";  // the track's order (heading, pitch, bank unless it says)
+        const unit = form === "euler" ? ` (${(k.degrees ?? spec.degrees) === false ? "rad" : "deg"}, ${order})` : "";
         panel.append(row(`${form === "euler" ? "Euler angles" : form}${unit}`,
           ...numbers(k[form], (v) => send({op: "set_fields", key: ref, fields: {[form]: v}}), form)));
       }
@@ -71,6 +90,16 @@ export function inspector(panel, studio) {
     if ("v" in k) {  // a value key (orientation keys have neither a per-key interpolation nor handles)
       panel.append(row("interpolation", choice([["", `(track: ${spec.interpolation || "linear"})`], ...choices.interpolation.map((n) => [n, n])],
         k.interpolation || "", (v) => send({op: "set_interpolation", key: ref, interpolation: v || null}), "interpolation")));
+    }
+    for (const [name, f, mode] of modeFields(spec, ref.index, choices)) {  // the registry's fields of the modes in use
+      const set = (v) => send({op: "set_fields", key: ref, fields: {[name]: v}});
+      const given = k[name];
+      if (f.schema.type === "number") panel.append(row(`${name} (${mode})`, number(given ?? f.default ?? 0, set, `field-${name}`)));
+      else {
+        const like = Array.isArray(given) ? given : Array.isArray(k.v) ? k.v.map(() => 0) : Array.isArray(k.quat) ? [0, 0, 0, 0] : null;
+        panel.append(like ? row(`${name} (${mode})`, ...numbers(like, set, `field-${name}`))
+          : row(`${name} (${mode})`, number(given ?? f.default ?? 0, set, `field-${name}`)));
+      }
     }
     const easeText = el("input", {type: "text", name: "ease-text", value: k.ease || "", placeholder: "any CSS easing", size: 18});
     const easeError = el("div", {className: "error", id: "ease-error", textContent: problem.where === "ease" ? problem.text : ""});
@@ -92,8 +121,10 @@ export function inspector(panel, studio) {
     }
     const shape = (studio.objectSpec(ref.object) || {}).shape;
     if (shape) {
-      panel.append(el("h3", {textContent: `${ref.object} · ${shape.kind || "rect"}`}));
-      for (const [name, v] of Object.entries(shape)) {
+      const kind = shape.kind || "rect";
+      panel.append(el("h3", {textContent: `${ref.object} · ${kind}`}));
+      for (const [name, f] of Object.entries((choices.shapes || {})[kind] || {})) {  // every field of the kind
+        const v = name in shape ? shape[name] : f.default;
         const set = (x) => send({op: "set_shape", object: ref.object, field: name, value: x});
         if (typeof v === "number") panel.append(row(name, number(v, set, `shape-${name}`)));
         else if (Array.isArray(v) && v.length <= 4 && v.every((c) => typeof c === "number")) panel.append(row(name, ...numbers(v, set, `shape-${name}`)));
@@ -101,9 +132,9 @@ export function inspector(panel, studio) {
           const picker = el("input", {type: "color", name: `shape-${name}`, value: v});
           picker.addEventListener("input", () => set(picker.value));
           panel.append(row(name, picker));
-        } else if (typeof v === "string" && name !== "kind") {
-          const text = el("input", {type: "text", name: `shape-${name}`, value: v, size: 14});
-          text.addEventListener("change", () => set(text.value));
+        } else if (typeof v === "string" || v == null) {
+          const text = el("input", {type: "text", name: `shape-${name}`, value: v ?? "", placeholder: v == null ? "none" : "", size: 14});
+          text.addEventListener("change", () => set(text.value === "" ? null : text.value));
           panel.append(row(name, text));
         }
       }

@@ -13,19 +13,20 @@ import numpy as np
 import pytest
 
 from conftest import _blender_python
+from oracle import missing
 from inbetweener.cli import main
 from inbetweener.interop.blender_export import export_blender
 from inbetweener.scene import bake, load_scene
 
 pytestmark = pytest.mark.blender
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 F32_TIME = 2.0**-22
 
 
 def _bpy(script: str, *args, stdin=None):
     py = _blender_python()
     if not py.exists():
-        pytest.skip("Blender (bpy) is not installed; `make test` installs it")
+        missing("Blender (bpy) is not installed; `make test` installs it")
     done = subprocess.run(
         [str(py), str(script), *map(str, args)], input=stdin, capture_output=True, text=True, timeout=300
     )

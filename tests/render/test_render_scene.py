@@ -14,13 +14,13 @@ from PIL import Image
 
 from inbetweener import InputError, load_scene
 from inbetweener.cli import main
-from inbetweener.render import camera as cam
+from inbetweener import camera as cam
 from inbetweener.render.raster import draw_frame
 from inbetweener.rotation import from_euler, to_matrix
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 CARDS = ROOT / "examples" / "cards.json"
-GOLDEN = Path(__file__).parent / "golden"
+GOLDEN = Path(__file__).resolve().parents[1] / "golden"
 
 
 def _scene(objects, **extra):
@@ -188,9 +188,16 @@ def test_text_uses_the_bundled_font():
     text = {"id": "t", "shape": {"kind": "text", "text": "Hi", "size": 40, "fill": "#ffffff", "position": [100, 50]}}
     img = draw_frame(_scene([text]), 0)
     xs, ys = _where(img, [255, 255, 255], tol=128)
-    # DejaVu Sans: "Hi" at 40 px is about 38 px wide and 29 px tall (cap height), centred on (100, 50)
+    # DejaVu Sans: "Hi" at 40 px is about 38 px wide and 29 px tall (cap height), centred on x = 100; the
+    # font's ascent-to-descent band is centred on y = 50, so the baseline (the ink's bottom) is where
+    # FreeType's metrics of the same font put it (Pillow's, rounded to pixels)
+    from PIL import ImageFont
+
+    from inbetweener.path.glyphs import FONT
+
+    ascent, descent = ImageFont.truetype(str(FONT), 40).getmetrics()
     assert 33 <= xs.max() - xs.min() <= 42 and 26 <= ys.max() - ys.min() <= 31
-    assert abs((xs.max() + xs.min()) / 2 - 100) <= 1.5 and abs((ys.max() + ys.min()) / 2 - 50) <= 1.5
+    assert abs((xs.max() + xs.min()) / 2 - 100) <= 1.5 and abs(ys.max() + 1 - (50 + (ascent - descent) / 2)) <= 1.5
 
 
 def test_text_prints_nothing_of_the_systems_font_configuration(tmp_path):

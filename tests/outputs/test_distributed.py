@@ -20,6 +20,7 @@ from pathlib import Path
 import av
 import numpy as np
 import pytest
+from oracle import module
 from hypothesis import given
 from hypothesis import strategies as st
 
@@ -32,7 +33,7 @@ from inbetweener.outputs.segments import read_segment
 from inbetweener.scene import load_scene, save_scene
 from inbetweener.demos.falling import falling_scene
 
-distributed = pytest.importorskip("distributed")
+distributed = module("distributed")
 import dask  # noqa: E402
 
 DASK = [str(Path(sys.executable).parent / "dask")]

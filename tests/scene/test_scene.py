@@ -13,7 +13,7 @@ from inbetweener import InputError, load_scene
 from inbetweener.cli import demo_scene_path
 from inbetweener.scene import bake, schema, to_csv
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 EXAMPLES = sorted((ROOT / "examples").glob("*.json")) + [demo_scene_path()]
 
 

@@ -20,7 +20,7 @@ from inbetweener.scene.schema import shipped_schema_text
 from scenes import mutated_scene
 from scenes import scene as scenes
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 EXAMPLES = sorted((ROOT / "examples").glob("*.json")) + [ROOT / "examples" / "ball.yaml", demo_scene_path()]
 
 

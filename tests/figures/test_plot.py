@@ -12,7 +12,7 @@ from inbetweener import load_scene
 from inbetweener.cli import demo_scene_path
 from inbetweener.figures.curves import plot_scene
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 FIGURES = {
     "demo.png": demo_scene_path(),
     "interpolators.png": ROOT / "examples" / "interpolators.json",

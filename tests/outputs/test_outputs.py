@@ -19,7 +19,7 @@ from PIL import Image
 from conftest import WORKERS_AT_ONCE
 from inbetweener.cli import main
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 BALL = str(ROOT / "examples" / "ball.json")
 SHAPES = str(ROOT / "examples" / "shapes.json")
 

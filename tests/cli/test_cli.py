@@ -15,7 +15,7 @@ import pytest
 
 from inbetweener.cli import main
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 BALL = str(ROOT / "examples" / "ball.json")
 
 
@@ -281,7 +281,7 @@ def test_path_figure_and_ratios(tmp_path, capsys):
 
 
 def test_plot_draws_every_kind_of_channel_and_refuses_an_empty_scene(tmp_path, capsys):
-    root = Path(__file__).resolve().parents[1]
+    root = Path(__file__).resolve().parents[2]
     out = tmp_path / "fp.png"
     assert main(["plot", str(root / "examples" / "frog-prince.json"), "-o", str(out)]) == 0  # an image morph
     assert out.stat().st_size > 1000
@@ -438,7 +438,7 @@ def test_plot_refuses_a_format_it_cannot_write(tmp_path, capsys):
     assert "-o: unsupported figure format '.gif'" in err and not (tmp_path / "a.gif").exists()
 
 
-SHAPES = Path(__file__).resolve().parents[1] / "examples" / "shapes.json"
+SHAPES = Path(__file__).resolve().parents[2] / "examples" / "shapes.json"
 
 
 @pytest.mark.parametrize(

@@ -221,7 +221,7 @@ def test_shape_tracks_in_scenes():
     from inbetweener import load_scene
     from inbetweener.scene import schema
 
-    src = FilePath(__file__).parents[1] / "examples" / "morph.json"
+    src = FilePath(__file__).parents[2] / "examples" / "morph.json"
     jsonschema.Draft202012Validator(schema()).validate(json.loads(src.read_text()))
     tr = load_scene(src).objects[0].tracks["outline"]
     np.testing.assert_allclose(tr(np.array([0.0, 2.0])), tr.keys, atol=1e-12)

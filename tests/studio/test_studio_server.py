@@ -12,6 +12,7 @@ import time
 
 import numpy as np
 import pytest
+from oracle import module
 from PIL import Image
 
 from inbetweener.cli import main
@@ -19,7 +20,7 @@ from inbetweener.scene import bake, load_scene
 from inbetweener.studio.document import Document
 from test_studio_document import SCENE, key
 
-fastapi = pytest.importorskip("fastapi")
+fastapi = module("fastapi")
 from fastapi.testclient import TestClient  # noqa: E402
 
 from inbetweener.studio.server import create_app  # noqa: E402

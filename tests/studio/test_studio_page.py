@@ -13,12 +13,13 @@ import time
 
 import numpy as np
 import pytest
+from oracle import module
 
 from inbetweener.cli import main
 from inbetweener.scene import bake, load_scene
 from test_studio_document import SCENE
 
-pytest.importorskip("fastapi")
+module("fastapi")
 pytestmark = pytest.mark.chromium
 
 from inbetweener.studio.document import Document  # noqa: E402
@@ -402,7 +403,7 @@ def test_the_readme_screenshot_of_the_studio_editing_the_falling_leaves(studio):
     )
     c = curve(page, "path.speed", "leaf0")
     assert c["values"][0] == 0 and np.all(np.diff(c["values"]) > 0)  # a leaf's way along its path only grows
-    shot = Path(__file__).resolve().parent.parent / "docs" / "studio.png"
+    shot = Path(__file__).resolve().parents[2] / "docs" / "studio.png"
     new = np.asarray(Image.open(io.BytesIO(page.screenshot())).convert("RGB"), dtype=float)
     assert new.shape == (1240, 1400, 3) and new[60:400, 20:900].std() > 10  # the viewport shows the film, not a blank
     old = np.asarray(Image.open(shot).convert("RGB"), dtype=float) if shot.exists() else None

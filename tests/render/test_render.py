@@ -14,7 +14,7 @@ from inbetweener import InputError, load_scene
 from inbetweener.cli import main
 from inbetweener.render.raster import draw_frame
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 SHAPES = ROOT / "examples" / "shapes.json"
 
 

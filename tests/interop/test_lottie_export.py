@@ -16,10 +16,11 @@ import pytest
 from inbetweener.cli import main
 from inbetweener.interop.lottie import export_lottie
 from inbetweener.scene import bake, load_scene
+from oracle import missing
 from test_css_export import SCENE as FLAT
 
 pytestmark = pytest.mark.chromium
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 LOTTIE = ROOT / ".node" / "node_modules" / "lottie-web" / "build" / "player" / "lottie.min.js"
 
 SCENE = json.loads(json.dumps(FLAT))
@@ -95,7 +96,7 @@ def _placements(scene, times) -> dict:
 
 def test_lottie_web_plays_the_export_as_we_bake_it(chromium_page):
     if not LOTTIE.exists():
-        pytest.skip("lottie-web is not installed (make .node/.installed)")
+        missing("lottie-web is not installed (make .node/.installed)")
     scene = load_scene(SCENE)
     doc, report = export_lottie(scene)
     how = {(o, t): h for o, t, h, *_ in report}
@@ -189,7 +190,7 @@ def test_lottie_webs_canvas_rendering_matches_ours(chromium_page):
     from inbetweener.render.raster import draw_frames
 
     if not LOTTIE.exists():
-        pytest.skip("lottie-web is not installed (make .node/.installed)")
+        missing("lottie-web is not installed (make .node/.installed)")
     doc_scene = json.loads(json.dumps(SCENE))
     doc_scene["canvas"]["background"] = "#f3efe6"
     scene = load_scene(doc_scene)
@@ -220,7 +221,7 @@ def test_sprites_and_text_render_in_lottie_web_as_ours(chromium_page):
     from inbetweener.render.raster import draw_frames
 
     if not LOTTIE.exists():
-        pytest.skip("lottie-web is not installed (make .node/.installed)")
+        missing("lottie-web is not installed (make .node/.installed)")
     doc_scene = json.loads((ROOT / "examples" / "objects.json").read_text())
     doc_scene["objects"] = [o for o in doc_scene["objects"] if "morph" not in o.get("tracks", {})]
     scene = load_scene(doc_scene, base=ROOT / "examples")

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..errors import InputError
+from .errors import InputError
 
 
 def view_matrix(eye, target, up=(0.0, 1.0, 0.0)) -> np.ndarray:

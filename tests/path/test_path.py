@@ -57,7 +57,7 @@ def test_the_thrown_peach():
     np.testing.assert_allclose(path.point(t), expected, atol=1e-12)
     d = (2 * t - 2)[:, None] * p0 + (2 - 4 * t)[:, None] * p1 + (2 * t)[:, None] * p2  # P'(t), the chapter's formula
     np.testing.assert_allclose(heading(path, t), np.degrees(np.arctan2(d[:, 1], d[:, 0])), atol=1e-12)
-    scene = load_scene(__import__("pathlib").Path(__file__).parents[1] / "examples" / "peach.json")
+    scene = load_scene(__import__("pathlib").Path(__file__).parents[2] / "examples" / "peach.json")
     peach = scene.objects[0].tracks
     np.testing.assert_allclose(peach["position"](t), expected, atol=1e-9)
     np.testing.assert_allclose(peach["rotation"](t), np.degrees(np.arctan2(d[:, 1], d[:, 0])), atol=1e-9)

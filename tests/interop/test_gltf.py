@@ -18,13 +18,14 @@ from inbetweener.cli import main
 from inbetweener.errors import InputError
 from inbetweener.interop.gltf import import_gltf
 from inbetweener import load_scene
+from oracle import missing, needs
 from inbetweener.scene import bake
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 NODE_DIR = ROOT / ".node"
-needs_node = pytest.mark.skipif(
-    not (NODE_DIR / "node_modules" / "three").is_dir() or shutil.which("node") is None,
-    reason="three.js is not installed (make .node/.installed)",
+needs_node = needs(
+    lambda: (NODE_DIR / "node_modules" / "three").is_dir() and shutil.which("node") is not None,
+    "three.js is not installed (make .node/.installed)",
 )
 
 
@@ -250,7 +251,7 @@ def test_a_blender_sampled_gltf_simplifies_to_a_handful_of_keys(tmp_path, capsys
 
     py = _blender_python()
     if not py.exists():
-        pytest.skip("Blender (bpy) is not installed; `make test` installs it")
+        missing("Blender (bpy) is not installed; `make test` installs it")
     done = subprocess.run(
         [str(py), str(ROOT / "tests" / "oracles" / "blender_gltf_export.py"), str(tmp_path / "b.glb")],
         capture_output=True,
