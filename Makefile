@@ -4,7 +4,7 @@ VENV := .venv
 PY := $(VENV)/bin/python
 PYTHON ?= python3
 
-.PHONY: demo test bench chromium clean
+.PHONY: demo test quick lint bench chromium clean
 
 $(VENV)/.runtime: pyproject.toml constraints.txt
 	@$(PYTHON) -c 'import sys; sys.exit(sys.version_info < (3, 11))' || { echo "inbetweener needs Python 3.11 or newer ($(PYTHON) is older)"; exit 1; }
@@ -42,8 +42,17 @@ $(NODE_DIR)/.installed: tests/oracles/node/package.json tests/oracles/node/packa
 	@if command -v npm >/dev/null 2>&1; then cd $(NODE_DIR) && npm ci --no-audit --no-fund --silent && touch .installed; \
 	  else echo "warning: npm is missing; the three.js and glTF validator checks will be skipped"; fi
 
-test: $(VENV)/.test $(BLENDER_VENV)/.installed chromium $(NODE_DIR)/.installed
+# the linter and the formatter, over everything that is code
+lint: $(VENV)/.test
+	$(VENV)/bin/ruff check src tests bench
+	$(VENV)/bin/ruff format --check src tests bench
+
+test: lint $(VENV)/.test $(BLENDER_VENV)/.installed chromium $(NODE_DIR)/.installed
 	$(PY) -m pytest -q
+
+# the quick loop while working: every test but the slow ones (real peers in processes, films), under a minute
+quick: $(VENV)/.test
+	$(PY) -m pytest -q -m "not slow"
 
 bench: $(VENV)/.test
 	$(PY) bench/tracks.py

@@ -18,12 +18,12 @@ import time
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path[:] = [p for p in sys.path if os.path.abspath(p or ".") != HERE]
 sys.path.insert(0, os.path.join(HERE, "..", "src"))
-from inbetweener.cluster import Cluster  # noqa: E402
+from inbetweener.demos.falling import falling_scene  # noqa: E402
 from inbetweener.outputs import segments  # noqa: E402
 from inbetweener.outputs.chunked import render_chunked  # noqa: E402
+from inbetweener.outputs.cluster import Cluster  # noqa: E402
 from inbetweener.outputs.render import render  # noqa: E402
 from inbetweener.scene import load_scene  # noqa: E402
-from inbetweener.demos.falling import falling_scene  # noqa: E402
 
 SECONDS, SCALE = 20.0, 1.5  # 1280x720 x 1.5 = 1920x1080
 

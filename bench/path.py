@@ -62,16 +62,19 @@ def main() -> None:
         f"{build_scene * 1e3:.1f} ms to 1e-9 as scenes build it (target <= 20 ms)"
     )
     print(
-        f"table to 1e-9 + {N:,} unit-speed samples: {(build_scene + ours) * 1e3:.1f} ms = {(build_scene + ours) / plain:.2f}x "
+        f"table to 1e-9 + {N:,} unit-speed samples: {(build_scene + ours) * 1e3:.1f} ms = "
+        f"{(build_scene + ours) / plain:.2f}x "
         "plain evaluation (target <= 3)"
     )
     print(f"unit-speed, {N:,} samples:      {ours * 1e3:8.1f} ms   ({N / ours / 1e6:.1f} M samples/s)")
     print(
-        f"plain parametric, {N:,} samples: {plain * 1e3:8.1f} ms   -> unit speed costs {ours / plain:.2f}x plain (target <= 3)"
+        f"plain parametric, {N:,} samples: {plain * 1e3:8.1f} ms   -> unit speed costs {ours / plain:.2f}x "
+        "plain (target <= 3)"
     )
     print(f"arc-length error: {err:.2e} of the length (target < 1e-8), against adaptive quadrature")
     print(
-        f"splines.UnitSpeedAdapter: {N_PEER:,} samples in {peer / N * N_PEER:.2f} s -> {peer:.0f} s per {N:,} (scaled); "
+        f"splines.UnitSpeedAdapter: {N_PEER:,} samples in {peer / N * N_PEER:.2f} s -> {peer:.0f} s per "
+        f"{N:,} (scaled); "
         f"ratio {peer / ours:,.0f}x (target >= 1,000); its length differs by {peer_len_rel:.1e}"
     )
 

@@ -1,7 +1,8 @@
 """Rendering the falling-leaves film at 720p: frames per second for rendering alone and for rendering
 plus H.264 encoding, with 1 and 2 worker processes, against the ceiling: PyAV/libx264 encoding the
 same frames, already in memory, encoded the plain way (from_ndarray, encode, mux): from the RGB
-frames, and (strict) from frames already converted to yuv420p, as our workers hand them over.  Target: rendering plus encoding at least 60% of the ceiling.
+frames, and (strict) from frames already converted to yuv420p, as our workers hand them over.  Target: rendering
+plus encoding at least 60% of the ceiling.
 "2 workers" is at most two: they start when the drawing is what the output waits for (outputs.pool),
 which for libx264 on two cores it is not, so there the two video cases run the same way.
 Run: `.venv/bin/python bench/render.py` (about two minutes on 2 cores).
@@ -17,11 +18,11 @@ import time
 from pathlib import Path
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "src"))
+from inbetweener.demos.falling import falling_scene  # noqa: E402
 from inbetweener.outputs.encode import to_yuv420p  # noqa: E402
 from inbetweener.outputs.pool import _frames  # noqa: E402
 from inbetweener.outputs.render import render  # noqa: E402
 from inbetweener.scene import load_scene  # noqa: E402
-from inbetweener.demos.falling import falling_scene  # noqa: E402
 
 SECONDS = 6.0
 
@@ -49,7 +50,8 @@ def main(rounds: int = 4) -> None:
     n = len(times)
     print(
         f"falling leaves, {len(doc.objects)} cards, 1280x720, {n} frames ({os.cpu_count()} cores), "
-        f"best of {rounds} rounds (a render alone: 3 takes a round), the cases taken in turn, every other round backwards"
+        f"best of {rounds} rounds (a render alone: 3 takes a round), the cases taken in turn, every other "
+        "round backwards"
     )
     frames = list(_frames(scene, times, 1, 1.0))
     rgb = [f[..., :3].copy() for f in frames]
@@ -90,7 +92,8 @@ def main(rounds: int = 4) -> None:
             for name in (
                 names if r % 2 == 0 else names[::-1]
             ):  # every other round backwards: no case always follows another
-                # a render alone takes ~0.7 s, where a burst of the machine's other load weighs most: three takes a round
+                # a render alone takes ~0.7 s, where a burst of the machine's other load weighs most: three takes
+                # a round
                 for _ in range(3 if name.startswith("render, ") else 1):
                     t0 = time.perf_counter()
                     cases[name]()

@@ -92,7 +92,8 @@ def serve(scene_doc: dict, folder: str):
 
 FPS = """async (seconds) => {  // requestAnimationFrame timestamps for a while: frames per second and the longest gap
   const stamps = [];
-  await new Promise((done) => { const tick = (t) => { stamps.push(t); if (t - stamps[0] < seconds * 1000) requestAnimationFrame(tick); else done(); };
+  await new Promise((done) => { const tick = (t) => { stamps.push(t);
+    if (t - stamps[0] < seconds * 1000) requestAnimationFrame(tick); else done(); };
                                  requestAnimationFrame(tick); });
   const gaps = stamps.slice(1).map((t, i) => t - stamps[i]);
   return [(stamps.length - 1) / ((stamps.at(-1) - stamps[0]) / 1000), Math.max(...gaps)];
@@ -114,7 +115,8 @@ def page_fps(seconds: float = 3.0, rounds: int = 2) -> None:
             page.mouse.click(5, 5)
             page.keyboard.press("Control+a")
             page.wait_for_function(
-                "() => window.studio.state().selection.length === 5000 && window.studio.keyAt('o0', 'position', 50).graph"
+                "() => window.studio.state().selection.length === 5000 && window.studio.keyAt('o0', "
+                "'position', 50).graph"
             )
             idle, dragging, applied = [], [], []
             for _ in range(rounds):  # cases in turn: the idle page, then a drag of all 5,000 keys
@@ -142,7 +144,8 @@ def page_fps(seconds: float = 3.0, rounds: int = 2) -> None:
     best = max(dragging)
     print("studio page in headless Chromium, 5,000 keys (50 tracks of 100), all selected, graph showing all 50 curves")
     print(
-        f"  dragging in the dope sheet: {best[0]:5.1f} frames/s, longest frame {best[1]:.0f} ms (target >= 30 frames/s); "
+        f"  dragging in the dope sheet: {best[0]:5.1f} frames/s, longest frame {best[1]:.0f} ms (target >= "
+        "30 frames/s); "
         f"the idle page {best_idle[0]:.1f} frames/s; ratio {best[0] / best_idle[0]:.2f}; "
         f"{min(applied)} drag updates applied by the server in {seconds:g} s"
     )

@@ -89,7 +89,8 @@ def main() -> None:
                 assert err < 1e-6, f"peer disagrees with the track by {err}"
             ours, theirs = best_times(lambda: track(ts), lambda: peer(ts), REPEAT)
             print(
-                f"{name:24s} {order:9s} {N_SAMPLES / ours / 1e6:16.1f} {N_SAMPLES / theirs / 1e6:16.1f} {theirs / ours:7.2f}  {peer_name}"
+                f"{name:24s} {order:9s} {N_SAMPLES / ours / 1e6:16.1f} {N_SAMPLES / theirs / 1e6:16.1f} "
+                f"{theirs / ours:7.2f}  {peer_name}"
             )
     natural = cases[1][1]
     print("Blender-style Bezier against the natural spline on the same keys, and against the exact solve of x(u) = t:")

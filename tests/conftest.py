@@ -9,6 +9,7 @@ import subprocess
 from pathlib import Path
 
 import pytest
+
 from oracle import missing, module
 
 ROOT = Path(__file__).resolve().parents[1]

@@ -41,7 +41,7 @@ def test_cubic_bezier_is_exact_on_its_own_parametric_curve(x1, y1, x2, y2):
 )
 def test_keywords_are_the_spec_curves(name, coords):
     x = np.linspace(0, 1, 57)
-    np.testing.assert_allclose(easing(name)(x), easing("cubic-bezier(%s, %s, %s, %s)" % coords)(x), atol=0)
+    np.testing.assert_allclose(easing(name)(x), easing("cubic-bezier({}, {}, {}, {})".format(*coords))(x), atol=0)
 
 
 def test_cubic_bezier_extrapolates_along_the_end_tangents():

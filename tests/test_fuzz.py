@@ -95,6 +95,7 @@ def _run(name: str, doc: dict) -> None:
         assert "\n" not in text and len(text) <= 2 * MAX_MESSAGE + 40, text[:500]
 
 
+@pytest.mark.slow
 @settings(max_examples=300, deadline=None, suppress_health_check=list(HealthCheck), database=None)
 @given(mutated())
 def test_mutated_examples_load_or_are_refused_in_one_line(case):

@@ -16,7 +16,6 @@ Conventions
 from __future__ import annotations
 
 import re
-from collections.abc import Sequence
 from typing import Any
 
 import numpy as np

@@ -232,7 +232,8 @@ def penner(
     split = _split_penner(name.strip().lower())
     if split is None:
         raise InputError(
-            f"unknown Penner easing {name!r}; expected <family>-in|out|in-out with family in {', '.join(PENNER_FAMILIES)}"
+            f"unknown Penner easing {name!r}; expected <family>-in|out|in-out with family in "
+            f"{', '.join(PENNER_FAMILIES)}"
         )
     fam, direction = split
     t = np.asarray(time, dtype=float)
@@ -289,7 +290,8 @@ def cubic_bezier(x1: float, y1: float, x2: float, y2: float) -> Callable[[np.nda
     """CSS ``cubic-bezier(x1, y1, x2, y2)``: solve x(u) = x for u, then return y(u).
 
     Newton's method from a linear guess, safeguarded by a bisection bracket, iterated to
-    machine precision (also where x'(u) vanishes); outside [0, 1] the curve continues along its end tangents (CSS Easing 2 §3.1).
+    machine precision (also where x'(u) vanishes); outside [0, 1] the curve continues along its end tangents
+    (CSS Easing 2 §3.1).
     """
     for name, v in (("x1", x1), ("x2", x2)):
         if not (0.0 <= v <= 1.0):

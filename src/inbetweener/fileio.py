@@ -3,8 +3,6 @@ file beside the target, flushed to disk, renamed when complete)."""
 
 from __future__ import annotations
 
-from functools import lru_cache
-
 import codecs
 import hashlib
 import json
@@ -12,6 +10,7 @@ import os
 import socket
 import tempfile
 from contextlib import contextmanager
+from functools import lru_cache
 from pathlib import Path
 from typing import Any
 

@@ -8,10 +8,9 @@ import json
 import numpy as np
 import pytest
 
-from inbetweener import InputError, load_scene
+from inbetweener import InputError, Key, Track, load_scene
 from inbetweener.capture import follow_color, follow_roi, read_video, reduce_keys
 from inbetweener.cli import main
-from inbetweener import Key, Track
 
 LEAF = "#d2571b"
 
@@ -80,6 +79,7 @@ def test_the_camshift_tracker_follows_the_leaf_from_its_box(leaf_video):
     assert np.isnan(err).sum() == 0 and np.median(err) < 1.0 and err.max() < 3.0  # measured: 0.51 and 1.81 px
 
 
+@pytest.mark.slow
 def test_key_reduction_meets_the_tolerance_with_few_keys():
     t = np.linspace(0, 3, 91)
     truth = Track([Key(0, [0, 0]), Key(1, [50, 30]), Key(2, [0, 60]), Key(3, [40, 100])], interpolation="catmull-rom")

@@ -133,8 +133,8 @@ def test_a_value_that_is_no_color_says_which_key_made_the_track_a_color_track():
 
 
 def test_a_color_on_a_key_bakes_exactly_in_every_space():
-    from inbetweener.channels.color import ColorChannel
     from inbetweener import Key
+    from inbetweener.channels.color import ColorChannel
 
     for space in ("srgb", "linear-srgb", "oklab", "oklch", "hsl"):
         tr = ColorChannel([Key(0, "#ff0000"), Key(1, "#ff8800"), Key(2, "rebeccapurple")], space=space)

@@ -394,7 +394,10 @@ def test_per_key_modes_and_vector_shapes():
             r"handles.left.dt: a left handle's dt must be <= 0",
         ),
         (lambda: Handle("free", 0.5), r"needs both dt and dv"),
-        (lambda: Track([Key(0, 0, interpolation="bezier", tension=0.5), Key(1, 1)]), r"keys\[0\].tension: tension applies"),
+        (
+            lambda: Track([Key(0, 0, interpolation="bezier", tension=0.5), Key(1, 1)]),
+            r"keys\[0\].tension: tension applies",
+        ),
         (lambda: Track([Key(0, 0), Key(1, 1)], "hermite"), r"keys\[0\]: a hermite key needs"),
         (lambda: Track([]), r"at least one key"),
     ],

@@ -59,6 +59,7 @@ def test_schema_prints_json(capsys):
     assert code == 0 and json.loads(out)["title"].startswith("inbetweener scene")
 
 
+@pytest.mark.slow
 def test_plot_and_demo_write_pngs(tmp_path, capsys):
     assert run(["plot", BALL, "-o", str(tmp_path / "c.png")], capsys)[0] == 0
     assert (tmp_path / "c.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
@@ -66,6 +67,7 @@ def test_plot_and_demo_write_pngs(tmp_path, capsys):
     assert {p.name for p in (tmp_path / "demo").iterdir()} == {"demo.csv", "demo.png"}
 
 
+@pytest.mark.slow
 def test_console_script_and_help():
     exe = Path(sys.executable).with_name("inbetweener")
     for sub in (
@@ -239,6 +241,7 @@ def test_bake_matches_the_library(capsys):
     np.testing.assert_allclose(json.loads(out)["objects"]["ball"]["x"], tr(np.array([0.1, 0.7, 1.9])))
 
 
+@pytest.mark.slow
 def test_rotations_compares_methods(tmp_path, capsys):
     out = tmp_path / "cmp.png"
     code, stdout, _ = run(["rotations", str(ROOT / "examples" / "orientation.json"), "-o", str(out)], capsys)
@@ -424,6 +427,7 @@ def test_no_command_prints_the_help_and_version_is_known(capsys):
     assert main(["--version"]) == 0 and capsys.readouterr().out.startswith("inbetweener ")
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("suffix", [".svg", ".pdf", ".jpg"])
 def test_plot_writes_the_format_its_name_asks_for(tmp_path, suffix):
     out = tmp_path / f"a{suffix}"
@@ -510,6 +514,7 @@ def test_bake_writes_the_camera_and_rotations_in_the_form_asked(tmp_path, capsys
     assert "--rotation: " in capsys.readouterr().err
 
 
+@pytest.mark.slow
 def test_the_command_skips_the_interpreters_teardown_but_flushes_its_output_and_runs_its_exit_handlers(tmp_path):
     """The console script ends with os._exit after the exit handlers: all of a long output still
     arrives through a pipe, the exit codes are main's, and a render's fork-server folder (removed by

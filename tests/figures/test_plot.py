@@ -21,6 +21,7 @@ FIGURES = {
 }
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("figure", list(FIGURES))
 def test_docs_figures_match_the_code(tmp_path, figure):
     out = tmp_path / figure
@@ -125,6 +126,7 @@ def test_shape_figures_use_the_renderers_y_down(tmp_path, monkeypatch):
     assert axes and all(ax.yaxis_inverted() for ax in axes)
 
 
+@pytest.mark.slow
 def test_components_are_named_as_bake_names_them_and_shape_times_sit_inside_their_panel(tmp_path, monkeypatch):
     """A 2-D value's legend reads x, y (bake's CSV columns), not [0], [1]; the times over a shape
     track's outlines are inside its panel (they overlapped the panel's title above it)."""

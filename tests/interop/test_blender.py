@@ -12,7 +12,7 @@ import pytest
 from inbetweener import Handle, Key, Track
 from inbetweener.easing import PENNER_FAMILIES
 
-pytestmark = pytest.mark.blender
+pytestmark = [pytest.mark.blender, pytest.mark.slow]
 
 TYPES = ["free", "aligned", "vector", "auto", "auto-clamped"]
 F32_TIME = 2.0**-22

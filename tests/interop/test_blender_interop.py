@@ -13,12 +13,12 @@ import numpy as np
 import pytest
 
 from conftest import _blender_python
-from oracle import missing
 from inbetweener.cli import main
 from inbetweener.interop.blender_export import export_blender
 from inbetweener.scene import bake, load_scene
+from oracle import missing
 
-pytestmark = pytest.mark.blender
+pytestmark = [pytest.mark.blender, pytest.mark.slow]
 ROOT = Path(__file__).resolve().parents[2]
 F32_TIME = 2.0**-22
 

@@ -7,7 +7,7 @@ import pytest
 
 from inbetweener.easing import easing
 
-pytestmark = pytest.mark.chromium
+pytestmark = [pytest.mark.chromium, pytest.mark.slow]
 
 SPECS = [
     "linear",

@@ -14,12 +14,12 @@ import numpy as np
 import pytest
 
 from gltf_files import Builder, sample_file, unit
+from inbetweener import load_scene
 from inbetweener.cli import main
 from inbetweener.errors import InputError
 from inbetweener.interop.gltf import import_gltf
-from inbetweener import load_scene
-from oracle import missing, needs
 from inbetweener.scene import bake
+from oracle import missing, needs
 
 ROOT = Path(__file__).resolve().parents[2]
 NODE_DIR = ROOT / ".node"
@@ -210,6 +210,7 @@ def _mutations():
     return st.lists(st.tuples(st.integers(0, 10**6), junk), min_size=1, max_size=4)
 
 
+@pytest.mark.slow
 def test_the_gltf_reader_never_crashes_on_mutated_files(tmp_path):
     """Random edits anywhere in a .gltf document: a located error or a scene, never a traceback."""
     from hypothesis import HealthCheck, given, settings
@@ -245,6 +246,7 @@ def test_the_gltf_reader_never_crashes_on_mutated_files(tmp_path):
     check()
 
 
+@pytest.mark.slow
 def test_a_blender_sampled_gltf_simplifies_to_a_handful_of_keys(tmp_path, capsys):
     from conftest import _blender_python
     from inbetweener.capture.simplify import simplify

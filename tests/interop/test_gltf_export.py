@@ -7,14 +7,14 @@ import json
 
 import numpy as np
 import pygltflib
+from test_gltf import needs_node, rotation_error, three, validate
 
 from gltf_files import sample_file
-from inbetweener.cli import main
-from inbetweener.interop.gltf_export import export_gltf
 from inbetweener import load_scene
-from inbetweener.scene import bake
+from inbetweener.cli import main
 from inbetweener.demos.falling import falling_scene
-from test_gltf import needs_node, rotation_error, three, validate
+from inbetweener.interop.gltf_export import export_gltf
+from inbetweener.scene import bake
 
 SPIN = {
     "inbetweener": 1,

@@ -12,12 +12,12 @@ from pathlib import Path
 import jsonschema
 import numpy as np
 import pytest
+from test_css_export import SCENE as FLAT
 
 from inbetweener.cli import main
 from inbetweener.interop.lottie import export_lottie
 from inbetweener.scene import bake, load_scene
 from oracle import missing
-from test_css_export import SCENE as FLAT
 
 pytestmark = pytest.mark.chromium
 ROOT = Path(__file__).resolve().parents[2]
@@ -136,6 +136,7 @@ def test_lottie_web_plays_the_export_as_we_bake_it(chromium_page):
     assert checked_fill
 
 
+@pytest.mark.slow
 def test_the_export_validates_against_the_lottie_schema(tmp_path, capsys):
     from importlib import resources
 
@@ -170,7 +171,8 @@ RENDER = """async ([data, frames, w, h]) => {
                                   autoplay: false, animationData: data,
                                   rendererSettings: {clearCanvas: true, preserveAspectRatio: 'xMidYMid meet'}});
   // embedded pictures decode asynchronously: lottie-web says DOMLoaded once they have
-  if (!a.isLoaded) await new Promise((resolve) => { a.addEventListener('DOMLoaded', resolve); setTimeout(resolve, 5000); });
+  if (!a.isLoaded) await new Promise((resolve) => {
+    a.addEventListener('DOMLoaded', resolve); setTimeout(resolve, 5000); });
   const out = [];
   for (const f of frames) {
     a.goToAndStop(f, true);

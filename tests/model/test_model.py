@@ -74,6 +74,7 @@ def test_values_keep_the_users_form(tmp_path):
     assert load_scene(tmp_path / "a.yaml").model == load_scene(doc).model
 
 
+@pytest.mark.slow
 @settings(max_examples=60, deadline=None, suppress_health_check=list(HealthCheck))
 @given(scenes())
 def test_generated_scenes_round_trip_and_agree_with_the_schema(doc):
@@ -90,6 +91,7 @@ def test_generated_scenes_round_trip_and_agree_with_the_schema(doc):
 _VALIDATOR = jsonschema.Draft202012Validator(schema())
 
 
+@pytest.mark.slow
 @settings(max_examples=200, deadline=None, suppress_health_check=list(HealthCheck))
 @given(mutated_scene())
 def test_the_model_and_the_schema_accept_and_refuse_the_same_documents(doc):

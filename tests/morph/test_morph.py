@@ -112,6 +112,7 @@ def test_bad_morph_input(kw, message):
         image.morph(src, dst[:50], 0.5)
 
 
+@pytest.mark.slow
 def test_morph_commands(tmp_path, capsys):
     code = main(["morph-shapes", "star", "sword", "-n", "3", "-o", str(tmp_path / "strip.png")])
     out = capsys.readouterr().out
@@ -345,7 +346,10 @@ def test_mesh_warp_puts_every_feature_point_at_its_in_between_position():
     points = np.stack([src_pts, dst_pts], axis=1)
     mid = (src_pts + dst_pts) / 2
     X = _pixels(h, w)
-    blobs = lambda pts: np.exp(-((X[..., None, :] - pts) ** 2).sum(-1) / (2 * 1.2**2)).sum(-1)[..., None].repeat(3, -1)
+
+    def blobs(pts):
+        return np.exp(-((X[..., None, :] - pts) ** 2).sum(-1) / (2 * 1.2**2)).sum(-1)[..., None].repeat(3, -1)
+
     a, b, map_a, map_b = image.warps(blobs(src_pts), blobs(dst_pts), 0.5, "mesh", points=points)
     for k, (mx, my) in enumerate(mid.astype(int)):
         np.testing.assert_allclose(map_a[my, mx], src_pts[k], atol=1e-3)  # the map takes the point home exactly

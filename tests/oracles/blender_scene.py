@@ -26,7 +26,8 @@ strip = layer.strips.new(type="KEYFRAME")
 bag = strip.channelbag(slot, ensure=True)
 
 CURVES = [
-    # data_path, index, keys (frame, value, interpolation, easing, left (type, dx, dy), right), extrapolation, cycles, smoothing
+    # data_path, index, keys (frame, value, interpolation, easing, left (type, dx, dy), right), extrapolation,
+    # cycles, smoothing
     (
         "location",
         0,

@@ -20,21 +20,23 @@ from pathlib import Path
 import av
 import numpy as np
 import pytest
-from oracle import module
 from hypothesis import given
 from hypothesis import strategies as st
 
 from inbetweener.cli import main
+from inbetweener.demos.falling import falling_scene
 from inbetweener.errors import InputError
 from inbetweener.outputs.chunked import draw, parts_folder, render_chunked
 from inbetweener.outputs.encode import encode_video
 from inbetweener.outputs.plan import chunks, make_plan
 from inbetweener.outputs.segments import read_segment
 from inbetweener.scene import load_scene, save_scene
-from inbetweener.demos.falling import falling_scene
+from oracle import module
 
 distributed = module("distributed")
 import dask  # noqa: E402
+
+pytestmark = pytest.mark.slow  # real peers and processes: out of the quick loop
 
 DASK = [str(Path(sys.executable).parent / "dask")]
 SCALE = 0.25  # 320 x 180
@@ -63,7 +65,7 @@ def scene(scene_file):
 
 @pytest.fixture(scope="module")
 def cluster2(scratch):
-    from inbetweener.cluster import Cluster
+    from inbetweener.outputs.cluster import Cluster
 
     with Cluster("local:2") as c:
         yield c
@@ -266,7 +268,7 @@ def test_a_segment_from_elsewhere_is_refused_by_name(tmp_path):
 
 
 def test_local_one_worker_and_two_worker_clusters_give_the_same_bytes(scene, cluster2, scratch, tmp_path):
-    from inbetweener.cluster import Cluster
+    from inbetweener.outputs.cluster import Cluster
 
     local = tmp_path / "local.mp4"
     render_chunked(scene, str(local), chunk_frames=CHUNK, scale=SCALE, progress=False)
@@ -373,7 +375,7 @@ def test_a_worker_killed_mid_chunk_changes_nothing(scene, cluster2, tmp_path):
 
 
 def test_a_chunk_that_keeps_killing_workers_stops_the_render_by_name(scene, scratch, tmp_path):
-    from inbetweener.cluster import Cluster
+    from inbetweener.outputs.cluster import Cluster
     from poison import PoisonChannel
 
     obj = scene.objects[0]
@@ -521,7 +523,7 @@ def test_a_worker_of_another_version_is_refused(scratch, tmp_path):
     env["DASK_DISTRIBUTED__WORKER__PRELOAD"] = '["other_version"]'
     procs = _DaskProcesses(scratch, _free_port(), workers=1, env=env)
     try:
-        from inbetweener.cluster import Cluster
+        from inbetweener.outputs.cluster import Cluster
 
         with pytest.raises(InputError, match=r"has inbetweener 0\.0\.0-other \(here 0\.1\.0\)"):
             Cluster(procs.address)

@@ -12,6 +12,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from PIL import Image
@@ -49,7 +50,8 @@ def test_outputs_that_are_not_regular_files_are_refused(tmp_path, capsys):
     _one_line(
         capsys,
         main(["bake", BALL, "-o", str(tmp_path / "file.txt" / "sub" / "out.json")]),
-        f"cannot write {str(tmp_path / 'file.txt' / 'sub' / 'out.json')!r}: {str(tmp_path / 'file.txt')!r} is there and is not a folder",
+        f"cannot write {str(tmp_path / 'file.txt' / 'sub' / 'out.json')!r}: {str(tmp_path / 'file.txt')!r} "
+        "is there and is not a folder",
     )
     frog, prince = (str(ROOT / "examples" / "assets" / f"{n}.png") for n in ("frog", "prince"))
     _one_line(
@@ -79,6 +81,7 @@ def test_a_full_disk_and_an_unencodable_id_are_one_line_errors(tmp_path, capsys,
     assert not (tmp_path / "b.csv").exists()
 
 
+@pytest.mark.slow
 def test_a_file_size_limit_stops_a_video_with_one_line(tmp_path):
     code = (
         "import resource, signal, sys; signal.signal(signal.SIGXFSZ, signal.SIG_IGN); "
@@ -99,6 +102,7 @@ def test_a_file_size_limit_stops_a_video_with_one_line(tmp_path):
     assert not out.exists() and not list(tmp_path.glob(".film.mp4.*"))
 
 
+@pytest.mark.slow
 def test_a_killed_render_leaves_nothing_the_next_run_keeps(tmp_path):
     """SIGTERM unwinds (temp file and shared memory removed); what a SIGKILL leaves, the next run removes;
     and the workers are fed over pipes, so no named semaphore is left in /dev/shm (multiprocessing.Pool's were)."""
@@ -174,6 +178,7 @@ def test_bake_writes_to_standard_output_with_a_dash(capsys):
     assert out.splitlines()[0].startswith("time,ball.x") and len(out.splitlines()) == 3
 
 
+@pytest.mark.slow
 def test_a_dash_is_one_png_frame_from_render_and_refused_where_there_is_no_standard_output_form(tmp_path, capsys):
     """``render -o -`` pipes one PNG frame (the file's bytes; its line on stderr), refused on a terminal;
     other commands refuse '-' rather than write a file or a folder named '-'."""
@@ -239,6 +244,7 @@ def test_a_worker_whose_parent_stops_listening_ends_quietly():
     assert pool.procs[0].exitcode == 0
 
 
+@pytest.mark.slow
 def test_a_render_whose_worker_is_killed_stops_with_one_line_and_no_file(tmp_path):
     def children(pid: int) -> list[int]:
         out = []
@@ -284,6 +290,7 @@ def test_a_render_whose_worker_is_killed_stops_with_one_line_and_no_file(tmp_pat
     assert not out.exists() and not list(tmp_path.glob(".film.mp4.*"))
 
 
+@pytest.mark.slow
 def test_workers_start_only_when_the_drawing_is_what_the_output_waits_for(monkeypatch):
     """An output slower than one drawing thread (an encoder, here a sleep) gets its frames from this
     process alone; a fast one gets worker processes, and the same frames."""

@@ -8,12 +8,11 @@ import svgpathtools
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from inbetweener import InputError, load_scene
+from inbetweener import InputError, Key, Track, load_scene
 from inbetweener import rotation as rot
 from inbetweener.path import ArcLengthTable, Curve
 from inbetweener.path.frames import frenet, heading, rmf
 from inbetweener.path.speed import PathMotion, integrate_velocity, preset
-from inbetweener import Key, Track
 
 SVG_SAMPLES = [
     "M 0 0 C 10 0 10 10 20 10",
@@ -158,12 +157,11 @@ def test_tables_built_together_are_the_tables_built_alone():
 
     tols = [1e-9, 1e-11, 1e-7]
     walks = [np.cumsum(np.random.default_rng(n).normal(size=(n, 3)) * 50, axis=0) for n in (2, 5, 30)]
-    fresh = lambda: (
-        [Curve.from_svg(d).with_tolerance(tols[i % 3]) for i, d in enumerate(SVG_SAMPLES)]
-        + [  # noqa: E731
-            Curve.catmull_rom(w, 0.5).with_tolerance(tols[len(w) % 3]) for w in walks
-        ]
-    )
+
+    def fresh():
+        svg = [Curve.from_svg(d).with_tolerance(tols[i % 3]) for i, d in enumerate(SVG_SAMPLES)]
+        return svg + [Curve.catmull_rom(w, 0.5).with_tolerance(tols[len(w) % 3]) for w in walks]
+
     alone, together = fresh(), fresh()
     together[1].arclength  # one already has its quadrature: its table is built from it
     prepare_all(together)

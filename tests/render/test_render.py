@@ -34,6 +34,7 @@ def test_shapes_land_where_their_tracks_say():
     assert np.abs(img[5, 5, :3].astype(float) - [0xF4, 0xEF, 0xE6]).max() <= 1  # background
 
 
+@pytest.mark.slow
 def test_workers_do_not_change_the_output(tmp_path, workers_at_once):
     for w in (1, 2):
         assert (
@@ -159,7 +160,7 @@ def test_missing_assets_are_errors_naming_the_path(tmp_path):
 def test_the_prefetching_thread_stops_with_its_consumer():
     import threading
 
-    from inbetweener.outputs.pool import _prefetch
+    from inbetweener.outputs.pool import prefetch
 
     closed = []
 
@@ -170,7 +171,7 @@ def test_the_prefetching_thread_stops_with_its_consumer():
             closed.append(True)
 
     before = threading.active_count()
-    feed = _prefetch(frames())
+    feed = prefetch(frames())
     assert [next(feed), next(feed)] == [0, 1]
     feed.close()  # as when encoding fails: the producer stops and closes the stream
     assert closed == [True] and threading.active_count() == before
@@ -180,9 +181,10 @@ def test_the_prefetching_thread_stops_with_its_consumer():
         raise InputError("bad frame")
 
     with pytest.raises(InputError, match="bad frame"):
-        list(_prefetch(broken()))
+        list(prefetch(broken()))
 
 
+@pytest.mark.slow
 def test_a_render_loads_the_scene_once_and_workers_get_it_by_pickle(tmp_path, monkeypatch, workers_at_once):
     """The file is read once, by the command; the workers are handed the loaded scene (a worker that
     read the file again would fail here: it is gone before they start)."""

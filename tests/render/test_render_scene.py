@@ -13,8 +13,8 @@ import pytest
 from PIL import Image
 
 from inbetweener import InputError, load_scene
-from inbetweener.cli import main
 from inbetweener import camera as cam
+from inbetweener.cli import main
 from inbetweener.render.raster import draw_frame
 from inbetweener.rotation import from_euler, to_matrix
 
@@ -200,6 +200,7 @@ def test_text_uses_the_bundled_font():
     assert abs((xs.max() + xs.min()) / 2 - 100) <= 1.5 and abs(ys.max() + 1 - (50 + (ascent - descent) / 2)) <= 1.5
 
 
+@pytest.mark.slow
 def test_text_prints_nothing_of_the_systems_font_configuration(tmp_path):
     """A text frame in a fresh process writes only its own line: the bundled font is read without the
     system's fontconfig (skia's bundled one warned of "unknown element reset-dirs" on Debian's files)."""
@@ -256,6 +257,7 @@ def test_cards_scene_matches_its_golden_frame(t, blur):
     assert err.mean() < 0.5 and np.percentile(err, 99.9) < 64
 
 
+@pytest.mark.slow
 def test_the_leaves_film_and_its_saved_scene_give_the_same_frames(tmp_path, workers_at_once):
     args = ["--count", "12", "--duration", "0.3", "--scale", "0.25", "--workers", "1"]
     assert (
@@ -275,6 +277,7 @@ def test_the_leaves_film_and_its_saved_scene_give_the_same_frames(tmp_path, work
     assert frame.shape == (180, 320, 4) and np.abs(np.diff(frame[:, :, :3], axis=0)).max() > 40  # leaves, not just sky
 
 
+@pytest.mark.slow
 def test_demo_video_decodes_to_the_frames_of_the_scene(tmp_path):
     out = tmp_path / "petals.mp4"
     assert (
@@ -374,6 +377,7 @@ def test_broken_assets_and_morphs_are_reported_when_the_scene_loads(tmp_path):
         load_scene({"inbetweener": 1, "objects": [wrong]})
 
 
+@pytest.mark.slow
 def test_video_is_the_same_for_any_number_of_workers(tmp_path, workers_at_once):
     """Byte for byte, repeatedly.  At 240x134 this once failed about two runs in three, for two reasons:
     PyAV's from_ndarray leaves the frames' row padding uninitialised and libx264 reads it
@@ -404,8 +408,8 @@ def test_encoding_the_same_frames_twice_gives_the_same_bytes(tmp_path):
 def test_the_leaves_tumble_without_flips_or_jumps():
     """Keyed as Euler angles, interpolated by squad: from frame to frame every leaf turns a little,
     the quaternions never change hemisphere, and nothing jumps where naive Euler interpolation would."""
-    from inbetweener.rotation import angle_between
     from inbetweener.demos.falling import falling_scene
+    from inbetweener.rotation import angle_between
 
     scene = load_scene(falling_scene("leaves", count=30))
     times = scene.frame_times()
@@ -433,9 +437,10 @@ def test_a_leaf_reaches_each_path_key_on_time_and_slows_there():
         key_times = np.array([k.t for k in leaf.path.speed.keys])
         np.testing.assert_allclose(obj.tracks["position"](key_times), points, atol=0.01)  # keys are rounded in the file
         dt = 1e-3
-        speed = lambda t: (
-            np.linalg.norm(obj.tracks["position"](t + dt) - obj.tracks["position"](t - dt), axis=-1) / (2 * dt)
-        )
+
+        def speed(t, obj=obj):
+            return np.linalg.norm(obj.tracks["position"](t + dt) - obj.tracks["position"](t - dt), axis=-1) / (2 * dt)
+
         mids = (key_times[1:-1] + key_times[2:]) / 2
         assert (speed(key_times[1:-1]) < speed(mids)).mean() > 0.8  # slow at the swing's ends, fast between
 
@@ -507,9 +512,9 @@ def test_gif_timing_averages_the_frame_rate_and_transparency_is_kept(tmp_path):
 
 
 def test_a_gif_maps_every_frame_to_one_palette_of_all_their_colors(tmp_path):
+    from inbetweener.demos.falling import falling_scene
     from inbetweener.outputs.encode import gif_bytes
     from inbetweener.render.raster import draw_frames
-    from inbetweener.demos.falling import falling_scene
 
     scene = load_scene(falling_scene("leaves", count=10, seed=2, duration=1.0))
     frames = [f[..., :3] for f in draw_frames(scene, scene.frame_times()[::6], 0.25)]

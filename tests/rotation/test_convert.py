@@ -196,6 +196,7 @@ def test_helpers():
 unit_quat = st.lists(st.floats(-1, 1), min_size=4, max_size=4).filter(lambda v: np.linalg.norm(v) > 1e-3)
 
 
+@pytest.mark.slow
 @settings(max_examples=200, deadline=None)
 @given(unit_quat, st.sampled_from(ALL))
 def test_round_trips_through_every_representation(v, seq):

@@ -213,6 +213,7 @@ OPS = st.one_of(
 )
 
 
+@pytest.mark.slow
 @settings(max_examples=60, deadline=None, suppress_health_check=list(HealthCheck))
 @given(st.lists(OPS, max_size=12))
 def test_any_edits_then_undo_all_give_back_the_original(tmp_path_factory, ops):
@@ -387,6 +388,7 @@ JSON = st.recursive(
 )
 
 
+@pytest.mark.slow
 @settings(max_examples=300, deadline=None, suppress_health_check=list(HealthCheck))
 @given(
     st.sampled_from([*__import__("inbetweener.studio.document", fromlist=["OPERATIONS"]).OPERATIONS, "insert_key"]),

@@ -13,18 +13,19 @@ import time
 
 import numpy as np
 import pytest
-from oracle import module
+from test_studio_document import SCENE
 
 from inbetweener.cli import main
 from inbetweener.scene import bake, load_scene
-from test_studio_document import SCENE
+from oracle import module
 
 module("fastapi")
-pytestmark = pytest.mark.chromium
+pytestmark = [pytest.mark.chromium, pytest.mark.slow]
+
+from test_studio_server import TOKEN, _free_port  # noqa: E402
 
 from inbetweener.studio.document import Document  # noqa: E402
 from inbetweener.studio.server import create_app  # noqa: E402
-from test_studio_server import TOKEN, _free_port  # noqa: E402
 
 
 @pytest.fixture
@@ -287,7 +288,8 @@ def test_dragging_a_path_point_on_the_viewport(studio):
     p = page.evaluate("() => window.studio.pathPointAt('box', 1)")
     # canvas units to screen pixels as the overlay maps them (an image's naturalWidth is 0 until its first frame)
     scale = page.evaluate(
-        "() => { const s = document.getElementById('paths'); return s.getBoundingClientRect().width / s.viewBox.baseVal.width; }"
+        "() => { const s = document.getElementById('paths');"
+        " return s.getBoundingClientRect().width / s.viewBox.baseVal.width; }"
     )
     drag(page, p, (p[0] + 20 * scale, p[1] + 30 * scale), steps=5)
     page.wait_for_function("() => window.studio.state().revision > 0")
@@ -399,7 +401,8 @@ def test_the_readme_screenshot_of_the_studio_editing_the_falling_leaves(studio):
     page.evaluate("() => window.studio.seek(1.5)")
     select(page, ("leaf0", "path.speed", 3), ("leaf0", "orientation", 3))
     page.wait_for_function(
-        "() => document.getElementById('viewport').src.includes('t=1.500000') && document.getElementById('viewport').complete"
+        "() => document.getElementById('viewport').src.includes('t=1.500000') && "
+        "document.getElementById('viewport').complete"
     )
     c = curve(page, "path.speed", "leaf0")
     assert c["values"][0] == 0 and np.all(np.diff(c["values"]) > 0)  # a leaf's way along its path only grows
@@ -463,7 +466,8 @@ def test_the_inspector_edits_a_color_euler_angles_and_shape_fields_and_autosaves
 def test_scrubbing_updates_the_viewport_while_dragging_and_undo_survives_a_reload(studio):
     doc, page = studio()
     box = page.evaluate(
-        "() => { const r = document.getElementById('timeline').getBoundingClientRect(); return [r.left, r.top + r.height / 2, r.width]; }"
+        "() => { const r = document.getElementById('timeline').getBoundingClientRect();"
+        " return [r.left, r.top + r.height / 2, r.width]; }"
     )
     page.mouse.move(box[0] + 8, box[1])
     page.mouse.down()
@@ -478,8 +482,8 @@ def test_scrubbing_updates_the_viewport_while_dragging_and_undo_survives_a_reloa
     assert len(seen) == 5  # a new frame for each position of the thumb, before it was let go
     page.evaluate(
         """async (token) => fetch('/api/edit', {method: 'POST', headers: {'X-Studio-Token': token, 'Content-Type':
-        'application/json'}, body: JSON.stringify({op: {op: 'set_value', key: {object: 'ball', track: 'opacity', index: 0},
-        value: 0.3}, revision: 0})})""",
+        'application/json'}, body: JSON.stringify({op: {op: 'set_value',
+        key: {object: 'ball', track: 'opacity', index: 0}, value: 0.3}, revision: 0})})""",
         TOKEN,
     )
     page.reload()
@@ -499,7 +503,8 @@ def test_dragging_a_key_in_the_graph_and_the_interpolation_of_one_segment(studio
     top = page.evaluate("() => window.studio.keyAt('ball', 'opacity', 0).graph")  # the key at 1, the other at 0
     per_frame = (
         page.evaluate(
-            "() => window.studio.keyAt('ball', 'opacity', 1).dope[0] - window.studio.keyAt('ball', 'opacity', 0).dope[0]"
+            "() => window.studio.keyAt('ball', 'opacity', 1).dope[0] - window.studio.keyAt('ball', "
+            "'opacity', 0).dope[0]"
         )
         / 60
     )
@@ -515,3 +520,45 @@ def test_dragging_a_key_in_the_graph_and_the_interpolation_of_one_segment(studio
     c = curve(page, "opacity")
     t, v = np.asarray(c["times"]), np.asarray(c["values"])
     assert np.all(v[t < k["t"] - 1e-9] == 1)  # a step segment: the first key's value until the next key
+
+
+def test_the_inspector_offers_the_fields_a_mode_and_a_shape_kind_registered_in_one_module_declare(studio):
+    """The registry's toy orientation mode ('twist', with a per-key 'twist') and a toy shape kind
+    ('cross', with 'arm' and 'thickness') appear in the inspector as fields, typed in with the keyboard."""
+    import sys
+    from pathlib import Path
+
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "channels"))
+    import test_registry as toys
+
+    from inbetweener.channels import registry
+    from inbetweener.model.shapes import register_shape, unregister_shape
+    from inbetweener.values import Number
+
+    registry.register(
+        registry.Interpolator(
+            "twist", kind="orientation", build=toys._Twist, key_fields={"twist": registry.Field(Number, 0.0)}
+        )
+    )
+    register_shape(toys.cross_kind())
+    try:
+        scene = json.loads(json.dumps(toys.TWIST_SCENE))
+        scene["objects"][0]["shape"] = {"kind": "cross", "arm": 30, "thickness": 8, "position": [0, 0, 0]}
+        scene["objects"][0]["tracks"] = {"orientation": {**scene["objects"][0]["tracks"]["r"]}}
+        scene["camera"] = {"position": [0, 0, 500]}
+        doc, page = studio(scene)
+        select(page, ("a", "orientation", 0))
+        page.fill("#inspector input[name=field-twist]", "1.25")
+        page.press("#inspector input[name=field-twist]", "Enter")
+        settle(page)
+        page.wait_for_function("() => window.studio.state().revision === 1")
+        assert doc.doc["objects"][0]["tracks"]["orientation"]["keys"][0]["twist"] == 1.25
+        assert page.evaluate("() => !!document.querySelector('#inspector input[name=shape-thickness]')")
+        page.fill("#inspector input[name=shape-arm]", "44")
+        page.press("#inspector input[name=shape-arm]", "Enter")
+        settle(page)
+        page.wait_for_function("() => window.studio.state().revision === 2")
+        assert doc.doc["objects"][0]["shape"]["arm"] == 44
+    finally:
+        registry.unregister("twist", "orientation")
+        unregister_shape("cross")

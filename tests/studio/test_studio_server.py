@@ -12,13 +12,13 @@ import time
 
 import numpy as np
 import pytest
-from oracle import module
 from PIL import Image
+from test_studio_document import SCENE, key
 
 from inbetweener.cli import main
 from inbetweener.scene import bake, load_scene
 from inbetweener.studio.document import Document
-from test_studio_document import SCENE, key
+from oracle import module
 
 fastapi = module("fastapi")
 from fastapi.testclient import TestClient  # noqa: E402
@@ -129,6 +129,7 @@ def live(tmp_path):
     thread.join(10)
 
 
+@pytest.mark.slow
 @pytest.mark.chromium
 def test_two_pages_share_one_document_and_the_viewport_is_the_renderers(chromium_page, live, tmp_path, capsys):
     doc, port = live
@@ -154,7 +155,8 @@ def test_two_pages_share_one_document_and_the_viewport_is_the_renderers(chromium
     # scrub to frame 30: the viewport shows what `inbetweener render --frame 30` draws
     b.evaluate("() => window.studio.seek(1.0)")
     b.wait_for_function(
-        "() => document.getElementById('viewport').src.includes('t=1.000000') && document.getElementById('viewport').complete"
+        "() => document.getElementById('viewport').src.includes('t=1.000000') && "
+        "document.getElementById('viewport').complete"
     )
     shown = b.evaluate("""async () => { const img = document.getElementById('viewport');
         const c = new OffscreenCanvas(img.naturalWidth, img.naturalHeight); const g = c.getContext('2d');
@@ -206,6 +208,7 @@ def test_the_studio_command_prints_its_url_and_stops_cleanly_on_ctrl_c(tmp_path)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["scene.json"]
 
 
+@pytest.mark.slow
 @pytest.mark.chromium
 def test_box_select_and_drag_keys_by_ten_frames_in_the_dope_sheet(chromium_page, live):
     doc, port = live

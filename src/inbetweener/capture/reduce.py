@@ -13,9 +13,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..channels.value import ValueChannel
 from ..curves.piecewise import HERMITE_POWER
 from ..errors import InputError
-from ..channels.value import ValueChannel
 
 
 def _track(times, values, interpolation: str) -> ValueChannel:

@@ -75,7 +75,9 @@ class ColorChannel(Keyed):
         coords[:, self._pre] /= safe
         rgb = to_srgb(coords, self.space)
         out = np.clip(np.concatenate([rgb, alpha], axis=1), 0.0, 1.0)
-        if self.space != "srgb":  # the round trip through another space is inexact: where the track is on a key, the key
+        if (
+            self.space != "srgb"
+        ):  # the round trip through another space is inexact: where the track is on a key, the key
             after = np.clip(np.searchsorted(self.track.times, t), 0, len(self.track.times) - 1)
             for k in (after, np.maximum(after - 1, 0)):
                 on = (raw == self.track.values[k]).all(axis=1)
@@ -103,4 +105,3 @@ class ColorChannel(Keyed):
 
     def __repr__(self) -> str:
         return f"ColorChannel({len(self.keys)} keys, space={self.space!r}, hue={self.hue!r})"
-

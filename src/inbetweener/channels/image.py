@@ -21,7 +21,9 @@ class ImageChannel:
         if len(images) < 2:
             raise InputError("an image morph needs at least two images", "images")
         if method not in im.METHODS:
-            raise InputError(f"unknown image morph method {method!r}; expected one of {', '.join(im.METHODS)}", "method")
+            raise InputError(
+                f"unknown image morph method {method!r}; expected one of {', '.join(im.METHODS)}", "method"
+            )
         shapes = {load_image(p).shape for p in images}
         if len(shapes) > 1:
             raise InputError(f"the morph's images differ in size: {sorted(shapes)}", "images")

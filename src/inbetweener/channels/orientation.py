@@ -100,7 +100,9 @@ class OrientationChannel(Keyed):
             if len(per_key) != self.times.size:
                 raise InputError(f"expected one {name} per key ({self.times.size}), got {len(per_key)}", name)
             for i, value in enumerate(per_key):
-                why = registry.misplaced(name, "key", "orientation", {self.interpolation}) if value is not None else None
+                why = (
+                    registry.misplaced(name, "key", "orientation", {self.interpolation}) if value is not None else None
+                )
                 if why:
                     raise InputError(why, f"keys[{i}].{name}")
 

@@ -110,7 +110,9 @@ def get(name: str, kind: str = "value", path: str = "interpolation") -> Interpol
     try:
         return _REGISTRY[kind][name]
     except (KeyError, TypeError):
-        what = {"value": "interpolation", "orientation": "orientation interpolation", "shape": "shape blending method"}[kind]
+        what = {"value": "interpolation", "orientation": "orientation interpolation", "shape": "shape blending method"}[
+            kind
+        ]
         raise InputError(f"unknown {what} {name!r}; expected one of {', '.join(_REGISTRY[kind])}", path) from None
 
 
@@ -133,9 +135,7 @@ def users(name: str, where: str, kind: str = "value") -> list[str]:
     """The modes of ``kind`` that read field ``name`` from a key (``where="key"``) or from a track (a
     per-key field given on the track stands for every key's)."""
     return [
-        m.name
-        for m in _REGISTRY[kind].values()
-        if name in m.key_fields or (where != "key" and name in m.track_fields)
+        m.name for m in _REGISTRY[kind].values() if name in m.key_fields or (where != "key" and name in m.track_fields)
     ]
 
 

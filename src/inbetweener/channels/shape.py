@@ -27,7 +27,12 @@ class ShapeChannel(Keyed):
     discrete = False
 
     def __init__(
-        self, times: Sequence[float], outlines: Sequence, method: str = "linear", match=None, eases=None,
+        self,
+        times: Sequence[float],
+        outlines: Sequence,
+        method: str = "linear",
+        match=None,
+        eases=None,
         extrapolation="constant",
     ):
         mode = registry.get(method, "shape", path="method")

@@ -194,7 +194,9 @@ class ValueChannel(Keyed):
                 raise InputError(f"unknown track field {name!r}; expected one of {valid}", name)
         smoothing = params.get("smoothing", "continuous-acceleration")
         if smoothing not in SMOOTHINGS:
-            raise InputError(f"unknown auto smoothing {smoothing!r}; expected one of {', '.join(SMOOTHINGS)}", "smoothing")
+            raise InputError(
+                f"unknown auto smoothing {smoothing!r}; expected one of {', '.join(SMOOTHINGS)}", "smoothing"
+            )
         fit = params.get("bspline", "approximating")
         if fit not in ("approximating", "interpolating"):
             raise InputError(f"unknown bspline fit {fit!r}; expected 'approximating' or 'interpolating'", "bspline")
@@ -243,7 +245,10 @@ class ValueChannel(Keyed):
             return self._params[name]
         if name in PENNER:
             return PENNER[name]
-        fields = {**registry.fields("key"), **registry.fields("track")}  # a per-key field's default stands for the track's
+        fields = {
+            **registry.fields("key"),
+            **registry.fields("track"),
+        }  # a per-key field's default stands for the track's
         return fields[name].default
 
     def per_key(self, name: str) -> np.ndarray:

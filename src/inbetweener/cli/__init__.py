@@ -18,8 +18,25 @@ from .options import demo_scene_path  # noqa: F401  (the demo's scene, for whoev
 
 EXIT_BAD_INPUT = 2
 # the order of the commands in the help
-ORDER = ("bake", "plot", "inbetween", "rotations", "path", "morph-shapes", "morph", "render", "import", "export",
-         "simplify", "studio", "join", "render-many", "schema", "track", "demo")
+ORDER = (
+    "bake",
+    "plot",
+    "inbetween",
+    "rotations",
+    "path",
+    "morph-shapes",
+    "morph",
+    "render",
+    "import",
+    "export",
+    "simplify",
+    "studio",
+    "join",
+    "render-many",
+    "schema",
+    "track",
+    "demo",
+)
 
 
 class _Parser(argparse.ArgumentParser):
@@ -34,8 +51,14 @@ def build_parser() -> argparse.ArgumentParser:
     p = _Parser(prog="inbetweener", description="Keyframes in, in-between frames out.")
     p.add_argument("--version", action="version", version=f"inbetweener {__version__}")
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
-    parsers = {**evaluate.PARSERS, **compare.PARSERS, **film.PARSERS, **exchange.PARSERS, **edit.PARSERS,
-               **video.PARSERS}
+    parsers = {
+        **evaluate.PARSERS,
+        **compare.PARSERS,
+        **film.PARSERS,
+        **exchange.PARSERS,
+        **edit.PARSERS,
+        **video.PARSERS,
+    }
     for command in ORDER:
         parsers[command](sub)
     return p
@@ -144,7 +167,3 @@ def entry() -> None:
             pass
     atexit._run_exitfuncs()
     os._exit(code)
-
-
-if __name__ == "__main__":
-    entry()

@@ -10,11 +10,10 @@ from ..errors import InputError
 from .options import MAX_IMAGE_INBETWEENS, MAX_PATH_SAMPLES, MAX_STRIP, counts, positive
 
 
-
 def _orientation_keys(args):
     """(times, quaternions, keyed turns, order, label) from a scene's orientation track or a keys file."""
-    from ..rotation.keys import key_quaternion, keyed_spins
     from ..interop.sources import load_scene
+    from ..rotation.keys import key_quaternion, keyed_spins
     from ..scene import read_document
 
     doc = read_document(args.source)
@@ -95,7 +94,8 @@ def _cmd_morph_shapes(args) -> int:
     report = plot_strip(a, b, args.n, methods, args.output, match=args.match)
     for m, r in report.items():
         print(
-            f"{m:10s} worst area change {r['area_change']:.3%}   self-intersecting: {'yes' if r['self_intersects'] else 'no'}"
+            f"{m:10s} worst area change {r['area_change']:.3%}   "
+            f"self-intersecting: {'yes' if r['self_intersects'] else 'no'}"
         )
     if args.report:
         from ..morph.quality import shape_report
@@ -111,7 +111,7 @@ def _cmd_morph_shapes(args) -> int:
 def _cmd_morph(args) -> int:
     from ..fileio import read_image
     from ..morph.sequence import inbetween_images, matched_pair, read_correspondences
-    from ..outputs.encode import write_frames
+    from ..outputs.writers import write_frames
 
     out = Path(args.output)
     from ..outputs.writers import writer_for
@@ -130,7 +130,8 @@ def _cmd_morph(args) -> int:
 
         r = image_report(src, dst, args.method, 0.5, lines=lines, points=points)
         print(
-            f"at t = 0.5: edges within 1 px of the other warp's edges {r['edge_agreement']:.1%} (ghosting: 100% is none), "
+            f"at t = 0.5: edges within 1 px of the other warp's edges {r['edge_agreement']:.1%} (ghosting: "
+            "100% is none), "
             f"warp folds over on {r['fold_fraction']:.2%} of pixels"
         )
     images = inbetween_images(src, dst, args.n, args.method, lines, points, args.linear_light)
@@ -177,7 +178,8 @@ def _morph_shapes_parser(sub) -> None:
     ms = sub.add_parser(
         "morph-shapes",
         help="in-betweens of two outlines, method by method",
-        description="Draw the in-betweens of outlines A and B (files of points or SVG, or 'star' / 'sword', the chapter's) "
+        description="Draw the in-betweens of outlines A and B (files of points or SVG, or 'star' / 'sword', "
+        "the chapter's) "
         "for each method, and print each one's worst area change and whether any in-between crosses itself.",
     )
     ms.add_argument("a", metavar="A")
@@ -223,4 +225,9 @@ def _morph_parser(sub) -> None:
     mo.set_defaults(func=_cmd_morph)
 
 
-PARSERS = {"rotations": _rotations_parser, "path": _path_parser, "morph-shapes": _morph_shapes_parser, "morph": _morph_parser}
+PARSERS = {
+    "rotations": _rotations_parser,
+    "path": _path_parser,
+    "morph-shapes": _morph_shapes_parser,
+    "morph": _morph_parser,
+}

@@ -10,7 +10,6 @@ from ..errors import InputError
 from .options import port
 
 
-
 def _cmd_studio(args) -> int:
     import secrets
 

@@ -10,7 +10,6 @@ from ..errors import InputError
 from .options import MAX_INBETWEENS, counts, positive, times_list
 
 
-
 def _cmd_bake(args) -> int:
     from ..fileio import write_atomic
     from ..interop.sources import load_scene
@@ -116,7 +115,8 @@ def _inbetween_parser(sub) -> None:
     ib = sub.add_parser(
         "inbetween",
         help="the chapter's n in-betweens of two values or colors",
-        description="Print the n in-betweens P(t) of A and B at t = i/(n+1). A, B: numbers, comma-separated vectors or colors.",
+        description="Print the n in-betweens P(t) of A and B at t = i/(n+1). A, B: numbers, comma-separated vectors "
+        "or colors.",
     )
     ib.add_argument("a", metavar="A")
     ib.add_argument("b", metavar="B")

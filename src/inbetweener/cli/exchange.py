@@ -9,7 +9,6 @@ from ..errors import InputError
 from .options import positive, print_report
 
 
-
 def _cmd_import(args) -> int:
     from ..interop.gltf import SUFFIXES, import_gltf
     from ..scene import save_scene
@@ -44,9 +43,9 @@ def _cmd_export(args) -> int:
 
 
 def _cmd_simplify(args) -> int:
+    from ..capture.simplify import simplify
     from ..interop.sources import load_scene
     from ..scene import save_scene
-    from ..capture.simplify import simplify
 
     model, report = simplify(load_scene(args.scene), args.tolerance)
     width = max([len(f"{r.object}.{r.track}") for r in report] + [5])

@@ -20,10 +20,9 @@ from .options import (
 )
 
 
-
 def _cmd_render(args) -> int:
-    from ..outputs.render import frame_indices, output_kind, render, require_drawable
     from ..interop.sources import load_scene
+    from ..outputs.render import frame_indices, output_kind, render, require_drawable
 
     if (args.output is None) == (args.segment_out is None):
         raise InputError("give -o OUTPUT, or --segment-out PART for one chunk of a film", "output")
@@ -66,7 +65,7 @@ def _cmd_render(args) -> int:
         if args.scheduler is None:
             n = render_chunked(scene, args.output, workers=workers, **options)
         else:
-            from ..cluster import Cluster
+            from ..outputs.cluster import Cluster
 
             with Cluster(args.scheduler) as cluster:
                 n = render_chunked(scene, args.output, runner=cluster.run, **options)
@@ -115,7 +114,7 @@ def _cmd_render_many(args) -> int:
     if args.scheduler is None:
         outs = render_many(args.scenes, args.output, workers=workers_for(args), **settings)
     else:
-        from ..cluster import Cluster
+        from ..outputs.cluster import Cluster
 
         with Cluster(args.scheduler) as cluster:
             outs = render_many(args.scenes, args.output, runner=cluster.run_many, **settings)
@@ -137,11 +136,11 @@ def _cmd_demo(args) -> int:
         plot_scene(scene, out / "demo.png")
         print(f"wrote {out / 'demo.csv'} and {out / 'demo.png'}")
         return 0
+    from ..demos.falling import falling_scene
+    from ..interop.sources import load_scene
     from ..outputs.render import render
     from ..outputs.sheet import contact_sheet
-    from ..interop.sources import load_scene
     from ..scene import save_scene
-    from ..demos.falling import falling_scene
 
     if len(args.seed) > 1:  # a dataset of variations: scene files, for render-many
         if not args.save_scene or args.output or args.contact_sheet:
@@ -238,7 +237,8 @@ def _demo_parser(sub) -> None:
         "demo",
         help="the falling-leaves or petals film, or the curves demo",
         description="leaves / petals: build the falling-leaves (or petals) scene, seeded, and render it to OUT "
-        "(.mp4, .webm, .gif or a folder). curves: bake the built-in curves scene to OUT/demo.csv and plot OUT/demo.png.",
+        "(.mp4, .webm, .gif or a folder). curves: bake the built-in curves scene to OUT/demo.csv and plot "
+        "OUT/demo.png.",
     )
     d.add_argument("which", nargs="?", choices=("leaves", "petals", "curves"), default="leaves")
     d.add_argument(

@@ -10,6 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
+
 def times_list(text: str) -> np.ndarray:
     shown = text if len(text) <= 60 else text[:57] + "..."
     vals = []
@@ -59,6 +60,8 @@ MAX_IMAGE_INBETWEENS = 10_000  # images made by `morph`, each held until written
 MAX_STRIP = 100  # in-betweens drawn side by side by `morph-shapes`
 MAX_PATH_SAMPLES = 10_000  # dots per side in `path`'s figure
 MAX_CARDS = 5_000  # leaves or petals in a demo film (each a path measured to 1e-9, drawn every frame)
+
+
 def demo_scene_path() -> Path:
     """The scene embedded in the package, rendered by ``inbetweener demo``."""
     return Path(__file__).parents[1] / "examples" / "demo.json"

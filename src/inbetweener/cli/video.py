@@ -10,11 +10,10 @@ from ..errors import InputError
 from .options import count, positive, roi
 
 
-
 def _tracked_scene(args, position, shape, fps: float, n_frames: int):
     """The scene ``track`` writes: the video's canvas and frame rate and a marker that moves as the object
     did; or, with ``--object`` and an existing ``-o`` scene, that scene with the object's position replaced."""
-    from . import model as m
+    from .. import model as m
     from ..scene import parse_scene, read_document
 
     out = Path(args.output)
@@ -41,7 +40,7 @@ def _tracked_scene(args, position, shape, fps: float, n_frames: int):
 
 
 def _cmd_track(args) -> int:
-    from . import model as m
+    from .. import model as m
     from ..capture import follow_color, follow_roi, read_video, reduce_keys
     from ..capture.reduce import AUTO_CANDIDATES
     from ..color import parse_color

@@ -99,7 +99,15 @@ def _orientation_panel(ax, tr, t):
         ax.plot(tr.times, tr(tr.times)[:, j], "o", ms=4, color=line.get_color(), mec="black", mew=0.5)
     ax.set_ylim(-1.05, 1.05)
     ax.legend(fontsize=7, loc="upper left", ncol=4)
-    ax.text(0.99, 0.04, f"quaternion, {tr.describe().params['interpolation']}", transform=ax.transAxes, ha="right", fontsize=8, color="0.3")
+    ax.text(
+        0.99,
+        0.04,
+        f"quaternion, {tr.describe().params['interpolation']}",
+        transform=ax.transAxes,
+        ha="right",
+        fontsize=8,
+        color="0.3",
+    )
 
 
 def _shape_panel(ax, tr, t):
@@ -117,7 +125,15 @@ def _shape_panel(ax, tr, t):
     canvas_axes(ax)
     ax.set_ylim(bottom + 0.08 * span, top - 0.3 * span)  # room above the outlines for their times, inside the panel
     ax.set_xticks([])
-    ax.text(0.99, 0.04, f"shape, {tr.describe().params['method']}", transform=ax.transAxes, ha="right", fontsize=8, color="0.3")
+    ax.text(
+        0.99,
+        0.04,
+        f"shape, {tr.describe().params['method']}",
+        transform=ax.transAxes,
+        ha="right",
+        fontsize=8,
+        color="0.3",
+    )
 
 
 def plt_color(x: float):

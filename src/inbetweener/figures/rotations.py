@@ -7,9 +7,9 @@ from pathlib import Path
 
 import numpy as np
 
+from ..channels.orientation import OrientationChannel
 from ..errors import InputError
 from ..rotation import quaternion as qt
-from ..channels.orientation import OrientationChannel
 from .figure import pyplot, save_figure
 
 METHODS = ("euler", "matrix", "slerp", "squad", "bspline")

@@ -98,7 +98,10 @@ def _keys_exact(d, fps: float, k: int, scale: float) -> list[dict] | None:
         elif mode == "bezier":
             lx, ly, rx, ry = d.handles
             keys[i]["interpolation"] = "BEZIER"
-            for j, side, hx, hy, kind in ((i, "right", rx, ry, right_types[i]), (i + 1, "left", lx, ly, left_types[i + 1])):
+            for j, side, hx, hy, kind in (
+                (i, "right", rx, ry, right_types[i]),
+                (i + 1, "left", lx, ly, left_types[i + 1]),
+            ):
                 keys[j][f"handle_{side}_type"] = kind.upper().replace("-", "_")
                 keys[j][f"handle_{side}"] = [float(hx[j, k] * fps), float(hy[j, k] * scale)]
         else:  # a cubic in time: Bézier with free handles at thirds

@@ -9,7 +9,8 @@ becomes keyframes at its keys, the easing of each keyframe the segment leaving i
 ``steps(1, end)`` for holds, a CSS easing as itself, a Bézier segment (Blender handles) or a cubic in
 time (Hermite-form modes) of a number track as the ``cubic-bezier()`` it is, any other segment of a
 number track (a Penner ease, free handles) as a ``linear()`` easing with enough stops to stay within
-the tolerance.  Anything else — a vector's Bézier or spline segments (CSS eases a property as a whole), eases on curves, paths,
+the tolerance.  Anything else — a vector's Bézier or spline segments (CSS eases a property as a whole), eases on
+curves, paths,
 colors interpolated in another space, extrapolation past the keys — is resampled: straight pieces
 within the tolerance (:mod:`.resample`), keyframes with linear easing.  An object on a 2-D path
 of cubic pieces moves by ``offset-path: path()``, its ``offset-distance`` the arc length travelled

@@ -8,7 +8,8 @@ holds the object's children.  Cards (3-D objects) are nodes at the top level: ``
 translation, ``orientation`` -> rotation, an in-plane ``rotation`` a child node ``ID/spin``.
 Data objects (an imported glTF's nodes) keep their ``translation``, ``rotation``, ``scale`` and
 ``weights``.  The camera becomes a glTF perspective camera on a node ``camera`` (position and
-look_at as its translation and rotation), its ``yfov`` animated through ``KHR_animation_pointer``.  A shape track that blends vertices (``linear``) becomes a mesh (its first outline
+look_at as its translation and rotation), its ``yfov`` animated through ``KHR_animation_pointer``.  A shape
+track that blends vertices (``linear``) becomes a mesh (its first outline
 as a closed line) with a morph target per further key, and its weights animated.  Other tracks
 (opacity, paint, other shape blends) have no place in plain glTF and are listed.
 

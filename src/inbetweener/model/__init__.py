@@ -5,9 +5,9 @@
 """
 
 from .base import Model
+from .parse import parse_scene
 from .scene import SCENE_VERSION, Camera, Canvas, PathSpec, Scene, SceneObject, SpeedPreset
 from .shapes import SHAPES, AnyShape, Shape, register_shape, shape_kinds
-from .parse import parse_scene
 from .tracks import (
     AnyTrack,
     Handle,

@@ -71,7 +71,8 @@ def _message(err: dict) -> tuple[str, str]:
         )
     if kind == "track_type":
         return (
-            f"unknown track type {shown(value.get('type') if isinstance(value, dict) else value)}; expected 'orientation', 'shape' or 'image-morph'",
+            f"unknown track type {shown(value.get('type') if isinstance(value, dict) else value)}; expected "
+            "'orientation', 'shape' or 'image-morph'",
             "type",
         )
     if kind == "value_error":

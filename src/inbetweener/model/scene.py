@@ -11,8 +11,8 @@ from typing import Annotated, Any, ClassVar, Literal
 from pydantic import Discriminator, Field, Tag, model_validator
 
 from ..errors import InputError
+from ..values import Background, Number, NumberArray, PositiveNumber, SvgData, Text, UnitNumber, Vector3
 from .base import Model
-from ..values import Vector3, Background, Number, NumberArray, PositiveNumber, SvgData, Text, UnitNumber
 from .shapes import AnyShape
 from .tracks import AnyTrack, ValueTrack
 
@@ -82,9 +82,11 @@ class Camera(Model):
     position: Annotated[
         Annotated[Vector3, Tag("~vector")] | Annotated[AnyTrack, Tag("~track")], _by_type("~vector")
     ] = (0.0, 0.0, 1000.0)
-    look_at: Annotated[
-        Annotated[Vector3, Tag("~vector")] | Annotated[AnyTrack, Tag("~track")], _by_type("~vector")
-    ] = (0.0, 0.0, 0.0)
+    look_at: Annotated[Annotated[Vector3, Tag("~vector")] | Annotated[AnyTrack, Tag("~track")], _by_type("~vector")] = (
+        0.0,
+        0.0,
+        0.0,
+    )
     fov: Annotated[
         Annotated[PositiveNumber, Tag("~number")] | Annotated[AnyTrack, Tag("~track")], _by_type("~number")
     ] = 40.0

@@ -16,8 +16,18 @@ from typing import Any, ClassVar, Literal
 from pydantic import model_validator
 
 from ..errors import InputError
-from ..values import Color, Number, NumberArray, PositiveNumber, Quaternion, SvgData, Text, UnitNumber, WholeNumber
-from ..values import fixed_list
+from ..values import (
+    Color,
+    Number,
+    NumberArray,
+    PositiveNumber,
+    Quaternion,
+    SvgData,
+    Text,
+    UnitNumber,
+    WholeNumber,
+    fixed_list,
+)
 from .base import Model
 
 MAX_SIDES = 10_000

@@ -22,8 +22,8 @@ from ..curves.bezier import HANDLE_TYPES
 from ..errors import InputError
 from ..morph.image import METHODS as IMAGE_METHODS
 from ..rotation.keys import KEY_FORMS as ORIENTATION_FORMS
+from ..values import Easing, Number, NumberArray, Text, Value, Vector3, WholeNumber, kind_of
 from .base import Model
-from ..values import Vector3, Easing, Number, NumberArray, Text, Value, WholeNumber, kind_of
 
 MAX_KEYS = 100_000  # keys in one track
 
@@ -229,6 +229,7 @@ class OrientationKey(_Registered):
     axis: EulerAngles | None = None
     angle: Number | None = None
     ease: Easing | None = None
+
     @model_validator(mode="after")
     def _one_form(self):
         forms = [f for f in ORIENTATION_FORMS if getattr(self, f) is not None]
@@ -330,7 +331,10 @@ def track_kind(v: Any) -> str:
 
 
 AnyTrack = Annotated[
-    Annotated[ValueTrack, Tag("~value")] | Annotated[OrientationTrack, Tag("~orientation")] | Annotated[ShapeTrack, Tag("~shape")] | Annotated[ImageMorphTrack, Tag("~image-morph")],
+    Annotated[ValueTrack, Tag("~value")]
+    | Annotated[OrientationTrack, Tag("~orientation")]
+    | Annotated[ShapeTrack, Tag("~shape")]
+    | Annotated[ImageMorphTrack, Tag("~image-morph")],
     Discriminator(
         track_kind,
         custom_error_type="track_type",

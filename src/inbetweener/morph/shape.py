@@ -183,9 +183,9 @@ class ARAP:
         n = len(A)
         rows, cols, vals = [], [], []
         self._local = []
-        for k, (i, j, l) in enumerate(self.tris):
-            P = np.stack([A[j] - A[i], A[l] - A[i]], axis=1)  # 2x2 edge matrix of the source triangle
-            Q = np.stack([B[j] - B[i], B[l] - B[i]], axis=1)
+        for k, (i, j, m) in enumerate(self.tris):
+            P = np.stack([A[j] - A[i], A[m] - A[i]], axis=1)  # 2x2 edge matrix of the source triangle
+            Q = np.stack([B[j] - B[i], B[m] - B[i]], axis=1)
             Pinv = np.linalg.inv(P)
             M = Q @ Pinv  # the triangle's affine map
             u, s, vt = np.linalg.svd(M)
@@ -203,7 +203,7 @@ class ARAP:
             g[:, 2] = Pinv[1]
             g[:, 0] = -Pinv[0] - Pinv[1]
             for col in range(2):
-                for v, idx in enumerate((i, j, l)):
+                for v, idx in enumerate((i, j, m)):
                     rows.append(2 * k + col)
                     cols.append(idx)
                     vals.append(g[col, v])

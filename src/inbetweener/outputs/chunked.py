@@ -1,7 +1,7 @@
 """Rendering in chunks: a :mod:`.plan` of independent tasks, each drawing a run of frames, and a
 client that writes what they return — PNG frames, GIF frames for one palette, or video segments
 that it joins by stream copy.  The tasks run here (:func:`run_here`) or on a Dask cluster
-(:mod:`inbetweener.cluster`); either way the output has the same bytes.
+(:mod:`inbetweener.outputs.cluster`); either way the output has the same bytes.
 
 A task writes its result into the output's folder itself when it sees that folder (the folder holds
 a token file the task can read: a shared disk), else returns it as bytes; the client writes each
@@ -22,7 +22,6 @@ from pathlib import Path
 from ..errors import InputError
 from ..fileio import write_atomic
 from .plan import CHUNK_FRAMES, Plan, assets, make_plan, version_difference, versions
-
 from .writers import WRITERS, segment_suffixes
 
 VIDEO = tuple(s[1:] for s in segment_suffixes())  # the kinds written as segments joined by stream copy
@@ -80,7 +79,7 @@ def run_task(scene, task: Task, workers: int = 1, step=None):
 
 def _run(scene, task: Task, workers: int, step):
     from .encode import encode_video, png_bytes
-    from .pool import _prefetch
+    from .pool import prefetch
     from .segments import segment_metadata
 
     differs = (
@@ -109,7 +108,7 @@ def _run(scene, task: Task, workers: int, step):
         buf = io.BytesIO()
         encode_video(
             buf,
-            _prefetch(frames),
+            prefetch(frames),
             scene.fps,
             writer.codec,
             alpha=keeps_alpha(writer, scene),

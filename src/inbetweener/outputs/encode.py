@@ -106,24 +106,6 @@ def _palette(frames, colors: int, most: int = 1 << 20):
     return strip.quantize(colors=colors, method=Image.Quantize.MEDIANCUT)
 
 
-def write_frames(out: str | Path, images: list[np.ndarray], fps: float) -> None:
-    """uint8 images to ``out`` by its writer: a folder of PNGs (frame_0001.png ...), or a film (.gif,
-    .mp4, .webm: what :mod:`.writers` writes)."""
-    from ..fileio import write_atomic
-    from .writers import writer_for
-
-    out = Path(out)
-    writer, _ = writer_for(out)
-    if writer.kind == "sequence":
-        for k, im in enumerate(images):
-            write_atomic(out / f"frame_{k + 1:04d}.png", png_bytes(im))
-    elif writer.video:
-        rgb = [im[..., :3] if im.ndim == 3 else np.repeat(im[..., None], 3, axis=-1) for im in images]
-        write_video(out, rgb, fps=fps, codec=writer.codec)
-    else:
-        writer.write(out, iter(images), fps)
-
-
 def write_video(out, frames, fps: float, codec: str = "libx264") -> None:
     """Encode a sequence of (H, W, 3 or 4) uint8 frames to ``out`` (atomically)."""
     _video(Path(out), iter(frames), fps, codec, None)

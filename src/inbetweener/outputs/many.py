@@ -1,5 +1,5 @@
 """Rendering many scenes (a dataset of variations): one task per scene, each rendered whole in one
-process, here one after the other or on a Dask cluster (:meth:`inbetweener.cluster.Cluster.run_many`)."""
+process, here one after the other or on a Dask cluster (:meth:`inbetweener.outputs.cluster.Cluster.run_many`)."""
 
 from __future__ import annotations
 
@@ -7,7 +7,6 @@ from pathlib import Path
 
 from ..errors import InputError
 from ..fileio import write_atomic
-
 from .writers import film_kinds
 
 FORMATS = film_kinds()  # one file a scene: the writers of whole films

@@ -482,7 +482,7 @@ def _through_shared_memory(pool, batches, slots: int, frame_bytes: int):
         release_shared_memory(blocks)
 
 
-def _prefetch(stream, depth: int = 2 * _BATCH):
+def prefetch(stream, depth: int = 2 * _BATCH):
     """The items of ``stream``, produced by a background thread up to ``depth`` ahead: drawing (skia)
     and encoding (libx264) both release the GIL, so the two overlap even in one process.  Frames are
     drawn a batch at a time: two batches of room let the encoder take one while the next is drawn

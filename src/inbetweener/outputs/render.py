@@ -7,7 +7,6 @@ sequence resumes with ``resume=True``.
 from __future__ import annotations
 
 import os
-import re
 import sys
 import time
 from pathlib import Path
@@ -43,7 +42,8 @@ class Progress:
             note = f"  {note}" if note and not end else ""
             clear = "\033[K" if tty else ""  # a shorter line overwrites all of the longer one
             self.stream.write(
-                f"\r[{bar:<30s}] {self.done}/{self.total} {self.unit}  {rate:.1f} {self.unit}/s  {left:.0f} s left{note}{clear}{end}"
+                f"\r[{bar:<30s}] {self.done}/{self.total} {self.unit}  {rate:.1f} {self.unit}/s  {left:.0f} "
+                f"s left{note}{clear}{end}"
             )
             self.stream.flush()
 

@@ -15,6 +15,8 @@ import sys
 from dataclasses import dataclass
 from pathlib import Path
 
+import numpy as np
+
 from ..errors import InputError
 from ..fileio import write_atomic
 
@@ -71,9 +73,9 @@ class _Gif(Writer):
 class _Video(Writer):
     def write(self, target, frames, fps, bar=None, alpha=False):
         from .encode import _video
-        from .pool import _prefetch
+        from .pool import prefetch
 
-        _video(Path(target), _prefetch(frames), fps, self.codec, bar, alpha=alpha)
+        _video(Path(target), prefetch(frames), fps, self.codec, bar, alpha=alpha)
 
 
 WRITERS: dict[str, Writer] = {
@@ -84,7 +86,13 @@ WRITERS: dict[str, Writer] = {
         _Gif("gif", (".gif",), "an animated GIF"),
         _Video("mp4", (".mp4",), "an H.264 MP4", video=True, codec="libx264", segments=True, version="x264 bt601"),
         _Video(
-            "webm", (".webm",), "a VP9 WebM", video=True, codec="libvpx-vp9", alpha=True, segments=True,
+            "webm",
+            (".webm",),
+            "a VP9 WebM",
+            video=True,
+            codec="libvpx-vp9",
+            alpha=True,
+            segments=True,
             version="vp9 bt601",
         ),
     )
@@ -131,3 +139,20 @@ def writer_for(out: Path) -> tuple[Writer, str | None]:
     if suffix not in BY_SUFFIX:
         raise InputError(f"unsupported output {out.suffix!r}: use .png, {suffix_list()}", "output")
     return BY_SUFFIX[suffix], None
+
+
+def write_frames(out: str | Path, images: list[np.ndarray], fps: float) -> None:
+    """uint8 images to ``out`` by its writer: a folder of PNGs (frame_0001.png ...), or a film (.gif,
+    .mp4, .webm: what :mod:`.writers` writes)."""
+    from .encode import png_bytes, write_video
+
+    out = Path(out)
+    writer, _ = writer_for(out)
+    if writer.kind == "sequence":
+        for k, im in enumerate(images):
+            write_atomic(out / f"frame_{k + 1:04d}.png", png_bytes(im))
+    elif writer.video:
+        rgb = [im[..., :3] if im.ndim == 3 else np.repeat(im[..., None], 3, axis=-1) for im in images]
+        write_video(out, rgb, fps=fps, codec=writer.codec)
+    else:
+        writer.write(out, iter(images), fps)

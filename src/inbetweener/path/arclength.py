@@ -26,7 +26,8 @@ class ArcLength:
         self._measured(path, tol, *_quadrature(path, np.zeros(path.n_segments, np.intp), np.array([tol]), max_rounds))
 
     def _measured(self, path, tol: float, seg, v0, v1, lengths) -> None:
-        """The path measured to ``tol``: its quadrature intervals and their lengths (alone, or by :func:`measure_all`)."""
+        """The path measured to ``tol``: its quadrature intervals and their lengths (alone, or by
+        :func:`measure_all`)."""
         self.path, self._tol = path, tol
         self.length = float(lengths.sum())
         if self.length <= 0:

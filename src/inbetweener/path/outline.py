@@ -13,7 +13,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-
 _TAKES = {"L": 1, "Q": 2, "K": 2, "C": 3}  # the points each verb adds: line, quadratic, conic, cubic
 QUARTER = float(np.float32(np.sqrt(0.5)))  # a quarter ellipse's conic weight (as skia stores it)
 
@@ -89,10 +88,9 @@ class Outline:
         """SVG path data through inbetweener's own parser: cubics stay cubics (lines too, as cubics
         whose handles lie on them), arcs become lines every 3° (no chord is visible); each subpath a
         contour, left open as the data leaves it (a fill closes it)."""
+        from ..curves.piecewise import power_to_bernstein
         from .segments import Arc
         from .svg import parse_svg
-
-        from ..curves.piecewise import power_to_bernstein
 
         segments, starts = parse_svg(d)
         contours, verbs, pts = [], [], []

@@ -140,4 +140,3 @@ class Segments:
             breaks.append(len(segments))
             segments += [p.segment(i) for i in range(p.n_segments)]
         return Segments(segments, chains[0].dim, breaks)
-

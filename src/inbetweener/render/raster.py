@@ -15,12 +15,13 @@ from functools import lru_cache
 
 import numpy as np
 
+from .. import camera as cam
 from ..color import is_gradient, parse_color
 from ..errors import InputError
 from ..lru import LRU
 from ..rotation.convert import to_matrix
 from ..scene.compile import is_card
-from .. import camera as cam
+
 
 def _skia():
     import skia
@@ -296,10 +297,10 @@ def _place_cards(frames: list[_Frame], cards: list) -> list[list]:
     R = to_matrix(np.stack([_card_quaternions(o, frames) for o in cards], axis=1))
     scales = np.stack([_card_scales(o, frames) for o in cards], axis=1)
     H = cam.card_homography(K, V, eye, positions, R, scales)  # (T, C, 3, 3)
-    l, t, r, b = np.moveaxis(np.stack([_card_bounds(o, frames) for o in cards], axis=1), -1, 0)  # each (T, C)
-    one = np.ones_like(l)
+    lo, t, r, b = np.moveaxis(np.stack([_card_bounds(o, frames) for o in cards], axis=1), -1, 0)  # each (T, C)
+    one = np.ones_like(lo)
     corners = np.stack(
-        [np.stack(c, axis=-1) for c in ((l, t, one), (r, t, one), (l, b, one), (r, b, one))], axis=-2
+        [np.stack(c, axis=-1) for c in ((lo, t, one), (r, t, one), (lo, b, one), (r, b, one))], axis=-2
     )  # (T, C, 4, 3)
     w = np.einsum("...ij,...kj->...ki", H, corners)[..., 2]
     depth = np.einsum("...j,...j->...", positions - eye, V[..., 2, :])

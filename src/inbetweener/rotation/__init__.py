@@ -45,7 +45,6 @@ from .quaternion import (
     to_xyzw,
 )
 
-
 __all__ = [
     "GimbalLockWarning",
     "IDENTITY",

@@ -167,7 +167,8 @@ def parse_sequence(seq: str) -> tuple[list[int], bool]:
     """Axis indices and whether the sequence is intrinsic; errors on anything else."""
     if not isinstance(seq, str) or len(seq) != 3 or not (seq.isupper() or seq.islower()):
         raise InputError(
-            f"unknown Euler order {seq!r}: expected 3 axis letters, all upper case (intrinsic) or all lower case (extrinsic)"
+            f"unknown Euler order {seq!r}: expected 3 axis letters, all upper case (intrinsic) or all lower "
+            "case (extrinsic)"
         )
     axes = [_AXES.get(c.lower()) for c in seq]
     if None in axes:

@@ -201,7 +201,8 @@ def bspline_control_points(keys: np.ndarray, iterations: int = 50, tol: float = 
         c, r = trial, trial_r
     if np.abs(r).max() > 1e-9:
         raise InputError(
-            f"the interpolating quaternion B-spline did not converge (keys {np.degrees(4 * np.abs(r).max()):.3g}° off): "
+            f"the interpolating quaternion B-spline did not converge "
+            f"(keys {np.degrees(4 * np.abs(r).max()):.3g}° off): "
             "neighbouring keys are too far apart; add keys or use 'squad'"
         )
     return c

@@ -212,9 +212,7 @@ def _shape(shape: m.Shape, path: str, tracks: dict, base: Path) -> m.Shape:
             shape = shape.model_copy(update={"src": src})
     if "morph" in tracks:
         want, what = (
-            ("image", "an 'image-morph' track")
-            if shape.kind == "image"
-            else ("shape", "a 'shape' track of outlines")
+            ("image", "an 'image-morph' track") if shape.kind == "image" else ("shape", "a 'shape' track of outlines")
         )
         if tracks["morph"].kind != want:
             raise InputError(f"the 'morph' of a {shape.kind} must be {what}", path.rsplit(".", 1)[0] + ".tracks.morph")
@@ -351,7 +349,11 @@ def build_image_morph_track(spec: m.ImageMorphTrack, base: Path):
     files = [_asset(p, f"images[{i}]", base) for i, p in enumerate(spec.images)]
     progress = build_value_track(
         m.ValueTrack(
-            **{k: getattr(spec, k) for k in ("keys", "interpolation", "ease", "extrapolation") if k in spec.model_fields_set}
+            **{
+                k: getattr(spec, k)
+                for k in ("keys", "interpolation", "ease", "extrapolation")
+                if k in spec.model_fields_set
+            }
         )
     )
     return ImageChannel(progress, files, spec.method, spec.lines, spec.points)
@@ -363,8 +365,8 @@ def build_path(spec: m.PathSpec, duration: float = 1.0) -> dict:
     Without a speed curve the object travels the whole path at constant speed over ``duration``
     (the scene's); a preset without its own duration uses it too.
     """
-    from ..path import Curve
     from ..channels.path import path_channels
+    from ..path import Curve
     from ..path.speed import PathMotion, Scaled, integrate_velocity, preset
 
     try:

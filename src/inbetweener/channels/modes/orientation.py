@@ -255,7 +255,11 @@ class _Expmap(_SignFixed):
 
         self.q, self.times, self.ref = tr.keys, tr.times, tr.keys[0]
         given = tr.param("rotvecs")
-        v = np.asarray(given, dtype=float) if given is not None else _continuous_rotvecs(qt.mul(qt.conjugate(self.ref), tr.keys))
+        v = (
+            np.asarray(given, dtype=float)
+            if given is not None
+            else _continuous_rotvecs(qt.mul(qt.conjugate(self.ref), tr.keys))
+        )
         self.rotvecs = ValueChannel([{"t": float(a), "v": b} for a, b in zip(tr.times, v)], "catmull-rom")
 
     def _at(self, i, u):
@@ -283,7 +287,9 @@ class _Euler(_SignFixed):
         convert.parse_sequence(order)
         self.q, self.order = tr.keys, order
         e = convert.to_euler(tr.keys, order)
-        self.euler = e[:1] + np.concatenate([np.zeros((1, 3)), np.cumsum(convert.wrap_angle(np.diff(e, axis=0)), axis=0)])
+        self.euler = e[:1] + np.concatenate(
+            [np.zeros((1, 3)), np.cumsum(convert.wrap_angle(np.diff(e, axis=0)), axis=0)]
+        )
 
     def _free(self, i, u):
         from ...rotation import convert

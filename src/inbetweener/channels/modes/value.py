@@ -131,7 +131,14 @@ for _mode in (
     Interpolator(
         "bezier",
         None,
-        track_fields={"smoothing": Field(Smoothing, "continuous-acceleration", stored=True, doc="Blender's auto-handle smoothing, which it stores on every F-curve")},
+        track_fields={
+            "smoothing": Field(
+                Smoothing,
+                "continuous-acceleration",
+                stored=True,
+                doc="Blender's auto-handle smoothing, which it stores on every F-curve",
+            )
+        },
         doc="Blender's F-curve Bézier: handles per key, solved for x(u) = t",
     ),
     Interpolator("hermite", _hermite, key_fields=_TANGENTS, doc="cubic Hermite with the keys' tangents dv/dt"),

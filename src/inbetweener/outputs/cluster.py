@@ -16,8 +16,8 @@ import threading
 import time
 import zlib
 
-from .errors import InputError
-from .lru import LRU
+from ..errors import InputError
+from ..lru import LRU
 
 TOPIC = "inbetweener-progress"
 WAIT_FOR_WORKERS = 60.0  # seconds to wait for a first worker to join
@@ -76,7 +76,7 @@ class Cluster:
             raise
 
     def _check_versions(self):
-        from .outputs.plan import version_difference, versions
+        from .plan import version_difference, versions
 
         mine = versions()
         for worker, theirs in self.client.run(versions).items():  # a module-level function: run by reference
@@ -121,7 +121,7 @@ class Cluster:
     def run_many(self, jobs):
         """One task per scene: ``jobs`` are (scene, output, settings); yields (output, result)."""
         client = self.client
-        from .outputs.many import render_one
+        from .many import render_one
 
         futures = {
             client.submit(
@@ -233,7 +233,7 @@ def shipped(scene) -> tuple:
     no document, by pickle."""
     from pathlib import Path
 
-    from .scene.io import dumps
+    from ..scene.io import dumps
 
     if scene.model is None:
         return "pickle", zlib.compress(pickle.dumps(scene))
@@ -253,7 +253,7 @@ def _unship(payload):
         if payload[0] == "pickle":
             scene = pickle.loads(zlib.decompress(payload[1]))
         else:
-            from .scene import load_scene
+            from ..scene import load_scene
 
             scene = load_scene(json.loads(zlib.decompress(payload[1])), base=payload[2])
         _SCENES.put(key, scene)
@@ -264,7 +264,7 @@ def _chunk(payload, task):
     """A worker's task: one chunk drawn in this worker process (one process per core: no pool)."""
     from distributed import get_worker
 
-    from .outputs.chunked import run_task
+    from .chunked import run_task
 
     try:
         scene = _unship(payload)

@@ -1,0 +1,5 @@
+"""``python -m inbetweener.cli``: the command line."""
+
+from . import entry
+
+entry()
