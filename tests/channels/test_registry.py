@@ -13,12 +13,12 @@ import pytest
 
 from inbetweener import InputError, load_scene
 from inbetweener.channels import registry
-from inbetweener.channels.modes.orientation import Segments
+from inbetweener.channels.modes.orientation import OrientationSegments
 from inbetweener.rotation import quaternion as qt
 from inbetweener.scene import schema
 
 
-class _Twist(Segments):
+class _Twist(OrientationSegments):
     """A toy orientation mode: slerp, with each key's ``twist`` (radians about z) added in the middle
     of the segment leaving it."""
 

@@ -483,3 +483,22 @@ def test_large_bezier_evaluations_match_the_exact_solve(n, seed, zero_handles):
     exact = seg.value(*seg.solve(x))
     span = max(np.ptp(tr.values), 1e-12)
     assert np.abs(tr(x) - exact).max() <= 1e-9 * span
+
+
+def test_a_vector_of_separate_dimensions_is_each_components_own_channel():
+    """position.x linear, position.y eased: the vector channel gives each component from its own keys,
+    the static rest (z) unchanged, and the derivatives per component."""
+    from inbetweener.channels import ComponentChannel
+
+    x = Track([Key(0, 0.0), Key(1, 100.0)])
+    y = Track([Key(0, 0.0, ease="ease-in-out"), Key(2, 50.0)])
+    v = ComponentChannel({0: x, 1: y}, [0, 0, 7])
+    ts = np.array([0.0, 0.5, 1.0, 1.5])
+    out = v(ts)
+    np.testing.assert_allclose(out[:, 0], x(ts))
+    np.testing.assert_allclose(out[:, 1], y(ts))
+    assert (out[:, 2] == 7).all() and out.shape == (4, 3) and v.value_shape == (3,)
+    np.testing.assert_allclose(v(ts, 1)[:, 0], x(ts, 1))
+    np.testing.assert_array_equal(v.times, [0, 1, 2])
+    with pytest.raises(InputError, match="component 3 is not one of the 3"):
+        ComponentChannel({3: x}, [0, 0, 0])

@@ -15,8 +15,8 @@ import inbetweener
 from inbetweener import InputError, load_scene
 from inbetweener.cli import demo_scene_path, main
 from inbetweener.model import Scene as SceneModel
+from inbetweener.model.schema import shipped_schema_text
 from inbetweener.scene import bake, dump, dumps, parse_scene, save_scene, schema
-from inbetweener.scene.schema import shipped_schema_text
 from scenes import mutated_scene
 from scenes import scene as scenes
 

@@ -29,7 +29,7 @@ from inbetweener.errors import InputError
 from inbetweener.outputs.chunked import draw, parts_folder, render_chunked
 from inbetweener.outputs.encode import encode_video
 from inbetweener.outputs.plan import chunks, make_plan
-from inbetweener.outputs.segments import read_segment
+from inbetweener.outputs.video_segments import read_segment
 from inbetweener.scene import load_scene, save_scene
 from oracle import module
 

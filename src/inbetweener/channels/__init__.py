@@ -4,7 +4,9 @@ Every channel follows one protocol (:mod:`.protocol`): ``times``, ``value_shape`
 ``channel(t, order=0)``, and describes itself for exporters (:meth:`describe`).  The kinds: value
 (:class:`~.value.ValueChannel`), color (:class:`~.color.ColorChannel`), orientation
 (:class:`~.orientation.OrientationChannel`), shape (:class:`~.shape.ShapeChannel`), image
-(:class:`~.image.ImageChannel`) and the channels computed along a path (:mod:`.path`).  Their
+(:class:`~.image.ImageChannel`), the channels computed along a path (:mod:`.path`), and a vector
+whose components are channels of their own (:class:`~.components.ComponentChannel`: separate
+dimensions).  Their
 interpolation modes are registered units (:mod:`.registry`; the built-ins in :mod:`.modes`).
 """
 
@@ -18,6 +20,7 @@ _EXPORTS = {
     "OrientationChannel": "orientation",
     "ShapeChannel": "shape",
     "ImageChannel": "image",
+    "ComponentChannel": "components",
 }
 
 __all__ = list(_EXPORTS)

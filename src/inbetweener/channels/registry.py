@@ -14,7 +14,7 @@ the "field of another mode" check all take them from here), and the function tha
   :class:`~inbetweener.channels.orientation.OrientationChannel` being built (its ``times``, unit
   quaternion ``keys`` (n, 4), ``param`` and ``key_field``) and returns the segments: a callable
   ``segments(i, u) -> (N, 4)`` quaternions with ``segments.omega(i, u) -> (N, 3)``, the world angular
-  velocity per unit of u (see :class:`~inbetweener.channels.modes.orientation.Segments`).
+  velocity per unit of u (see :class:`~inbetweener.channels.modes.orientation.OrientationSegments`).
 * ``shape`` modes: ``build(a, b)`` receives two outlines (N, 2) and returns ``blend(u) -> (M, N, 2)``.
 
 Adding a mode of any kind is one :func:`register` call in one module::
@@ -99,10 +99,10 @@ def names(kind: str = "value") -> tuple[str, ...]:
     return tuple(_REGISTRY[kind])
 
 
-def one_of(items) -> str:
-    """``'a', 'b' or 'c'``: the valid choices as an error names them."""
+def one_of(items, last: str = "or") -> str:
+    """``'a', 'b' or 'c'``: the valid choices as an error names them (``last``: the word before the last)."""
     quoted = [repr(x) for x in items]
-    return quoted[0] if len(quoted) == 1 else ", ".join(quoted[:-1]) + " or " + quoted[-1]
+    return quoted[0] if len(quoted) == 1 else ", ".join(quoted[:-1]) + f" {last} " + quoted[-1]
 
 
 def get(name: str, kind: str = "value", path: str = "interpolation") -> Interpolator:
@@ -151,7 +151,7 @@ def misplaced(name: str, where: str, kind: str, modes) -> str | None:
         return None
     used = sorted(set(modes))
     what = "this key's segments are" if where == "key" else "this track is"
-    return f"{name} applies to {one_of(readers)}; {what} {one_of(used) if used else 'a single key'}"
+    return f"{name} applies to {one_of(readers, 'and')}; {what} {one_of(used, 'and') if used else 'a single key'}"
 
 
 def describe(kind: str = "value") -> list[dict]:

@@ -89,7 +89,7 @@ def _cmd_render(args) -> int:
 
 
 def _cmd_join(args) -> int:
-    from ..outputs.segments import join_segments, read_segment
+    from ..outputs.video_segments import join_segments, read_segment
 
     folder = Path(args.parts)
     if not folder.is_dir():

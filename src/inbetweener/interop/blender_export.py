@@ -21,6 +21,7 @@ import re
 
 import numpy as np
 
+from ..channels.protocol import Description
 from ..easing import PENNER_FAMILIES
 from ..errors import InputError
 from .resample import resample, resample_track
@@ -57,7 +58,7 @@ def _targets(name: str, dim: int) -> tuple[str, list[int], float]:
     return f'["{name}"]', list(range(dim)), 1.0
 
 
-def _keys_exact(d, fps: float, k: int, scale: float) -> list[dict] | None:
+def _keys_exact(d: Description, fps: float, k: int, scale: float) -> list[dict] | None:
     """Component ``k`` of a value channel (its description ``d``) as Blender keys, or None where
     Blender cannot hold it."""
     if d.kind != "value" or d.values is None or d.discrete:  # a color interpolates in its own space: sampled
@@ -126,7 +127,7 @@ def _keys_exact(d, fps: float, k: int, scale: float) -> list[dict] | None:
     return keys
 
 
-def _extrapolation(d) -> tuple[str, list | None] | None:
+def _extrapolation(d: Description) -> tuple[str, list | None] | None:
     before, after = d.extrapolation
     cyc = [CYCLES.get(before, "NONE"), CYCLES.get(after, "NONE")]
     plain = {e for e in (before, after) if e not in CYCLES}

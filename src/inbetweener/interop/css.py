@@ -25,9 +25,10 @@ import re
 
 import numpy as np
 
+from ..channels.protocol import Channel
 from ..errors import InputError
+from .keyframes import keyed, number_text, require_flat, standard_easing
 from .resample import resample, resample_track
-from .segments import _n, keyed, require_flat, standard_easing
 
 PROPERTIES = {
     "position": "translate",
@@ -43,21 +44,21 @@ PROPERTIES = {
 def _value_css(prop: str, v) -> str:
     v = np.asarray(v, dtype=float).reshape(-1)
     if prop == "translate":
-        return f"{_n(v[0])}px {_n(v[1])}px"
+        return f"{number_text(v[0])}px {number_text(v[1])}px"
     if prop == "rotate":
-        return f"{_n(v[0])}deg"
+        return f"{number_text(v[0])}deg"
     if prop == "scale":
-        return f"{_n(v[0])}" if v.size == 1 else f"{_n(v[0])} {_n(v[1])}"
+        return f"{number_text(v[0])}" if v.size == 1 else f"{number_text(v[0])} {number_text(v[1])}"
     if prop == "transform":
-        return f"translate({_n(-v[0])}px, {_n(-v[1])}px)"
+        return f"translate({number_text(-v[0])}px, {number_text(-v[1])}px)"
     if prop in ("fill", "stroke"):
         r, g, b = (np.clip(v[:3], 0, 1) * 255).tolist()
         a = float(v[3]) if v.size > 3 else 1.0
-        return f"rgba({_n(r)}, {_n(g)}, {_n(b)}, {_n(a)})"
-    return _n(v[0])
+        return f"rgba({number_text(r)}, {number_text(g)}, {number_text(b)}, {number_text(a)})"
+    return number_text(v[0])
 
 
-def keyframes(tr, prop: str, duration: float, fps: float, tolerance: float):
+def keyframes(tr: Channel, prop: str, duration: float, fps: float, tolerance: float):
     """(keyframes [{offset, easing, prop: value}], exact?, worst error) of a track over [0, duration]."""
     t = np.asarray(tr.times, dtype=float)
     form = keyed(tr)
@@ -113,7 +114,7 @@ def _linear_easing(tr, d, i: int, fps: float, tolerance: float) -> str | None:
     times, p, _ = resample(
         progress, t0, t1, max(fps, 8 / (t1 - t0)), tolerance * span / abs(v1 - v0), np.array([t0, t1])
     )
-    stops = ", ".join(f"{_n(q[0])} {_n(100 * (a - t0) / (t1 - t0))}%" for a, q in zip(times, p))
+    stops = ", ".join(f"{number_text(q[0])} {number_text(100 * (a - t0) / (t1 - t0))}%" for a, q in zip(times, p))
     return f"linear({stops})"
 
 
@@ -144,8 +145,8 @@ def _motion_path(o):
         p0, p1 = c[0, i], c[0, i] + c[1, i] / 3
         p2, p3 = c[0, i] + (2 * c[1, i] + c[2, i]) / 3, c[:, i].sum(axis=0)
         if i in starts:
-            parts.append(f"M{_n(p0[0])} {_n(p0[1])}")
-        parts.append("C" + " ".join(f"{_n(x)} {_n(y)}" for x, y in (p1, p2, p3)))
+            parts.append(f"M{number_text(p0[0])} {number_text(p0[1])}")
+        parts.append("C" + " ".join(f"{number_text(x)} {number_text(y)}" for x, y in (p1, p2, p3)))
     return " ".join(parts), curve, params["motion"]
 
 
@@ -188,17 +189,20 @@ def plan(scene, tolerance: float = 1e-4):
         if motion is not None:  # after the motion path, as ours: the static scale, then the anchor
             sc = np.broadcast_to(np.asarray(getattr(shape, "scale", 1.0) or 1.0, float).reshape(-1), (2,))
             an = np.asarray(getattr(shape, "anchor", (0, 0)) or (0, 0), float)
-            style.append(f"transform: scale({_n(sc[0])}, {_n(sc[1])}) translate({_n(-an[0])}px, {_n(-an[1])}px)")
+            style.append(
+                f"transform: scale({number_text(sc[0])}, {number_text(sc[1])}) "
+                f"translate({number_text(-an[0])}px, {number_text(-an[1])}px)"
+            )
         if shape is not None and shape.kind != "group":
             if getattr(shape, "fill", None) is None:
                 style.append("fill: none")
             if getattr(shape, "stroke", None) is not None and "stroke_width" not in o.tracks:
-                style.append(f"stroke-width: {_n(shape.stroke_width)}")
+                style.append(f"stroke-width: {number_text(shape.stroke_width)}")
         inner = ""
         outline = shape.outline() if shape is not None else None
         if outline is not None:  # text too: its glyphs' outlines, placed as the renderer places them
             label = f' aria-label="{html.escape(str(shape.text))}"' if shape.kind == "text" else ""
-            inner = f'<path d="{outline.svg_d(_n)}"{label}/>'
+            inner = f'<path d="{outline.svg_d(number_text)}"{label}/>'
 
         kids = "".join(
             element(c) for c in sorted(scene.children(o.id), key=lambda c: float(getattr(c.shape, "z", 0) or 0))
@@ -215,7 +219,7 @@ def plan(scene, tolerance: float = 1e-4):
                 fps,
                 tolerance,
                 "offsetDistance",
-                lambda v: f"{_n(v[0])}px",
+                lambda v: f"{number_text(v[0])}px",
             )
             animations.append(
                 {
@@ -231,7 +235,9 @@ def plan(scene, tolerance: float = 1e-4):
             if motion is not None and name == "position":
                 continue
             if motion is not None and name == "rotation":  # after the motion path's translation, as ours
-                frames, worst = _resampled(tr, duration, fps, tolerance, "offsetRotate", lambda v: f"{_n(v[0])}deg")
+                frames, worst = _resampled(
+                    tr, duration, fps, tolerance, "offsetRotate", lambda v: f"{number_text(v[0])}deg"
+                )
                 animations.append(
                     {"id": ids[o.id], "object": o.id, "track": name, "property": "offset-rotate", "keyframes": frames}
                 )
@@ -248,7 +254,8 @@ def plan(scene, tolerance: float = 1e-4):
     w, h = scene.canvas.width, scene.canvas.height
     top = "".join(element(o) for o in scene.children(None))
     svg = (
-        f'<svg xmlns="http://www.w3.org/2000/svg" width="{_n(w)}" height="{_n(h)}" viewBox="0 0 {_n(w)} {_n(h)}">'
+        f'<svg xmlns="http://www.w3.org/2000/svg" width="{number_text(w)}" height="{number_text(h)}" '
+        f'viewBox="0 0 {number_text(w)} {number_text(h)}">'
         f"{top}</svg>"
     )
     return svg, animations, report
@@ -290,11 +297,11 @@ def stylesheet(scene, tolerance: float = 1e-4) -> tuple[str, list]:
         key = re.sub(r"-(\w)", lambda m: m.group(1).upper(), a["property"])  # WAAPI's name: offsetDistance
         for fr in a["keyframes"]:
             body.append(
-                f"  {_n(fr['offset'] * 100)}% {{ {a['property']}: {fr[key]}; "
+                f"  {number_text(fr['offset'] * 100)}% {{ {a['property']}: {fr[key]}; "
                 f"animation-timing-function: {fr['easing']}; }}"
             )
         lines.append(f"@keyframes {name} {{\n" + "\n".join(body) + "\n}")
-        rules.setdefault(a["id"], []).append(f"{name} {_n(scene.duration)}s linear both")
+        rules.setdefault(a["id"], []).append(f"{name} {number_text(scene.duration)}s linear both")
     for ident, runs in rules.items():
         lines.append(f"#{ident} {{ animation: {', '.join(runs)}; }}")
     return "\n".join(lines) + "\n", report

@@ -19,6 +19,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..channels.segments import check_key_times
 from ..errors import InputError
 from ..rotation.quaternion import from_xyzw
 
@@ -337,11 +338,7 @@ def _tracks(doc, nodes: list, buffers: _Buffers, k: int, warnings: list[str]) ->
         n = len(times)
         if n == 0:
             raise InputError("has no keys", f"{swhere}.input")
-        if np.any(np.diff(times) <= 0):
-            i = int(np.flatnonzero(np.diff(times) <= 0)[0]) + 1
-            raise InputError(
-                f"key times must increase strictly, but {times[i]:g} follows {times[i - 1]:g}", f"{swhere}.input"
-            )
+        check_key_times(times, lambda i, where=f"{swhere}.input": where)
         per_key = 3 if interp == "CUBICSPLINE" else 1
         if target.path == "weights":
             if len(values) % (n * per_key):

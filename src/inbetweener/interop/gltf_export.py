@@ -29,6 +29,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..channels.protocol import Channel
 from ..errors import InputError
 from ..rotation.quaternion import to_xyzw as _xyzw  # glTF's order
 from .gltf import SUFFIXES
@@ -67,7 +68,7 @@ class Line:
 # --------------------------------------------------------------------------- value tracks
 
 
-def _exact_value(tr, m: np.ndarray, offset: np.ndarray):
+def _exact_value(tr: Channel, m: np.ndarray, offset: np.ndarray):
     """``(interpolation, times, values)`` writing the value channel ``tr`` mapped by v -> m v + offset
     exactly, or None where glTF cannot hold it."""
     d = tr.describe()
@@ -105,7 +106,7 @@ def _exact_value(tr, m: np.ndarray, offset: np.ndarray):
     return "CUBICSPLINE", t, np.stack([tangents_in, vals, tangents_out], axis=1)
 
 
-def _weights_channel(tr, duration, fps, tol):
+def _weights_channel(tr: Channel, duration, fps, tol):
     """A vertex-blend shape channel as morph-target weights: target j is key j + 1 minus key 0, so that
     at key j the weights are one-hot and between keys they blend two outlines as the track does —
     exactly, as LINEAR weights, unless a segment is eased."""
@@ -133,7 +134,7 @@ def _dimension(tr) -> int:
     return int(np.prod(shape)) if shape else 1
 
 
-def _value_channel(tr, m, offset, duration, fps, tol):
+def _value_channel(tr: Channel, m, offset, duration, fps, tol):
     """(interpolation, times, values, exact?, worst error) of a value track, mapped."""
     exact = _exact_value(tr, m, offset)
     if exact is not None:
@@ -142,7 +143,7 @@ def _value_channel(tr, m, offset, duration, fps, tol):
     return "LINEAR", times, values, False, worst
 
 
-def _angle_channel(tr, duration, fps, tol):
+def _angle_channel(tr: Channel, duration, fps, tol):
     """A rotation° track about z as quaternions (x, y, z, w): a linear angle exactly, as slerps of at most 90°."""
 
     def quat(deg):
@@ -163,7 +164,7 @@ def _angle_channel(tr, duration, fps, tol):
     return "LINEAR", times, _xyzw(values), False, worst
 
 
-def _orientation_channel(tr, duration, fps, tol):
+def _orientation_channel(tr: Channel, duration, fps, tol):
     """An orientation channel as glTF rotations (x, y, z, w)."""
     d = tr.describe()
     if d.values is None:  # a heading along a path: sampled

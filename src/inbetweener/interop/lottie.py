@@ -18,10 +18,11 @@ import re
 
 import numpy as np
 
+from ..channels.protocol import Channel
 from ..easing import CSS_KEYWORDS
 from ..errors import InputError
+from .keyframes import keyed, require_flat, standard_easing
 from .resample import resample_track
-from .segments import keyed, require_flat, standard_easing
 
 VERSION = "5.7.0"
 NAMED = {**CSS_KEYWORDS, "linear": (0.0, 0.0, 1.0, 1.0)}
@@ -73,7 +74,7 @@ def _static(value: list[float]) -> dict:
     return {"a": 0, "k": value[0] if len(value) == 1 else value}
 
 
-def _keyframes(tr, prop: str, fps: float, duration: float, tolerance: float):
+def _keyframes(tr: Channel, prop: str, fps: float, duration: float, tolerance: float):
     """(animated property, exact?, worst error)."""
     t = np.asarray(tr.times, dtype=float)
     form = keyed(tr)

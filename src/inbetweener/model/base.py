@@ -45,7 +45,7 @@ class Model(BaseModel):
         try:
             super().__init__(**data)
         except ValidationError as e:
-            from .errors import first_error
+            from .messages import first_error
 
             raise first_error(e) from None
 

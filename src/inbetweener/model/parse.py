@@ -9,7 +9,7 @@ from ..errors import InputError
 
 def parse_scene(doc: Any, file: str | None = None):
     """A document (a parsed scene file) as a :class:`inbetweener.model.Scene`, or a located error."""
-    from .errors import first_error
+    from .messages import first_error
     from .scene import Scene as SceneModel
 
     try:

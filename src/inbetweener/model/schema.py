@@ -1,9 +1,10 @@
 """The scene file's JSON Schema (draft 2020-12), generated from the model: it cannot drift from
-the loader, since both are the same types."""
+the loader, since both are the same types; shipped as ``scene.schema.json`` beside this module."""
 
 from __future__ import annotations
 
 import json
+from importlib import resources
 
 from ..values import ARRAY_MARK, NUMBER_ARRAY_SCHEMA
 
@@ -31,6 +32,14 @@ def json_schema() -> dict:
         "title": "inbetweener scene (version 1)",
         **{k: v for k, v in schema.items() if k != "title"},
     }
+
+
+SHIPPED = "scene.schema.json"  # beside this module, for editors and other tools (a test keeps it equal to json_schema)
+
+
+def shipped_schema_text() -> str:
+    """The text of the schema file shipped in the package."""
+    return resources.files(__package__).joinpath(SHIPPED).read_text(encoding="utf-8")
 
 
 def schema_text() -> str:

@@ -244,7 +244,7 @@ def _validate_shape(v: Any) -> Shape:
     try:
         return cls.model_validate(v)
     except ValidationError as e:
-        from .errors import first_error
+        from .messages import first_error
 
         raise first_error(e) from None
 

@@ -84,7 +84,7 @@ class _Registered(Model):
                     except InputError as e:
                         raise e.at(name) from None
                     except Exception as e:  # a registered type's own validation error
-                        from .errors import first_error
+                        from .messages import first_error
 
                         raise first_error(e).at(name) from None
         return data

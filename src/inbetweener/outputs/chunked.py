@@ -80,7 +80,7 @@ def run_task(scene, task: Task, workers: int = 1, step=None):
 def _run(scene, task: Task, workers: int, step):
     from .encode import encode_video, png_bytes
     from .pool import prefetch
-    from .segments import segment_metadata
+    from .video_segments import segment_metadata
 
     differs = (
         version_difference(task.versions, versions(), here="the client has") if task.versions is not None else None
@@ -233,7 +233,7 @@ def render_chunked(
 
         write_atomic(out, gif_bytes([img for a, _ in plan.chunks for img in results[a]], scene.fps))
     elif kind in VIDEO:
-        from .segments import join_segments, read_segment
+        from .video_segments import join_segments, read_segment
 
         join_segments([read_segment(folder / _segment_name(a, kind)) for a, _ in plan.chunks], out)
         shutil.rmtree(folder, ignore_errors=True)
@@ -318,7 +318,7 @@ def _todo(scene, plan: Plan, kind: str, pattern, out: Path, folder, resume: bool
 
 def _whole(path: Path, plan: Plan, start: int, stop: int) -> bool:
     """A kept segment: it reads back with the plan's id and all its frames."""
-    from .segments import read_segment
+    from .video_segments import read_segment
 
     if not path.exists():
         return False

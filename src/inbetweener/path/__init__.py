@@ -1,7 +1,7 @@
 """Path animation: spline paths, exact arc length, speed curves and orientation along the path."""
 
 from .arclength import ArcLength, ArcLengthTable
+from .chain import Arc, SegmentChain
 from .curve import Curve
-from .segments import Arc, Segments
 
-__all__ = ["Arc", "ArcLength", "ArcLengthTable", "Curve", "Segments"]
+__all__ = ["Arc", "ArcLength", "ArcLengthTable", "Curve", "SegmentChain"]

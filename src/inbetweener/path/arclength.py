@@ -143,12 +143,12 @@ def _tabulate(tables: list[ArcLength]) -> None:
 def _joined(paths):
     """Per dimension: the paths, one path of all their segments, each segment's path (its index in
     the group) and where each path's segments start."""
-    from .segments import Segments
+    from .chain import SegmentChain
 
     for dim in sorted({p.dim for p in paths}):
         group = [p for p in paths if p.dim == dim]
         counts = [p.n_segments for p in group]
-        joined = group[0] if len(group) == 1 else Segments.joined(group)
+        joined = group[0] if len(group) == 1 else SegmentChain.joined(group)
         yield group, joined, np.repeat(np.arange(len(group)), counts), np.concatenate([[0], np.cumsum(counts)])
 
 

@@ -19,11 +19,11 @@ from ..curves import bspline as _bspline
 from ..curves import tangents as _tangents
 from ..curves.piecewise import bernstein_to_power, hermite_coeffs
 from ..errors import InputError
-from .segments import Arc, Segments
+from .chain import Arc, SegmentChain
 
 
-class Curve(Segments):
-    """A 2-D or 3-D path curve: its segments (:class:`~.segments.Segments`), its exact arc length and the
+class Curve(SegmentChain):
+    """A 2-D or 3-D path curve: its segments (:class:`~.chain.SegmentChain`), its exact arc length and the
     chapter's constructors (polyline, Bézier chains, Catmull-Rom, B-spline, Hermite, arcs, SVG data)."""
 
     def __init__(self, segments: list, dim: int, breaks: list[int] | None = None):
@@ -109,9 +109,9 @@ class Curve(Segments):
         return p
 
     @classmethod
-    def joined(cls, chains: list[Segments]) -> Curve:
+    def joined(cls, chains: list[SegmentChain]) -> Curve:
         """One curve of the segments of ``chains`` (of one dimension) in turn, each a subpath."""
-        chain = Segments.joined(chains)
+        chain = SegmentChain.joined(chains)
         return cls([chain.segment(i) for i in range(chain.n_segments)], chain.dim, chain.subpath_starts)
 
     @classmethod

@@ -89,7 +89,7 @@ class Outline:
         whose handles lie on them), arcs become lines every 3° (no chord is visible); each subpath a
         contour, left open as the data leaves it (a fill closes it)."""
         from ..curves.piecewise import power_to_bernstein
-        from .segments import Arc
+        from .chain import Arc
         from .svg import parse_svg
 
         segments, starts = parse_svg(d)

@@ -9,7 +9,7 @@ import numpy as np
 
 from ..curves.piecewise import bernstein_to_power
 from ..errors import InputError
-from .segments import Arc
+from .chain import Arc
 
 _TOKEN = re.compile(r"\s*,?\s*(?:([MmLlHhVvCcSsQqTtAaZz])|([+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?))")
 _ARGS = {"m": 2, "l": 2, "h": 1, "v": 1, "c": 6, "s": 4, "q": 4, "t": 2, "a": 7, "z": 0}
@@ -31,7 +31,7 @@ def _tokens(d: str):
 
 
 def parse_svg(d: str) -> tuple[list, list[int]]:
-    """Segments (cubic power coefficients or :class:`Arc`) and the indices where subpaths start."""
+    """SegmentChain (cubic power coefficients or :class:`Arc`) and the indices where subpaths start."""
     if not isinstance(d, str) or not d.strip():
         raise InputError("empty SVG path data")
     toks = list(_tokens(d))

@@ -16,6 +16,7 @@ from functools import lru_cache
 import numpy as np
 
 from .. import camera as cam
+from ..channels.protocol import Channel
 from ..color import is_gradient, parse_color
 from ..errors import InputError
 from ..lru import LRU
@@ -155,7 +156,7 @@ def _draw_image(canvas, obj, shape, t, opacity):
     skia = _skia()
     from ..fileio import read_rgba as load_image
 
-    morph = obj.tracks.get("morph")
+    morph: Channel | None = obj.tracks.get("morph")
     pixels = morph.frame(t) if morph is not None and morph.kind == "image" else load_image(shape.src)
     rgba = np.ascontiguousarray((np.clip(pixels, 0, 1) * 255).round().astype(np.uint8))
     h, w = rgba.shape[:2]

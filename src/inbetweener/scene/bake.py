@@ -8,6 +8,7 @@ import json
 
 import numpy as np
 
+from ..channels.protocol import Channel
 from ..errors import InputError
 from .compile import CompiledScene
 
@@ -38,7 +39,7 @@ def _as_rotation(q: np.ndarray, form: str, order: str | None) -> np.ndarray:
     return convert.to_matrix(q) if form == "matrix" else q
 
 
-def component_names(channel, rotation: str = "quat") -> list[str] | None:
+def component_names(channel: Channel, rotation: str = "quat") -> list[str] | None:
     """r,g,b,a for colors; w,x,y,z for quaternions (the Euler order's axes, or m00..m22 for matrices);
     x,y(,z) for points; None: numbered."""
     if channel.kind == "color":

@@ -1,6 +1,6 @@
 """The built-in orientation interpolation modes, each registered once with its fields and its segments.
 
-A mode's ``build(track)`` returns its :class:`Segments`: ``segments(i, u)`` the unit quaternions
+A mode's ``build(track)`` returns its :class:`OrientationSegments`: ``segments(i, u)`` the unit quaternions
 (w, x, y, z) of segments i at local parameters u (already eased), and ``segments.omega(i, u)`` the
 world angular velocity per unit of u, which the channel turns into one per unit of time.  The math
 lives in :mod:`inbetweener.rotation`; here each scheme is wired to it once.
@@ -27,7 +27,7 @@ from ..registry import Field, Interpolator, register
 _H = 1e-3  # of u: the step of the fourth-order central difference for schemes with no exact rate
 
 
-class Segments:
+class OrientationSegments:
     """The segments of an orientation track: ``self(i, u) -> (N, 4)`` and ``omega(i, u) -> (N, 3)``
     (world angular velocity per unit of u; by default a fourth-order central difference in u)."""
 
@@ -45,7 +45,7 @@ class Segments:
         return 2 * qt.mul(dq, qt.conjugate(q0))[..., 1:]
 
 
-class _ComplexStep(Segments):
+class _ComplexStep(OrientationSegments):
     """Schemes built from slerps, which take complex u: their rate by a complex step, exact to rounding."""
 
     def omega(self, i, u):
@@ -61,7 +61,7 @@ def _stacked(out) -> np.ndarray:
     return np.stack(out, axis=-1) if isinstance(out, list) else out
 
 
-class _Slerp(Segments):
+class _Slerp(OrientationSegments):
     def __init__(self, tr):
         from ...rotation import kernels
         from ...rotation import quaternion as qt
@@ -93,7 +93,7 @@ class _Slerp(Segments):
         return self.turn[i]
 
 
-class _Nlerp(Segments):
+class _Nlerp(OrientationSegments):
     def __init__(self, tr):
         self.q = tr.keys
 
@@ -113,7 +113,7 @@ class _Nlerp(Segments):
         return 2 * qt.mul(dq, qt.conjugate(n / size))[:, 1:]
 
 
-class _Step(Segments):
+class _Step(OrientationSegments):
     def __init__(self, tr):
         self.q = tr.keys
 
@@ -125,7 +125,7 @@ class _Step(Segments):
         return np.zeros((len(u), 3))
 
 
-class _Cubic(Segments):
+class _Cubic(OrientationSegments):
     """glTF's cubic spline: p(u) = h00 v_k + h10 Δt b_k + h01 v_k+1 + h11 Δt a_k+1, then p / |p|."""
 
     def __init__(self, tr):
@@ -223,7 +223,7 @@ class _KochanekBartels(_ComplexStep):
         return it.bezier(np.stack([q[i], self.after[i], self.before[i + 1], q[i + 1]]), u)
 
 
-class _Bspline(Segments):
+class _Bspline(OrientationSegments):
     def __init__(self, tr):
         from ...rotation import interpolate as it
         from ...rotation import kernels
@@ -238,7 +238,7 @@ class _Bspline(Segments):
         return self.kernel.omega(i, u)
 
 
-class _SignFixed(Segments):
+class _SignFixed(OrientationSegments):
     """Schemes that leave the quaternion's sign free: it is kept on the keys' side, continuous."""
 
     def __call__(self, i, u):

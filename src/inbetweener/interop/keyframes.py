@@ -3,14 +3,15 @@ progress from one key's value to the next (CSS keyframes, Lottie keyframes)."""
 
 from __future__ import annotations
 
+from ..channels.protocol import Channel, Description
 from ..errors import InputError
 
 
-def _n(x: float) -> str:
+def number_text(x: float) -> str:
     return f"{float(x):.9g}"
 
 
-def standard_easing(d, i: int):
+def standard_easing(d: Description, i: int):
     """The CSS easing (``linear``, ``steps(1, end)``, a CSS easing, ``cubic-bezier()``) that makes
     segment ``i`` of a value channel's description ``d`` exactly, or None: curves only for numbers
     (CSS and Lottie ease a vector as a whole)."""
@@ -46,10 +47,10 @@ def standard_easing(d, i: int):
         x1, x2 = 1 / 3, 2 / 3
         y1 = (c[1] / 3) / (v1 - v0)
         y2 = 1 - ((c[1] + 2 * c[2] + 3 * c[3]) / 3) / (v1 - v0)
-    return f"cubic-bezier({_n(x1)}, {_n(y1)}, {_n(x2)}, {_n(y2)})"
+    return f"cubic-bezier({number_text(x1)}, {number_text(y1)}, {number_text(x2)}, {number_text(y2)})"
 
 
-def keyed(tr):
+def keyed(tr: Channel):
     """``(the description whose segments are eased, its keys' values)`` when a web player can take
     ``tr`` key by key — a number or vector channel holding its ends, or a color channel interpolating in
     sRGB (CSS and Lottie interpolate colors there, premultiplied, as it does) —; else None."""

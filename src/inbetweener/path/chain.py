@@ -2,7 +2,7 @@
 
 Segment i covers the curve parameter u in [i, i+1], with the local parameter v = u - i.  A cubic
 is stored as power coefficients (4, dim); an :class:`Arc` as c + a cos θ + b sin θ, θ = θ0 + v Δθ,
-so circles and ellipses are exact.  :class:`Segments` evaluates any of them (and their first and
+so circles and ellipses are exact.  :class:`SegmentChain` evaluates any of them (and their first and
 second derivatives) on arrays; :class:`~inbetweener.path.curve.Curve` adds arc length on top.
 """
 
@@ -26,7 +26,7 @@ class Arc:
     sweep: float
 
 
-class Segments:
+class SegmentChain:
     """A 2-D or 3-D chain of segments: ``point(u)``, ``tangent(u)`` (dp/du), ``second(u)`` on arrays of u."""
 
     def __init__(self, segments: list, dim: int, breaks: list[int] | None = None):
@@ -133,10 +133,10 @@ class Segments:
         return self._arcs[i] if self._is_arc[i] else self._poly[:, i]
 
     @classmethod
-    def joined(cls, chains: list[Segments]) -> Segments:
+    def joined(cls, chains: list[SegmentChain]) -> SegmentChain:
         """One chain of the segments of ``chains`` (of one dimension) in turn, each a subpath."""
         segments, breaks = [], []
         for p in chains:
             breaks.append(len(segments))
             segments += [p.segment(i) for i in range(p.n_segments)]
-        return Segments(segments, chains[0].dim, breaks)
+        return SegmentChain(segments, chains[0].dim, breaks)
